@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(tacksim VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the physics step is the product, and Debug is 10x slower.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TACKSIM_WERROR "Treat warnings as errors" OFF)
+option(TACKSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TACKSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TACKSIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# determinism: no fused multiply-add contraction, never -ffast-math (STYLE.md).
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off)
+if(TACKSIM_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(TACKSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+# double-precision Bullet; Debian's BulletConfig.cmake is broken, so pkg-config it is.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(Threads REQUIRED)
+
+configure_file(cli/version.h.in ${CMAKE_BINARY_DIR}/generated/tacksim_version.h @ONLY)
+
+add_subdirectory(models)
+add_subdirectory(sim)
+add_subdirectory(cli)
+
+if(TACKSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TACKSIM_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,161 @@
+// the tacksim command: one subcommand per job, each with its own --help. Bad input (file, flag,
+// value) prints one line and exits 2; anything else that fails exits 1. Nothing is written
+// until a run has finished, and then all-or-nothing.
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/episode.h"
+#include "sim/output.h"
+#include "sim/polar.h"
+#include "sim/scene_io.h"
+#include "tacksim_version.h"
+
+namespace tacksim {
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitFailure = 1;
+
+std::vector<SceneOverride> ParseOverrides(const std::vector<std::string>& sets) {
+  std::vector<SceneOverride> out;
+  for (const std::string& s : sets) out.push_back(ParseOverride(s));
+  return out;
+}
+
+void RequireFinite(const char* flag, double v, bool positive) {
+  if (!std::isfinite(v) || (positive && !(v > 0.0)))
+    throw InputError(std::string(flag) + ": must be " + (positive ? "a finite number > 0" : "finite"));
+}
+
+struct HoldArgs {
+  std::string scene, out;
+  double heading_deg = kInf;
+  double duration_s = 20.0;
+  uint64_t seed = 0;
+  std::vector<std::string> sets;
+};
+
+int RunHold(const HoldArgs& a) {
+  RequireFinite("--heading-deg", a.heading_deg, false);
+  RequireFinite("--duration-s", a.duration_s, true);
+  Scene scene = LoadScene(a.scene, ParseOverrides(a.sets));
+  scene.episode.timeout_s = a.duration_s;
+  scene.start.heading_rad = WrapAngle(a.heading_deg * kDegToRad);  // start on the held heading
+  const double heading = WrapAngle(a.heading_deg * kDegToRad);
+  Episode e(scene, a.seed, std::make_unique<HoldHeading>(heading));
+  e.Run();
+  nlohmann::ordered_json summary = EpisodeSummary(e, a.seed, TACKSIM_VERSION);
+  summary["heading_set_deg"] = a.heading_deg;
+  OutputSet out;
+  out.Add(a.out + "/trajectory.csv", TrajectoryCsv(e.trajectory()));
+  out.Add(a.out + "/summary.json", summary.dump(2) + "\n");
+  out.Commit();
+  std::fprintf(stderr, "hold %.1f deg: %s after %.2f s, heading RMS %.2f deg after 5 s, path %.2f m\n",
+               a.heading_deg, OutcomeName(e.outcome()), e.time_s(), e.stats().HeadingRms() * kRadToDeg,
+               e.stats().path_length_m);
+  std::printf("%s/trajectory.csv\n%s/summary.json\n", a.out.c_str(), a.out.c_str());
+  return 0;
+}
+
+struct PolarArgs {
+  std::string scene, out;
+  double wind_speed = 3.0;
+  double step_deg = 10.0;
+  uint64_t seed = 0;
+  std::vector<std::string> sets;
+};
+
+int RunPolarCmd(const PolarArgs& a) {
+  RequireFinite("--wind-speed", a.wind_speed, true);
+  RequireFinite("--step-deg", a.step_deg, true);
+  if (a.step_deg > 180.0) throw InputError("--step-deg: must be <= 180");
+  const Scene scene = LoadScene(a.scene, ParseOverrides(a.sets));
+  PolarOptions o;
+  o.wind_speed_mps = a.wind_speed;
+  o.step_rad = a.step_deg * kDegToRad;
+  o.seed = a.seed;
+  const std::vector<PolarPoint> pts = RunPolar(scene, o);
+  OutputSet out;
+  out.Add(a.out, PolarCsv(pts));
+  out.Commit();
+  double best = 0.0, best_twa = 0.0;
+  for (const PolarPoint& p : pts) {
+    if (p.speed_mps > best) best = p.speed_mps, best_twa = p.twa_rad * kRadToDeg;
+  }
+  std::fprintf(stderr, "polar in %.2f m/s wind: %zu headings, fastest %.2f m/s at %.0f deg true wind angle\n",
+               a.wind_speed, pts.size(), best, best_twa);
+  std::printf("%s\n", a.out.c_str());
+  return 0;
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{"tacksim: an indoor autonomous-sailboat testbed on Bullet physics.\n"
+               "Scenes are YAML files (see scenes/ and docs/); outputs are CSV and JSON.",
+               "tacksim"};
+  app.set_version_flag("--version", std::string("tacksim ") + TACKSIM_VERSION);
+  app.require_subcommand(1);
+  app.failure_message(CLI::FailureMessage::simple);
+
+  HoldArgs hold;
+  CLI::App* h = app.add_subcommand("hold", "hold one heading with the PID and record the run");
+  h->add_option("scene", hold.scene, "scene YAML file")->required();
+  h->add_option("--heading-deg", hold.heading_deg, "heading to hold, degrees CCW from pool +x (90 = toward the blowers)")->required();
+  h->add_option("--duration-s", hold.duration_s, "length of the run, s")->capture_default_str();
+  h->add_option("--seed", hold.seed, "seed of gusts and sensor noise")->capture_default_str();
+  h->add_option("--set", hold.sets, "override a scene value, KEY.PATH=VALUE (repeatable)");
+  h->add_option("--out", hold.out, "output directory (trajectory.csv, summary.json)")->required();
+
+  PolarArgs polar;
+  CLI::App* p = app.add_subcommand("polar", "steady speed against true wind angle in a uniform wind");
+  p->add_option("scene", polar.scene, "scene YAML file (its boat and control; wind replaced)")->required();
+  p->add_option("--wind-speed", polar.wind_speed, "uniform true wind speed, m/s")->capture_default_str();
+  p->add_option("--step-deg", polar.step_deg, "true wind angle step, degrees")->capture_default_str();
+  p->add_option("--seed", polar.seed, "seed of sensor noise")->capture_default_str();
+  p->add_option("--set", polar.sets, "override a scene value, KEY.PATH=VALUE (repeatable)");
+  p->add_option("--out", polar.out, "output CSV file")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    const std::string first = argc > 1 ? argv[1] : "";
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) known |= sub->get_name() == first;
+    if (!first.empty() && first[0] != '-' && !known) {
+      std::fprintf(stderr, "tacksim: unknown command '%s' (see tacksim --help)\n", first.c_str());
+      return kExitBadInput;
+    }
+    std::fprintf(stderr, "tacksim: %s (see tacksim --help)\n", e.what());
+    return kExitBadInput;
+  }
+  if (h->parsed()) return RunHold(hold);
+  if (p->parsed()) return RunPolarCmd(polar);
+  return kExitBadInput;
+}
+
+}  // namespace
+}  // namespace tacksim
+
+int main(int argc, char** argv) {
+  try {
+    return tacksim::Main(argc, argv);
+  } catch (const tacksim::InputError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return tacksim::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tacksim: %s\n", e.what());
+    return tacksim::kExitFailure;
+  }
+}

@@ -1,0 +1,56 @@
+#include "models/foil.h"
+
+#include <cmath>
+
+namespace tacksim {
+
+FoilCoefficients FoilCoeffs(const FoilParams& p, double alpha_rad) {
+  const double a = WrapAngle(alpha_rad);
+  const double s = std::sin(a), c = std::cos(a);
+  // distance from the nearest attached-flow direction (leading edge first at 0, trailing edge
+  // first at ±180°): thin symmetric foils work both ways round.
+  const double d = std::min(std::abs(a), kPi - std::abs(a));
+  // logistic blend from attached to separated flow (Beard & McLain 2012, eq. 4.10, one-sided).
+  const double sigma = 1.0 / (1.0 + std::exp(-(d - p.stall_rad) / p.stall_width_rad));
+  // attached: lifting-line slope; sin·cos keeps it odd, a·α for small α and zero at 90°.
+  const double cl_att = p.LiftSlope() * s * c;
+  // separated: flat plate, normal force cd90·sin α split into lift and drag (Hoerner 1965).
+  const double cl_fp = p.cd90 * s * c;
+  const double cd_induced = cl_att * cl_att / (kPi * p.efficiency * p.aspect_ratio);
+  FoilCoefficients out;
+  out.cl = (1.0 - sigma) * cl_att + sigma * cl_fp;
+  out.cd = p.cd0 + (1.0 - sigma) * cd_induced + sigma * p.cd90 * s * s;
+  out.stalled = sigma;
+  return out;
+}
+
+double AngleOfAttack(const Eigen::Vector2d& chord, const Eigen::Vector2d& u) {
+  const double cross = chord.x() * u.y() - chord.y() * u.x();
+  return std::atan2(cross, chord.dot(u));
+}
+
+Eigen::Vector3d FoilForce(const FoilParams& p, double rho_kgm3, const Eigen::Vector2d& chord,
+                          const Eigen::Vector3d& v_flow_body, double* alpha_out) {
+  const Eigen::Vector2d u = v_flow_body.head<2>();
+  const double speed2 = u.squaredNorm();
+  if (speed2 < 1e-18) {
+    if (alpha_out) *alpha_out = 0.0;
+    return Eigen::Vector3d::Zero();
+  }
+  const double speed = std::sqrt(speed2);
+  const Eigen::Vector2d u_hat = u / speed;
+  const double alpha = AngleOfAttack(chord, u_hat);
+  if (alpha_out) *alpha_out = alpha;
+  const FoilCoefficients k = FoilCoeffs(p, alpha);
+  // drag along the flow, lift 90° counter-clockwise from it: F = q·A·(CD·û + CL·ẑ×û).
+  const Eigen::Vector2d lift_dir(-u_hat.y(), u_hat.x());
+  const double qa = 0.5 * rho_kgm3 * speed2 * p.area_m2;
+  const Eigen::Vector2d f = qa * (k.cd * u_hat + k.cl * lift_dir);
+  return Eigen::Vector3d(f.x(), f.y(), 0.0);
+}
+
+Eigen::Vector3d BluffDrag(double cda_m2, double rho_kgm3, const Eigen::Vector3d& v_flow_body) {
+  return 0.5 * rho_kgm3 * cda_m2 * v_flow_body.norm() * v_flow_body;
+}
+
+}  // namespace tacksim

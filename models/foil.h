@@ -1,0 +1,69 @@
+#pragma once
+// lifting surfaces (sail, keel, rudder): lift and drag coefficients over the full ±180° angle of
+// attack, and the force of a foil whose span lies along the body z axis.
+
+#include <Eigen/Core>
+
+#include "models/param.h"
+#include "models/wrench.h"
+
+namespace tacksim {
+
+/// Planform and section of one foil. Lift slope from lifting-line theory, induced drag with an
+/// Oswald efficiency, and a logistic blend into flat-plate behaviour past stall.
+struct FoilParams {
+  double area_m2 = 0.02;          ///< planform area, m², > 0
+  double aspect_ratio = 3.0;      ///< span² / area, > 0
+  double stall_rad = 12.0 * kDegToRad;       ///< blend centre, (0, 90°)
+  double stall_width_rad = 3.0 * kDegToRad;  ///< blend width, > 0
+  double cd0 = 0.01;              ///< zero-lift profile drag, >= 0
+  double cd90 = 1.2;              ///< flat-plate normal-force coefficient at 90°, > 0 (≈1.2 at AR 2)
+  double efficiency = 0.9;        ///< Oswald span efficiency, (0, 1]
+
+  /// Lift slope per radian, 2π·AR/(AR+2) (Prandtl lifting line with Helmbold's low-AR form).
+  double LiftSlope() const { return 2.0 * kPi * aspect_ratio / (aspect_ratio + 2.0); }
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Scalar("area_m2", area_m2, kPositive);
+    a.Scalar("aspect_ratio", aspect_ratio, kPositive);
+    a.Angle("stall_deg", stall_rad, Range{0.0, 90.0, true, true});
+    a.Angle("stall_width_deg", stall_width_rad, kPositive);
+    a.Scalar("cd0", cd0, kNonNegative);
+    a.Scalar("cd90", cd90, kPositive);
+    a.Scalar("efficiency", efficiency, Range{0.0, 1.0, true, false});
+  }
+};
+
+struct FoilCoefficients {
+  double cl = 0.0;     ///< lift coefficient (odd in alpha)
+  double cd = 0.0;     ///< drag coefficient (even in alpha), > 0
+  double stalled = 0;  ///< blend weight of the flat-plate model, [0, 1]
+};
+
+/// Lift and drag coefficients at angle of attack `alpha_rad` (any value; wrapped to ±180°).
+FoilCoefficients FoilCoeffs(const FoilParams& p, double alpha_rad);
+
+/// Signed angle of attack (rad, (-π, π]) of flow `u` (2-D, in the foil's plane) on a chord whose
+/// leading-to-trailing-edge direction is `chord`. Positive when the flow comes from the chord's
+/// starboard-to-port side, i.e. rotated counter-clockwise from the chord.
+double AngleOfAttack(const Eigen::Vector2d& chord, const Eigen::Vector2d& u);
+
+/// Force (body frame, N) on a foil with span along body z and chord direction `chord` (unit,
+/// body x–y plane) in a fluid of density `rho_kgm3` flowing past it at `v_flow_body` (fluid
+/// velocity minus the velocity of the foil's centre of pressure). Only the flow in the x–y plane
+/// counts: flow along the span makes no lift (so a heeled sail loses drive by itself).
+Eigen::Vector3d FoilForce(const FoilParams& p, double rho_kgm3, const Eigen::Vector2d& chord,
+                          const Eigen::Vector3d& v_flow_body, double* alpha_out = nullptr);
+
+/// Bluff-body drag (body frame, N) of drag area `cda_m2` (C_D·A) in flow `v_flow_body`:
+/// ½ρ·CdA·|u|·u, along the flow. Stands for the mast, rigging and topsides (windage).
+Eigen::Vector3d BluffDrag(double cda_m2, double rho_kgm3, const Eigen::Vector3d& v_flow_body);
+
+/// Chord direction of a foil turned by `angle_rad` counter-clockwise about body z from a chord
+/// pointing aft (−x): the trailing edge swings to starboard for positive angles.
+inline Eigen::Vector2d ChordAft(double angle_rad) {
+  return Eigen::Vector2d(-std::cos(angle_rad), -std::sin(angle_rad));
+}
+
+}  // namespace tacksim

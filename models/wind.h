@@ -1,0 +1,118 @@
+#pragma once
+// the air: round turbulent jets from the blowers, superposed, plus an optional ambient wind;
+// Ornstein–Uhlenbeck gusts on speed and direction; the water: uniform current plus an optional
+// wind-driven surface drift. Velocities are where the air or water goes.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "models/param.h"
+
+namespace tacksim {
+
+/// One electric blower: a round free jet along a horizontal axis.
+struct BlowerParams {
+  Eigen::Vector3d p_world{4.0, 10.0, 0.35};  ///< nozzle centre, m
+  double direction_rad = -0.5 * kPi;         ///< where the jet blows, from world +x, CCW
+  double speed_mps = 5.0;                    ///< exit speed U0, m/s, > 0
+  double diameter_m = 0.5;                   ///< nozzle diameter D, m, > 0
+  double core_diameters = 5.8;               ///< B: potential core length x_c = B·D, > 0
+  double spread_rate = 0.094;                ///< S: half-width r½ = S·x past the core, > 0
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Vector("position_m", p_world);
+    a.Angle("direction_deg", direction_rad, kAnyValue);
+    a.Scalar("speed_mps", speed_mps, kPositive);
+    a.Scalar("diameter_m", diameter_m, kPositive);
+    a.Scalar("core_diameters", core_diameters, kPositive);
+    a.Scalar("spread_rate", spread_rate, kPositive);
+  }
+};
+
+/// Velocity (world, m/s) of the jet of blower `b` at point `p_world`, with the exit speed scaled
+/// by `speed_scale` (gust jitter). Centreline speed U0 in the potential core and U0·x_c/x past
+/// it; Gaussian cross profile u/u_c = exp(−ln2·(r/r½)²) with r½ = S·max(x, x_c) (Pope 2000,
+/// §5.1). Zero behind the nozzle plane.
+Eigen::Vector3d JetVelocity(const BlowerParams& b, double speed_scale,
+                            const Eigen::Vector3d& p_world);
+
+/// Centreline speed of blower `b` at distance `x_m` downstream of the nozzle, m/s.
+double JetCentrelineSpeed(const BlowerParams& b, double x_m);
+
+/// Ornstein–Uhlenbeck process dx = −(x − μ)/τ·dt + σ·√(2/τ)·dW, with stationary standard
+/// deviation σ and correlation time τ.
+struct OuParams {
+  double sigma = 0.0;  ///< stationary standard deviation, >= 0
+  double tau_s = 1.0;  ///< correlation time, s, > 0
+};
+
+/// Exact discrete update over `dt_s` given a standard normal draw `z` (Gillespie 1996, eq. 1.9):
+/// x' = μ + (x − μ)·e^(−dt/τ) + σ·√(1 − e^(−2dt/τ))·z.
+double OuStep(const OuParams& p, double mean, double x, double dt_s, double z);
+
+/// Blower wind, ambient wind and gusts, parameters only.
+struct GustParams {
+  bool enabled = true;
+  double speed_sigma_mps = 0.25;               ///< gust on speed along the local wind, m/s
+  double speed_tau_s = 2.0;                    ///< its correlation time, s
+  double direction_sigma_rad = 4.0 * kDegToRad;  ///< gust on direction
+  double direction_tau_s = 3.0;
+  double blower_jitter_frac = 0.04;            ///< each blower's exit speed, fraction of U0
+  double blower_jitter_tau_s = 1.5;
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Bool("enabled", enabled);
+    a.Scalar("sigma_mps", speed_sigma_mps, kNonNegative);
+    a.Scalar("tau_s", speed_tau_s, kPositive);
+    a.Angle("direction_sigma_deg", direction_sigma_rad, Between(0.0, 90.0));
+    a.Scalar("direction_tau_s", direction_tau_s, kPositive);
+    a.Scalar("blower_jitter_frac", blower_jitter_frac, Between(0.0, 0.5));
+    a.Scalar("blower_jitter_tau_s", blower_jitter_tau_s, kPositive);
+  }
+};
+
+/// The present state of the gusts: offsets applied to the deterministic field.
+struct GustState {
+  double speed_mps = 0.0;       ///< added along the local wind direction
+  double direction_rad = 0.0;   ///< rotation of the wind about world z
+  std::vector<double> blower_scale;  ///< exit-speed factor of each blower, 1 when calm
+};
+
+struct WindFieldParams {
+  std::vector<BlowerParams> blowers;
+  Eigen::Vector3d ambient_mps = Eigen::Vector3d::Zero();  ///< uniform wind added everywhere
+  GustParams gusts;
+
+  template <class A>
+  void Serialize(A& a) {
+    a.List("blowers", blowers);
+    a.Vector("ambient_mps", ambient_mps);
+    a.Struct("gusts", gusts);
+  }
+};
+
+/// Wind velocity (world, m/s) at `p_world`: the blowers' jets superposed (scaled by the gusts'
+/// blower factors) plus the ambient wind, then the gust's speed offset along the local wind
+/// direction (never reversing it) and its rotation about z.
+Eigen::Vector3d WindVelocity(const WindFieldParams& w, const GustState& g,
+                             const Eigen::Vector3d& p_world);
+
+/// Water current: uniform plus a fraction of the local wind (wind-driven surface drift).
+struct CurrentParams {
+  Eigen::Vector3d uniform_mps = Eigen::Vector3d::Zero();  ///< z is ignored
+  double wind_drift_factor = 0.0;  ///< surface drift per unit wind speed, [0, 0.1]
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Vector("uniform_mps", uniform_mps);
+    a.Scalar("wind_drift_factor", wind_drift_factor, Between(0.0, 0.1));
+  }
+};
+
+/// Horizontal water velocity (world, m/s) given the wind just above the surface there.
+Eigen::Vector3d CurrentVelocity(const CurrentParams& c, const Eigen::Vector3d& v_wind_world);
+
+}  // namespace tacksim

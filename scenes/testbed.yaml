@@ -1,0 +1,58 @@
+# the default scene: the 8 m × 10 m testbed pool with four blowers on the top wall blowing
+# toward −y, gusts on, one 0.4 m square obstacle near the centre, start bottom-left, goal top
+# centre. Pool frame: origin at the bottom-left corner, x across, y along, z up, water at z = 0.
+name: testbed
+pool:
+  width_m: 8.0
+  length_m: 10.0
+  walls: true
+  wall_height_m: 0.3
+  wall_thickness_m: 0.1
+wind:
+  blowers:
+    - {position_m: [1.0, 10.2, 0.35], direction_deg: -90, speed_mps: 4.0, diameter_m: 0.6}
+    - {position_m: [3.0, 10.2, 0.35], direction_deg: -90, speed_mps: 4.0, diameter_m: 0.6}
+    - {position_m: [5.0, 10.2, 0.35], direction_deg: -90, speed_mps: 4.0, diameter_m: 0.6}
+    - {position_m: [7.0, 10.2, 0.35], direction_deg: -90, speed_mps: 4.0, diameter_m: 0.6}
+  ambient_mps: [0.0, 0.0, 0.0]
+  gusts:
+    enabled: true
+    sigma_mps: 0.25
+    tau_s: 2.0
+    direction_sigma_deg: 4
+    direction_tau_s: 3.0
+    blower_jitter_frac: 0.04
+    blower_jitter_tau_s: 1.5
+current:
+  uniform_mps: [0.0, 0.0, 0.0]
+  wind_drift_factor: 0.0
+obstacles:
+  - {shape: box, center_m: [4.0, 5.0], size_m: [0.4, 0.4], yaw_deg: 0}
+start:
+  position_m: [1.8, 0.6]
+  heading_deg: 90
+  speed_mps: 0.0
+goal:
+  position_m: [4.0, 9.5]
+  radius_m: 0.2
+boat:
+  file: boats/testbed.yaml
+sensors:
+  mocap: {rate_hz: 120, latency_s: 0.02, noise_m: 0.002, yaw_noise_deg: 0.5}
+control:
+  rate_hz: 10
+  latency_s: 0.08
+  pid: {kp: 0.5, ki: 0.2, kd: 0.1, integral_limit: 4.0}
+  rudder: {max_deg: 45, rate_deg_s: 360}
+  sail: {max_deg: 90, rate_deg_s: 90}
+  trim: {target_aoa_deg: 15, sheet_min_deg: 5, sheet_max_deg: 85}
+physics:
+  rate_hz: 240
+  gravity_mps2: 9.81
+  air_density_kgm3: 1.2
+  water_density_kgm3: 1000
+  water_viscosity_m2ps: 1.0e-6
+  max_speed_mps: 20
+episode:
+  timeout_s: 120
+  log_rate_hz: 40

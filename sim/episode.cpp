@@ -1,0 +1,469 @@
+#include "sim/episode.h"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "models/foil.h"
+#include "models/hull.h"
+#include "models/wind.h"
+
+namespace tacksim {
+namespace {
+
+// what a collision object is, kept in its user index.
+enum Tag : int { kTagBoat = 1, kTagWall = 2, kTagObstacle = 3 };
+// Bullet's default 4 cm margin is a tenth of our hull: keep shapes exact.
+constexpr double kCollisionMargin = 0.002;
+// a manifold point closer than this is a touch.
+constexpr double kContactDistance = 1e-4;
+// obstacles and walls reach this far below the water.
+constexpr double kUnderwaterDepth = 0.5;
+
+btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
+Eigen::Vector3d FromBt(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+
+std::string Fmt(const char* fmt, double a) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, fmt, a);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> HullOutline(const HullParams& h, const Eigen::Vector3d& cog_hull) {
+  std::vector<Eigen::Vector2d> pts;
+  constexpr int kStations = 9;
+  for (int i = 0; i < kStations; ++i) {
+    const double x = -0.5 * h.length_m + h.length_m * i / (kStations - 1);
+    const double b = h.HalfBreadth(x);
+    pts.emplace_back(x - cog_hull.x(), b);
+    if (b > 0.0) pts.emplace_back(x - cog_hull.x(), -b);
+  }
+  return pts;
+}
+
+namespace {
+
+double ObstacleDistance(const ObstacleParams& o, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d d = p - o.center_m;
+  if (o.shape == "cylinder") return d.norm() - o.radius_m;
+  const double c = std::cos(o.yaw_rad), s = std::sin(o.yaw_rad);
+  const Eigen::Vector2d local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  const Eigen::Vector2d q = local.cwiseAbs() - 0.5 * o.size_m;
+  return q.cwiseMax(0.0).norm() + std::min(std::max(q.x(), q.y()), 0.0);
+}
+
+}  // namespace
+
+Eigen::Vector3d EulerZyx(const Eigen::Matrix3d& R) {
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  return Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0)));
+}
+
+Wrench ForceBreakdown::Total() const {
+  Wrench w;
+  for (const Wrench& s : by_source) w += s;  // fixed order: sail, windage, keel, rudder, hull, hydro
+  return w;
+}
+
+const char* OutcomeName(Outcome o) {
+  switch (o) {
+    case Outcome::kRunning: return "running";
+    case Outcome::kGoal: return "goal";
+    case Outcome::kGoalAdjacent: return "goal_adjacent";
+    case Outcome::kCollision: return "collision";
+    case Outcome::kWall: return "wall";
+    case Outcome::kTimeout: return "timeout";
+    case Outcome::kDiverged: return "diverged";
+  }
+  return "unknown";
+}
+
+double Clearance(const std::vector<ObstacleParams>& obstacles,
+                 const std::vector<Eigen::Vector2d>& outline_body, const Eigen::Vector2d& p_world,
+                 double yaw_rad) {
+  const double c = std::cos(yaw_rad), sn = std::sin(yaw_rad);
+  double best = kInf;
+  for (const ObstacleParams& o : obstacles) {
+    for (const Eigen::Vector2d& b : outline_body) {
+      const Eigen::Vector2d q = p_world + Eigen::Vector2d(c * b.x() - sn * b.y(), sn * b.x() + c * b.y());
+      best = std::min(best, ObstacleDistance(o, q));
+    }
+  }
+  return best;
+}
+
+struct Episode::Bullet {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btCollisionObject>> statics;
+  std::unique_ptr<btCompoundShape> boat_shape;
+  std::unique_ptr<btRigidBody> boat;
+
+  ~Bullet() {
+    // the world touches its objects when it goes: take them out first.
+    if (boat) world.removeRigidBody(boat.get());
+    for (auto& o : statics) world.removeCollisionObject(o.get());
+  }
+
+  btCollisionShape* Keep(btCollisionShape* s) {
+    s->setMargin(kCollisionMargin);
+    shapes.emplace_back(s);
+    return s;
+  }
+
+  void AddStatic(btCollisionShape* shape, const btTransform& pose, Tag tag) {
+    auto o = std::make_unique<btCollisionObject>();
+    o->setCollisionShape(shape);
+    o->setWorldTransform(pose);
+    o->setUserIndex(tag);
+    world.addCollisionObject(o.get(), btBroadphaseProxy::StaticFilter,
+                             btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+    statics.push_back(std::move(o));
+  }
+};
+
+Episode::Episode(const Scene& scene, uint64_t seed, std::unique_ptr<Guidance> guidance,
+                 double settle_s)
+    : scene_(scene),
+      dt_(1.0 / scene.physics.rate_hz),
+      control_every_(scene.StepsPer(scene.control.rate_hz)),
+      mocap_every_(scene.StepsPer(scene.sensors.mocap.rate_hz)),
+      log_every_(scene.StepsPer(scene.episode.log_rate_hz)),
+      settle_s_(settle_s),
+      guidance_(std::move(guidance)),
+      rng_(seed),
+      bullet_(std::make_unique<Bullet>()),
+      mocap_line_(scene.sensors.mocap.latency_s),
+      pid_(scene.control.pid, scene.control.rudder.max_rad),
+      command_line_(scene.control.latency_s),
+      rudder_(scene.control.rudder),
+      sheet_(scene.control.sail) {
+  const BoatParams& b = scene_.boat;
+  const double g = scene_.physics.gravity_mps2;
+  const double rho_w = scene_.physics.water_density_kgm3;
+
+  // mass properties and the geometry of the force points, relative to the CoG.
+  mass_ = ComputeMassProperties(b);
+  const Eigen::Vector3d cog = mass_.cog_hull;
+  columns_ = BuildHullColumns(b.hull, cog, b.appendage_volume_m3, b.BulbCentre());
+  r_keel_ = b.KeelCp() - cog;
+  r_rudder_ = b.rudder_cp_m - cog;
+  r_hull_ = b.HullCentre() - cog;
+  r_windage_ = b.windage_center_m - cog;
+  r_masthead_ = b.mast_m + Eigen::Vector3d(0, 0, b.sail_ce_height_m) - cog;
+
+  // float height upright in calm water: ρ·V(z) = m, V falls as z rises (bisection).
+  double lo = -2.0 - b.hull.depth_m, hi = 2.0 + b.hull.depth_m;
+  for (int i = 0; i < 200 && hi - lo > 1e-13; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    const double v = Hydrostatics(columns_, rho_w, g, mid, Eigen::Matrix3d::Identity()).volume_m3;
+    (rho_w * v > mass_.mass_kg ? lo : hi) = mid;
+  }
+  z_equilibrium_ = 0.5 * (lo + hi);
+
+  btDiscreteDynamicsWorld& world = bullet_->world;
+  world.setGravity(btVector3(0, 0, -g));
+
+  // the pool's walls, from below the keel to above the deck.
+  const PoolParams& pool = scene_.pool;
+  if (pool.walls) {
+    const double t = pool.wall_thickness_m, h = pool.wall_height_m;
+    const double zc = 0.5 * (h - kUnderwaterDepth), hz = 0.5 * (h + kUnderwaterDepth);
+    const double W = pool.width_m, L = pool.length_m;
+    struct WallBox {
+      double cx, cy, hx, hy;
+    } walls[] = {{-0.5 * t, 0.5 * L, 0.5 * t, 0.5 * L + t},
+                 {W + 0.5 * t, 0.5 * L, 0.5 * t, 0.5 * L + t},
+                 {0.5 * W, -0.5 * t, 0.5 * W + t, 0.5 * t},
+                 {0.5 * W, L + 0.5 * t, 0.5 * W + t, 0.5 * t}};
+    for (const WallBox& w : walls) {
+      btTransform pose(btQuaternion::getIdentity(), btVector3(w.cx, w.cy, zc));
+      bullet_->AddStatic(bullet_->Keep(new btBoxShape(btVector3(w.hx, w.hy, hz))), pose, kTagWall);
+    }
+  }
+  // obstacles: boxes and upright cylinders standing in the water.
+  for (const ObstacleParams& o : scene_.obstacles) {
+    const double hz = kUnderwaterDepth;
+    btCollisionShape* shape =
+        o.shape == "cylinder"
+            ? static_cast<btCollisionShape*>(new btCylinderShapeZ(btVector3(o.radius_m, o.radius_m, hz)))
+            : static_cast<btCollisionShape*>(new btBoxShape(btVector3(0.5 * o.size_m.x(), 0.5 * o.size_m.y(), hz)));
+    btTransform pose(btQuaternion(btVector3(0, 0, 1), o.yaw_rad), btVector3(o.center_m.x(), o.center_m.y(), 0.0));
+    bullet_->AddStatic(bullet_->Keep(shape), pose, kTagObstacle);
+  }
+
+  // the boat: hull box, keel fin and bulb in one compound body about the CoG.
+  auto compound = std::make_unique<btCompoundShape>();
+  const auto add_child = [&](btCollisionShape* s, const Eigen::Vector3d& centre_hull) {
+    compound->addChildShape(btTransform(btQuaternion::getIdentity(), ToBt(centre_hull - cog)), bullet_->Keep(s));
+  };
+  const HullParams& hp = b.hull;
+  add_child(new btBoxShape(btVector3(0.5 * hp.length_m, 0.5 * hp.beam_m, 0.5 * hp.depth_m)),
+            Eigen::Vector3d(0, 0, 0.5 * hp.depth_m));
+  const double fin_chord = b.keel.area_m2 / b.fin_depth_m;
+  add_child(new btBoxShape(btVector3(0.5 * fin_chord, 0.003, 0.5 * b.fin_depth_m)),
+            Eigen::Vector3d(b.keel_x_m, 0, -0.5 * b.fin_depth_m));
+  add_child(new btCylinderShapeX(btVector3(0.5 * b.bulb_length_m, b.bulb_radius_m, b.bulb_radius_m)),
+            b.BulbCentre());
+  // Bullet takes a diagonal inertia; the parts all sit on the centreline, so only I_xz is
+  // dropped (zero when the fin and hull share a station).
+  const btVector3 inertia(mass_.inertia_cog(0, 0), mass_.inertia_cog(1, 1), mass_.inertia_cog(2, 2));
+  btRigidBody::btRigidBodyConstructionInfo info(mass_.mass_kg, nullptr, compound.get(), inertia);
+  info.m_linearDamping = 0.0;
+  info.m_angularDamping = 0.0;
+  bullet_->boat = std::make_unique<btRigidBody>(info);
+  bullet_->boat_shape = std::move(compound);
+  btRigidBody* body = bullet_->boat.get();
+  const StartParams& st = scene_.start;
+  const btQuaternion q_start = btQuaternion(btVector3(0, 0, 1), st.heading_rad) * btQuaternion(btVector3(1, 0, 0), st.heel_rad);
+  body->setCenterOfMassTransform(
+      btTransform(q_start, btVector3(st.position_m.x(), st.position_m.y(), z_equilibrium_ + st.heave_m)));
+  body->setLinearVelocity(btVector3(std::cos(st.heading_rad), std::sin(st.heading_rad), 0) * st.speed_mps);
+  body->setActivationState(DISABLE_DEACTIVATION);
+  body->setSleepingThresholds(0, 0);
+  body->setUserIndex(kTagBoat);
+  world.addRigidBody(body);
+  outline_body_ = HullOutline(hp, cog);
+
+  // start trimmed for the wind where the boat stands, rudder amidships, holding the start heading.
+  gusts_.blower_scale.assign(scene_.wind.blowers.size(), 1.0);
+  command_.heading_rad = st.heading_rad;
+  ReadState();
+  ComputeForces();
+  const double sheet0 = TrimSheet(scene_.control.trim, awa_rad_);
+  sheet_ = Servo(scene_.control.sail, sheet0);
+  sheet_.SetTarget(sheet0);
+  ComputeForces();
+  stats_.min_clearance_m = Clearance(scene_.obstacles, outline_body_, state_.p_world.head<2>(), state_.yaw_rad);
+  Log();
+}
+
+Episode::~Episode() = default;
+
+void Episode::ReadState() {
+  const btRigidBody* body = bullet_->boat.get();
+  const btTransform& tf = body->getCenterOfMassTransform();
+  const btMatrix3x3& basis = tf.getBasis();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) state_.R_world_body(i, j) = basis[i][j];
+  state_.p_world = FromBt(tf.getOrigin());
+  state_.v_world = FromBt(body->getLinearVelocity());
+  state_.w_world = FromBt(body->getAngularVelocity());
+  state_.v_body = state_.R_world_body.transpose() * state_.v_world;
+  state_.w_body = state_.R_world_body.transpose() * state_.w_world;
+  const Eigen::Vector3d rpy = EulerZyx(state_.R_world_body);
+  state_.roll_rad = rpy.x();
+  state_.pitch_rad = rpy.y();
+  state_.yaw_rad = rpy.z();
+}
+
+void Episode::Sense() {
+  // motion capture: sample the true pose at its rate, add noise, deliver it after its latency.
+  const double t = time_s();
+  if (step_ % mocap_every_ == 0) {
+    const MocapParams& m = scene_.sensors.mocap;
+    SensedPose s;
+    s.valid = true;
+    s.stamp_s = t;
+    const double nx = rng_.Normal(), ny = rng_.Normal(), nyaw = rng_.Normal();
+    s.p_world = state_.p_world.head<2>() + m.noise_m * Eigen::Vector2d(nx, ny);
+    s.yaw_rad = WrapAngle(state_.yaw_rad + m.yaw_noise_rad * nyaw);
+    mocap_line_.Push(t, s);
+  }
+  mocap_line_.Pop(t, &sensed_);
+}
+
+void Episode::Control() {
+  // at the control rate: guidance sets a heading, the PID turns it into a rudder command, the
+  // trim law turns the vane's apparent wind angle into a sheet command; both go over the link.
+  const double t = time_s();
+  if (step_ % control_every_ == 0) {
+    Commands c;
+    if (sensed_.valid) {
+      command_ = guidance_->Update(sensed_, t);
+      c.rudder_rad = pid_.Update(command_.heading_rad, sensed_.yaw_rad, control_every_ * dt_);
+    }
+    c.sheet_rad = TrimSheet(scene_.control.trim, awa_rad_);
+    command_line_.Push(t, c);
+  }
+  Commands due;
+  if (command_line_.Pop(t, &due)) {
+    rudder_.SetTarget(due.rudder_rad);
+    sheet_.SetTarget(due.sheet_rad);
+  }
+  rudder_.Step(dt_);
+  sheet_.Step(dt_);
+}
+
+void Episode::StepGusts() {
+  // Ornstein–Uhlenbeck gusts, exact update over one step.
+  const GustParams& g = scene_.wind.gusts;
+  if (!g.enabled) return;
+  gusts_.speed_mps = OuStep({g.speed_sigma_mps, g.speed_tau_s}, 0.0, gusts_.speed_mps, dt_, rng_.Normal());
+  gusts_.direction_rad =
+      OuStep({g.direction_sigma_rad, g.direction_tau_s}, 0.0, gusts_.direction_rad, dt_, rng_.Normal());
+  for (double& s : gusts_.blower_scale) {
+    s = OuStep({g.blower_jitter_frac, g.blower_jitter_tau_s}, 1.0, s, dt_, rng_.Normal());
+  }
+}
+
+bool Episode::ComputeForces() {
+  const PhysicsParams& ph = scene_.physics;
+  const BoatParams& b = scene_.boat;
+  const Eigen::Matrix3d& R = state_.R_world_body;
+  const Eigen::Matrix3d Rt = R.transpose();
+  const Eigen::Vector3d& p = state_.p_world;
+  const auto point_velocity = [&](const Eigen::Vector3d& r) {
+    return Eigen::Vector3d(state_.v_body + state_.w_body.cross(r));
+  };
+  Wrench* w = forces_.by_source;
+
+  // sail: the vane at the centre of effort's height sets the boom; the flow at the centre of
+  // effort, which swings with the boom, makes the force.
+  const Eigen::Vector3d wind_mast = WindVelocity(scene_.wind, gusts_, p + R * r_masthead_);
+  awa_rad_ = ApparentWindAngle(Rt * wind_mast - point_velocity(r_masthead_));
+  boom_rad_ = BoomAngle(sheet_.angle(), awa_rad_);
+  const Eigen::Vector2d chord_sail = ChordAft(boom_rad_);
+  const Eigen::Vector3d r_ce = r_masthead_ + b.sail_ce_aft_m * Eigen::Vector3d(chord_sail.x(), chord_sail.y(), 0);
+  wind_at_sail_ = WindVelocity(scene_.wind, gusts_, p + R * r_ce);
+  const Eigen::Vector3d v_app_ce = Rt * wind_at_sail_ - point_velocity(r_ce);
+  w[0] = ForceAt(FoilForce(b.sail, ph.air_density_kgm3, chord_sail, v_app_ce), r_ce);
+  // windage of mast, rigging and topsides, in the air's flow at its centre (same wind field).
+  const Eigen::Vector3d v_app_windage = Rt * wind_at_sail_ - point_velocity(r_windage_);
+  w[1] = ForceAt(BluffDrag(b.windage_cda_m2, ph.air_density_kgm3, v_app_windage), r_windage_);
+
+  // keel and rudder in the water's flow past them (current, minus the point's own motion).
+  const Eigen::Vector3d current_body = Rt * CurrentVelocity(scene_.current, wind_at_sail_);
+  w[2] = ForceAt(FoilForce(b.keel, ph.water_density_kgm3, ChordAft(0.0), current_body - point_velocity(r_keel_)),
+                 r_keel_);
+  // positive rudder puts the trailing edge to port and turns the bow to port.
+  w[3] = ForceAt(FoilForce(b.rudder, ph.water_density_kgm3, ChordAft(-rudder_.angle()),
+                           current_body - point_velocity(r_rudder_)),
+                 r_rudder_);
+  w[4] = HullWrench(b.hull, ph.water_density_kgm3, ph.water_viscosity_m2ps, ph.gravity_mps2,
+                    point_velocity(r_hull_) - current_body, state_.w_body, r_hull_, Rt.col(2));
+  w[5] = Hydrostatics(columns_, ph.water_density_kgm3, ph.gravity_mps2, p.z(), R).wrench;
+
+  for (int i = 0; i < ForceBreakdown::kCount; ++i) {
+    if (!w[i].IsFinite()) {
+      SetDiverged(std::string(ForceBreakdown::kNames[i]) + " wrench is NaN" + Fmt(" at t=%.2f s", time_s()));
+      return false;
+    }
+  }
+  return true;
+}
+
+void Episode::SetDiverged(const std::string& why) {
+  outcome_ = Outcome::kDiverged;
+  diverged_reason_ = why;
+}
+
+void Episode::Step() {
+  if (done()) return;
+  Sense();
+  Control();
+  StepGusts();
+  if (!ComputeForces()) {
+    Log();
+    return;
+  }
+  // one Bullet step of exactly dt with this step's forces; Bullet clears them afterwards.
+  const Wrench total = forces_.Total();
+  btRigidBody* body = bullet_->boat.get();
+  body->applyCentralForce(ToBt(state_.R_world_body * total.force));
+  body->applyTorque(ToBt(state_.R_world_body * total.torque));
+  bullet_->world.stepSimulation(dt_, 0, dt_);
+  ++step_;
+
+  const Eigen::Vector2d p_before = state_.p_world.head<2>();
+  ReadState();
+  if (!state_.p_world.allFinite() || !state_.v_world.allFinite() || !state_.w_world.allFinite()) {
+    SetDiverged("boat state is not finite" + Fmt(" at t=%.2f s", time_s()));
+  } else if (state_.v_world.norm() > scene_.physics.max_speed_mps) {
+    SetDiverged(Fmt("boat speed %.1f m/s", state_.v_world.norm()) + " exceeds physics.max_speed_mps" +
+                Fmt(" at t=%.2f s", time_s()));
+  }
+  if (!done()) {
+    stats_.path_length_m += (state_.p_world.head<2>() - p_before).norm();
+    stats_.min_clearance_m = std::min(stats_.min_clearance_m, Clearance(scene_.obstacles, outline_body_, state_.p_world.head<2>(), state_.yaw_rad));
+    stats_.max_abs_roll_rad = std::max(stats_.max_abs_roll_rad, std::abs(state_.roll_rad));
+    if (time_s() >= settle_s_ - 1e-9) {
+      const double e = WrapAngle(command_.heading_rad - state_.yaw_rad);
+      stats_.heading_sq_sum += e * e;
+      ++stats_.heading_samples;
+    }
+    CheckOutcome();
+  }
+  if (step_ % log_every_ == 0 || done()) Log();
+}
+
+Outcome Episode::Run() {
+  while (!done()) Step();
+  return outcome_;
+}
+
+void Episode::CheckOutcome() {
+  // contacts from this step's collision pass: obstacle first, then walls.
+  bool wall = false, obstacle = false;
+  btCollisionDispatcher& d = bullet_->dispatcher;
+  for (int i = 0; i < d.getNumManifolds(); ++i) {
+    const btPersistentManifold* m = d.getManifoldByIndexInternal(i);
+    const int a = m->getBody0()->getUserIndex(), c = m->getBody1()->getUserIndex();
+    if (a != kTagBoat && c != kTagBoat) continue;
+    const int other = a == kTagBoat ? c : a;
+    for (int j = 0; j < m->getNumContacts(); ++j) {
+      if (m->getContactPoint(j).getDistance() > kContactDistance) continue;
+      obstacle |= other == kTagObstacle;
+      wall |= other == kTagWall;
+    }
+  }
+  const double to_goal = (state_.p_world.head<2>() - scene_.goal.position_m).norm();
+  if (obstacle) {
+    outcome_ = Outcome::kCollision;
+  } else if (wall) {
+    outcome_ = Outcome::kWall;
+  } else if (to_goal <= scene_.goal.radius_m) {
+    outcome_ = Outcome::kGoal;
+  } else if (time_s() >= scene_.episode.timeout_s - 1e-9) {
+    outcome_ = Outcome::kTimeout;
+  }
+}
+
+void Episode::Log() {
+  const BoatState& s = state_;
+  TrajectoryRow r;
+  r.t = time_s();
+  r.x = s.p_world.x();
+  r.y = s.p_world.y();
+  r.z = s.p_world.z();
+  r.roll = s.roll_rad;
+  r.pitch = s.pitch_rad;
+  r.yaw = s.yaw_rad;
+  r.u = s.v_body.x();
+  r.v = s.v_body.y();
+  r.r = s.w_body.z();
+  r.rudder = rudder_.angle();
+  r.sail = boom_rad_;
+  r.sheet = sheet_.angle();
+  r.heading_set = command_.heading_rad;
+  r.mode = command_.mode;
+  r.action = command_.action;
+  r.clearance = Clearance(scene_.obstacles, outline_body_, s.p_world.head<2>(), s.yaw_rad);
+  r.wind_x = wind_at_sail_.x();
+  r.wind_y = wind_at_sail_.y();
+  r.awa = awa_rad_;
+  r.mocap_x = sensed_.valid ? sensed_.p_world.x() : kInf;
+  r.mocap_y = sensed_.valid ? sensed_.p_world.y() : kInf;
+  r.mocap_yaw = sensed_.valid ? sensed_.yaw_rad : kInf;
+  rows_.push_back(std::move(r));
+}
+
+}  // namespace tacksim

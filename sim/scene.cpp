@@ -1,0 +1,54 @@
+#include "sim/scene.h"
+
+#include <cmath>
+
+#include "models/hydrostatics.h"
+
+namespace tacksim {
+
+int Scene::StepsPer(double rate_hz) const {
+  return static_cast<int>(std::lround(physics.rate_hz / rate_hz));
+}
+
+std::pair<std::string, std::string> Scene::Validate() const {
+  const auto divides = [&](double rate_hz) {
+    const double k = physics.rate_hz / rate_hz;
+    return k >= 1.0 - 1e-9 && std::abs(k - std::round(k)) < 1e-9;
+  };
+  const std::string rate_msg =
+      "must divide physics.rate_hz (" + std::to_string(physics.rate_hz) + ") a whole number of times";
+  if (!divides(control.rate_hz)) return {"control.rate_hz", rate_msg};
+  if (!divides(sensors.mocap.rate_hz)) return {"sensors.mocap.rate_hz", rate_msg};
+  if (!divides(episode.log_rate_hz)) return {"episode.log_rate_hz", rate_msg};
+  if (control.trim.sheet_min_rad > control.trim.sheet_max_rad)
+    return {"control.trim.sheet_min_deg", "must be <= control.trim.sheet_max_deg"};
+  const auto inside = [&](const Eigen::Vector2d& p) {
+    return !pool.walls || (p.x() > 0.0 && p.x() < pool.width_m && p.y() > 0.0 && p.y() < pool.length_m);
+  };
+  if (!inside(start.position_m)) return {"start.position_m", "must lie inside the pool"};
+  if (!inside(goal.position_m)) return {"goal.position_m", "must lie inside the pool"};
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    const ObstacleParams& o = obstacles[i];
+    const std::string key = "obstacles[" + std::to_string(i) + "]";
+    if (!inside(o.center_m)) return {key + ".center_m", "must lie inside the pool"};
+    if (o.shape == "box" && (!(o.size_m.x() > 0.0) || !(o.size_m.y() > 0.0)))
+      return {key + ".size_m", "must be > 0"};
+  }
+  for (size_t i = 0; i < wind.blowers.size(); ++i) {
+    if (wind.blowers[i].p_world.z() < 0.0)
+      return {"wind.blowers[" + std::to_string(i) + "].position_m", "must be above the water (z >= 0)"};
+  }
+  // the boat must float: its hull fully under, plus fin and bulb, must displace its mass.
+  const MassProperties m = ComputeMassProperties(boat);
+  const HullColumns c = BuildHullColumns(boat.hull, m.cog_hull, boat.appendage_volume_m3, boat.BulbCentre());
+  double volume = c.appendage_volume_m3;
+  for (double a : c.area_m2) volume += a * c.height_m;
+  const double can_float_kg = volume * physics.water_density_kgm3;
+  if (can_float_kg <= m.mass_kg) {
+    return {"boat.bulb_mass_kg", "the boat sinks: " + std::to_string(m.mass_kg) +
+                                     " kg, but the hull displaces at most " + std::to_string(can_float_kg) + " kg"};
+  }
+  return {};
+}
+
+}  // namespace tacksim

@@ -1,0 +1,220 @@
+#pragma once
+// everything a run needs, resolved from scene YAML (after `extends`, the boat file and --set):
+// plain parameter structs with units in their names and defaults in their initialisers.
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "models/boat.h"
+#include "models/param.h"
+#include "models/wind.h"
+
+namespace tacksim {
+
+struct PoolParams {
+  double width_m = 8.0;         ///< x extent, > 0
+  double length_m = 10.0;       ///< y extent, > 0
+  bool walls = true;            ///< false: open water, nothing to hit
+  double wall_height_m = 0.3;   ///< above the water, > 0
+  double wall_thickness_m = 0.1;
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Scalar("width_m", width_m, kPositive);
+    a.Scalar("length_m", length_m, kPositive);
+    a.Bool("walls", walls);
+    a.Scalar("wall_height_m", wall_height_m, kPositive);
+    a.Scalar("wall_thickness_m", wall_thickness_m, kPositive);
+  }
+};
+
+/// A static obstacle standing in the water: a box or an upright cylinder.
+struct ObstacleParams {
+  std::string shape = "box";                ///< "box" or "cylinder"
+  Eigen::Vector2d center_m{4.0, 5.0};       ///< pool frame
+  Eigen::Vector2d size_m{0.4, 0.4};         ///< box sides along its own x and y, m
+  double radius_m = 0.2;                    ///< cylinder radius, m
+  double yaw_rad = 0.0;                     ///< box rotation about z
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Choice("shape", shape, {"box", "cylinder"});
+    a.Vector("center_m", center_m);
+    a.Vector("size_m", size_m);
+    a.Scalar("radius_m", radius_m, kPositive);
+    a.Angle("yaw_deg", yaw_rad, kAnyValue);
+  }
+};
+
+struct StartParams {
+  Eigen::Vector2d position_m{1.8, 0.6};
+  double heading_rad = 0.5 * kPi;  ///< yaw, CCW from +x
+  double speed_mps = 0.0;          ///< initial surge speed, >= 0
+  double heel_rad = 0.0;           ///< initial heel (roll), for experiments
+  double heave_m = 0.0;            ///< initial height above the floating equilibrium, m
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Vector("position_m", position_m);
+    a.Angle("heading_deg", heading_rad, kAnyValue);
+    a.Scalar("speed_mps", speed_mps, Between(0.0, 5.0));
+    a.Angle("heel_deg", heel_rad, Between(-80.0, 80.0));
+    a.Scalar("heave_m", heave_m, Between(-0.05, 0.05));
+  }
+};
+
+struct GoalParams {
+  Eigen::Vector2d position_m{4.0, 9.5};
+  double radius_m = 0.2;  ///< the paper's d_r
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Vector("position_m", position_m);
+    a.Scalar("radius_m", radius_m, kPositive);
+  }
+};
+
+/// Ceiling motion capture: samples the true pose at its rate, adds noise, delivers it late.
+struct MocapParams {
+  double rate_hz = 120.0;              ///< must divide physics.rate_hz
+  double latency_s = 0.02;             ///< >= 0
+  double noise_m = 0.002;              ///< position noise σ per axis, >= 0
+  double yaw_noise_rad = 0.5 * kDegToRad;  ///< yaw noise σ
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Scalar("rate_hz", rate_hz, kPositive);
+    a.Scalar("latency_s", latency_s, Between(0.0, 5.0));
+    a.Scalar("noise_m", noise_m, Between(0.0, 1.0));
+    a.Angle("yaw_noise_deg", yaw_noise_rad, Between(0.0, 45.0));
+  }
+};
+
+struct SensorParams {
+  MocapParams mocap;
+  template <class A>
+  void Serialize(A& a) {
+    a.Struct("mocap", mocap);
+  }
+};
+
+struct PidParams {
+  double kp = 0.5;               ///< rad of rudder per rad of heading error, >= 0
+  double ki = 0.2;               ///< per rad·s, >= 0
+  double kd = 0.1;               ///< per rad/s, >= 0 (Kd·K < 1 with 0.2 s of loop delay)
+  double integral_limit = 4.0;   ///< |∫e dt| cap, rad·s, >= 0 (Ki·cap reaches full rudder)
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Scalar("kp", kp, kNonNegative);
+    a.Scalar("ki", ki, kNonNegative);
+    a.Scalar("kd", kd, kNonNegative);
+    a.Scalar("integral_limit", integral_limit, kNonNegative);
+  }
+};
+
+/// A servo behind the radio link: it moves toward its command at a limited rate and stops at
+/// its limits.
+struct ServoParams {
+  double max_rad = 45.0 * kDegToRad;       ///< |angle| limit
+  double rate_rad_s = 360.0 * kDegToRad;   ///< slew rate, > 0
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Angle("max_deg", max_rad, Range{0.0, 90.0, true, false});
+    a.Angle("rate_deg_s", rate_rad_s, kPositive);
+  }
+};
+
+struct ControlParams {
+  double rate_hz = 10.0;      ///< guidance and PID rate, must divide physics.rate_hz
+  double latency_s = 0.08;    ///< command latency to the boat (radio, servo board), >= 0
+  PidParams pid;
+  ServoParams rudder;
+  ServoParams sail{90.0 * kDegToRad, 90.0 * kDegToRad};
+  SailTrimParams trim;
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Scalar("rate_hz", rate_hz, kPositive);
+    a.Scalar("latency_s", latency_s, Between(0.0, 5.0));
+    a.Struct("pid", pid);
+    a.Struct("rudder", rudder);
+    a.Struct("sail", sail);
+    a.Struct("trim", trim);
+  }
+};
+
+struct PhysicsParams {
+  double rate_hz = 240.0;               ///< fixed step, one Bullet step each
+  double gravity_mps2 = 9.81;
+  double air_density_kgm3 = 1.2;
+  double water_density_kgm3 = 1000.0;
+  double water_viscosity_m2ps = 1.0e-6;  ///< kinematic
+  double max_speed_mps = 20.0;           ///< beyond it the run has diverged
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Scalar("rate_hz", rate_hz, Between(10.0, 10000.0));
+    a.Scalar("gravity_mps2", gravity_mps2, kPositive);
+    a.Scalar("air_density_kgm3", air_density_kgm3, kPositive);
+    a.Scalar("water_density_kgm3", water_density_kgm3, kPositive);
+    a.Scalar("water_viscosity_m2ps", water_viscosity_m2ps, kPositive);
+    a.Scalar("max_speed_mps", max_speed_mps, kPositive);
+  }
+};
+
+struct EpisodeParams {
+  double timeout_s = 120.0;    ///< > 0
+  double log_rate_hz = 40.0;   ///< trajectory rows per second, must divide physics.rate_hz
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Scalar("timeout_s", timeout_s, Between(0.0, 36000.0));
+    a.Scalar("log_rate_hz", log_rate_hz, kPositive);
+  }
+};
+
+struct Scene {
+  std::string name = "scene";
+  PoolParams pool;
+  WindFieldParams wind;
+  CurrentParams current;
+  std::vector<ObstacleParams> obstacles;
+  StartParams start;
+  GoalParams goal;
+  BoatParams boat;
+  SensorParams sensors;
+  ControlParams control;
+  PhysicsParams physics;
+  EpisodeParams episode;
+
+  template <class A>
+  void Serialize(A& a) {
+    a.String("name", name);
+    a.Struct("pool", pool);
+    a.Struct("wind", wind);
+    a.Struct("current", current);
+    a.List("obstacles", obstacles);
+    a.Struct("start", start);
+    a.Struct("goal", goal);
+    a.BoatFile("boat", boat);
+    a.Struct("sensors", sensors);
+    a.Struct("control", control);
+    a.Struct("physics", physics);
+    a.Struct("episode", episode);
+  }
+
+  /// Checks that involve more than one field. Returns (key path, what is wrong) of the first
+  /// problem, or an empty key when the scene is consistent.
+  std::pair<std::string, std::string> Validate() const;
+
+  /// Physics steps per sample of something running at `rate_hz` (rates must divide).
+  int StepsPer(double rate_hz) const;
+};
+
+}  // namespace tacksim

@@ -1,0 +1,409 @@
+#include "sim/scene_io.h"
+
+#include <openssl/evp.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+namespace tacksim {
+namespace {
+
+namespace fs = std::filesystem;
+
+// where a value came from, for messages: "scenes/x.yaml:12:3"; a --set flag has no lines.
+std::string Where(const std::string& file, const YAML::Mark& m) {
+  if (m.is_null() || file.rfind("--set ", 0) == 0) return file;
+  return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
+[[noreturn]] void Fail(const std::string& where, const std::string& key, const std::string& what) {
+  throw InputError(where + ": " + (key.empty() ? "" : key + ": ") + what);
+}
+
+YAML::Node ParseYaml(const std::string& text, const std::string& file) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    Fail(Where(file, e.mark), "", "syntax error: " + e.msg);
+  }
+}
+
+std::string ReadFile(const std::string& path, const std::string& referrer) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(referrer.empty() ? path : referrer, "", "cannot read file '" + path + "'");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// the context of one loading: which file each key path was last set from, and the files being
+// extended (to catch cycles).
+struct LoadContext {
+  std::map<std::string, std::string> where_set;
+  std::vector<std::string> stack;
+};
+
+// applies one YAML layer onto a struct: keys present overwrite, keys absent keep their value,
+// keys unknown or repeated are errors. Walks the struct's Serialize list.
+class YamlReader {
+ public:
+  YamlReader(const YAML::Node& node, std::string file, std::string dir, std::string path,
+             LoadContext* ctx, bool patch)
+      : node_(node), file_(std::move(file)), dir_(std::move(dir)), path_(std::move(path)),
+        ctx_(ctx), patch_(patch) {}
+
+  // reads every field of `obj`, then rejects what the struct does not know.
+  template <class T>
+  void Read(T& obj) {
+    if (!node_.IsMap()) Fail(Where(file_, node_.Mark()), path_, "must be a mapping");
+    std::set<std::string> seen;
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.as<std::string>();
+      if (!seen.insert(k).second) Fail(Where(file_, kv.first.Mark()), Key(k), "duplicate key");
+    }
+    obj.Serialize(*this);
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.as<std::string>();
+      if (!known_.count(k)) Fail(Where(file_, kv.first.Mark()), Key(k), "unknown key");
+    }
+  }
+
+  void Scalar(const char* name, double& v, const Range& r) {
+    const YAML::Node n = Child(name);
+    if (!n) return;
+    const double x = AsDouble(n, name);
+    if (!r.Contains(x)) Fail(Where(file_, n.Mark()), Key(name), r.Describe());
+    v = x;
+  }
+  void Angle(const char* name, double& v_rad, const Range& r_deg) {
+    double deg = v_rad * kRadToDeg;
+    Scalar(name, deg, r_deg);
+    if (Child(name)) v_rad = deg * kDegToRad;
+  }
+  void Integer(const char* name, int& v, const Range& r) {
+    const YAML::Node n = Child(name);
+    if (!n) return;
+    const double x = AsDouble(n, name);
+    if (x != static_cast<double>(static_cast<long long>(x)))
+      Fail(Where(file_, n.Mark()), Key(name), "must be an integer");
+    if (!r.Contains(x)) Fail(Where(file_, n.Mark()), Key(name), r.Describe());
+    v = static_cast<int>(x);
+  }
+  void Bool(const char* name, bool& v) {
+    const YAML::Node n = Child(name);
+    if (!n) return;
+    bool b = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, b))
+      Fail(Where(file_, n.Mark()), Key(name), "must be true or false");
+    v = b;
+  }
+  void String(const char* name, std::string& v) {
+    const YAML::Node n = Child(name);
+    if (!n) return;
+    if (!n.IsScalar()) Fail(Where(file_, n.Mark()), Key(name), "must be a string");
+    v = n.Scalar();
+  }
+  void Choice(const char* name, std::string& v, std::initializer_list<const char*> options) {
+    std::string s = v;
+    String(name, s);
+    std::string list;
+    for (const char* o : options) {
+      if (s == o) {
+        v = s;
+        return;
+      }
+      list += (list.empty() ? "" : ", ") + std::string(o);
+    }
+    Fail(Where(file_, Child(name).Mark()), Key(name), "must be one of " + list);
+  }
+  template <int N>
+  void Vector(const char* name, Eigen::Matrix<double, N, 1>& v) {
+    const YAML::Node n = Child(name);
+    if (!n) return;
+    if (!n.IsSequence() || n.size() != N)
+      Fail(Where(file_, n.Mark()), Key(name), "must be a list of " + std::to_string(N) + " numbers");
+    Eigen::Matrix<double, N, 1> out;
+    for (int i = 0; i < N; ++i) {
+      out[i] = AsDouble(n[i], name);
+      if (!std::isfinite(out[i])) Fail(Where(file_, n[i].Mark()), Key(name), "must be finite");
+    }
+    v = out;
+  }
+  template <class T>
+  void Struct(const char* name, T& obj) {
+    const YAML::Node n = Child(name);
+    if (!n) return;
+    YamlReader(n, file_, dir_, Key(name), ctx_, patch_).Read(obj);
+  }
+  // a sequence replaces the list; in an override layer, a map {"[i]": {...}} patches element i.
+  template <class T>
+  void List(const char* name, std::vector<T>& list) {
+    const YAML::Node n = Child(name);
+    if (!n) return;
+    if (n.IsNull()) {
+      list.clear();
+      return;
+    }
+    if (patch_ && n.IsMap()) {
+      for (const auto& kv : n) {
+        const std::string k = kv.first.as<std::string>();
+        const size_t i = std::stoul(k.substr(1, k.size() - 2));
+        if (i >= list.size())
+          Fail(Where(file_, kv.first.Mark()), Key(name) + k,
+               "no such element (the list has " + std::to_string(list.size()) + ")");
+        YamlReader(kv.second, file_, dir_, Key(name) + k, ctx_, patch_).Read(list[i]);
+      }
+      return;
+    }
+    if (!n.IsSequence()) Fail(Where(file_, n.Mark()), Key(name), "must be a list");
+    std::vector<T> out(n.size());
+    for (size_t i = 0; i < n.size(); ++i) {
+      YamlReader(n[i], file_, dir_, Key(name) + "[" + std::to_string(i) + "]", ctx_, patch_)
+          .Read(out[i]);
+    }
+    list = std::move(out);
+  }
+  // the boat: `file:` names a boat YAML (relative to this file) read first, then the other keys
+  // of this mapping override it.
+  void BoatFile(const char* name, BoatParams& boat) {
+    const YAML::Node n = Child(name);
+    if (!n) return;
+    if (!n.IsMap()) Fail(Where(file_, n.Mark()), Key(name), "must be a mapping");
+    for (const auto& kv : n) {
+      if (kv.first.as<std::string>() == "file") {
+        if (!kv.second.IsScalar()) Fail(Where(file_, kv.second.Mark()), Key("boat.file"), "must be a path");
+        const std::string path = (fs::path(dir_) / kv.second.Scalar()).lexically_normal().string();
+        const std::string text = ReadFile(path, Where(file_, kv.second.Mark()) + ": " + Key(name) + ".file");
+        YAML::Node bn = ParseYaml(text, path);
+        BoatParams b;
+        YamlReader(bn, path, fs::path(path).parent_path().string(), Key(name), ctx_, false).Read(b);
+        boat = b;
+      }
+    }
+    // check duplicates and unknown keys on the original node, read the rest over the file.
+    struct BoatWithFile {
+      BoatParams* b;
+      void Serialize(YamlReader& a) {
+        std::string unused;
+        a.String("file", unused);
+        b->Serialize(a);
+      }
+    } wrapper{&boat};
+    YamlReader r(n, file_, dir_, Key(name), ctx_, patch_);
+    r.skip_ = {"file"};
+    r.Read(wrapper);
+  }
+
+ private:
+  std::string Key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
+
+  YAML::Node Child(const char* name) {
+    known_.insert(name);
+    if (skip_.count(name)) return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node n = node_[name];
+    if (n) ctx_->where_set[Key(name)] = Where(file_, n.Mark());
+    return n;
+  }
+
+  double AsDouble(const YAML::Node& n, const std::string& name) {
+    double x = 0.0;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, x))
+      Fail(Where(file_, n.Mark()), Key(name), "must be a number");
+    if (!std::isfinite(x)) Fail(Where(file_, n.Mark()), Key(name), "must be finite");
+    return x;
+  }
+
+  YAML::Node node_;
+  std::string file_, dir_, path_;
+  LoadContext* ctx_;
+  bool patch_;
+  std::set<std::string> known_;
+  std::set<std::string> skip_;
+};
+
+// a scene file: `extends:` is loaded first (relative to the file), then this file's keys.
+void ApplySceneText(const std::string& text, const std::string& file, const std::string& dir,
+                    LoadContext* ctx, Scene* scene) {
+  YAML::Node root = ParseYaml(text, file);
+  if (!root.IsMap()) Fail(Where(file, root.Mark()), "", "a scene must be a mapping");
+  YAML::Node body(YAML::NodeType::Map);
+  for (const auto& kv : root) {
+    if (kv.first.as<std::string>() != "extends") continue;
+    if (!kv.second.IsScalar()) Fail(Where(file, kv.second.Mark()), "extends", "must be a path");
+    const std::string base = (fs::path(dir) / kv.second.Scalar()).lexically_normal().string();
+    for (const std::string& f : ctx->stack) {
+      if (f == base) Fail(Where(file, kv.second.Mark()), "extends", "cycle through '" + base + "'");
+    }
+    const std::string base_text = ReadFile(base, Where(file, kv.second.Mark()) + ": extends");
+    ctx->stack.push_back(base);
+    ApplySceneText(base_text, base, fs::path(base).parent_path().string(), ctx, scene);
+    ctx->stack.pop_back();
+  }
+  struct SceneWithExtends {
+    Scene* s;
+    void Serialize(YamlReader& a) {
+      std::string unused;
+      a.String("extends", unused);
+      s->Serialize(a);
+    }
+  } wrapper{scene};
+  YamlReader(root, file, dir, "", ctx, false).Read(wrapper);
+}
+
+// "wind.blowers[1].speed_mps" → nested YAML {wind: {blowers: {"[1]": {speed_mps: v}}}}.
+YAML::Node OverrideNode(const SceneOverride& o, const std::string& where) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (size_t i = 0; i < o.key.size(); ++i) {
+    const char c = o.key[i];
+    if (c == '.') {
+      if (cur.empty()) Fail(where, o.key, "malformed key");
+      parts.push_back(cur);
+      cur.clear();
+    } else if (c == '[') {
+      if (!cur.empty()) parts.push_back(cur);
+      const size_t close = o.key.find(']', i);
+      if (close == std::string::npos || close == i + 1) Fail(where, o.key, "malformed index");
+      const std::string idx = o.key.substr(i + 1, close - i - 1);
+      if (idx.find_first_not_of("0123456789") != std::string::npos) Fail(where, o.key, "malformed index");
+      parts.push_back("[" + idx + "]");
+      cur.clear();
+      i = close;
+      if (i + 1 < o.key.size() && o.key[i + 1] == '.') ++i;
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) parts.push_back(cur);
+  if (parts.empty()) Fail(where, o.key, "empty key");
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::Exception&) {
+    value = YAML::Node(o.value);
+  }
+  if (!value.IsScalar()) Fail(where, o.key, "--set takes a scalar value");
+  YAML::Node node = value;
+  for (auto it = parts.rbegin(); it != parts.rend(); ++it) {
+    YAML::Node m(YAML::NodeType::Map);
+    m[*it] = node;
+    node = m;
+  }
+  return node;
+}
+
+Scene Finish(Scene scene, LoadContext* ctx, const std::string& file,
+             const std::vector<SceneOverride>& overrides) {
+  for (const SceneOverride& o : overrides) {
+    const std::string where = "--set " + o.key + "=" + o.value;
+    YamlReader(OverrideNode(o, where), where, ".", "", ctx, true).Read(scene);
+  }
+  const auto [key, what] = scene.Validate();
+  if (!key.empty()) {
+    const auto it = ctx->where_set.find(key);
+    Fail(it != ctx->where_set.end() ? it->second : file, key, what);
+  }
+  return scene;
+}
+
+}  // namespace
+
+SceneOverride ParseOverride(const std::string& text) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set " + text + ": expected KEY=VALUE");
+  return SceneOverride{text.substr(0, eq), text.substr(eq + 1)};
+}
+
+Scene LoadScene(const std::string& path, const std::vector<SceneOverride>& overrides) {
+  const std::string text = ReadFile(path, "");
+  LoadContext ctx;
+  ctx.stack.push_back(fs::path(path).lexically_normal().string());
+  Scene scene;
+  ApplySceneText(text, path, fs::path(path).parent_path().string(), &ctx, &scene);
+  return Finish(std::move(scene), &ctx, path, overrides);
+}
+
+Scene LoadSceneFromString(const std::string& yaml, const std::string& name,
+                          const std::string& base_dir,
+                          const std::vector<SceneOverride>& overrides) {
+  LoadContext ctx;
+  Scene scene;
+  ApplySceneText(yaml, name, base_dir, &ctx, &scene);
+  return Finish(std::move(scene), &ctx, name, overrides);
+}
+
+namespace {
+
+// writes every field of a struct into ordered JSON, in Serialize order.
+class JsonWriter {
+ public:
+  explicit JsonWriter(nlohmann::ordered_json* out) : out_(out) {}
+  void Scalar(const char* name, double& v, const Range&) { (*out_)[name] = v; }
+  void Angle(const char* name, double& v_rad, const Range&) { (*out_)[name] = v_rad * kRadToDeg; }
+  void Integer(const char* name, int& v, const Range&) { (*out_)[name] = v; }
+  void Bool(const char* name, bool& v) { (*out_)[name] = v; }
+  void String(const char* name, std::string& v) { (*out_)[name] = v; }
+  void Choice(const char* name, std::string& v, std::initializer_list<const char*>) {
+    (*out_)[name] = v;
+  }
+  template <int N>
+  void Vector(const char* name, Eigen::Matrix<double, N, 1>& v) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (int i = 0; i < N; ++i) a.push_back(v[i]);
+    (*out_)[name] = a;
+  }
+  template <class T>
+  void Struct(const char* name, T& obj) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    JsonWriter w(&j);
+    obj.Serialize(w);
+    (*out_)[name] = j;
+  }
+  template <class T>
+  void List(const char* name, std::vector<T>& list) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (T& e : list) {
+      nlohmann::ordered_json j = nlohmann::ordered_json::object();
+      JsonWriter w(&j);
+      e.Serialize(w);
+      a.push_back(j);
+    }
+    (*out_)[name] = a;
+  }
+  void BoatFile(const char* name, BoatParams& b) { Struct(name, b); }
+
+ private:
+  nlohmann::ordered_json* out_;
+};
+
+}  // namespace
+
+std::string SceneToJson(const Scene& s) {
+  Scene copy = s;  // Serialize takes references for reading and writing alike
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  JsonWriter w(&j);
+  copy.Serialize(w);
+  return j.dump(2);
+}
+
+std::string SceneSha256(const Scene& s) {
+  const std::string text = SceneToJson(s);
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  EVP_Digest(text.data(), text.size(), digest, &len, EVP_sha256(), nullptr);
+  static const char* kHex = "0123456789abcdef";
+  std::string hex;
+  for (unsigned int i = 0; i < len; ++i) {
+    hex += kHex[digest[i] >> 4];
+    hex += kHex[digest[i] & 15];
+  }
+  return hex;
+}
+
+}  // namespace tacksim

@@ -1,0 +1,44 @@
+#pragma once
+// loading scenes strictly, writing them back resolved, and hashing them for provenance.
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sim/scene.h"
+
+namespace tacksim {
+
+/// Bad input (file, flag, value). `what()` is one line: `file:line:col: key.path: what is wrong`.
+/// The CLI prints it and exits with status 2.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// One `--set key.path=value` override, e.g. `wind.blowers[1].speed_mps=3.5`.
+struct SceneOverride {
+  std::string key;
+  std::string value;
+};
+
+/// Parses "key.path=value"; throws InputError when there is no '=' or no key.
+SceneOverride ParseOverride(const std::string& text);
+
+/// Loads `path` (following `extends:` and `boat.file:`), applies `overrides` in order, validates.
+/// Throws InputError on any problem.
+Scene LoadScene(const std::string& path, const std::vector<SceneOverride>& overrides = {});
+
+/// Loads a scene from YAML text (for tests); `name` stands for the file in messages and
+/// relative paths resolve against `base_dir`.
+Scene LoadSceneFromString(const std::string& yaml, const std::string& name,
+                          const std::string& base_dir,
+                          const std::vector<SceneOverride>& overrides = {});
+
+/// The fully resolved scene as canonical JSON text (degrees where the YAML keys say so).
+std::string SceneToJson(const Scene& s);
+
+/// SHA-256 (hex) of SceneToJson: the provenance of a run.
+std::string SceneSha256(const Scene& s);
+
+}  // namespace tacksim

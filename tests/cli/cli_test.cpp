@@ -1,0 +1,150 @@
+// the tacksim command end to end: outputs, exit codes, one-line errors, no partial output.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+const std::string kBin = TACKSIM_BINARY;
+const std::string kScenes = std::string(TACKSIM_SOURCE_DIR) + "/scenes";
+
+struct Result {
+  int status;
+  std::string out;  // stdout and stderr
+};
+
+Result Tacksim(const std::string& args) {
+  const std::string cmd = kBin + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("tacksim_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(CliTest, VersionAndHelp) {
+  const Result v = Tacksim("--version");
+  EXPECT_EQ(v.status, 0);
+  EXPECT_THAT(v.out, HasSubstr("tacksim 0."));
+  for (const char* cmd : {"--help", "hold --help", "polar --help"}) {
+    const Result h = Tacksim(cmd);
+    EXPECT_EQ(h.status, 0) << cmd;
+    EXPECT_THAT(h.out, HasSubstr("Usage")) << cmd;
+  }
+}
+
+TEST_F(CliTest, HoldWritesTrajectoryAndSummary) {
+  const fs::path out = dir_ / "hold";
+  const Result r = Tacksim("hold " + kScenes + "/testbed.yaml --heading-deg 45 --duration-s 6 --seed 3 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string csv = Slurp(out / "trajectory.csv");
+  EXPECT_EQ(csv.rfind("t,x,y,z,roll,pitch,yaw,u,v,r,rudder,sail,heading_set,mode,action,clearance", 0), 0u);
+  const nlohmann::json j = nlohmann::json::parse(Slurp(out / "summary.json"));
+  for (const char* k : {"outcome", "seed", "time_s", "min_clearance_m", "path_length_m", "tacksim_version", "scene_sha256"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["seed"], 3);
+  EXPECT_EQ(j["outcome"], "timeout");
+  EXPECT_NEAR(j["time_s"].get<double>(), 6.0, 1e-9);
+}
+
+TEST_F(CliTest, SameSeedGivesIdenticalTrajectoryFiles) {
+  const std::string base = "hold " + kScenes + "/testbed.yaml --heading-deg 45 --duration-s 8 --out ";
+  ASSERT_EQ(Tacksim(base + (dir_ / "a").string()).status, 0);
+  ASSERT_EQ(Tacksim(base + (dir_ / "b").string()).status, 0);
+  EXPECT_TRUE(Slurp(dir_ / "a/trajectory.csv") == Slurp(dir_ / "b/trajectory.csv"));
+  EXPECT_TRUE(Slurp(dir_ / "a/summary.json") == Slurp(dir_ / "b/summary.json"));
+}
+
+TEST_F(CliTest, PolarWritesOneRowPerAngle) {
+  const fs::path out = dir_ / "polar.csv";
+  ASSERT_EQ(Tacksim("polar " + kScenes + "/open_water.yaml --step-deg 45 --out " + out.string()).status, 0);
+  const std::string csv = Slurp(out);
+  EXPECT_EQ(csv.rfind("twa_deg,speed_mps,heel_deg,", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);  // header + 0, 45, 90, 135, 180
+}
+
+// bad input: exit 2, one line naming the culprit, and no output left behind.
+void ExpectBadInput(const Result& r, const std::string& message, const fs::path& out) {
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr(message));
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_FALSE(fs::exists(out)) << out;
+}
+
+TEST_F(CliTest, BadSceneFilesExit2WithFileLineKeyAndNoOutput) {
+  const fs::path out = dir_ / "run";
+  const struct {
+    const char* yaml;
+    const char* message;
+  } cases[] = {
+      {"extends: SCENES/testbed.yaml\npool: {width_m: [8\n", "bad.yaml:3:1: syntax error"},
+      {"extends: SCENES/testbed.yaml\nwind:\n  gusts: {sigma: 1}\n", "bad.yaml:3:11: wind.gusts.sigma: unknown key"},
+      {"extends: SCENES/testbed.yaml\ngoal: {radius_m: 1}\ngoal: {radius_m: 2}\n", "bad.yaml:3:1: goal: duplicate key"},
+      {"extends: SCENES/testbed.yaml\nepisode: {timeout_s: soon}\n", "bad.yaml:2:22: episode.timeout_s: must be a number"},
+      {"extends: SCENES/testbed.yaml\nboat: {inertia_scale: .nan}\n", "bad.yaml:2:23: boat.inertia_scale: must be finite"},
+      {"extends: SCENES/testbed.yaml\nwind:\n  blowers:\n    - {speed_mps: 3}\n    - {speed_mps: 0}\n",
+       "bad.yaml:5:19: wind.blowers[1].speed_mps: must be > 0"},
+  };
+  for (const auto& c : cases) {
+    std::string yaml = c.yaml;
+    yaml.replace(yaml.find("SCENES"), 6, kScenes);
+    std::ofstream(dir_ / "bad.yaml") << yaml;
+    ExpectBadInput(Tacksim("hold " + (dir_ / "bad.yaml").string() + " --heading-deg 45 --out " + out.string()), c.message, out);
+  }
+}
+
+TEST_F(CliTest, BadFlagsExit2AndLeaveNoOutput) {
+  const fs::path out = dir_ / "run";
+  const std::string scene = kScenes + "/testbed.yaml";
+  ExpectBadInput(Tacksim("hold " + scene + " --heading-deg abc --out " + out.string()), "--heading-deg", out);
+  ExpectBadInput(Tacksim("hold " + scene + " --heading-deg 45 --duration-s -1 --out " + out.string()), "--duration-s: must be", out);
+  ExpectBadInput(Tacksim("hold " + scene + " --heading-deg 45 --set boat.mass=1 --out " + out.string()),
+                 "--set boat.mass=1: boat.mass: unknown key", out);
+  ExpectBadInput(Tacksim("hold " + scene + " --heading-deg 45 --set control.latency_s=-1 --out " + out.string()),
+                 "control.latency_s: must be in [0, 5]", out);
+  ExpectBadInput(Tacksim("hold /no/such/scene.yaml --heading-deg 45 --out " + out.string()), "cannot read file", out);
+  ExpectBadInput(Tacksim("polar " + scene + " --step-deg 0 --out " + (dir_ / "p.csv").string()), "--step-deg", dir_ / "p.csv");
+  ExpectBadInput(Tacksim("frobnicate"), "frobnicate", out);
+}
+
+TEST_F(CliTest, UnwritableOutputExits2AndLeavesNothing) {
+  fs::create_directories(dir_ / "ro");
+  std::ofstream(dir_ / "ro/file") << "x";  // a file where a directory is needed
+  const fs::path out = dir_ / "ro/file/run";
+  const Result r = Tacksim("hold " + kScenes + "/testbed.yaml --heading-deg 45 --duration-s 1 --out " + out.string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("cannot"));
+  EXPECT_EQ(Slurp(dir_ / "ro/file"), "x");
+}
+
+}  // namespace

@@ -1,0 +1,191 @@
+#include "sim/episode.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+
+#include "sim/output.h"
+#include "sim/scene_io.h"
+
+namespace tacksim {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kScenes = std::string(TACKSIM_SOURCE_DIR) + "/scenes";
+
+Scene Testbed(const std::vector<std::string>& sets = {}) {
+  std::vector<SceneOverride> o;
+  for (const std::string& s : sets) o.push_back(ParseOverride(s));
+  return LoadScene(kScenes + "/testbed.yaml", o);
+}
+
+// calm water, no wind, no noise: only gravity and the water act.
+Scene Calm() {
+  Scene s = Testbed({"wind.gusts.enabled=false", "sensors.mocap.noise_m=0", "sensors.mocap.yaw_noise_deg=0"});
+  s.wind.blowers.clear();
+  return s;
+}
+
+std::unique_ptr<Guidance> Hold(double heading_rad) { return std::make_unique<HoldHeading>(heading_rad); }
+
+// FNV-1a over the bits of the final state, printed when determinism breaks.
+uint64_t StateHash(const Episode& e) {
+  uint64_t h = 1469598103934665603ULL;
+  const auto mix = [&](double d) {
+    uint64_t bits;
+    std::memcpy(&bits, &d, sizeof bits);
+    for (int i = 0; i < 8; ++i) h = (h ^ ((bits >> (8 * i)) & 0xff)) * 1099511628211ULL;
+  };
+  const BoatState& s = e.state();
+  for (int i = 0; i < 3; ++i) mix(s.p_world[i]), mix(s.v_world[i]), mix(s.w_world[i]);
+  for (int i = 0; i < 9; ++i) mix(s.R_world_body(i / 3, i % 3));
+  return h;
+}
+
+TEST(EpisodeTest, FloatsAtTheDraftArchimedesGivesAndRightsItself) {
+  Scene s = Calm();
+  s.start.heave_m = 0.02;              // dropped from 2 cm above equilibrium
+  s.start.heel_rad = 25.0 * kDegToRad;  // and heeled 25°
+  s.episode.timeout_s = 15.0;
+  Episode e(s, 0, Hold(s.start.heading_rad));
+  e.Run();
+  // upright draft from Archimedes on the continuous planform: (m/ρ − V_appendages)/((2/3)·L·B).
+  const BoatParams& b = s.boat;
+  const double draft = (e.mass().mass_kg / s.physics.water_density_kgm3 - b.appendage_volume_m3) /
+                       b.hull.WaterplaneArea();
+  EXPECT_NEAR(e.Draft(), draft, 0.02 * draft);  // the 2%
+  EXPECT_LT(std::abs(e.state().roll_rad), 0.5 * kDegToRad);
+  // the horizontal drift left by the heel decays only quadratically (cross-flow drag).
+  EXPECT_LT(e.state().v_world.norm(), 0.02);
+  // and at rest the buoyancy carries the weight.
+  const Wrench& hydro = e.forces().by_source[5];
+  EXPECT_STREQ(ForceBreakdown::kNames[5], "hydrostatics");
+  EXPECT_NEAR((e.state().R_world_body * hydro.force).z(), e.mass().mass_kg * s.physics.gravity_mps2, 1e-2);
+}
+
+TEST(EpisodeTest, SameSeedGivesIdenticalBitsAndOtherSeedsDiffer) {
+  Scene s = Testbed();
+  s.episode.timeout_s = 20.0;
+  const auto run = [&](uint64_t seed) {
+    Episode e(s, seed, Hold(45.0 * kDegToRad));
+    e.Run();
+    return std::make_pair(StateHash(e), TrajectoryCsv(e.trajectory()));
+  };
+  const auto a = run(7), b = run(7), c = run(8);
+  EXPECT_EQ(a.first, b.first) << "state hash " << std::hex << a.first << " != " << b.first;
+  EXPECT_TRUE(a.second == b.second) << "trajectory.csv differs between identical runs";
+  EXPECT_NE(a.first, c.first);
+  EXPECT_NE(a.second, c.second);
+}
+
+TEST(EpisodeTest, HalvingTheTimestepMovesTheBoatLessThan5cmIn20s) {
+  Scene s = LoadScene(kScenes + "/open_water.yaml",
+                      {ParseOverride("sensors.mocap.noise_m=0"), ParseOverride("sensors.mocap.yaw_noise_deg=0")});
+  s.episode.timeout_s = 20.0;
+  const auto end = [&](double rate_hz) {
+    Scene t = s;
+    t.physics.rate_hz = rate_hz;
+    Episode e(t, 0, Hold(s.start.heading_rad));
+    e.Run();
+    return e.state().p_world;
+  };
+  const Eigen::Vector3d p240 = end(240.0), p480 = end(480.0);
+  EXPECT_GT((p240 - Eigen::Vector3d(100, 100, 0)).head<2>().norm(), 5.0);  // it did sail
+  EXPECT_LT((p240 - p480).head<2>().norm(), 0.05);
+}
+
+TEST(EpisodeTest, HoldsFortyFiveDegreesOffTheWindInTheTestbed) {
+  for (uint64_t seed : {0, 1, 2}) {
+    Scene s = Testbed();
+    s.episode.timeout_s = 20.0;
+    s.start.heading_rad = 45.0 * kDegToRad;
+    Episode e(s, seed, Hold(45.0 * kDegToRad));
+    e.Run();
+    EXPECT_EQ(e.outcome(), Outcome::kTimeout) << seed;
+    EXPECT_LT(e.stats().HeadingRms(), 5.0 * kDegToRad) << seed;
+    EXPECT_GT(e.stats().path_length_m, 2.0) << seed;  // sailing, not drifting
+  }
+}
+
+TEST(EpisodeTest, WindOnTheBeamDrivesTheBoatAheadAndHeelsItToLeeward) {
+  Scene s = LoadScene(kScenes + "/open_water.yaml");  // wind toward −y
+  s.start.heading_rad = 0.0;                             // beam reach, wind from port
+  s.episode.timeout_s = 10.0;
+  Episode e(s, 0, Hold(0.0));
+  e.Run();
+  EXPECT_GT(e.state().v_body.x(), 0.5);
+  EXPECT_GT(e.state().roll_rad, 2.0 * kDegToRad);  // roll about +x: port side up
+  const Wrench& sail = e.forces().by_source[0];
+  EXPECT_GT(sail.force.x(), 0.0);
+  EXPECT_LT(sail.force.y(), 0.0);  // pushed to starboard
+}
+
+TEST(EpisodeTest, HittingAWallEndsTheRunAsWall) {
+  Scene s = Calm();
+  s.obstacles.clear();
+  s.start.position_m = Eigen::Vector2d(0.8, 3.0);
+  s.start.heading_rad = kPi;  // toward x = 0
+  s.start.speed_mps = 0.8;
+  Episode e(s, 0, Hold(kPi));
+  EXPECT_EQ(e.Run(), Outcome::kWall);
+  EXPECT_LT(e.time_s(), 2.0);
+  EXPECT_LT(e.state().p_world.x(), 0.4);
+}
+
+TEST(EpisodeTest, HittingTheObstacleEndsTheRunAsCollision) {
+  Scene s = Calm();
+  s.start.position_m = Eigen::Vector2d(4.0, 4.2);  // 0.6 m below the obstacle's centre
+  s.start.heading_rad = 0.5 * kPi;
+  s.start.speed_mps = 0.8;
+  Episode e(s, 0, Hold(0.5 * kPi));
+  EXPECT_EQ(e.Run(), Outcome::kCollision);
+  EXPECT_LT(e.stats().min_clearance_m, 0.01);
+  EXPECT_GT(e.stats().min_clearance_m, -0.05);  // contact is found on touching, not deep inside
+}
+
+TEST(EpisodeTest, ReachingTheGoalCircleEndsTheRunAsGoal) {
+  Scene s = Calm();
+  s.start.position_m = s.goal.position_m - Eigen::Vector2d(0.0, 0.5);
+  s.start.speed_mps = 0.8;
+  Episode e(s, 0, Hold(0.5 * kPi));
+  EXPECT_EQ(e.Run(), Outcome::kGoal);
+}
+
+TEST(EpisodeTest, NoWindTimesOut) {
+  Scene s = Calm();
+  s.episode.timeout_s = 3.0;
+  Episode e(s, 0, Hold(s.start.heading_rad));
+  EXPECT_EQ(e.Run(), Outcome::kTimeout);
+  EXPECT_NEAR(e.time_s(), 3.0, 1e-9);
+  EXPECT_EQ(e.steps(), 720);
+  EXPECT_LT(e.stats().path_length_m, 1e-3);
+}
+
+TEST(EpisodeTest, RunawayStateEndsAsDivergedAndSaysWhy) {
+  Scene s = Testbed({"physics.max_speed_mps=0.05"});
+  Episode e(s, 0, Hold(s.start.heading_rad));
+  EXPECT_EQ(e.Run(), Outcome::kDiverged);
+  EXPECT_THAT(e.diverged_reason(), HasSubstr("exceeds physics.max_speed_mps at t="));
+  EXPECT_EQ(std::string(OutcomeName(e.outcome())), "diverged");
+}
+
+TEST(EpisodeTest, LogsAtTheLogRateAndSensesThroughTheMotionCapture) {
+  Scene s = Testbed();
+  s.episode.timeout_s = 2.0;
+  Episode e(s, 0, Hold(s.start.heading_rad));
+  e.Run();
+  // 40 rows a second plus the row at t = 0.
+  ASSERT_EQ(e.trajectory().size(), 81u);
+  EXPECT_NEAR(e.trajectory()[40].t, 1.0, 1e-12);
+  // the motion-capture sample lags the truth by its latency and carries noise of its size.
+  const TrajectoryRow& r = e.trajectory().back();
+  EXPECT_LT(std::hypot(r.mocap_x - r.x, r.mocap_y - r.y), 0.05);
+  EXPECT_TRUE(std::isinf(e.trajectory().front().mocap_x));  // nothing delivered yet at t = 0
+}
+
+}  // namespace
+}  // namespace tacksim

@@ -1,0 +1,143 @@
+#include "sim/scene_io.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace tacksim {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+const std::string kScenes = std::string(TACKSIM_SOURCE_DIR) + "/scenes";
+
+// the message of the InputError that loading `yaml` (as if it sat in scenes/) throws.
+std::string ErrorOf(const std::string& yaml, const std::vector<SceneOverride>& sets = {}) {
+  try {
+    LoadSceneFromString(yaml, "t.yaml", kScenes, sets);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(SceneLoaderTest, LoadsTheDefaultSceneAndItsBoat) {
+  const Scene s = LoadScene(kScenes + "/testbed.yaml");
+  EXPECT_EQ(s.name, "testbed");
+  EXPECT_EQ(s.wind.blowers.size(), 4u);
+  EXPECT_EQ(s.obstacles.size(), 1u);
+  EXPECT_NEAR(s.boat.hull.length_m, 0.465, 1e-15);
+  EXPECT_NEAR(s.wind.blowers[0].direction_rad, -0.5 * kPi, 1e-15);  // degrees at the edge only
+  EXPECT_NEAR(s.control.rudder.max_rad, 45.0 * kDegToRad, 1e-15);
+}
+
+TEST(SceneLoaderTest, ExtendsOverridesOnlyWhatDiffers) {
+  const Scene base = LoadScene(kScenes + "/testbed.yaml");
+  const Scene open = LoadScene(kScenes + "/open_water.yaml");
+  EXPECT_EQ(open.name, "open_water");
+  EXPECT_FALSE(open.pool.walls);
+  EXPECT_TRUE(open.wind.blowers.empty());
+  EXPECT_NEAR(open.wind.ambient_mps.y(), -3.0, 1e-15);
+  EXPECT_EQ(open.control.pid.kp, base.control.pid.kp);
+  EXPECT_EQ(SceneToJson(open.boat.name == base.boat.name ? base : open).empty(), false);
+  EXPECT_EQ(open.boat.sail.area_m2, base.boat.sail.area_m2);
+}
+
+TEST(SceneLoaderTest, SetOverridesAnyScalarIncludingListElements) {
+  const Scene s = LoadScene(kScenes + "/testbed.yaml",
+                            {ParseOverride("wind.blowers[1].speed_mps=3.5"), ParseOverride("boat.inertia_scale=2"),
+                             ParseOverride("control.latency_s=0.2"), ParseOverride("wind.gusts.enabled=false")});
+  EXPECT_EQ(s.wind.blowers[1].speed_mps, 3.5);
+  EXPECT_EQ(s.wind.blowers[0].speed_mps, 4.0);
+  EXPECT_EQ(s.boat.inertia_scale, 2.0);
+  EXPECT_EQ(s.control.latency_s, 0.2);
+  EXPECT_FALSE(s.wind.gusts.enabled);
+}
+
+TEST(SceneLoaderTest, HashFollowsTheResolvedSceneNotTheText) {
+  const Scene a = LoadScene(kScenes + "/testbed.yaml");
+  const Scene b = LoadSceneFromString("extends: testbed.yaml\n", "same.yaml", kScenes);
+  EXPECT_EQ(SceneSha256(a), SceneSha256(b));
+  const Scene c = LoadScene(kScenes + "/testbed.yaml", {ParseOverride("goal.radius_m=0.3")});
+  EXPECT_NE(SceneSha256(a), SceneSha256(c));
+  EXPECT_EQ(SceneSha256(a).size(), 64u);
+}
+
+TEST(SceneLoaderTest, SyntaxErrorNamesFileLineAndColumn) {
+  EXPECT_THAT(ErrorOf("pool:\n  width_m: [1, 2\n"), HasSubstr("t.yaml:3:1: syntax error"));
+}
+
+TEST(SceneLoaderTest, UnknownKeyIsAnError) {
+  EXPECT_EQ(ErrorOf("pool:\n  widht_m: 8\n"), "t.yaml:2:3: pool.widht_m: unknown key");
+}
+
+TEST(SceneLoaderTest, DuplicateKeyIsAnError) {
+  EXPECT_EQ(ErrorOf("pool:\n  width_m: 8\n  width_m: 9\n"), "t.yaml:3:3: pool.width_m: duplicate key");
+}
+
+TEST(SceneLoaderTest, WrongTypeIsAnError) {
+  EXPECT_EQ(ErrorOf("pool:\n  width_m: wide\n"), "t.yaml:2:12: pool.width_m: must be a number");
+  EXPECT_EQ(ErrorOf("pool:\n  walls: maybe\n"), "t.yaml:2:10: pool.walls: must be true or false");
+  EXPECT_EQ(ErrorOf("start: {position_m: [1]}\n"), "t.yaml:1:21: start.position_m: must be a list of 2 numbers");
+  EXPECT_EQ(ErrorOf("obstacles: 3\n"), "t.yaml:1:12: obstacles: must be a list");
+}
+
+TEST(SceneLoaderTest, NanAndOutOfRangeAreErrors) {
+  EXPECT_EQ(ErrorOf("physics: {gravity_mps2: .nan}\n"), "t.yaml:1:25: physics.gravity_mps2: must be finite");
+  EXPECT_EQ(ErrorOf("wind:\n  blowers:\n    - {speed_mps: 3}\n    - {speed_mps: -1}\n"),
+            "t.yaml:4:19: wind.blowers[1].speed_mps: must be > 0");
+  EXPECT_EQ(ErrorOf("boat: {hull: {columns_long: 2.5}}\n"), "t.yaml:1:29: boat.hull.columns_long: must be an integer");
+  EXPECT_EQ(ErrorOf("obstacles: [{shape: cone}]\n"), "t.yaml:1:21: obstacles[0].shape: must be one of box, cylinder");
+}
+
+TEST(SceneLoaderTest, CrossFieldProblemsPointAtTheKey) {
+  EXPECT_EQ(ErrorOf("control:\n  rate_hz: 7\n"),
+            "t.yaml:2:12: control.rate_hz: must divide physics.rate_hz (240.000000) a whole number of times");
+  EXPECT_EQ(ErrorOf("goal: {position_m: [9, 5]}\n"), "t.yaml:1:20: goal.position_m: must lie inside the pool");
+  EXPECT_THAT(ErrorOf("boat: {bulb_mass_kg: 50}\n"), HasSubstr("t.yaml:1:22: boat.bulb_mass_kg: the boat sinks"));
+}
+
+TEST(SceneLoaderTest, ErrorsInsideAnExtendedFileOrBoatFileNameThatFile) {
+  const fs::path dir = fs::temp_directory_path() / "tacksim_scene_test";
+  fs::create_directories(dir);
+  std::ofstream(dir / "base.yaml") << "pool:\n  width_m: -3\n";
+  std::ofstream(dir / "boat.yaml") << "name: x\nsail: {area_m2: 0}\n";
+  EXPECT_THAT(ErrorOf("extends: " + (dir / "base.yaml").string() + "\n"),
+              HasSubstr("base.yaml:2:12: pool.width_m: must be > 0"));
+  EXPECT_THAT(ErrorOf("boat: {file: " + (dir / "boat.yaml").string() + "}\n"),
+              HasSubstr("boat.yaml:2:17: boat.sail.area_m2: must be > 0"));
+  EXPECT_THAT(ErrorOf("boat: {file: nope.yaml}\n"), HasSubstr("t.yaml:1:14: boat.file: cannot read file"));
+  std::ofstream(dir / "loop.yaml") << "extends: loop.yaml\n";
+  EXPECT_THAT(ErrorOf("extends: " + (dir / "loop.yaml").string() + "\n"), HasSubstr("extends: cycle"));
+  fs::remove_all(dir);
+}
+
+TEST(SceneLoaderTest, BadSetKeyOrValueNamesTheFlag) {
+  const auto err = [](const std::string& set) {
+    try {
+      LoadScene(kScenes + "/testbed.yaml", {ParseOverride(set)});
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(err("boat.inertia_scal=2"), "--set boat.inertia_scal=2: boat.inertia_scal: unknown key");
+  EXPECT_EQ(err("boat.inertia_scale=-2"), "--set boat.inertia_scale=-2: boat.inertia_scale: must be > 0");
+  EXPECT_EQ(err("boat.inertia_scale=big"), "--set boat.inertia_scale=big: boat.inertia_scale: must be a number");
+  EXPECT_EQ(err("wind.blowers[9].speed_mps=1"),
+            "--set wind.blowers[9].speed_mps=1: wind.blowers[9]: no such element (the list has 4)");
+  EXPECT_EQ(err("control.rate_hz=7"),
+            "--set control.rate_hz=7: control.rate_hz: must divide physics.rate_hz (240.000000) a whole number of times");
+  EXPECT_THROW(ParseOverride("no_equals_sign"), InputError);
+}
+
+TEST(SceneLoaderTest, MissingFileIsAnInputError) {
+  EXPECT_THROW(LoadScene("/nonexistent/scene.yaml"), InputError);
+}
+
+}  // namespace
+}  // namespace tacksim
