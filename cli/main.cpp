@@ -68,6 +68,7 @@ struct PolarArgs {
   std::string scene, out;
   double wind_speed = 3.0;
   double step_deg = 10.0;
+  double start_speed = 0.5;
   uint64_t seed = 0;
   std::vector<std::string> sets;
 };
@@ -76,11 +77,13 @@ int RunPolarCmd(const PolarArgs& a) {
   RequireFinite("--wind-speed", a.wind_speed, true);
   RequireFinite("--step-deg", a.step_deg, true);
   if (a.step_deg > 180.0) throw InputError("--step-deg: must be <= 180");
+  if (!(a.start_speed >= 0.0 && a.start_speed <= 5.0)) throw InputError("--start-speed: must be in [0, 5]");
   const Scene scene = LoadScene(a.scene, ParseOverrides(a.sets));
   PolarOptions o;
   o.wind_speed_mps = a.wind_speed;
   o.step_rad = a.step_deg * kDegToRad;
   o.seed = a.seed;
+  o.start_speed_mps = a.start_speed;
   const std::vector<PolarPoint> pts = RunPolar(scene, o);
   OutputSet out;
   out.Add(a.out, PolarCsv(pts));
@@ -117,6 +120,7 @@ int Main(int argc, char** argv) {
   p->add_option("scene", polar.scene, "scene YAML file (its boat and control; wind replaced)")->required();
   p->add_option("--wind-speed", polar.wind_speed, "uniform true wind speed, m/s")->capture_default_str();
   p->add_option("--step-deg", polar.step_deg, "true wind angle step, degrees")->capture_default_str();
+  p->add_option("--start-speed", polar.start_speed, "surge speed each heading starts with, m/s")->capture_default_str();
   p->add_option("--seed", polar.seed, "seed of sensor noise")->capture_default_str();
   p->add_option("--set", polar.sets, "override a scene value, KEY.PATH=VALUE (repeatable)");
   p->add_option("--out", polar.out, "output CSV file")->required();

@@ -28,16 +28,16 @@ struct BoatParams {
   double bulb_radius_m = 0.013;    ///< > 0
   double appendage_volume_m3 = 6.0e-5;  ///< fin + bulb displacement, m³, >= 0
 
-  FoilParams rudder{0.01, 2.0, 15.0 * kDegToRad, 3.0 * kDegToRad, 0.02, 1.2, 0.9};
+  FoilParams rudder{0.015, 2.0, 15.0 * kDegToRad, 3.0 * kDegToRad, 0.02, 1.2, 0.9};
   Eigen::Vector3d rudder_cp_m{-0.21, 0.0, -0.04};  ///< rudder centre of pressure, m
 
-  FoilParams sail{0.2, 2.2, 28.0 * kDegToRad, 6.0 * kDegToRad, 0.20, 1.3, 0.7};
+  FoilParams sail{0.2, 2.2, 28.0 * kDegToRad, 6.0 * kDegToRad, 0.25, 1.3, 0.6};
   Eigen::Vector3d mast_m{0.06, 0.0, 0.07};  ///< mast step on deck, m
   double sail_ce_height_m = 0.30;  ///< centre of effort above the mast step, m, > 0
-  double sail_ce_aft_m = 0.08;     ///< centre of effort aft of the mast along the boom, m, >= 0
+  double sail_ce_aft_m = 0.13;     ///< centre of effort aft of the mast along the boom, m, >= 0
 
   double windage_cda_m2 = 0.03;    ///< drag area of mast, rigging and topsides, m², >= 0
-  Eigen::Vector3d windage_center_m{0.03, 0.0, 0.2};  ///< where windage acts, m
+  Eigen::Vector3d windage_center_m{-0.03, 0.0, 0.2};  ///< where windage acts, m
 
   double inertia_scale = 1.0;      ///< multiplies the inertia tensor (not the mass), > 0
 

@@ -29,9 +29,9 @@ current:
 obstacles:
   - {shape: box, center_m: [4.0, 5.0], size_m: [0.4, 0.4], yaw_deg: 0}
 start:
-  position_m: [1.8, 0.6]
+  position_m: [1.8, 1.0]
   heading_deg: 90
-  speed_mps: 0.0
+  speed_mps: 0.3   # released with way on, as the operator pushes the boat off
 goal:
   position_m: [4.0, 9.5]
   radius_m: 0.2

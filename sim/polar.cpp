@@ -28,6 +28,7 @@ std::vector<PolarPoint> RunPolar(const Scene& scene, const PolarOptions& o) {
     pt.twa_rad = std::min(i * o.step_rad, kPi);
     const double heading = WrapAngle(from_rad - pt.twa_rad);
     s.start.heading_rad = heading;
+    s.start.speed_mps = o.start_speed_mps;
     Episode e(s, o.seed, std::make_unique<HoldHeading>(heading), o.settle_s);
     const Eigen::Vector2d along(std::cos(heading), std::sin(heading));
     const Eigen::Vector2d upwind(std::cos(from_rad), std::sin(from_rad));

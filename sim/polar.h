@@ -13,6 +13,7 @@ namespace tacksim {
 struct PolarOptions {
   double wind_speed_mps = 3.0;   ///< uniform wind replacing the scene's wind, > 0
   double step_rad = 10.0 * kDegToRad;
+  double start_speed_mps = 0.5;   ///< each point starts with way on, as a sailor would
   double settle_s = 40.0;        ///< time held before averaging
   double average_s = 15.0;       ///< averaging window after settling
   uint64_t seed = 0;

@@ -51,7 +51,7 @@ struct ObstacleParams {
 };
 
 struct StartParams {
-  Eigen::Vector2d position_m{1.8, 0.6};
+  Eigen::Vector2d position_m{1.8, 1.0};
   double heading_rad = 0.5 * kPi;  ///< yaw, CCW from +x
   double speed_mps = 0.0;          ///< initial surge speed, >= 0
   double heel_rad = 0.0;           ///< initial heel (roll), for experiments

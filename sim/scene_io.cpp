@@ -125,6 +125,17 @@ class YamlReader {
   void Vector(const char* name, Eigen::Matrix<double, N, 1>& v) {
     const YAML::Node n = Child(name);
     if (!n) return;
+    // an override layer sets one element: {"[i]": value}.
+    if (patch_ && n.IsMap()) {
+      for (const auto& kv : n) {
+        const std::string k = kv.first.as<std::string>();
+        const size_t i = std::stoul(k.substr(1, k.size() - 2));
+        if (i >= static_cast<size_t>(N))
+          Fail(Where(file_, kv.first.Mark()), Key(name) + k, "no such element (the vector has " + std::to_string(N) + ")");
+        v[static_cast<int>(i)] = AsDouble(kv.second, name);
+      }
+      return;
+    }
     if (!n.IsSequence() || n.size() != N)
       Fail(Where(file_, n.Mark()), Key(name), "must be a list of " + std::to_string(N) + " numbers");
     Eigen::Matrix<double, N, 1> out;

@@ -27,6 +27,7 @@ Scene Testbed(const std::vector<std::string>& sets = {}) {
 Scene Calm() {
   Scene s = Testbed({"wind.gusts.enabled=false", "sensors.mocap.noise_m=0", "sensors.mocap.yaw_noise_deg=0"});
   s.wind.blowers.clear();
+  s.start.speed_mps = 0.0;
   return s;
 }
 
@@ -86,10 +87,11 @@ TEST(EpisodeTest, HalvingTheTimestepMovesTheBoatLessThan5cmIn20s) {
   Scene s = LoadScene(kScenes + "/open_water.yaml",
                       {ParseOverride("sensors.mocap.noise_m=0"), ParseOverride("sensors.mocap.yaw_noise_deg=0")});
   s.episode.timeout_s = 20.0;
+  s.start.heading_rad = 0.0;  // a beam reach: the boat covers ground fast
   const auto end = [&](double rate_hz) {
     Scene t = s;
     t.physics.rate_hz = rate_hz;
-    Episode e(t, 0, Hold(s.start.heading_rad));
+    Episode e(t, 0, Hold(0.0));
     e.Run();
     return e.state().p_world;
   };

@@ -50,12 +50,14 @@ TEST(SceneLoaderTest, ExtendsOverridesOnlyWhatDiffers) {
 TEST(SceneLoaderTest, SetOverridesAnyScalarIncludingListElements) {
   const Scene s = LoadScene(kScenes + "/testbed.yaml",
                             {ParseOverride("wind.blowers[1].speed_mps=3.5"), ParseOverride("boat.inertia_scale=2"),
-                             ParseOverride("control.latency_s=0.2"), ParseOverride("wind.gusts.enabled=false")});
+                             ParseOverride("control.latency_s=0.2"), ParseOverride("wind.gusts.enabled=false"),
+                             ParseOverride("start.position_m[1]=1.5")});
   EXPECT_EQ(s.wind.blowers[1].speed_mps, 3.5);
   EXPECT_EQ(s.wind.blowers[0].speed_mps, 4.0);
   EXPECT_EQ(s.boat.inertia_scale, 2.0);
   EXPECT_EQ(s.control.latency_s, 0.2);
   EXPECT_FALSE(s.wind.gusts.enabled);
+  EXPECT_EQ(s.start.position_m, Eigen::Vector2d(1.8, 1.5));
 }
 
 TEST(SceneLoaderTest, HashFollowsTheResolvedSceneNotTheText) {
@@ -132,6 +134,8 @@ TEST(SceneLoaderTest, BadSetKeyOrValueNamesTheFlag) {
             "--set wind.blowers[9].speed_mps=1: wind.blowers[9]: no such element (the list has 4)");
   EXPECT_EQ(err("control.rate_hz=7"),
             "--set control.rate_hz=7: control.rate_hz: must divide physics.rate_hz (240.000000) a whole number of times");
+  EXPECT_EQ(err("start.position_m[2]=1"), "--set start.position_m[2]=1: start.position_m[2]: no such element (the vector has 2)");
+  EXPECT_EQ(err("start.position_m=1"), "--set start.position_m=1: start.position_m: must be a list of 2 numbers");
   EXPECT_THROW(ParseOverride("no_equals_sign"), InputError);
 }
 
