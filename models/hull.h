@@ -26,8 +26,8 @@ struct HullParams {
   double roll_damping_nms = 0.06;   ///< linear roll damping, N·m·s/rad, >= 0
   double pitch_damping_nms = 0.3;   ///< linear pitch damping, N·m·s/rad, >= 0
   double yaw_damping_nms = 0.01;    ///< linear yaw damping, N·m·s/rad, >= 0
-  int columns_long = 24;            ///< hydrostatic columns along the hull, >= 2
-  int columns_lat = 6;              ///< hydrostatic columns across the hull, >= 2
+  int columns_long = 16;            ///< hydrostatic columns along the hull, >= 2
+  int columns_lat = 4;              ///< hydrostatic columns across the hull, >= 2
 
   /// Half-breadth of the waterplane at station x (hull frame), m.
   double HalfBreadth(double x_m) const {

@@ -9,15 +9,20 @@ HullColumns BuildHullColumns(const HullParams& p, const Eigen::Vector3d& p_ref_h
                              const Eigen::Vector3d& appendage_centroid_hull) {
   HullColumns c;
   c.height_m = p.depth_m;
+  c.base_z_m = -p_ref_hull.z();
+  // strips along the hull, each holding the exact area of the parabolic planform over it
+  // (∫ 2·b(x) dx), split evenly across the strip's mean breadth.
   const double dx = p.length_m / p.columns_long;
+  const double L = p.length_m, B = p.beam_m;
+  const auto planform_integral = [&](double x) { return B * (x - 4.0 * x * x * x / (3.0 * L * L)); };
   for (int i = 0; i < p.columns_long; ++i) {
-    const double x = -0.5 * p.length_m + (i + 0.5) * dx;
-    const double b = p.HalfBreadth(x);
-    const double dy = 2.0 * b / p.columns_lat;
+    const double x0 = -0.5 * L + i * dx, x = x0 + 0.5 * dx;
+    const double strip_area = planform_integral(x0 + dx) - planform_integral(x0);
+    const double b = 0.5 * strip_area / dx;  // mean half-breadth over the strip
     for (int j = 0; j < p.columns_lat; ++j) {
-      const double y = -b + (j + 0.5) * dy;
-      c.base_body.push_back(Eigen::Vector3d(x, y, 0.0) - p_ref_hull);
-      c.area_m2.push_back(dx * dy);
+      c.x_m.push_back(x - p_ref_hull.x());
+      c.y_m.push_back(-b + (j + 0.5) * 2.0 * b / p.columns_lat - p_ref_hull.y());
+      c.area_m2.push_back(strip_area / p.columns_lat);
     }
   }
   c.appendage_volume_m3 = appendage_volume_m3;
@@ -31,28 +36,31 @@ HydrostaticResult Hydrostatics(const HullColumns& c, double rho_kgm3, double g_m
   const Eigen::RowVector3d up_row = R_world_body.row(2);
   const double rate = R_world_body(2, 2);
   const double h = c.height_m;
-  double volume = 0.0;
-  Eigen::Vector3d moment = Eigen::Vector3d::Zero();  // Σ V·r_centroid
-  for (size_t i = 0; i < c.base_body.size(); ++i) {
-    const Eigen::Vector3d& base = c.base_body[i];
-    const double z_base = z_ref_world + up_row.dot(base);
-    // the wet part of the column, as an interval [lo, hi] of length along body z.
+  // the wet part of each column is an interval [lo, hi] of its length along body z; where the
+  // column crosses the surface depends on the height of its base, z0 + R20·x + R21·y.
+  const double z0 = z_ref_world + up_row.z() * c.base_z_m;
+  const bool upright = rate > 1e-12, inverted = rate < -1e-12;
+  const double inv_rate = upright || inverted ? 1.0 / rate : 0.0;
+  double volume = 0.0, mx = 0.0, my = 0.0, mz = 0.0;  // Σ V and Σ V·r_centroid
+  const size_t n = c.area_m2.size();
+  for (size_t i = 0; i < n; ++i) {
+    const double z_base = z0 + up_row.x() * c.x_m[i] + up_row.y() * c.y_m[i];
     double lo = 0.0, hi = 0.0;
-    if (std::abs(rate) < 1e-12) {
-      hi = z_base < 0.0 ? h : 0.0;
+    if (upright) {
+      hi = std::clamp(-z_base * inv_rate, 0.0, h);
+    } else if (inverted) {
+      lo = std::clamp(-z_base * inv_rate, 0.0, h);
+      hi = h;
     } else {
-      const double tau_surface = -z_base / rate;
-      if (rate > 0.0) {
-        hi = std::clamp(tau_surface, 0.0, h);
-      } else {
-        lo = std::clamp(tau_surface, 0.0, h);
-        hi = h;
-      }
+      hi = z_base < 0.0 ? h : 0.0;
     }
     const double v = c.area_m2[i] * (hi - lo);
     volume += v;
-    moment += v * Eigen::Vector3d(base.x(), base.y(), base.z() + 0.5 * (lo + hi));
+    mx += v * c.x_m[i];
+    my += v * c.y_m[i];
+    mz += v * (c.base_z_m + 0.5 * (lo + hi));
   }
+  Eigen::Vector3d moment(mx, my, mz);
   // keel fin and bulb: wet while their centroid is below the surface.
   if (c.appendage_volume_m3 > 0.0 && z_ref_world + up_row.dot(c.appendage_centroid_body) < 0.0) {
     volume += c.appendage_volume_m3;

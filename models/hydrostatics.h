@@ -12,11 +12,13 @@
 
 namespace tacksim {
 
-/// The hull cut into prisms along body z, positions relative to the body reference point.
+/// The hull cut into prisms along body z, positions relative to the body reference point. The
+/// bottom is flat, so every column starts at one height and runs to the deck.
 struct HullColumns {
-  std::vector<Eigen::Vector3d> base_body;  ///< bottom centre of each column, m
+  std::vector<double> x_m, y_m;            ///< column centres in the body x–y plane, m
   std::vector<double> area_m2;             ///< cross-section of each column, m²
-  double height_m = 0.0;                   ///< every column runs from the keel line to the deck
+  double base_z_m = 0.0;                   ///< body z of the keel line, m
+  double height_m = 0.0;                   ///< keel line to deck, m
   double appendage_volume_m3 = 0.0;        ///< keel fin and bulb, always-wet volume, m³
   Eigen::Vector3d appendage_centroid_body = Eigen::Vector3d::Zero();
 };

@@ -11,39 +11,68 @@ double JetCentrelineSpeed(const BlowerParams& b, double x_m) {
   return x_m <= x_core ? b.speed_mps : b.speed_mps * x_core / x_m;
 }
 
-Eigen::Vector3d JetVelocity(const BlowerParams& b, double speed_scale,
-                            const Eigen::Vector3d& p_world) {
-  const Eigen::Vector3d axis(std::cos(b.direction_rad), std::sin(b.direction_rad), 0.0);
-  const Eigen::Vector3d d = p_world - b.p_world;
+namespace {
+
+// one round jet from `origin` along `axis` (unit, horizontal).
+Eigen::Vector3d Jet(const Eigen::Vector3d& origin, const Eigen::Vector3d& axis, double u0,
+                    double x_core, double spread, const Eigen::Vector3d& p_world) {
+  const Eigen::Vector3d d = p_world - origin;
   const double x = d.dot(axis);
   if (x <= 0.0) return Eigen::Vector3d::Zero();
   const double r2 = (d - x * axis).squaredNorm();
-  const double x_core = b.core_diameters * b.diameter_m;
-  const double r_half = b.spread_rate * std::max(x, x_core);
-  const double u = speed_scale * JetCentrelineSpeed(b, x) *
-                   std::exp(-std::log(2.0) * r2 / (r_half * r_half));
-  return u * axis;
+  const double r_half = spread * std::max(x, x_core);
+  const double uc = x <= x_core ? u0 : u0 * x_core / x;
+  constexpr double kLn2 = 0.69314718055994530942;
+  return uc * std::exp(-kLn2 * r2 / (r_half * r_half)) * axis;
 }
 
+Eigen::Vector3d Axis(double direction_rad) {
+  return Eigen::Vector3d(std::cos(direction_rad), std::sin(direction_rad), 0.0);
+}
+
+// the gust's speed offset along the local wind (never reversing it), then its turn about z.
+Eigen::Vector3d ApplyGust(const GustState& g, Eigen::Vector3d v) {
+  const double speed = v.norm();
+  if (speed < 1e-9) return v;
+  v *= std::max(0.0, speed + g.speed_mps) / speed;
+  const double c = std::cos(g.direction_rad), s = std::sin(g.direction_rad);
+  return Eigen::Vector3d(c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z());
+}
+
+}  // namespace
+
+Eigen::Vector3d JetVelocity(const BlowerParams& b, double speed_scale,
+                            const Eigen::Vector3d& p_world) {
+  return Jet(b.p_world, Axis(b.direction_rad), speed_scale * b.speed_mps,
+             b.core_diameters * b.diameter_m, b.spread_rate, p_world);
+}
+
+WindField::WindField(const WindFieldParams& p) : ambient_mps_(p.ambient_mps) {
+  for (const BlowerParams& b : p.blowers) {
+    jets_.push_back({b.p_world, Axis(b.direction_rad), b.speed_mps, b.core_diameters * b.diameter_m, b.spread_rate});
+  }
+}
+
+Eigen::Vector3d WindField::Velocity(const GustState& g, const Eigen::Vector3d& p_world) const {
+  Eigen::Vector3d v = ambient_mps_;
+  for (size_t i = 0; i < jets_.size(); ++i) {
+    const auto& j = jets_[i];
+    const double scale = i < g.blower_scale.size() ? g.blower_scale[i] : 1.0;
+    v += Jet(j.origin, j.axis, scale * j.speed_mps, j.x_core_m, j.spread_rate, p_world);
+  }
+  return ApplyGust(g, v);
+}
+
+OuStepper::OuStepper(const OuParams& p, double dt_s)
+    : decay(std::exp(-dt_s / p.tau_s)), noise(p.sigma * std::sqrt(1.0 - decay * decay)) {}
+
 double OuStep(const OuParams& p, double mean, double x, double dt_s, double z) {
-  const double decay = std::exp(-dt_s / p.tau_s);
-  return mean + (x - mean) * decay + p.sigma * std::sqrt(1.0 - decay * decay) * z;
+  return OuStepper(p, dt_s).Step(mean, x, z);
 }
 
 Eigen::Vector3d WindVelocity(const WindFieldParams& w, const GustState& g,
                              const Eigen::Vector3d& p_world) {
-  Eigen::Vector3d v = w.ambient_mps;
-  for (size_t i = 0; i < w.blowers.size(); ++i) {
-    const double scale = i < g.blower_scale.size() ? g.blower_scale[i] : 1.0;
-    v += JetVelocity(w.blowers[i], scale, p_world);
-  }
-  const double speed = v.norm();
-  if (speed < 1e-9) return v;
-  // speed gust along the local wind, never reversing it; then the direction gust.
-  const double gusted = std::max(0.0, speed + g.speed_mps);
-  v *= gusted / speed;
-  const double c = std::cos(g.direction_rad), s = std::sin(g.direction_rad);
-  return Eigen::Vector3d(c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z());
+  return WindField(w).Velocity(g, p_world);
 }
 
 Eigen::Vector3d CurrentVelocity(const CurrentParams& c, const Eigen::Vector3d& v_wind_world) {

@@ -52,6 +52,15 @@ struct OuParams {
 /// x' = μ + (x − μ)·e^(−dt/τ) + σ·√(1 − e^(−2dt/τ))·z.
 double OuStep(const OuParams& p, double mean, double x, double dt_s, double z);
 
+/// The same update with its two factors worked out once for a fixed step.
+struct OuStepper {
+  OuStepper() = default;
+  OuStepper(const OuParams& p, double dt_s);
+  double Step(double mean, double x, double z) const { return mean + (x - mean) * decay + noise * z; }
+  double decay = 1.0;  ///< e^(−dt/τ)
+  double noise = 0.0;  ///< σ·√(1 − e^(−2dt/τ))
+};
+
 /// Blower wind, ambient wind and gusts, parameters only.
 struct GustParams {
   bool enabled = true;
@@ -99,6 +108,22 @@ struct WindFieldParams {
 /// direction (never reversing it) and its rotation about z.
 Eigen::Vector3d WindVelocity(const WindFieldParams& w, const GustState& g,
                              const Eigen::Vector3d& p_world);
+
+/// The wind field with what every sample needs worked out once: each jet's axis and core length.
+/// Velocity() gives exactly WindVelocity() of the parameters it was built from.
+class WindField {
+ public:
+  explicit WindField(const WindFieldParams& p);
+  Eigen::Vector3d Velocity(const GustState& g, const Eigen::Vector3d& p_world) const;
+
+ private:
+  struct JetData {
+    Eigen::Vector3d origin, axis;
+    double speed_mps, x_core_m, spread_rate;
+  };
+  std::vector<JetData> jets_;
+  Eigen::Vector3d ambient_mps_;
+};
 
 /// Water current: uniform plus a fraction of the local wind (wind-driven surface drift).
 struct CurrentParams {

@@ -47,16 +47,23 @@ std::vector<Eigen::Vector2d> HullOutline(const HullParams& h, const Eigen::Vecto
 
 namespace {
 
-double ObstacleDistance(const ObstacleParams& o, const Eigen::Vector2d& p) {
-  const Eigen::Vector2d d = p - o.center_m;
-  if (o.shape == "cylinder") return d.norm() - o.radius_m;
-  const double c = std::cos(o.yaw_rad), s = std::sin(o.yaw_rad);
-  const Eigen::Vector2d local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
-  const Eigen::Vector2d q = local.cwiseAbs() - 0.5 * o.size_m;
+}  // namespace
+
+Footprint::Footprint(const ObstacleParams& o)
+    : cylinder(o.shape == "cylinder"),
+      center(o.center_m),
+      half_size(0.5 * o.size_m),
+      radius(o.radius_m),
+      cos_yaw(std::cos(o.yaw_rad)),
+      sin_yaw(std::sin(o.yaw_rad)) {}
+
+double Footprint::Distance(const Eigen::Vector2d& p) const {
+  const Eigen::Vector2d d = p - center;
+  if (cylinder) return d.norm() - radius;
+  const Eigen::Vector2d local(cos_yaw * d.x() + sin_yaw * d.y(), -sin_yaw * d.x() + cos_yaw * d.y());
+  const Eigen::Vector2d q = local.cwiseAbs() - half_size;
   return q.cwiseMax(0.0).norm() + std::min(std::max(q.x(), q.y()), 0.0);
 }
-
-}  // namespace
 
 Eigen::Vector3d EulerZyx(const Eigen::Matrix3d& R) {
   const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
@@ -82,22 +89,31 @@ const char* OutcomeName(Outcome o) {
   return "unknown";
 }
 
-double Clearance(const std::vector<ObstacleParams>& obstacles,
+double Clearance(const std::vector<Footprint>& obstacles,
                  const std::vector<Eigen::Vector2d>& outline_body, const Eigen::Vector2d& p_world,
                  double yaw_rad) {
   const double c = std::cos(yaw_rad), sn = std::sin(yaw_rad);
   double best = kInf;
-  for (const ObstacleParams& o : obstacles) {
+  for (const Footprint& o : obstacles) {
     for (const Eigen::Vector2d& b : outline_body) {
       const Eigen::Vector2d q = p_world + Eigen::Vector2d(c * b.x() - sn * b.y(), sn * b.x() + c * b.y());
-      best = std::min(best, ObstacleDistance(o, q));
+      best = std::min(best, o.Distance(q));
     }
   }
   return best;
 }
 
+// one boat touching a few objects needs small pools; the defaults (4096 manifolds and
+// algorithms) cost a 7-million-instruction memset at every episode start.
+btDefaultCollisionConstructionInfo SmallPools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 32;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 32;
+  return info;
+}
+
 struct Episode::Bullet {
-  btDefaultCollisionConfiguration config;
+  btDefaultCollisionConfiguration config{SmallPools()};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
@@ -141,6 +157,10 @@ Episode::Episode(const Scene& scene, uint64_t seed, std::unique_ptr<Guidance> gu
       guidance_(std::move(guidance)),
       rng_(seed),
       bullet_(std::make_unique<Bullet>()),
+      wind_(scene.wind),
+      gust_speed_({scene.wind.gusts.speed_sigma_mps, scene.wind.gusts.speed_tau_s}, dt_),
+      gust_direction_({scene.wind.gusts.direction_sigma_rad, scene.wind.gusts.direction_tau_s}, dt_),
+      blower_jitter_({scene.wind.gusts.blower_jitter_frac, scene.wind.gusts.blower_jitter_tau_s}, dt_),
       mocap_line_(scene.sensors.mocap.latency_s),
       pid_(scene.control.pid, scene.control.rudder.max_rad),
       command_line_(scene.control.latency_s),
@@ -232,6 +252,8 @@ Episode::Episode(const Scene& scene, uint64_t seed, std::unique_ptr<Guidance> gu
   body->setUserIndex(kTagBoat);
   world.addRigidBody(body);
   outline_body_ = HullOutline(hp, cog);
+  for (const Eigen::Vector2d& q : outline_body_) outline_reach_m_ = std::max(outline_reach_m_, q.norm());
+  for (const ObstacleParams& o : scene_.obstacles) footprints_.emplace_back(o);
 
   // start trimmed for the wind where the boat stands, rudder amidships, holding the start heading.
   gusts_.blower_scale.assign(scene_.wind.blowers.size(), 1.0);
@@ -242,7 +264,7 @@ Episode::Episode(const Scene& scene, uint64_t seed, std::unique_ptr<Guidance> gu
   sheet_ = Servo(scene_.control.sail, sheet0);
   sheet_.SetTarget(sheet0);
   ComputeForces();
-  stats_.min_clearance_m = Clearance(scene_.obstacles, outline_body_, state_.p_world.head<2>(), state_.yaw_rad);
+  stats_.min_clearance_m = Clearance(footprints_, outline_body_, state_.p_world.head<2>(), state_.yaw_rad);
   Log();
 }
 
@@ -307,12 +329,9 @@ void Episode::StepGusts() {
   // Ornstein–Uhlenbeck gusts, exact update over one step.
   const GustParams& g = scene_.wind.gusts;
   if (!g.enabled) return;
-  gusts_.speed_mps = OuStep({g.speed_sigma_mps, g.speed_tau_s}, 0.0, gusts_.speed_mps, dt_, rng_.Normal());
-  gusts_.direction_rad =
-      OuStep({g.direction_sigma_rad, g.direction_tau_s}, 0.0, gusts_.direction_rad, dt_, rng_.Normal());
-  for (double& s : gusts_.blower_scale) {
-    s = OuStep({g.blower_jitter_frac, g.blower_jitter_tau_s}, 1.0, s, dt_, rng_.Normal());
-  }
+  gusts_.speed_mps = gust_speed_.Step(0.0, gusts_.speed_mps, rng_.Normal());
+  gusts_.direction_rad = gust_direction_.Step(0.0, gusts_.direction_rad, rng_.Normal());
+  for (double& s : gusts_.blower_scale) s = blower_jitter_.Step(1.0, s, rng_.Normal());
 }
 
 bool Episode::ComputeForces() {
@@ -326,18 +345,19 @@ bool Episode::ComputeForces() {
   };
   Wrench* w = forces_.by_source;
 
-  // sail: the vane at the centre of effort's height sets the boom; the flow at the centre of
-  // effort, which swings with the boom, makes the force.
-  const Eigen::Vector3d wind_mast = WindVelocity(scene_.wind, gusts_, p + R * r_masthead_);
-  awa_rad_ = ApparentWindAngle(Rt * wind_mast - point_velocity(r_masthead_));
+  // sail: the wind is sampled once, on the mast at the centre of effort's height (the jets vary
+  // over metres, the boom swings the centre of effort by centimetres). The vane there sets the
+  // boom; the flow past the centre of effort, which swings with the boom, makes the force.
+  wind_at_sail_ = wind_.Velocity(gusts_, p + R * r_masthead_);
+  const Eigen::Vector3d wind_body = Rt * wind_at_sail_;
+  awa_rad_ = ApparentWindAngle(wind_body - point_velocity(r_masthead_));
   boom_rad_ = BoomAngle(sheet_.angle(), awa_rad_);
   const Eigen::Vector2d chord_sail = ChordAft(boom_rad_);
   const Eigen::Vector3d r_ce = r_masthead_ + b.sail_ce_aft_m * Eigen::Vector3d(chord_sail.x(), chord_sail.y(), 0);
-  wind_at_sail_ = WindVelocity(scene_.wind, gusts_, p + R * r_ce);
-  const Eigen::Vector3d v_app_ce = Rt * wind_at_sail_ - point_velocity(r_ce);
+  const Eigen::Vector3d v_app_ce = wind_body - point_velocity(r_ce);
   w[0] = ForceAt(FoilForce(b.sail, ph.air_density_kgm3, chord_sail, v_app_ce), r_ce);
   // windage of mast, rigging and topsides, in the air's flow at its centre (same wind field).
-  const Eigen::Vector3d v_app_windage = Rt * wind_at_sail_ - point_velocity(r_windage_);
+  const Eigen::Vector3d v_app_windage = wind_body - point_velocity(r_windage_);
   w[1] = ForceAt(BluffDrag(b.windage_cda_m2, ph.air_density_kgm3, v_app_windage), r_windage_);
 
   // keel and rudder in the water's flow past them (current, minus the point's own motion).
@@ -393,7 +413,12 @@ void Episode::Step() {
   }
   if (!done()) {
     stats_.path_length_m += (state_.p_world.head<2>() - p_before).norm();
-    stats_.min_clearance_m = std::min(stats_.min_clearance_m, Clearance(scene_.obstacles, outline_body_, state_.p_world.head<2>(), state_.yaw_rad));
+    // the outline lies within its reach of the CoG: test it only when that could set a new minimum.
+    const Eigen::Vector2d p_xy = state_.p_world.head<2>();
+    double lower = kInf;
+    for (const Footprint& f : footprints_) lower = std::min(lower, f.Distance(p_xy) - outline_reach_m_);
+    if (lower < stats_.min_clearance_m)
+      stats_.min_clearance_m = std::min(stats_.min_clearance_m, Clearance(footprints_, outline_body_, p_xy, state_.yaw_rad));
     stats_.max_abs_roll_rad = std::max(stats_.max_abs_roll_rad, std::abs(state_.roll_rad));
     if (time_s() >= settle_s_ - 1e-9) {
       const double e = WrapAngle(command_.heading_rad - state_.yaw_rad);
@@ -456,7 +481,7 @@ void Episode::Log() {
   r.heading_set = command_.heading_rad;
   r.mode = command_.mode;
   r.action = command_.action;
-  r.clearance = Clearance(scene_.obstacles, outline_body_, s.p_world.head<2>(), s.yaw_rad);
+  r.clearance = Clearance(footprints_, outline_body_, s.p_world.head<2>(), s.yaw_rad);
   r.wind_x = wind_at_sail_.x();
   r.wind_y = wind_at_sail_.y();
   r.awa = awa_rad_;

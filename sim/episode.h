@@ -99,9 +99,20 @@ struct EpisodeStats {
 /// Points on the hull's waterline outline, body frame (x–y, from the CoG), m.
 std::vector<Eigen::Vector2d> HullOutline(const HullParams& h, const Eigen::Vector3d& cog_hull);
 
+/// An obstacle's footprint on the water, prepared for distance queries.
+struct Footprint {
+  explicit Footprint(const ObstacleParams& o);
+  /// Signed distance (m, negative inside) from `p_world` to the footprint.
+  double Distance(const Eigen::Vector2d& p_world) const;
+
+  bool cylinder;
+  Eigen::Vector2d center, half_size;
+  double radius, cos_yaw, sin_yaw;
+};
+
 /// Shortest distance (m, negative inside) from the outline, placed at `p_world` with heading
-/// `yaw_rad`, to the nearest obstacle's footprint; +inf without obstacles.
-double Clearance(const std::vector<ObstacleParams>& obstacles,
+/// `yaw_rad`, to the nearest footprint; +inf without obstacles.
+double Clearance(const std::vector<Footprint>& obstacles,
                  const std::vector<Eigen::Vector2d>& outline_body, const Eigen::Vector2d& p_world,
                  double yaw_rad);
 
@@ -170,6 +181,10 @@ class Episode {
   double z_equilibrium_ = 0.0;
   Eigen::Vector3d r_keel_, r_rudder_, r_hull_, r_masthead_, r_windage_;  // body frame, from the CoG
   std::vector<Eigen::Vector2d> outline_body_;
+  double outline_reach_m_ = 0.0;  // farthest outline point from the CoG
+  std::vector<Footprint> footprints_;
+  WindField wind_;
+  OuStepper gust_speed_, gust_direction_, blower_jitter_;
 
   // the state of the step
   long step_ = 0;

@@ -16,8 +16,8 @@ hull:
   roll_damping_nms: 0.06
   pitch_damping_nms: 0.3
   yaw_damping_nms: 0.01
-  columns_long: 24
-  columns_lat: 6
+  columns_long: 16
+  columns_lat: 4
 hull_mass_kg: 0.32
 hull_cog_z_m: 0.05
 keel: {area_m2: 0.02, aspect_ratio: 2.0, stall_deg: 14, stall_width_deg: 3, cd0: 0.02, cd90: 1.2, efficiency: 0.9}

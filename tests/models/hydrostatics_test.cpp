@@ -29,8 +29,8 @@ TEST(HydrostaticsTest, ColumnsCoverTheParabolicWaterplane) {
   const HullColumns c = BuildHullColumns(p, Eigen::Vector3d::Zero(), 0.0, Eigen::Vector3d::Zero());
   double area = 0.0;
   for (double a : c.area_m2) area += a;
-  // midpoint rule on (1 − s²) over 24 stations: relative error 1/(2·24²) ≈ 0.09%.
-  EXPECT_NEAR(area / p.WaterplaneArea(), 1.0, 1e-3);
+  // each strip holds the exact integral of the planform over it.
+  EXPECT_NEAR(area / p.WaterplaneArea(), 1.0, 1e-12);
 }
 
 TEST(HydrostaticsTest, UprightVolumeIsWaterplaneTimesDraftPlusAppendages) {

@@ -1,0 +1,100 @@
+// the cost of the physics: a bare Bullet step of one body, one full tacksim step (all forces,
+// sensors, control), and a 60 s heading-hold episode, with its real-time factor and its cost
+// against the bare Bullet steps it contains, both measured in the same run.
+
+#include <benchmark/benchmark.h>
+#include <btBulletDynamicsCommon.h>
+
+#include <chrono>
+#include <memory>
+
+#include "sim/episode.h"
+#include "sim/scene_io.h"
+
+namespace tacksim {
+namespace {
+
+const std::string kScenes = std::string(TACKSIM_SOURCE_DIR) + "/scenes";
+
+// the testbed's blowers and gusts, without walls so that 60 s of sailing never ends early.
+Scene BenchScene(double timeout_s) {
+  Scene s = LoadScene(kScenes + "/testbed.yaml", {ParseOverride("pool.walls=false")});
+  s.episode.timeout_s = timeout_s;
+  s.start.heading_rad = 45.0 * kDegToRad;
+  return s;
+}
+
+// one free rigid body in an otherwise empty world, stepped as tacksim steps.
+struct BareWorld {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  btBoxShape shape{btVector3(0.23, 0.05, 0.035)};
+  std::unique_ptr<btRigidBody> body;
+  BareWorld() {
+    btVector3 inertia;
+    shape.calculateLocalInertia(0.9, inertia);
+    body = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(0.9, nullptr, &shape, inertia));
+    body->setActivationState(DISABLE_DEACTIVATION);
+    world.setGravity(btVector3(0, 0, 0));
+    world.addRigidBody(body.get());
+  }
+  ~BareWorld() { world.removeRigidBody(body.get()); }
+  void Step() {
+    body->applyCentralForce(btVector3(0.1, 0.0, 0.0));
+    body->applyTorque(btVector3(0.0, 0.0, 0.001));
+    world.stepSimulation(1.0 / 240.0, 0, 1.0 / 240.0);
+  }
+};
+
+double BareStepSeconds(int steps) {
+  BareWorld w;
+  for (int i = 0; i < 1000; ++i) w.Step();  // warm up
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < steps; ++i) w.Step();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / steps;
+}
+
+void BM_BareBulletStep(benchmark::State& state) {
+  BareWorld w;
+  for (auto _ : state) w.Step();
+}
+BENCHMARK(BM_BareBulletStep);
+
+void BM_FullPhysicsStep(benchmark::State& state) {
+  const Scene s = BenchScene(1e6);
+  Episode e(s, 0, std::make_unique<HoldHeading>(45.0 * kDegToRad));
+  for (int i = 0; i < 2400; ++i) e.Step();  // warm up past the start
+  for (auto _ : state) e.Step();
+  benchmark::DoNotOptimize(e.state().p_world.x());
+}
+BENCHMARK(BM_FullPhysicsStep);
+
+void BM_HoldEpisode60s(benchmark::State& state) {
+  const Scene s = BenchScene(60.0);
+  long steps = 0;
+  double episode_s = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Episode e(s, 0, std::make_unique<HoldHeading>(45.0 * kDegToRad));
+    e.Run();
+    episode_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    steps = e.steps();
+    benchmark::DoNotOptimize(e.state().p_world.x());
+  }
+  // the same number of bare steps, timed in this run, for the ratio.
+  const double bare_s = BareStepSeconds(static_cast<int>(steps)) * steps;
+  const double per_episode_s = episode_s / state.iterations();
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["real_time_factor"] = 60.0 / per_episode_s;
+  state.counters["x_bare_bullet"] = per_episode_s / bare_s;
+  state.counters["bare_us_per_step"] = 1e6 * bare_s / steps;
+}
+BENCHMARK(BM_HoldEpisode60s)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace tacksim
+
+BENCHMARK_MAIN();
