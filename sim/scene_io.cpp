@@ -48,6 +48,20 @@ struct LoadContext {
   std::vector<std::string> stack;
 };
 
+// a struct read together with one key of the same mapping that something else has dealt with
+// (a scene's `extends`, a boat's `file`), so that the key is not taken for an unknown one.
+template <class T>
+struct WithReservedKey {
+  const char* key;
+  T* inner;
+  template <class A>
+  void Serialize(A& a) {
+    std::string unused;
+    a.String(key, unused);
+    inner->Serialize(a);
+  }
+};
+
 // applies one YAML layer onto a struct: keys present overwrite, keys absent keep their value,
 // keys unknown or repeated are errors. Walks the struct's Serialize list.
 class YamlReader {
@@ -196,18 +210,9 @@ class YamlReader {
         boat = b;
       }
     }
-    // check duplicates and unknown keys on the original node, read the rest over the file.
-    struct BoatWithFile {
-      BoatParams* b;
-      void Serialize(YamlReader& a) {
-        std::string unused;
-        a.String("file", unused);
-        b->Serialize(a);
-      }
-    } wrapper{&boat};
-    YamlReader r(n, file_, dir_, Key(name), ctx_, patch_);
-    r.skip_ = {"file"};
-    r.Read(wrapper);
+    // the other keys of this mapping override the file.
+    WithReservedKey<BoatParams> wrapper{"file", &boat};
+    YamlReader(n, file_, dir_, Key(name), ctx_, patch_).Read(wrapper);
   }
 
  private:
@@ -215,7 +220,6 @@ class YamlReader {
 
   YAML::Node Child(const char* name) {
     known_.insert(name);
-    if (skip_.count(name)) return YAML::Node(YAML::NodeType::Undefined);
     const YAML::Node n = node_[name];
     if (n) ctx_->where_set[Key(name)] = Where(file_, n.Mark());
     return n;
@@ -234,7 +238,6 @@ class YamlReader {
   LoadContext* ctx_;
   bool patch_;
   std::set<std::string> known_;
-  std::set<std::string> skip_;
 };
 
 // a scene file: `extends:` is loaded first (relative to the file), then this file's keys.
@@ -255,14 +258,7 @@ void ApplySceneText(const std::string& text, const std::string& file, const std:
     ApplySceneText(base_text, base, fs::path(base).parent_path().string(), ctx, scene);
     ctx->stack.pop_back();
   }
-  struct SceneWithExtends {
-    Scene* s;
-    void Serialize(YamlReader& a) {
-      std::string unused;
-      a.String("extends", unused);
-      s->Serialize(a);
-    }
-  } wrapper{scene};
+  WithReservedKey<Scene> wrapper{"extends", scene};
   YamlReader(root, file, dir, "", ctx, false).Read(wrapper);
 }
 

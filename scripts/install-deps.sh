@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs, from Debian's packages, whatever of tacksim's build and test dependencies this machine
+# lacks. Needs root (or sudo) only when something is missing.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git   # compiler and build
+  libbullet-dev                          # rigid-body physics (bullet-float64.pc: double precision)
+  libeigen3-dev                          # vectors and rotations in the models
+  libyaml-cpp-dev                        # scene and boat files
+  nlohmann-json3-dev                     # summary.json and the resolved-scene hash input
+  libcli11-dev                           # command-line parsing
+  libssl-dev                             # SHA-256 of the resolved scene (libcrypto)
+  libgtest-dev libgmock-dev              # the test suite
+  libbenchmark-dev                       # benchmarks/
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "installing: ${missing[*]}" >&2
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -qq
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
