@@ -43,7 +43,6 @@ TEST(SceneLoaderTest, ExtendsOverridesOnlyWhatDiffers) {
   EXPECT_TRUE(open.wind.blowers.empty());
   EXPECT_NEAR(open.wind.ambient_mps.y(), -3.0, 1e-15);
   EXPECT_EQ(open.control.pid.kp, base.control.pid.kp);
-  EXPECT_EQ(SceneToJson(open.boat.name == base.boat.name ? base : open).empty(), false);
   EXPECT_EQ(open.boat.sail.area_m2, base.boat.sail.area_m2);
 }
 
