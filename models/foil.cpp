@@ -19,7 +19,8 @@ FoilCoefficients FoilCoeffs(const FoilParams& p, double alpha_rad) {
   const double cd_induced = cl_att * cl_att / (kPi * p.efficiency * p.aspect_ratio);
   FoilCoefficients out;
   out.cl = (1.0 - sigma) * cl_att + sigma * cl_fp;
-  out.cd = p.cd0 + (1.0 - sigma) * cd_induced + sigma * p.cd90 * s * s;
+  // profile and induced drag belong to attached flow; a separated plate's drag is all in cd90.
+  out.cd = (1.0 - sigma) * (p.cd0 + cd_induced) + sigma * p.cd90 * s * s;
   out.stalled = sigma;
   return out;
 }

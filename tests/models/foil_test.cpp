@@ -58,9 +58,9 @@ TEST(FoilTest, StallCapsLiftAndBlendsSmoothlyToFlatPlate) {
   const FoilCoefficients k = FoilCoeffs(p, a);
   constexpr double kBlendTol = 1e-4;  // blend weight 1 − e^(−(60−14)/3) ≈ 1 − 2e-7, times O(1)
   EXPECT_NEAR(k.cl, p.cd90 * std::sin(a) * std::cos(a), kBlendTol);
-  EXPECT_NEAR(k.cd, p.cd0 + p.cd90 * std::sin(a) * std::sin(a), kBlendTol);
+  EXPECT_NEAR(k.cd, p.cd90 * std::sin(a) * std::sin(a), kBlendTol);
   EXPECT_NEAR(FoilCoeffs(p, 0.5 * kPi).cl, 0.0, 1e-12);
-  EXPECT_NEAR(FoilCoeffs(p, 0.5 * kPi).cd, p.cd0 + p.cd90, kBlendTol);
+  EXPECT_NEAR(FoilCoeffs(p, 0.5 * kPi).cd, p.cd90, kBlendTol);
   // smooth: no jump between neighbouring angles anywhere.
   for (double deg = -180.0; deg < 180.0; deg += 0.1) {
     const double c0 = FoilCoeffs(p, deg * kDegToRad).cl, c1 = FoilCoeffs(p, (deg + 0.1) * kDegToRad).cl;
