@@ -39,6 +39,7 @@ find_package(Threads REQUIRED)
 configure_file(cli/version.h.in ${CMAKE_BINARY_DIR}/generated/tacksim_version.h @ONLY)
 
 add_subdirectory(models)
+add_subdirectory(policy)
 add_subdirectory(sim)
 add_subdirectory(cli)
 

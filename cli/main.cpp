@@ -11,7 +11,12 @@
 #include <string>
 #include <vector>
 
+#include <chrono>
+
+#include "policy/qlearning.h"
+#include "policy/table_file.h"
 #include "sim/episode.h"
+#include "sim/policy_bridge.h"
 #include "sim/output.h"
 #include "sim/polar.h"
 #include "sim/scene_io.h"
@@ -98,6 +103,56 @@ int RunPolarCmd(const PolarArgs& a) {
   return 0;
 }
 
+struct TrainArgs {
+  std::string scene, out, log, export_csv;
+  int episodes = -1;  // the scene's
+  int seed = -1;      // the scene's
+  bool show = false;
+  std::vector<std::string> sets;
+};
+
+std::string TrainLogCsv(const std::vector<EpisodeRecord>& log) {
+  std::string s = "episode,steps,outcome,return,collision_rate,goal_rate\n";
+  for (size_t i = 0; i < log.size(); ++i) {
+    const EpisodeRecord& r = log[i];
+    s += std::to_string(i) + "," + std::to_string(r.steps) + "," + MazeOutcomeName(r.outcome) + "," +
+         FormatDouble(r.discounted_return) + "," + FormatDouble(r.collision_rate) + "," + FormatDouble(r.goal_rate) + "\n";
+  }
+  return s;
+}
+
+int RunTrain(const TrainArgs& a) {
+  Scene scene = LoadScene(a.scene, ParseOverrides(a.sets));
+  if (a.episodes == 0 || a.episodes < -1) throw InputError("--episodes: must be >= 1");
+  if (a.seed < -1) throw InputError("--seed: must be >= 0");
+  if (a.episodes > 0) scene.policy.episodes = a.episodes;
+  if (a.seed >= 0) scene.policy.seed = a.seed;
+  const Maze maze = BuildMaze(MazeSpecFromScene(scene));
+  std::vector<EpisodeRecord> log;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Policy policy = Train(maze, scene.policy, &log);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const GreedyPath path = FollowGreedy(policy);
+
+  OutputSet out;
+  out.Add(a.out, PolicyToYaml(policy));
+  if (!a.log.empty()) out.Add(a.log, TrainLogCsv(log));
+  if (!a.export_csv.empty()) out.Add(a.export_csv, PolicyToCsv(policy));
+  out.Commit();
+
+  const char* scenario = maze.spec.obstacles.empty() ? "scenario 1 (no obstacle)"
+                         : maze.has_block            ? "scenario 3 (coarse-to-fine)"
+                                                     : "scenario 2 (coarse only)";
+  const double clearance = PathClearance(maze, path);
+  std::fprintf(stderr, "%s: %d episodes in %.2f ms (seed %d); greedy path: %zu moves, ends %s", scenario,
+               scene.policy.episodes, ms, scene.policy.seed, path.actions.size(), MazeOutcomeName(path.outcome));
+  if (std::isfinite(clearance)) std::fprintf(stderr, ", passes %.3f m from the obstacle", clearance);
+  std::fprintf(stderr, "\n");
+  if (a.show) std::printf("%s", ShowPolicy(policy, path).c_str());
+  std::printf("%s\n", a.out.c_str());
+  return 0;
+}
+
 int Main(int argc, char** argv) {
   CLI::App app{"tacksim: an indoor autonomous-sailboat testbed on Bullet physics.\n"
                "Scenes are YAML files (see scenes/ and docs/); outputs are CSV and JSON.",
@@ -114,6 +169,17 @@ int Main(int argc, char** argv) {
   h->add_option("--seed", hold.seed, "seed of gusts and sensor noise")->capture_default_str();
   h->add_option("--set", hold.sets, "override a scene value, KEY.PATH=VALUE (repeatable)");
   h->add_option("--out", hold.out, "output directory (trajectory.csv, summary.json)")->required();
+
+  TrainArgs train;
+  CLI::App* t = app.add_subcommand("train", "train the scene's Q-learning policy (the paper's maze game)");
+  t->add_option("scene", train.scene, "scene YAML file (its policy: section and obstacle select the scenario)")->required();
+  t->add_option("--episodes", train.episodes, "training episodes (default: the scene's policy.episodes)");
+  t->add_option("--seed", train.seed, "training seed (default: the scene's policy.seed)");
+  t->add_option("--out", train.out, "Q-table file to write (YAML)")->required();
+  t->add_option("--log", train.log, "per-episode CSV: steps, outcome, return, rolling collision and goal rates");
+  t->add_option("--export-csv", train.export_csv, "Q-values as CSV: stage,col,row,counter,action,q");
+  t->add_flag("--show", train.show, "print the maze and the greedy path");
+  t->add_option("--set", train.sets, "override a scene value, KEY.PATH=VALUE (repeatable)");
 
   PolarArgs polar;
   CLI::App* p = app.add_subcommand("polar", "steady speed against true wind angle in a uniform wind");
@@ -144,6 +210,7 @@ int Main(int argc, char** argv) {
     std::fprintf(stderr, "tacksim: %s (see tacksim --help)\n", e.what());
     return kExitBadInput;
   }
+  if (t->parsed()) return RunTrain(train);
   if (h->parsed()) return RunHold(hold);
   if (p->parsed()) return RunPolarCmd(polar);
   return kExitBadInput;
@@ -155,6 +222,9 @@ int Main(int argc, char** argv) {
 int main(int argc, char** argv) {
   try {
     return tacksim::Main(argc, argv);
+  } catch (const tacksim::PolicyFileError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return tacksim::kExitBadInput;
   } catch (const tacksim::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return tacksim::kExitBadInput;

@@ -29,7 +29,7 @@ current:
 obstacles:
   - {shape: box, center_m: [4.0, 5.0], size_m: [0.4, 0.4], yaw_deg: 0}
 start:
-  position_m: [1.8, 1.0]
+  position_m: [1.8, 0.8]   # the maze's bottom-left free cell (col 2, row 0)
   heading_deg: 90
   speed_mps: 0.3   # released with way on, as the operator pushes the boat off
 goal:
@@ -56,3 +56,12 @@ physics:
 episode:
   timeout_s: 120
   log_rate_hz: 40
+policy:
+  mode: c2f          # coarse (scenario 2) or c2f (scenario 3); no obstacle is scenario 1
+  alpha: 1.0
+  gamma: 0.9
+  greedy: 0.9        # probability of the greedy action while training
+  episodes: 500
+  seed: 0
+  max_steps: 1000
+  maze: {cols: 11, rows: 11, border_cols: 2, goal_rewards: [0.1, 0.2, 0.5, 1.0, 0.5, 0.2, 0.1], max_tacks: 4, max_tacks_fine: 2}

@@ -38,6 +38,7 @@ std::pair<std::string, std::string> Scene::Validate() const {
     if (wind.blowers[i].p_world.z() < 0.0)
       return {"wind.blowers[" + std::to_string(i) + "].position_m", "must be above the water (z >= 0)"};
   }
+  if (const auto [key, what] = policy.Validate(); !key.empty()) return {"policy." + key, what};
   // the boat must float: its hull fully under, plus fin and bulb, must displace its mass.
   const MassProperties m = ComputeMassProperties(boat);
   const HullColumns c = BuildHullColumns(boat.hull, m.cog_hull, boat.appendage_volume_m3, boat.BulbCentre());

@@ -12,6 +12,7 @@
 #include "models/boat.h"
 #include "models/param.h"
 #include "models/wind.h"
+#include "policy/params.h"
 
 namespace tacksim {
 
@@ -51,7 +52,7 @@ struct ObstacleParams {
 };
 
 struct StartParams {
-  Eigen::Vector2d position_m{1.8, 1.0};
+  Eigen::Vector2d position_m{1.8, 0.8};
   double heading_rad = 0.5 * kPi;  ///< yaw, CCW from +x
   double speed_mps = 0.0;          ///< initial surge speed, >= 0
   double heel_rad = 0.0;           ///< initial heel (roll), for experiments
@@ -179,6 +180,36 @@ struct EpisodeParams {
   }
 };
 
+/// The YAML face of policy/'s parameters (policy/ itself knows nothing of the scene's archives).
+struct MazeSection {
+  MazeParams& m;
+  template <class A>
+  void Serialize(A& a) {
+    a.Integer("cols", m.cols, Between(3, 101));
+    a.Integer("rows", m.rows, Between(2, 101));
+    a.Integer("border_cols", m.border_cols, Between(0, 50));
+    a.Numbers("goal_rewards", m.goal_rewards, kAnyValue);
+    a.Integer("max_tacks", m.max_tacks, Between(1, 50));
+    a.Integer("max_tacks_fine", m.max_tacks_fine, Between(1, 50));
+  }
+};
+
+struct PolicySection {
+  PolicyParams& p;
+  template <class A>
+  void Serialize(A& a) {
+    a.Choice("mode", p.mode, {"coarse", "c2f"});
+    a.Scalar("alpha", p.alpha, Range{0.0, 1.0, true, false});
+    a.Scalar("gamma", p.gamma, Between(0.0, 1.0));
+    a.Scalar("greedy", p.greedy, Between(0.0, 1.0));
+    a.Integer("episodes", p.episodes, Between(1, 100000000));
+    a.Integer("seed", p.seed, Between(0, 2147483647));
+    a.Integer("max_steps", p.max_steps, Between(1, 1000000));
+    MazeSection maze{p.maze};
+    a.Struct("maze", maze);
+  }
+};
+
 struct Scene {
   std::string name = "scene";
   PoolParams pool;
@@ -192,6 +223,7 @@ struct Scene {
   ControlParams control;
   PhysicsParams physics;
   EpisodeParams episode;
+  PolicyParams policy;
 
   template <class A>
   void Serialize(A& a) {
@@ -207,6 +239,8 @@ struct Scene {
     a.Struct("control", control);
     a.Struct("physics", physics);
     a.Struct("episode", episode);
+    PolicySection ps{policy};
+    a.Struct("policy", ps);
   }
 
   /// Checks that involve more than one field. Returns (key path, what is wrong) of the first

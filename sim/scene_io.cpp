@@ -159,6 +159,17 @@ class YamlReader {
     }
     v = out;
   }
+  void Numbers(const char* name, std::vector<double>& v, const Range& r) {
+    const YAML::Node n = Child(name);
+    if (!n) return;
+    if (!n.IsSequence() || n.size() == 0) Fail(Where(file_, n.Mark()), Key(name), "must be a list of numbers");
+    std::vector<double> out;
+    for (const YAML::Node& e : n) {
+      out.push_back(AsDouble(e, name));
+      if (!r.Contains(out.back())) Fail(Where(file_, e.Mark()), Key(name), r.Describe());
+    }
+    v = std::move(out);
+  }
   template <class T>
   void Struct(const char* name, T& obj) {
     const YAML::Node n = Child(name);
@@ -365,6 +376,7 @@ class JsonWriter {
     for (int i = 0; i < N; ++i) a.push_back(v[i]);
     (*out_)[name] = a;
   }
+  void Numbers(const char* name, std::vector<double>& v, const Range&) { (*out_)[name] = v; }
   template <class T>
   void Struct(const char* name, T& obj) {
     nlohmann::ordered_json j = nlohmann::ordered_json::object();

@@ -56,7 +56,7 @@ TEST_F(CliTest, VersionAndHelp) {
   const Result v = Tacksim("--version");
   EXPECT_EQ(v.status, 0);
   EXPECT_THAT(v.out, HasSubstr("tacksim 0."));
-  for (const char* cmd : {"--help", "hold --help", "polar --help"}) {
+  for (const char* cmd : {"--help", "hold --help", "polar --help", "train --help"}) {
     const Result h = Tacksim(cmd);
     EXPECT_EQ(h.status, 0) << cmd;
     EXPECT_THAT(h.out, HasSubstr("Usage")) << cmd;
@@ -83,6 +83,34 @@ TEST_F(CliTest, SameSeedGivesIdenticalTrajectoryFiles) {
   ASSERT_EQ(Tacksim(base + (dir_ / "b").string()).status, 0);
   EXPECT_TRUE(Slurp(dir_ / "a/trajectory.csv") == Slurp(dir_ / "b/trajectory.csv"));
   EXPECT_TRUE(Slurp(dir_ / "a/summary.json") == Slurp(dir_ / "b/summary.json"));
+}
+
+TEST_F(CliTest, TrainWritesTheTableItsLogAndCsvAndShowsThePath) {
+  const fs::path table = dir_ / "p.yaml", log = dir_ / "train.csv", q = dir_ / "q.csv";
+  const Result r = Tacksim("train " + kScenes + "/scenario3_c2f.yaml --episodes 300 --seed 2 --out " + table.string() +
+                           " --log " + log.string() + " --export-csv " + q.string() + " --show");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("scenario 3 (coarse-to-fine): 300 episodes"));
+  EXPECT_THAT(r.out, HasSubstr("fine block (6 x 6"));
+  EXPECT_THAT(Slurp(table), HasSubstr("format: tacksim-qtable"));
+  const std::string csv = Slurp(log);
+  EXPECT_EQ(csv.rfind("episode,steps,outcome,return,collision_rate,goal_rate\n", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 301);
+  EXPECT_EQ(Slurp(q).rfind("stage,col,row,counter,action,q\n", 0), 0u);
+  // the same seed writes the same bytes.
+  const fs::path again = dir_ / "p2.yaml";
+  ASSERT_EQ(Tacksim("train " + kScenes + "/scenario3_c2f.yaml --episodes 300 --seed 2 --out " + again.string()).status, 0);
+  EXPECT_TRUE(Slurp(table) == Slurp(again));
+  {  // bad input writes nothing
+    const fs::path bad = dir_ / "bad.yaml";
+    const Result b = Tacksim("train " + kScenes + "/testbed.yaml --episodes 0 --out " + bad.string());
+    EXPECT_EQ(b.status, 2);
+    EXPECT_FALSE(fs::exists(bad));
+    const Result c = Tacksim("train " + kScenes + "/testbed.yaml --set policy.mode=fine --out " + bad.string());
+    EXPECT_EQ(c.status, 2);
+    EXPECT_THAT(c.out, HasSubstr("policy.mode: must be one of coarse, c2f"));
+    EXPECT_FALSE(fs::exists(bad));
+  }
 }
 
 TEST_F(CliTest, PolarWritesOneRowPerAngle) {

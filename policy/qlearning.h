@@ -1,0 +1,125 @@
+#pragma once
+// the paper's maze game and its tabular Q-learning: actions left tack, right tack and up, the tack
+// counter in the state, and — for coarse-to-fine — one decision process whose states are coarse
+// cells outside the obstacle's block and fine cells inside it, each part with its own table.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "policy/maze.h"
+#include "policy/params.h"
+
+namespace tacksim {
+
+enum class Action : int { kLeft = 0, kRight = 1, kUp = 2 };
+constexpr int kActionCount = 3;
+const char* ActionName(Action a);
+
+/// Which actions the rules allow with `counter` tack steps since the last up: none up at 0 (just
+/// after an up, or first), only up at `max_tacks`, all three otherwise.
+std::array<bool, kActionCount> Allowed(int counter, int max_tacks);
+
+/// A state of the game: the stage, the cell in that stage's grid, the tack counter.
+struct State {
+  bool fine = false;
+  Cell cell;
+  int counter = 0;
+  bool operator==(const State& o) const { return fine == o.fine && cell == o.cell && counter == o.counter; }
+};
+
+/// How a training episode (or a greedy path) ended.
+enum class MazeOutcome { kNone, kGoal, kGoalAdjacent, kTopEdge, kCollision, kBoundary, kTimeout };
+const char* MazeOutcomeName(MazeOutcome o);
+
+struct Transition {
+  State next;
+  double length = 1.0;  ///< of the move, in coarse cells: 1 coarse, 1/2 fine, 3/4 across the block's edge
+  double reward = 0.0;
+  bool terminal = false;
+  MazeOutcome outcome = MazeOutcome::kNone;
+};
+
+/// The start state: the start point's cell (fine if it lies in the block), counter 0.
+State StartState(const Maze& m);
+/// The state of a pool position with a given counter (the projection execution uses).
+State StateAt(const Maze& m, Vec2 p_m, int counter);
+/// Max tack steps in the stage of `s`.
+int MaxTacks(const Maze& m, const State& s);
+
+/// One move. Entering the block from the coarse maze lands in the fine cell where the move's
+/// straight line crosses into the block (projected with the grids' border rule); leaving it lands
+/// in the coarse cell of the exit position.
+Transition Step(const Maze& m, const State& s, Action a);
+
+/// Q(s, a) of one stage, indexed by (col, row, counter, action).
+class QTable {
+ public:
+  QTable() = default;
+  QTable(int cols, int rows, int max_counter)
+      : cols_(cols), rows_(rows), counters_(max_counter + 1),
+        q_(static_cast<size_t>(cols * rows * (max_counter + 1) * kActionCount), 0.0) {}
+  double& at(Cell c, int counter, Action a) { return q_[Index(c, counter, a)]; }
+  double at(Cell c, int counter, Action a) const { return q_[Index(c, counter, a)]; }
+  int cols() const { return cols_; }
+  int rows() const { return rows_; }
+  int counters() const { return counters_; }
+  bool empty() const { return q_.empty(); }
+
+ private:
+  size_t Index(Cell c, int counter, Action a) const {
+    return ((static_cast<size_t>(c.row) * cols_ + c.col) * counters_ + counter) * kActionCount + static_cast<int>(a);
+  }
+  int cols_ = 0, rows_ = 0, counters_ = 0;
+  std::vector<double> q_;
+};
+
+/// A trained policy: the mazes, the tables, the parameters it was trained with.
+struct Policy {
+  Maze maze;
+  PolicyParams params;
+  QTable coarse, fine;  ///< fine is empty without a block
+
+  double Q(const State& s, Action a) const { return (s.fine ? fine : coarse).at(s.cell, s.counter, a); }
+  double& Q(const State& s, Action a) { return (s.fine ? fine : coarse).at(s.cell, s.counter, a); }
+  /// max over the allowed actions of Q(s, ·).
+  double Value(const State& s) const;
+  /// The greedy action. Ties (equal Q) go to up, then to the tack toward the goal's column, then
+  /// to the other tack.
+  Action Greedy(const State& s) const;
+};
+
+/// An empty policy (all Q = 0) for a maze.
+Policy MakePolicy(const Maze& m, const PolicyParams& p);
+
+struct EpisodeRecord {
+  int steps = 0;
+  MazeOutcome outcome = MazeOutcome::kNone;
+  double discounted_return = 0.0;  ///< Σ γ^t·r_t (the paper's eq. 3)
+  double collision_rate = 0.0;     ///< over the last 50 episodes (fewer at the start)
+  double goal_rate = 0.0;          ///< goal or goal_adjacent, over the last 50 episodes
+};
+
+/// Tabular Q-learning, Q(s,a) ← Q(s,a) + α·[r + γ^ℓ·max_a' Q(s',a') − Q(s,a)], with ℓ the move's
+/// length in coarse cells (so that discounting follows distance sailed: a fine step is half a
+/// coarse one; ℓ = 1 everywhere in the coarse maze, which is the paper's update), ε-greedy with the
+/// greedy action taken with probability `greedy` (ties broken at random while training), all
+/// randomness from `seed`. Terminal moves bootstrap nothing.
+Policy Train(const Maze& m, const PolicyParams& p, std::vector<EpisodeRecord>* log = nullptr);
+
+/// The greedy path from the start state: every state visited, and how it ended.
+struct GreedyPath {
+  std::vector<State> states;   ///< including the start and the terminal state
+  std::vector<Action> actions;
+  MazeOutcome outcome = MazeOutcome::kNone;
+};
+GreedyPath FollowGreedy(const Policy& p, int max_steps = 500);
+
+/// Centre (m) of the cell of a state, in the pool frame.
+Vec2 StateCentre(const Maze& m, const State& s);
+
+/// Closest approach (m) of a path's cell centres to any obstacle's footprint; +inf without one.
+double PathClearance(const Maze& m, const GreedyPath& path);
+
+}  // namespace tacksim

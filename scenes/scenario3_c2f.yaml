@@ -1,0 +1,4 @@
+# the paper's scenario 3: the obstacle, avoided with the coarse-to-fine scheme.
+extends: testbed.yaml
+name: scenario3_c2f
+policy: {mode: c2f}

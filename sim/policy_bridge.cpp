@@ -1,0 +1,27 @@
+#include "sim/policy_bridge.h"
+
+namespace tacksim {
+
+MazeSpec MazeSpecFromScene(const Scene& s) {
+  MazeSpec m;
+  m.pool_width_m = s.pool.width_m;
+  m.pool_length_m = s.pool.length_m;
+  m.maze = s.policy.maze;
+  for (const ObstacleParams& o : s.obstacles) {
+    Footprint2 f;
+    f.circle = o.shape == "cylinder";
+    f.center = {o.center_m.x(), o.center_m.y()};
+    f.half_x_m = 0.5 * o.size_m.x();
+    f.half_y_m = 0.5 * o.size_m.y();
+    f.radius_m = o.radius_m;
+    f.yaw_rad = o.yaw_rad;
+    m.obstacles.push_back(f);
+  }
+  m.half_beam_m = 0.5 * s.boat.hull.beam_m;
+  m.start_m = {s.start.position_m.x(), s.start.position_m.y()};
+  m.goal_m = {s.goal.position_m.x(), s.goal.position_m.y()};
+  m.coarse_to_fine = s.policy.mode == "c2f" && !s.obstacles.empty();
+  return m;
+}
+
+}  // namespace tacksim
