@@ -4,14 +4,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <chrono>
 
 #include "policy/qlearning.h"
 #include "policy/table_file.h"
@@ -52,8 +50,8 @@ int RunHold(const HoldArgs& a) {
   RequireFinite("--duration-s", a.duration_s, true);
   Scene scene = LoadScene(a.scene, ParseOverrides(a.sets));
   scene.episode.timeout_s = a.duration_s;
-  scene.start.heading_rad = WrapAngle(a.heading_deg * kDegToRad);  // start on the held heading
   const double heading = WrapAngle(a.heading_deg * kDegToRad);
+  scene.start.heading_rad = heading;  // start on the held heading
   Episode e(scene, a.seed, std::make_unique<HoldHeading>(heading));
   e.Run();
   nlohmann::ordered_json summary = EpisodeSummary(e, a.seed, TACKSIM_VERSION);

@@ -4,19 +4,12 @@
 
 #include <cmath>
 
+#include "tests/policy/fixtures.h"
+
 namespace tacksim {
 namespace {
 
-MazeSpec Testbed() {
-  MazeSpec s;  // 8 m × 10 m, 11 × 11, the 0.4 m obstacle at the centre, grown by 0.055 m
-  Footprint2 box;
-  box.center = {4.0, 5.0};
-  box.half_x_m = box.half_y_m = 0.2;
-  s.obstacles = {box};
-  s.start_m = {1.8, 0.8};
-  s.goal_m = {4.0, 9.5};
-  return s;
-}
+MazeSpec Testbed() { return TestbedSpec(); }
 
 int FineObstacleCount(const Maze& m) {
   int n = 0;

@@ -7,21 +7,12 @@
 #include <set>
 
 #include "policy/table_file.h"
+#include "tests/policy/fixtures.h"
 
 namespace tacksim {
 namespace {
 
-MazeSpec Testbed(bool c2f = true) {
-  MazeSpec s;
-  Footprint2 box;
-  box.center = {4.0, 5.0};
-  box.half_x_m = box.half_y_m = 0.2;
-  s.obstacles = {box};
-  s.start_m = {1.8, 0.8};
-  s.goal_m = {4.0, 9.5};
-  s.coarse_to_fine = c2f;
-  return s;
-}
+MazeSpec Testbed(bool c2f = true) { return TestbedSpec(c2f); }
 
 // 5 × 3 cells of 1 m: free columns 1–3, goal row 2 with rewards 0.1, 1, 0.1, start (1, 0).
 MazeSpec Tiny() {
@@ -62,24 +53,10 @@ TEST(RulesTest, EveryGoalRowColumnIsReachableFromTheStartIncludingTheCentre) {
   // DESIGN.md §4: allowing up only at exactly 4 tacks would keep the column's parity.
   const Maze m = BuildMaze(Testbed(false));
   std::set<int> reached;
-  std::deque<State> todo{StartState(m)};
-  std::set<std::tuple<int, int, int>> seen;
-  while (!todo.empty()) {
-    const State s = todo.front();
-    todo.pop_front();
-    if (!seen.insert({s.cell.col, s.cell.row, s.counter}).second) continue;
-    const std::array<bool, 3> ok = Allowed(s.counter, 4);
-    for (int a = 0; a < 3; ++a) {
-      if (!ok[a]) continue;
-      const Transition t = Step(m, s, static_cast<Action>(a));
-      if (t.terminal) {
-        if (t.outcome == MazeOutcome::kGoal || t.outcome == MazeOutcome::kGoalAdjacent || t.outcome == MazeOutcome::kTopEdge)
-          reached.insert(t.next.cell.col);
-      } else {
-        todo.push_back(t.next);
-      }
-    }
-  }
+  ForEachReachable(m, [&](const State&, Action, const Transition& t) {
+    if (t.outcome == MazeOutcome::kGoal || t.outcome == MazeOutcome::kGoalAdjacent || t.outcome == MazeOutcome::kTopEdge)
+      reached.insert(t.next.cell.col);
+  });
   EXPECT_EQ(reached, (std::set<int>{2, 3, 4, 5, 6, 7, 8}));
 }
 
@@ -111,22 +88,11 @@ TEST(QLearningTest, LearnsTheClosedFormOptimumExactlyWithAlphaOne) {
           }
         }
   }
-  std::deque<State> todo{StartState(m)};
-  std::set<std::tuple<int, int, int>> seen;
   int checked = 0;
-  while (!todo.empty()) {
-    const State s = todo.front();
-    todo.pop_front();
-    if (!seen.insert({s.cell.col, s.cell.row, s.counter}).second) continue;
-    const std::array<bool, 3> ok = Allowed(s.counter, 4);
-    for (int a = 0; a < 3; ++a) {
-      if (!ok[a]) continue;
-      EXPECT_NEAR(p.Q(s, static_cast<Action>(a)), vi.Q(s, static_cast<Action>(a)), 1e-12);
-      ++checked;
-      const Transition t = Step(m, s, static_cast<Action>(a));
-      if (!t.terminal) todo.push_back(t.next);
-    }
-  }
+  ForEachReachable(m, [&](const State& s, Action a, const Transition&) {
+    EXPECT_NEAR(p.Q(s, a), vi.Q(s, a), 1e-12);
+    ++checked;
+  });
   EXPECT_GT(checked, 20);
 }
 
