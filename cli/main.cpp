@@ -7,13 +7,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "policy/qlearning.h"
 #include "policy/table_file.h"
 #include "sim/episode.h"
+#include "sim/executor.h"
 #include "sim/policy_bridge.h"
 #include "sim/output.h"
 #include "sim/polar.h"
@@ -151,6 +154,53 @@ int RunTrain(const TrainArgs& a) {
   return 0;
 }
 
+struct RunArgs {
+  std::string scene, policy, out;
+  uint64_t seed = 0;
+  std::vector<std::string> sets;
+};
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int RunRun(const RunArgs& a) {
+  const Scene scene = LoadScene(a.scene, ParseOverrides(a.sets));
+  const Maze maze = BuildMaze(MazeSpecFromScene(scene));
+  std::shared_ptr<const Policy> policy;
+  if (a.policy.empty()) {
+    std::fprintf(stderr, "no --policy: training the scene's policy (%d episodes, seed %d)\n", scene.policy.episodes,
+                 scene.policy.seed);
+    policy = std::make_shared<const Policy>(Train(maze, scene.policy));
+  } else {
+    policy = std::make_shared<const Policy>(PolicyFromYaml(ReadText(a.policy), a.policy, maze));
+  }
+  auto executor = std::make_unique<PolicyExecutor>(policy, scene);
+  const PolicyExecutor* exec = executor.get();
+  Episode e(scene, a.seed, std::move(executor));
+  e.Run();
+  nlohmann::ordered_json summary = EpisodeSummary(e, a.seed, TACKSIM_VERSION);
+  summary["tacks"] = exec->stats().tacks;
+  summary["fine_entries"] = exec->stats().fine_entries;
+  summary["fine_time_s"] = exec->stats().fine_time_s;
+  summary["policy"] = a.policy.empty() ? "trained on the fly" : a.policy;
+  summary["maze_hash"] = maze.spec.Hash();
+  OutputSet out;
+  out.Add(a.out + "/trajectory.csv", TrajectoryCsv(e.trajectory()));
+  out.Add(a.out + "/summary.json", summary.dump(2) + "\n");
+  out.Commit();
+  const double clearance = e.stats().min_clearance_m;
+  std::fprintf(stderr, "run seed %llu: %s after %.2f s, %d tacks, %d fine entries, min clearance %s m\n",
+               static_cast<unsigned long long>(a.seed), OutcomeName(e.outcome()), e.time_s(), exec->stats().tacks,
+               exec->stats().fine_entries, std::isfinite(clearance) ? FormatDouble(std::round(clearance * 1000) / 1000).c_str() : "-");
+  std::printf("%s/trajectory.csv\n%s/summary.json\n", a.out.c_str(), a.out.c_str());
+  return 0;
+}
+
 int Main(int argc, char** argv) {
   CLI::App app{"tacksim: an indoor autonomous-sailboat testbed on Bullet physics.\n"
                "Scenes are YAML files (see scenes/ and docs/); outputs are CSV and JSON.",
@@ -178,6 +228,14 @@ int Main(int argc, char** argv) {
   t->add_option("--export-csv", train.export_csv, "Q-values as CSV: stage,col,row,counter,action,q");
   t->add_flag("--show", train.show, "print the maze and the greedy path");
   t->add_option("--set", train.sets, "override a scene value, KEY.PATH=VALUE (repeatable)");
+
+  RunArgs run;
+  CLI::App* r = app.add_subcommand("run", "sail the scene's trained policy closed-loop through the PID");
+  r->add_option("scene", run.scene, "scene YAML file")->required();
+  r->add_option("--policy", run.policy, "Q-table from tacksim train (default: train the scene's policy now)");
+  r->add_option("--seed", run.seed, "seed of gusts and sensor noise")->capture_default_str();
+  r->add_option("--set", run.sets, "override a scene value, KEY.PATH=VALUE (repeatable)");
+  r->add_option("--out", run.out, "output directory (trajectory.csv, summary.json)")->required();
 
   PolarArgs polar;
   CLI::App* p = app.add_subcommand("polar", "steady speed against true wind angle in a uniform wind");
@@ -209,6 +267,7 @@ int Main(int argc, char** argv) {
     return kExitBadInput;
   }
   if (t->parsed()) return RunTrain(train);
+  if (r->parsed()) return RunRun(run);
   if (h->parsed()) return RunHold(hold);
   if (p->parsed()) return RunPolarCmd(polar);
   return kExitBadInput;

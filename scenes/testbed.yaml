@@ -30,7 +30,7 @@ obstacles:
   - {shape: box, center_m: [4.0, 5.0], size_m: [0.4, 0.4], yaw_deg: 0}
 start:
   position_m: [1.8, 0.8]   # the maze's bottom-left free cell (col 2, row 0)
-  heading_deg: 90
+  heading_deg: 45     # close-hauled, toward +x
   speed_mps: 0.3   # released with way on, as the operator pushes the boat off
 goal:
   position_m: [4.0, 9.5]
@@ -42,6 +42,8 @@ sensors:
 control:
   rate_hz: 10
   latency_s: 0.08
+  upwind_deg: 90     # the blowers' wind comes from +y
+  no_go_deg: 45
   pid: {kp: 0.5, ki: 0.2, kd: 0.1, integral_limit: 4.0}
   rudder: {max_deg: 45, rate_deg_s: 360}
   sail: {max_deg: 90, rate_deg_s: 90}
@@ -55,6 +57,7 @@ physics:
   max_speed_mps: 20
 episode:
   timeout_s: 120
+  goal_approach_s: 10
   log_rate_hz: 40
 policy:
   mode: c2f          # coarse (scenario 2) or c2f (scenario 3); no obstacle is scenario 1

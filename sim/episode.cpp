@@ -457,6 +457,8 @@ void Episode::CheckOutcome() {
     outcome_ = Outcome::kWall;
   } else if (to_goal <= scene_.goal.radius_m) {
     outcome_ = Outcome::kGoal;
+  } else if (command_.end != Outcome::kRunning) {
+    outcome_ = command_.end;
   } else if (time_s() >= scene_.episode.timeout_s - 1e-9) {
     outcome_ = Outcome::kTimeout;
   }
@@ -481,6 +483,8 @@ void Episode::Log() {
   r.heading_set = command_.heading_rad;
   r.mode = command_.mode;
   r.action = command_.action;
+  r.cell_col = command_.cell_col;
+  r.cell_row = command_.cell_row;
   r.clearance = Clearance(footprints_, outline_body_, s.p_world.head<2>(), s.yaw_rad);
   r.wind_x = wind_at_sail_.x();
   r.wind_y = wind_at_sail_.y();

@@ -49,11 +49,16 @@ struct SensedPose {
   double yaw_rad = 0.0;
 };
 
+enum class Outcome { kRunning, kGoal, kGoalAdjacent, kCollision, kWall, kTimeout, kDiverged };
+const char* OutcomeName(Outcome o);
+
 /// What guidance asks of the PID at one control tick.
 struct GuidanceCommand {
   double heading_rad = 0.0;
   std::string mode = "hold";
   std::string action = "";
+  int cell_col = -1, cell_row = -1;  ///< the maze cell guidance sees the boat in (-1: none)
+  Outcome end = Outcome::kRunning;   ///< guidance may end the run (goal_adjacent)
 };
 
 /// The layer above the PID: a fixed heading here, the Q-table executor later.
@@ -73,14 +78,12 @@ class HoldHeading : public Guidance {
   double heading_rad_;
 };
 
-enum class Outcome { kRunning, kGoal, kGoalAdjacent, kCollision, kWall, kTimeout, kDiverged };
-const char* OutcomeName(Outcome o);
-
 /// One row of trajectory.csv (SI units, radians).
 struct TrajectoryRow {
   double t, x, y, z, roll, pitch, yaw, u, v, r;
   double rudder, sail, sheet, heading_set;
   std::string mode, action;
+  int cell_col, cell_row;
   double clearance;
   double wind_x, wind_y, awa;
   double mocap_x, mocap_y, mocap_yaw;
@@ -149,6 +152,7 @@ class Episode {
   double rudder_rad() const { return rudder_.angle(); }
   double boom_rad() const { return boom_rad_; }
   const GuidanceCommand& command() const { return command_; }
+  const Guidance& guidance() const { return *guidance_; }
   const Eigen::Vector3d& wind_at_sail() const { return wind_at_sail_; }
 
  private:

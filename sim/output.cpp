@@ -24,7 +24,7 @@ std::string FormatDouble(double v) {
 std::string TrajectoryCsv(const std::vector<TrajectoryRow>& rows) {
   std::string out =
       "t,x,y,z,roll,pitch,yaw,u,v,r,rudder,sail,heading_set,mode,action,clearance,"
-      "sheet,wind_x,wind_y,awa,mocap_x,mocap_y,mocap_yaw\n";
+      "sheet,wind_x,wind_y,awa,mocap_x,mocap_y,mocap_yaw,cell_col,cell_row\n";
   out.reserve(rows.size() * 260);
   for (const TrajectoryRow& r : rows) {
     const double head[] = {r.t, r.x, r.y, r.z, r.roll, r.pitch, r.yaw, r.u, r.v, r.r, r.rudder, r.sail, r.heading_set};
@@ -32,7 +32,7 @@ std::string TrajectoryCsv(const std::vector<TrajectoryRow>& rows) {
     out += r.mode + "," + r.action + "," + FormatDouble(r.clearance);
     const double tail[] = {r.sheet, r.wind_x, r.wind_y, r.awa, r.mocap_x, r.mocap_y, r.mocap_yaw};
     for (double d : tail) out += "," + FormatDouble(d);
-    out += "\n";
+    out += "," + std::to_string(r.cell_col) + "," + std::to_string(r.cell_row) + "\n";
   }
   return out;
 }

@@ -134,6 +134,8 @@ struct ServoParams {
 struct ControlParams {
   double rate_hz = 10.0;      ///< guidance and PID rate, must divide physics.rate_hz
   double latency_s = 0.08;    ///< command latency to the boat (radio, servo board), >= 0
+  double upwind_rad = 0.5 * kPi;        ///< where guidance takes the wind to come from
+  double no_go_rad = 45.0 * kDegToRad;  ///< headings closer to upwind are moved out to this
   PidParams pid;
   ServoParams rudder;
   ServoParams sail{90.0 * kDegToRad, 90.0 * kDegToRad};
@@ -143,6 +145,8 @@ struct ControlParams {
   void Serialize(A& a) {
     a.Scalar("rate_hz", rate_hz, kPositive);
     a.Scalar("latency_s", latency_s, Between(0.0, 5.0));
+    a.Angle("upwind_deg", upwind_rad, kAnyValue);
+    a.Angle("no_go_deg", no_go_rad, Between(0.0, 89.0));
     a.Struct("pid", pid);
     a.Struct("rudder", rudder);
     a.Struct("sail", sail);
@@ -172,10 +176,12 @@ struct PhysicsParams {
 struct EpisodeParams {
   double timeout_s = 120.0;    ///< > 0
   double log_rate_hz = 40.0;   ///< trajectory rows per second, must divide physics.rate_hz
+  double goal_approach_s = 10.0;  ///< time allowed in the goal row near the goal to reach its radius
 
   template <class A>
   void Serialize(A& a) {
     a.Scalar("timeout_s", timeout_s, Between(0.0, 36000.0));
+    a.Scalar("goal_approach_s", goal_approach_s, Between(0.0, 3600.0));
     a.Scalar("log_rate_hz", log_rate_hz, kPositive);
   }
 };

@@ -52,11 +52,13 @@ class CliTest : public ::testing::Test {
   fs::path dir_;
 };
 
+void ExpectBadInput(const Result& r, const std::string& message, const fs::path& out);
+
 TEST_F(CliTest, VersionAndHelp) {
   const Result v = Tacksim("--version");
   EXPECT_EQ(v.status, 0);
   EXPECT_THAT(v.out, HasSubstr("tacksim 0."));
-  for (const char* cmd : {"--help", "hold --help", "polar --help", "train --help"}) {
+  for (const char* cmd : {"--help", "hold --help", "polar --help", "train --help", "run --help"}) {
     const Result h = Tacksim(cmd);
     EXPECT_EQ(h.status, 0) << cmd;
     EXPECT_THAT(h.out, HasSubstr("Usage")) << cmd;
@@ -111,6 +113,28 @@ TEST_F(CliTest, TrainWritesTheTableItsLogAndCsvAndShowsThePath) {
     EXPECT_THAT(c.out, HasSubstr("policy.mode: must be one of coarse, c2f"));
     EXPECT_FALSE(fs::exists(bad));
   }
+}
+
+TEST_F(CliTest, RunSailsTheTableAndRefusesOneForAnotherScene) {
+  const fs::path table = dir_ / "p.yaml";
+  ASSERT_EQ(Tacksim("train " + kScenes + "/scenario3_c2f.yaml --out " + table.string()).status, 0);
+  const std::string run = "run " + kScenes + "/scenario3_c2f.yaml --policy " + table.string() + " --seed 1 --out ";
+  const Result r = Tacksim(run + (dir_ / "a").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(Slurp(dir_ / "a/summary.json"));
+  for (const char* k : {"outcome", "tacks", "fine_entries", "fine_time_s", "maze_hash", "scene_sha256"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_THAT(Slurp(dir_ / "a/trajectory.csv"), HasSubstr(",cell_col,cell_row\n"));
+  // the same seed twice: the same files.
+  ASSERT_EQ(Tacksim(run + (dir_ / "b").string()).status, 0);
+  EXPECT_TRUE(Slurp(dir_ / "a/trajectory.csv") == Slurp(dir_ / "b/trajectory.csv"));
+  // without --policy it trains on the fly and says so.
+  EXPECT_THAT(Tacksim("run " + kScenes + "/scenario3_c2f.yaml --out " + (dir_ / "c").string()).out,
+              HasSubstr("no --policy: training the scene's policy"));
+  // a table trained for scenario 3 does not fit scenario 2's coarse maze.
+  const fs::path out = dir_ / "stale";
+  ExpectBadInput(Tacksim("run " + kScenes + "/scenario2_coarse.yaml --policy " + table.string() + " --out " + out.string()),
+                 "trained for another scene", out);
 }
 
 TEST_F(CliTest, PolarWritesOneRowPerAngle) {

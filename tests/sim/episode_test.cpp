@@ -152,6 +152,7 @@ TEST(EpisodeTest, HittingTheObstacleEndsTheRunAsCollision) {
 TEST(EpisodeTest, ReachingTheGoalCircleEndsTheRunAsGoal) {
   Scene s = Calm();
   s.start.position_m = s.goal.position_m - Eigen::Vector2d(0.0, 0.5);
+  s.start.heading_rad = 0.5 * kPi;
   s.start.speed_mps = 0.8;
   Episode e(s, 0, Hold(0.5 * kPi));
   EXPECT_EQ(e.Run(), Outcome::kGoal);
