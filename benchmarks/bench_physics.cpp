@@ -9,6 +9,8 @@
 #include <memory>
 
 #include "sim/episode.h"
+#include "sim/executor.h"
+#include "sim/policy_bridge.h"
 #include "sim/scene_io.h"
 
 namespace tacksim {
@@ -93,6 +95,25 @@ void BM_HoldEpisode60s(benchmark::State& state) {
   state.counters["bare_us_per_step"] = 1e6 * bare_s / steps;
 }
 BENCHMARK(BM_HoldEpisode60s)->Unit(benchmark::kMillisecond);
+
+// scenario 3 sailed by its trained table for the full 120 s timeout (walls off, so that the run
+// is not cut short): executor, PID, physics.
+void BM_ClosedLoopEpisode120s(benchmark::State& state) {
+  Scene s = LoadScene(kScenes + "/scenario3_c2f.yaml", {ParseOverride("pool.walls=false")});
+  const Maze maze = BuildMaze(MazeSpecFromScene(s));
+  const auto policy = std::make_shared<const Policy>(Train(maze, s.policy));
+  double sim_s = 0.0, wall_s = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Episode e(s, 0, std::make_unique<PolicyExecutor>(policy, s));
+    e.Run();
+    wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    sim_s += e.time_s();
+  }
+  state.counters["sim_s"] = sim_s / state.iterations();
+  state.counters["real_time_factor"] = sim_s / wall_s;
+}
+BENCHMARK(BM_ClosedLoopEpisode120s)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace tacksim
