@@ -12,8 +12,14 @@ FoilCoefficients FoilCoeffs(const FoilParams& p, double alpha_rad) {
   const double d = std::min(std::abs(a), kPi - std::abs(a));
   // logistic blend from attached to separated flow (Beard & McLain 2012, eq. 4.10, one-sided).
   const double sigma = 1.0 / (1.0 + std::exp(-(d - p.stall_rad) / p.stall_width_rad));
-  // attached: lifting-line slope; sin·cos keeps it odd, a·α for small α and zero at 90°.
-  const double cl_att = p.LiftSlope() * s * c;
+  // attached: lifting-line slope; sin·cos keeps it odd, a·α for small α and zero at 90°. A soft
+  // sail below its luffing angle cannot hold its shape: the attached lift fades out (smoothstep).
+  double luff = 1.0;
+  if (p.luff_rad > 0.0 && d < p.luff_rad) {
+    const double x = d / p.luff_rad;
+    luff = x * x * (3.0 - 2.0 * x);
+  }
+  const double cl_att = luff * p.LiftSlope() * s * c;
   // separated: flat plate, normal force cd90·sin α split into lift and drag (Hoerner 1965).
   const double cl_fp = p.cd90 * s * c;
   const double cd_induced = cl_att * cl_att / (kPi * p.efficiency * p.aspect_ratio);

@@ -19,6 +19,8 @@ struct FoilParams {
   double cd0 = 0.01;              ///< zero-lift profile drag, >= 0
   double cd90 = 1.2;              ///< flat-plate normal-force coefficient at 90°, > 0 (≈1.2 at AR 2)
   double efficiency = 0.9;        ///< Oswald span efficiency, (0, 1]
+  double luff_rad = 0.0;          ///< soft sails: below this angle of attack the sail luffs and its
+                                  ///< attached lift fades to zero (0: a rigid foil), [0, 45°)
 
   /// Lift slope per radian, 2π·AR/(AR+2) (Prandtl lifting line with Helmbold's low-AR form).
   double LiftSlope() const { return 2.0 * kPi * aspect_ratio / (aspect_ratio + 2.0); }
@@ -32,6 +34,7 @@ struct FoilParams {
     a.Scalar("cd0", cd0, kNonNegative);
     a.Scalar("cd90", cd90, kPositive);
     a.Scalar("efficiency", efficiency, Range{0.0, 1.0, true, false});
+    a.Angle("luff_deg", luff_rad, Range{0.0, 45.0, false, true});
   }
 };
 

@@ -68,6 +68,21 @@ TEST(FoilTest, StallCapsLiftAndBlendsSmoothlyToFlatPlate) {
   }
 }
 
+TEST(FoilTest, ASoftSailLuffsBelowItsLuffingAngleAndIsARigidFoilAboveIt) {
+  FoilParams rigid = Keel();
+  FoilParams soft = rigid;
+  soft.luff_rad = 12.0 * kDegToRad;
+  EXPECT_NEAR(FoilCoeffs(soft, 0.0).cl, 0.0, 1e-15);
+  // smoothstep: at half the luffing angle, half the attached lift.
+  const double half = 6.0 * kDegToRad;
+  EXPECT_NEAR(FoilCoeffs(soft, half).cl, 0.5 * FoilCoeffs(rigid, half).cl, 0.02 * FoilCoeffs(rigid, half).cl);
+  for (double deg : {12.0, 20.0, 60.0, 170.0}) {
+    EXPECT_NEAR(FoilCoeffs(soft, deg * kDegToRad).cl, FoilCoeffs(rigid, deg * kDegToRad).cl, 1e-15) << deg;
+  }
+  // still odd in α.
+  EXPECT_NEAR(FoilCoeffs(soft, -half).cl, -FoilCoeffs(soft, half).cl, 1e-15);
+}
+
 TEST(FoilTest, LiftIsPerpendicularToRelativeFlow) {
   const FoilParams p = Keel();
   const double rho = 1000.0;
