@@ -19,7 +19,8 @@ struct FoilParams {
   double cd0 = 0.01;              ///< zero-lift profile drag, >= 0
   double cd90 = 1.2;              ///< flat-plate normal-force coefficient at 90°, > 0 (≈1.2 at AR 2)
   double efficiency = 0.9;        ///< Oswald span efficiency, (0, 1]
-  double luff_rad = 0.0;          ///< soft sails: below this angle of attack the sail luffs and its
+  double luff_rad = 0.0;          ///< soft sails: within this angle of either attached direction (0°,
+                                  ///< 180°) the sail luffs and its
                                   ///< attached lift fades to zero (0: a rigid foil), [0, 45°)
 
   /// Lift slope per radian, 2π·AR/(AR+2) (Prandtl lifting line with Helmbold's low-AR form).

@@ -76,7 +76,8 @@ TEST(FoilTest, ASoftSailLuffsBelowItsLuffingAngleAndIsARigidFoilAboveIt) {
   // smoothstep: at half the luffing angle, half the attached lift.
   const double half = 6.0 * kDegToRad;
   EXPECT_NEAR(FoilCoeffs(soft, half).cl, 0.5 * FoilCoeffs(rigid, half).cl, 0.02 * FoilCoeffs(rigid, half).cl);
-  for (double deg : {12.0, 20.0, 60.0, 170.0}) {
+  // the same holds trailing edge first: 160° is 20° from reversed attached flow.
+  for (double deg : {12.0, 20.0, 60.0, 160.0}) {
     EXPECT_NEAR(FoilCoeffs(soft, deg * kDegToRad).cl, FoilCoeffs(rigid, deg * kDegToRad).cl, 1e-15) << deg;
   }
   // still odd in α.
