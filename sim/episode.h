@@ -145,8 +145,6 @@ class Episode {
   const EpisodeStats& stats() const { return stats_; }
   const MassProperties& mass() const { return mass_; }
   const Scene& scene() const { return scene_; }
-  /// Height of the CoG at which the upright boat floats in calm water (Archimedes), m.
-  double EquilibriumZ() const { return z_equilibrium_; }
   /// Depth of the keel line below the water at the present pose (upright reading), m.
   double Draft() const { return -(state_.p_world.z() - mass_.cog_hull.z()); }
   double rudder_rad() const { return rudder_.angle(); }

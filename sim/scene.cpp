@@ -1,6 +1,7 @@
 #include "sim/scene.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "models/hydrostatics.h"
 
@@ -15,8 +16,9 @@ std::pair<std::string, std::string> Scene::Validate() const {
     const double k = physics.rate_hz / rate_hz;
     return k >= 1.0 - 1e-9 && std::abs(k - std::round(k)) < 1e-9;
   };
-  const std::string rate_msg =
-      "must divide physics.rate_hz (" + std::to_string(physics.rate_hz) + ") a whole number of times";
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%g", physics.rate_hz);
+  const std::string rate_msg = "must divide physics.rate_hz (" + std::string(rate) + ") a whole number of times";
   if (!divides(control.rate_hz)) return {"control.rate_hz", rate_msg};
   if (!divides(sensors.mocap.rate_hz)) return {"sensors.mocap.rate_hz", rate_msg};
   if (!divides(episode.log_rate_hz)) return {"episode.log_rate_hz", rate_msg};

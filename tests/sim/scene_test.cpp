@@ -97,7 +97,7 @@ TEST(SceneLoaderTest, NanAndOutOfRangeAreErrors) {
 
 TEST(SceneLoaderTest, CrossFieldProblemsPointAtTheKey) {
   EXPECT_EQ(ErrorOf("control:\n  rate_hz: 7\n"),
-            "t.yaml:2:12: control.rate_hz: must divide physics.rate_hz (240.000000) a whole number of times");
+            "t.yaml:2:12: control.rate_hz: must divide physics.rate_hz (240) a whole number of times");
   EXPECT_EQ(ErrorOf("goal: {position_m: [9, 5]}\n"), "t.yaml:1:20: goal.position_m: must lie inside the pool");
   EXPECT_THAT(ErrorOf("boat: {bulb_mass_kg: 50}\n"), HasSubstr("t.yaml:1:22: boat.bulb_mass_kg: the boat sinks"));
 }
@@ -132,7 +132,7 @@ TEST(SceneLoaderTest, BadSetKeyOrValueNamesTheFlag) {
   EXPECT_EQ(err("wind.blowers[9].speed_mps=1"),
             "--set wind.blowers[9].speed_mps=1: wind.blowers[9]: no such element (the list has 4)");
   EXPECT_EQ(err("control.rate_hz=7"),
-            "--set control.rate_hz=7: control.rate_hz: must divide physics.rate_hz (240.000000) a whole number of times");
+            "--set control.rate_hz=7: control.rate_hz: must divide physics.rate_hz (240) a whole number of times");
   EXPECT_EQ(err("start.position_m[2]=1"), "--set start.position_m[2]=1: start.position_m[2]: no such element (the vector has 2)");
   EXPECT_EQ(err("start.position_m=1"), "--set start.position_m=1: start.position_m: must be a list of 2 numbers");
   EXPECT_THROW(ParseOverride("no_equals_sign"), InputError);
