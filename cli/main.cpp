@@ -7,9 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -160,14 +158,6 @@ struct RunArgs {
   std::vector<std::string> sets;
 };
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 int RunRun(const RunArgs& a) {
   const Scene scene = LoadScene(a.scene, ParseOverrides(a.sets));
   const Maze maze = BuildMaze(MazeSpecFromScene(scene));
@@ -177,7 +167,7 @@ int RunRun(const RunArgs& a) {
                  scene.policy.seed);
     policy = std::make_shared<const Policy>(Train(maze, scene.policy));
   } else {
-    policy = std::make_shared<const Policy>(PolicyFromYaml(ReadText(a.policy), a.policy, maze));
+    policy = std::make_shared<const Policy>(PolicyFromYaml(ReadTextFile(a.policy), a.policy, maze));
   }
   auto executor = std::make_unique<PolicyExecutor>(policy, scene);
   const PolicyExecutor* exec = executor.get();

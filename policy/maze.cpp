@@ -1,7 +1,8 @@
 #include "policy/maze.h"
 
+#include "policy/text.h"
+
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 
@@ -11,12 +12,6 @@ namespace {
 int FloorIndex(double t, int n) {
   const int i = static_cast<int>(std::floor(t));
   return std::clamp(i, 0, n - 1);
-}
-
-// the shortest text that reads back as the same double.
-std::string Num(double v) {
-  char buf[64];
-  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
 }
 
 // distance between two convex polygons (0 when they overlap), by separating axes and then the
@@ -90,16 +85,16 @@ double Footprint2::DistanceToRect(double x0, double x1, double y0, double y1) co
 }
 
 std::string MazeSpec::Canonical() const {
-  std::string s = "pool " + Num(pool_width_m) + " " + Num(pool_length_m) + "\n";
+  std::string s = "pool " + ShortestText(pool_width_m) + " " + ShortestText(pool_length_m) + "\n";
   s += "grid " + std::to_string(maze.cols) + " " + std::to_string(maze.rows) + " border " +
        std::to_string(maze.border_cols) + " tacks " + std::to_string(maze.max_tacks) + " " +
        std::to_string(maze.max_tacks_fine) + "\ngoal_rewards";
-  for (double r : maze.goal_rewards) s += " " + Num(r);
-  s += "\nhalf_beam " + Num(half_beam_m) + "\nstart " + Num(start_m.x) + " " + Num(start_m.y) + "\ngoal " +
-       Num(goal_m.x) + " " + Num(goal_m.y) + "\nc2f " + (coarse_to_fine ? "1" : "0") + "\n";
+  for (double r : maze.goal_rewards) s += " " + ShortestText(r);
+  s += "\nhalf_beam " + ShortestText(half_beam_m) + "\nstart " + ShortestText(start_m.x) + " " + ShortestText(start_m.y) + "\ngoal " +
+       ShortestText(goal_m.x) + " " + ShortestText(goal_m.y) + "\nc2f " + (coarse_to_fine ? "1" : "0") + "\n";
   for (const Footprint2& o : obstacles) {
-    s += std::string("obstacle ") + (o.circle ? "circle " : "box ") + Num(o.center.x) + " " + Num(o.center.y) +
-         " " + Num(o.half_x_m) + " " + Num(o.half_y_m) + " " + Num(o.radius_m) + " " + Num(o.yaw_rad) + "\n";
+    s += std::string("obstacle ") + (o.circle ? "circle " : "box ") + ShortestText(o.center.x) + " " + ShortestText(o.center.y) +
+         " " + ShortestText(o.half_x_m) + " " + ShortestText(o.half_y_m) + " " + ShortestText(o.radius_m) + " " + ShortestText(o.yaw_rad) + "\n";
   }
   return s;
 }
@@ -164,16 +159,6 @@ Maze BuildMaze(const MazeSpec& spec) {
     }
   }
   return m;
-}
-
-std::pair<std::string, std::string> PolicyParams::Validate() const {
-  if (mode != "coarse" && mode != "c2f") return {"mode", "must be coarse or c2f"};
-  if (maze.border_cols < 1) return {"maze.border_cols", "must be >= 1 (the borders end episodes at the sides)"};
-  if (maze.cols <= 2 * maze.border_cols) return {"maze.border_cols", "leaves no free column"};
-  if (static_cast<int>(maze.goal_rewards.size()) != maze.cols - 2 * maze.border_cols)
-    return {"maze.goal_rewards", "must have one reward per free column (" +
-                                     std::to_string(maze.cols - 2 * maze.border_cols) + ")"};
-  return {};
 }
 
 }  // namespace tacksim

@@ -1,17 +1,13 @@
 #include "policy/table_file.h"
 
+#include "policy/text.h"
+
 #include <yaml-cpp/yaml.h>
 
-#include <charconv>
 #include <set>
 
 namespace tacksim {
 namespace {
-
-std::string Num(double v) {
-  char buf[64];
-  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
-}
 
 // every Q row of one table: "- [col, row, counter, q_left, q_right, q_up]".
 void WriteTable(const QTable& t, std::string* out) {
@@ -19,7 +15,7 @@ void WriteTable(const QTable& t, std::string* out) {
     for (int c = 0; c < t.cols(); ++c) {
       for (int k = 0; k < t.counters(); ++k) {
         *out += "    - [" + std::to_string(c) + ", " + std::to_string(r) + ", " + std::to_string(k);
-        for (int a = 0; a < kActionCount; ++a) *out += ", " + Num(t.at({c, r}, k, static_cast<Action>(a)));
+        for (int a = 0; a < kActionCount; ++a) *out += ", " + ShortestText(t.at({c, r}, k, static_cast<Action>(a)));
         *out += "]\n";
       }
     }
@@ -62,14 +58,14 @@ std::string PolicyToYaml(const Policy& p) {
   s += "maze:\n  cols: " + std::to_string(mp.cols) + "\n  rows: " + std::to_string(mp.rows) +
        "\n  border_cols: " + std::to_string(mp.border_cols) + "\n  max_tacks: " + std::to_string(mp.max_tacks) +
        "\n  max_tacks_fine: " + std::to_string(mp.max_tacks_fine) + "\n  goal_rewards: [";
-  for (size_t i = 0; i < mp.goal_rewards.size(); ++i) s += (i ? ", " : "") + Num(mp.goal_rewards[i]);
+  for (size_t i = 0; i < mp.goal_rewards.size(); ++i) s += (i ? ", " : "") + ShortestText(mp.goal_rewards[i]);
   s += "]\n  start_cell: [" + std::to_string(p.maze.start.col) + ", " + std::to_string(p.maze.start.row) + "]\n";
   s += "  goal_cell: [" + std::to_string(p.maze.goal.col) + ", " + std::to_string(p.maze.goal.row) + "]\n";
   if (p.maze.has_block) {
     s += "  block_origin: [" + std::to_string(p.maze.block_origin.col) + ", " + std::to_string(p.maze.block_origin.row) +
          "]\n  block_size: [" + std::to_string(p.maze.block_cols) + ", " + std::to_string(p.maze.block_rows) + "]\n";
   }
-  s += "training: {alpha: " + Num(pp.alpha) + ", gamma: " + Num(pp.gamma) + ", greedy: " + Num(pp.greedy) +
+  s += "training: {alpha: " + ShortestText(pp.alpha) + ", gamma: " + ShortestText(pp.gamma) + ", greedy: " + ShortestText(pp.greedy) +
        ", episodes: " + std::to_string(pp.episodes) + ", seed: " + std::to_string(pp.seed) + "}\n";
   s += "coarse:\n  cols: " + std::to_string(p.coarse.cols()) + "\n  rows: " + std::to_string(p.coarse.rows()) +
        "\n  counters: " + std::to_string(p.coarse.counters()) + "\n  q:\n";
@@ -132,7 +128,7 @@ std::string PolicyToCsv(const Policy& p) {
             if (!ok[a]) continue;
             s += std::string(fine ? "fine," : "coarse,") + std::to_string(c) + "," + std::to_string(r) + "," +
                  std::to_string(k) + "," + ActionName(static_cast<Action>(a)) + "," +
-                 Num(t.at({c, r}, k, static_cast<Action>(a))) + "\n";
+                 ShortestText(t.at({c, r}, k, static_cast<Action>(a))) + "\n";
           }
         }
       }

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "models/hydrostatics.h"
 
 namespace tacksim {
 
@@ -43,9 +42,7 @@ std::pair<std::string, std::string> Scene::Validate() const {
   if (const auto [key, what] = policy.Validate(); !key.empty()) return {"policy." + key, what};
   // the boat must float: its hull fully under, plus fin and bulb, must displace its mass.
   const MassProperties m = ComputeMassProperties(boat);
-  const HullColumns c = BuildHullColumns(boat.hull, m.cog_hull, boat.appendage_volume_m3, boat.BulbCentre());
-  double volume = c.appendage_volume_m3;
-  for (double a : c.area_m2) volume += a * c.height_m;
+  const double volume = boat.hull.WaterplaneArea() * boat.hull.depth_m + boat.appendage_volume_m3;
   const double can_float_kg = volume * physics.water_density_kgm3;
   if (can_float_kg <= m.mass_kg) {
     return {"boat.bulb_mass_kg", "the boat sinks: " + std::to_string(m.mass_kg) +

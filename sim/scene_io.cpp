@@ -48,6 +48,9 @@ struct LoadContext {
   std::vector<std::string> stack;
 };
 
+// the index of an override layer's "[i]" key.
+size_t IndexOf(const std::string& key) { return std::stoul(key.substr(1, key.size() - 2)); }
+
 // a struct read together with one key of the same mapping that something else has dealt with
 // (a scene's `extends`, a boat's `file`), so that the key is not taken for an unknown one.
 template <class T>
@@ -143,7 +146,7 @@ class YamlReader {
     if (patch_ && n.IsMap()) {
       for (const auto& kv : n) {
         const std::string k = kv.first.as<std::string>();
-        const size_t i = std::stoul(k.substr(1, k.size() - 2));
+        const size_t i = IndexOf(k);
         if (i >= static_cast<size_t>(N))
           Fail(Where(file_, kv.first.Mark()), Key(name) + k, "no such element (the vector has " + std::to_string(N) + ")");
         v[static_cast<int>(i)] = AsDouble(kv.second, name);
@@ -188,7 +191,7 @@ class YamlReader {
     if (patch_ && n.IsMap()) {
       for (const auto& kv : n) {
         const std::string k = kv.first.as<std::string>();
-        const size_t i = std::stoul(k.substr(1, k.size() - 2));
+        const size_t i = IndexOf(k);
         if (i >= list.size())
           Fail(Where(file_, kv.first.Mark()), Key(name) + k,
                "no such element (the list has " + std::to_string(list.size()) + ")");
@@ -330,6 +333,8 @@ Scene Finish(Scene scene, LoadContext* ctx, const std::string& file,
 }
 
 }  // namespace
+
+std::string ReadTextFile(const std::string& path) { return ReadFile(path, ""); }
 
 SceneOverride ParseOverride(const std::string& text) {
   const size_t eq = text.find('=');

@@ -22,6 +22,9 @@ struct SceneOverride {
   std::string value;
 };
 
+/// The bytes of a text file; InputError "PATH: cannot read file" when it cannot be read.
+std::string ReadTextFile(const std::string& path);
+
 /// Parses "key.path=value"; throws InputError when there is no '=' or no key.
 SceneOverride ParseOverride(const std::string& text);
 
