@@ -96,10 +96,9 @@ void BM_HoldEpisode60s(benchmark::State& state) {
 }
 BENCHMARK(BM_HoldEpisode60s)->Unit(benchmark::kMillisecond);
 
-// scenario 3 sailed by its trained table for the full 120 s timeout (walls off, so that the run
-// is not cut short): executor, PID, physics.
-void BM_ClosedLoopEpisode120s(benchmark::State& state) {
-  Scene s = LoadScene(kScenes + "/scenario3_c2f.yaml", {ParseOverride("pool.walls=false")});
+// scenario 3 sailed by its trained table, seed 0, from construction to outcome.
+void ClosedLoop(benchmark::State& state, const std::vector<SceneOverride>& sets) {
+  Scene s = LoadScene(kScenes + "/scenario3_c2f.yaml", sets);
   const Maze maze = BuildMaze(MazeSpecFromScene(s));
   const auto policy = std::make_shared<const Policy>(Train(maze, s.policy));
   double sim_s = 0.0, wall_s = 0.0;
@@ -112,6 +111,17 @@ void BM_ClosedLoopEpisode120s(benchmark::State& state) {
   }
   state.counters["sim_s"] = sim_s / state.iterations();
   state.counters["real_time_factor"] = sim_s / wall_s;
+}
+
+// as shipped: the run ends at the goal.
+void BM_ClosedLoopScenario3(benchmark::State& state) { ClosedLoop(state, {}); }
+BENCHMARK(BM_ClosedLoopScenario3)->Unit(benchmark::kMillisecond);
+
+// the whole 120 s timeout: no walls, a goal too small to reach and an approach that never gives
+// up, so the boat keeps sailing (and manoeuvring at the goal) until the clock runs out.
+void BM_ClosedLoopEpisode120s(benchmark::State& state) {
+  ClosedLoop(state, {ParseOverride("pool.walls=false"), ParseOverride("goal.radius_m=0.001"),
+                     ParseOverride("episode.goal_approach_s=1000")});
 }
 BENCHMARK(BM_ClosedLoopEpisode120s)->Unit(benchmark::kMillisecond);
 

@@ -4,9 +4,10 @@
 
 namespace tacksim {
 
-FoilCoefficients FoilCoeffs(const FoilParams& p, double alpha_rad) {
-  const double a = WrapAngle(alpha_rad);
-  const double s = std::sin(a), c = std::cos(a);
+namespace {
+
+// the coefficients at angle of attack `a` (wrapped) with s = sin a and c = cos a given.
+FoilCoefficients Coeffs(const FoilParams& p, double a, double s, double c) {
   // distance from the nearest attached-flow direction (leading edge first at 0, trailing edge
   // first at ±180°): thin symmetric foils work both ways round.
   const double d = std::min(std::abs(a), kPi - std::abs(a));
@@ -31,6 +32,13 @@ FoilCoefficients FoilCoeffs(const FoilParams& p, double alpha_rad) {
   return out;
 }
 
+}  // namespace
+
+FoilCoefficients FoilCoeffs(const FoilParams& p, double alpha_rad) {
+  const double a = WrapAngle(alpha_rad);
+  return Coeffs(p, a, std::sin(a), std::cos(a));
+}
+
 double AngleOfAttack(const Eigen::Vector2d& chord, const Eigen::Vector2d& u) {
   const double cross = chord.x() * u.y() - chord.y() * u.x();
   return std::atan2(cross, chord.dot(u));
@@ -46,9 +54,11 @@ Eigen::Vector3d FoilForce(const FoilParams& p, double rho_kgm3, const Eigen::Vec
   }
   const double speed = std::sqrt(speed2);
   const Eigen::Vector2d u_hat = u / speed;
-  const double alpha = AngleOfAttack(chord, u_hat);
+  // with a unit chord, the cross and dot products with the unit flow are sin α and cos α.
+  const double sin_a = chord.x() * u_hat.y() - chord.y() * u_hat.x(), cos_a = chord.dot(u_hat);
+  const double alpha = std::atan2(sin_a, cos_a);
   if (alpha_out) *alpha_out = alpha;
-  const FoilCoefficients k = FoilCoeffs(p, alpha);
+  const FoilCoefficients k = Coeffs(p, alpha, sin_a, cos_a);
   // drag along the flow, lift 90° counter-clockwise from it: F = q·A·(CD·û + CL·ẑ×û).
   const Eigen::Vector2d lift_dir(-u_hat.y(), u_hat.x());
   const double qa = 0.5 * rho_kgm3 * speed2 * p.area_m2;

@@ -19,7 +19,9 @@ double HullResistanceCoefficient(const HullParams& p, double u_mps, double nu_m2
   const double cf = IttcFrictionCoefficient(u * p.length_m / nu_m2ps);
   // wave making: negligible at low Froude number, climbing steeply past hull speed.
   const double fn = u / std::sqrt(g_mps2 * p.length_m);
-  const double cw = p.wave_coeff * std::pow(fn / HullSpeedFroude(), p.wave_exponent);
+  const double ratio = fn / HullSpeedFroude();
+  // the default exponent is 4: two squarings instead of std::pow, which is the costlier call here.
+  const double cw = p.wave_coeff * (p.wave_exponent == 4.0 ? (ratio * ratio) * (ratio * ratio) : std::pow(ratio, p.wave_exponent));
   return (1.0 + p.form_factor) * cf + cw;
 }
 

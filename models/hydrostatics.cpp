@@ -43,22 +43,29 @@ HydrostaticResult Hydrostatics(const HullColumns& c, double rho_kgm3, double g_m
   const double inv_rate = upright || inverted ? 1.0 / rate : 0.0;
   double volume = 0.0, mx = 0.0, my = 0.0, mz = 0.0;  // Σ V and Σ V·r_centroid
   const size_t n = c.area_m2.size();
-  for (size_t i = 0; i < n; ++i) {
-    const double z_base = z0 + up_row.x() * c.x_m[i] + up_row.y() * c.y_m[i];
-    double lo = 0.0, hi = 0.0;
-    if (upright) {
-      hi = std::clamp(-z_base * inv_rate, 0.0, h);
-    } else if (inverted) {
-      lo = std::clamp(-z_base * inv_rate, 0.0, h);
-      hi = h;
-    } else {
-      hi = z_base < 0.0 ? h : 0.0;
-    }
+  const auto add = [&](size_t i, double lo, double hi) {
     const double v = c.area_m2[i] * (hi - lo);
     volume += v;
     mx += v * c.x_m[i];
     my += v * c.y_m[i];
     mz += v * (c.base_z_m + 0.5 * (lo + hi));
+  };
+  // one loop per attitude case, so that the common upright loop has no branch on it.
+  if (upright) {
+    for (size_t i = 0; i < n; ++i) {
+      const double z_base = z0 + up_row.x() * c.x_m[i] + up_row.y() * c.y_m[i];
+      add(i, 0.0, std::clamp(-z_base * inv_rate, 0.0, h));
+    }
+  } else if (inverted) {
+    for (size_t i = 0; i < n; ++i) {
+      const double z_base = z0 + up_row.x() * c.x_m[i] + up_row.y() * c.y_m[i];
+      add(i, std::clamp(-z_base * inv_rate, 0.0, h), h);
+    }
+  } else {
+    for (size_t i = 0; i < n; ++i) {
+      const double z_base = z0 + up_row.x() * c.x_m[i] + up_row.y() * c.y_m[i];
+      add(i, 0.0, z_base < 0.0 ? h : 0.0);
+    }
   }
   Eigen::Vector3d moment(mx, my, mz);
   // keel fin and bulb: wet while their centroid is below the surface.

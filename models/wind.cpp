@@ -21,9 +21,11 @@ Eigen::Vector3d Jet(const Eigen::Vector3d& origin, const Eigen::Vector3d& axis, 
   if (x <= 0.0) return Eigen::Vector3d::Zero();
   const double r2 = (d - x * axis).squaredNorm();
   const double r_half = spread * std::max(x, x_core);
-  const double uc = x <= x_core ? u0 : u0 * x_core / x;
   constexpr double kLn2 = 0.69314718055994530942;
-  return uc * std::exp(-kLn2 * r2 / (r_half * r_half)) * axis;
+  const double a = kLn2 * r2 / (r_half * r_half);
+  if (a > 50.0) return Eigen::Vector3d::Zero();  // beyond ~8.5 half-widths: below 2e-22 of the centreline
+  const double uc = x <= x_core ? u0 : u0 * x_core / x;
+  return uc * std::exp(-a) * axis;
 }
 
 Eigen::Vector3d Axis(double direction_rad) {

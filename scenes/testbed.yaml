@@ -1,4 +1,4 @@
-# the default scene: the 8 m × 10 m testbed pool with four blowers on the top wall blowing
+# the default scene: the 8 m × 10 m testbed pool with eight blowers on the top wall blowing
 # toward −y, gusts on, one 0.4 m square obstacle near the centre, start bottom-left, goal top
 # centre. Pool frame: origin at the bottom-left corner, x across, y along, z up, water at z = 0.
 name: testbed
@@ -9,11 +9,15 @@ pool:
   wall_height_m: 0.3
   wall_thickness_m: 0.1
 wind:
-  blowers:
-    - {position_m: [1.0, 10.2, 0.35], direction_deg: -90, speed_mps: 4.0, diameter_m: 0.6}
-    - {position_m: [3.0, 10.2, 0.35], direction_deg: -90, speed_mps: 4.0, diameter_m: 0.6}
-    - {position_m: [5.0, 10.2, 0.35], direction_deg: -90, speed_mps: 4.0, diameter_m: 0.6}
-    - {position_m: [7.0, 10.2, 0.35], direction_deg: -90, speed_mps: 4.0, diameter_m: 0.6}
+  blowers:   # a row of eight 0.6 m fans 1 m apart: their jets merge before mid-pool
+    - {position_m: [0.5, 10.2, 0.35], direction_deg: -90, speed_mps: 2.5, diameter_m: 0.6}
+    - {position_m: [1.5, 10.2, 0.35], direction_deg: -90, speed_mps: 2.5, diameter_m: 0.6}
+    - {position_m: [2.5, 10.2, 0.35], direction_deg: -90, speed_mps: 2.5, diameter_m: 0.6}
+    - {position_m: [3.5, 10.2, 0.35], direction_deg: -90, speed_mps: 2.5, diameter_m: 0.6}
+    - {position_m: [4.5, 10.2, 0.35], direction_deg: -90, speed_mps: 2.5, diameter_m: 0.6}
+    - {position_m: [5.5, 10.2, 0.35], direction_deg: -90, speed_mps: 2.5, diameter_m: 0.6}
+    - {position_m: [6.5, 10.2, 0.35], direction_deg: -90, speed_mps: 2.5, diameter_m: 0.6}
+    - {position_m: [7.5, 10.2, 0.35], direction_deg: -90, speed_mps: 2.5, diameter_m: 0.6}
   ambient_mps: [0.0, 0.0, 0.0]
   gusts:
     enabled: true
@@ -47,7 +51,7 @@ control:
   pid: {kp: 0.5, ki: 0.2, kd: 0.1, integral_limit: 4.0}
   rudder: {max_deg: 45, rate_deg_s: 360}
   sail: {max_deg: 90, rate_deg_s: 90}
-  trim: {target_aoa_deg: 15, sheet_min_deg: 5, sheet_max_deg: 85}
+  trim: {target_aoa_deg: 15, sheet_min_deg: 20, sheet_max_deg: 85}
 physics:
   rate_hz: 240
   gravity_mps2: 9.81

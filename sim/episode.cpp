@@ -163,6 +163,8 @@ Episode::Episode(const Scene& scene, uint64_t seed, std::unique_ptr<Guidance> gu
       blower_jitter_({scene.wind.gusts.blower_jitter_frac, scene.wind.gusts.blower_jitter_tau_s}, dt_),
       mocap_line_(scene.sensors.mocap.latency_s),
       pid_(scene.control.pid, scene.control.rudder.max_rad),
+      surge_(scene.control.tack.speed_window_s),
+      helm_(scene.control.tack, scene.control.upwind_rad, scene.control.no_go_rad),
       command_line_(scene.control.latency_s),
       rudder_(scene.control.rudder),
       sheet_(scene.control.sail) {
@@ -300,7 +302,7 @@ void Episode::Sense() {
     s.yaw_rad = WrapAngle(state_.yaw_rad + m.yaw_noise_rad * nyaw);
     mocap_line_.Push(t, s);
   }
-  mocap_line_.Pop(t, &sensed_);
+  if (mocap_line_.Pop(t, &sensed_)) surge_.Add(sensed_.stamp_s, sensed_.p_world, sensed_.yaw_rad);
 }
 
 void Episode::Control() {
@@ -311,9 +313,17 @@ void Episode::Control() {
     Commands c;
     if (sensed_.valid) {
       command_ = guidance_->Update(sensed_, t);
-      c.rudder_rad = pid_.Update(command_.heading_rad, sensed_.yaw_rad, control_every_ * dt_);
+      const Helm::Order order = helm_.Update(command_.heading_rad, sensed_.yaw_rad, surge_, t,
+                                               command_.bear_away_max_rad);
+      ease_sheet_ = order.ease_sheet;
+      bearing_away_ = order.bearing_away;
+      // the integral would carry the manoeuvre's large errors into the leg after it.
+      if (order.bearing_away || order.rudder_sign < 0.0) pid_.ClearIntegral();
+      c.rudder_rad = order.rudder_sign * pid_.Update(order.heading_rad, sensed_.yaw_rad, control_every_ * dt_);
     }
     c.sheet_rad = TrimSheet(scene_.control.trim, awa_rad_);
+    if (ease_sheet_) c.sheet_rad = scene_.control.trim.sheet_max_rad;
+    else if (bearing_away_) c.sheet_rad = std::min(c.sheet_rad + scene_.control.tack.ease_rad, scene_.control.trim.sheet_max_rad);
     command_line_.Push(t, c);
   }
   Commands due;

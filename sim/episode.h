@@ -59,6 +59,7 @@ struct GuidanceCommand {
   std::string action = "";
   int cell_col = -1, cell_row = -1;  ///< the maze cell guidance sees the boat in (-1: none)
   Outcome end = Outcome::kRunning;   ///< guidance may end the run (goal_adjacent)
+  double bear_away_max_rad = kInf;   ///< how far past `heading_rad` the helm may bear away
 };
 
 /// The layer above the PID: a fixed heading here, the Q-table executor later.
@@ -203,6 +204,10 @@ class Episode {
   DelayLine<SensedPose> mocap_line_;
   SensedPose sensed_;
   HeadingPid pid_;
+  SurgeEstimator surge_;
+  Helm helm_;
+  bool ease_sheet_ = false;  // the helm backs the boat out of irons
+  bool bearing_away_ = false;  // the helm bears away after a tack
   GuidanceCommand command_;
   DelayLine<Commands> command_line_;
   Servo rudder_, sheet_;

@@ -17,7 +17,118 @@ PolicyExecutor::PolicyExecutor(std::shared_ptr<const Policy> policy, const Scene
       upwind_rad_(scene.control.upwind_rad),
       no_go_rad_(scene.control.no_go_rad),
       approach_s_(scene.episode.goal_approach_s),
-      goal_m_{scene.goal.position_m.x(), scene.goal.position_m.y()} {}
+      lookahead_(scene.control.lookahead_moves),
+      tack_margin_rad_(scene.control.tack_margin_rad),
+      lookout_m_(scene.control.lookout_m),
+      bear_away_rad_(scene.control.tack.enabled ? scene.control.tack.bear_away_rad : 0.0),
+      clearance_m_(scene.control.clearance_m),
+      tack_clearance_m_(scene.control.tack_clearance_m),
+      goal_m_{scene.goal.position_m.x(), scene.goal.position_m.y()} {
+  for (const ObstacleParams& o : scene.obstacles) footprints_.emplace_back(o);
+}
+
+namespace {
+
+const CellInfo& InfoOf(const Maze& m, const State& s) {
+  return s.fine ? m.FineInfo(s.cell) : m.CoarseInfo(s.cell);
+}
+
+/// True when no point of the segment a–b (sampled every 10 cm) lies in an obstacle cell, coarse
+/// or fine; the fine cells are already grown by the boat's half-beam.
+bool ClearSight(const Maze& m, Vec2 a, Vec2 b) {
+  const double len = std::hypot(b.x - a.x, b.y - a.y);
+  const int n = std::max(1, static_cast<int>(std::ceil(len / 0.1)));
+  for (int i = 1; i <= n; ++i) {
+    const double f = static_cast<double>(i) / n;
+    const State s = StateAt(m, {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)}, 0);
+    if (InfoOf(m, s).kind == CellKind::kObstacle) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Vec2 PolicyExecutor::LookAhead(Vec2 p, Action first) const {
+  const Maze& m = policy_->maze;
+  Transition t = Step(m, state_, first);
+  Vec2 target = StateCentre(m, t.next);
+  for (int k = 1; k < lookahead_; ++k) {
+    if (t.terminal || InfoOf(m, t.next).kind != CellKind::kFree) break;
+    t = Step(m, t.next, policy_->Greedy(t.next));
+    if (InfoOf(m, t.next).kind == CellKind::kObstacle || InfoOf(m, t.next).kind == CellKind::kBoundary) break;
+    const Vec2 c = StateCentre(m, t.next);
+    if (!ClearSight(m, p, c)) break;
+    target = c;
+  }
+  return target;
+}
+
+bool PolicyExecutor::Blocked(Vec2 p, double heading_rad, double distance_m) const {
+  const Maze& m = policy_->maze;
+  const double c = std::cos(heading_rad), s = std::sin(heading_rad);
+  // samples 10 cm apart: finer than the cells (≥ 0.36 m) and the clearance (0.25 m) they look for.
+  const int n = static_cast<int>(std::ceil((distance_m < 0.0 ? lookout_m_ : distance_m) / 0.1));
+  for (int i = 1; i <= n; ++i) {
+    const Vec2 q{p.x + 0.1 * i * c, p.y + 0.1 * i * s};
+    if (q.x < 0.0 || q.y < 0.0 || q.x >= m.spec.pool_width_m || q.y >= m.spec.pool_length_m) return true;
+    if (InfoOf(m, StateAt(m, q, 0)).kind == CellKind::kBoundary) return true;
+    if (ObstacleDistance(q) < clearance_m_) return true;
+  }
+  return false;
+}
+
+int PolicyExecutor::SideOf(double heading_rad) const {
+  return WrapAngle(heading_rad - upwind_rad_) >= 0.0 ? 1 : -1;
+}
+
+bool PolicyExecutor::ClearHeading(Vec2 p, double* heading_rad) const {
+  if (!Blocked(p, *heading_rad)) return true;
+  const int side = SideOf(*heading_rad);
+  constexpr double kStep = 5.0 * kDegToRad;
+  for (int i = 1; i <= 18; ++i) {
+    for (const int dir : {-1, 1}) {
+      const double h = WrapAngle(*heading_rad + dir * i * kStep);
+      if (std::abs(WrapAngle(h - upwind_rad_)) < no_go_rad_ - 1e-9) continue;  // into the no-go zone
+      if (SideOf(h) != side) continue;                                         // through the wind
+      if (!Blocked(p, h)) {
+        *heading_rad = h;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+double PolicyExecutor::ObstacleDistance(Vec2 p) const {
+  double d = kInf;
+  for (const Footprint& f : footprints_) d = std::min(d, f.Distance({p.x, p.y}));
+  return d;
+}
+
+double PolicyExecutor::AvoidingHeading(Vec2 p, double bearing_rad) const {
+  const double off_target = WrapAngle(bearing_rad - upwind_rad_);
+  const bool far_side = SideOf(bearing_rad) != last_side_;
+  const double stay = WrapAngle(upwind_rad_ + last_side_ * no_go_rad_);
+  double heading = NoGoProjection(bearing_rad, upwind_rad_, no_go_rad_, last_side_);
+  // a tack costs seconds: in open water a target just past the far edge of the no-go zone does
+  // not call for one; nearing an obstacle, a tack that will be needed is made while there is room.
+  const double near_m = ObstacleDistance(p);
+  if (far_side && std::abs(off_target) < no_go_rad_ + tack_margin_rad_ && near_m >= 2.0 * tack_clearance_m_) {
+    heading = stay;
+  }
+  // close to an obstacle the boat does not tack (it falls back while it turns) while a clear
+  // heading on its present side remains.
+  if (SideOf(heading) != last_side_ && near_m < tack_clearance_m_) {
+    double h = stay;
+    if (ClearHeading(p, &h)) return h;
+  }
+  double h = heading;
+  if (ClearHeading(p, &h)) return h;
+  // nothing on this side is clear: tack, if the other side is.
+  h = SideOf(heading) == last_side_ ? WrapAngle(upwind_rad_ - last_side_ * no_go_rad_) : stay;
+  if (ClearHeading(p, &h)) return h;
+  return heading;
+}
 
 void PolicyExecutor::Track(Vec2 p) {
   const Maze& m = policy_->maze;
@@ -83,16 +194,17 @@ GuidanceCommand PolicyExecutor::Update(const SensedPose& sensed, double t_s) {
   } else {
     const Action a = policy_->Greedy(state_);
     cmd.action = ActionName(a);
-    target = StateCentre(m, Step(m, state_, a).next);
+    target = LookAhead(p, a);
   }
-  // stay on the present tack while the target is inside the no-go zone.
-  if (last_side_ == 0) last_side_ = WrapAngle(sensed.yaw_rad - upwind_rad_) >= 0.0 ? 1 : -1;
+  if (last_side_ == 0) last_side_ = SideOf(sensed.yaw_rad);
   const double bearing = std::atan2(target.y - p.y, target.x - p.x);
   cmd.heading_rad = NoGoProjection(bearing, upwind_rad_, no_go_rad_, last_side_);
-  // a tack: the set heading changes sides of the wind, both within 90° of upwind.
-  const double off = WrapAngle(cmd.heading_rad - upwind_rad_);
-  const int side = std::abs(off) < 0.5 * kPi ? (off > 0.0 ? 1 : -1) : 0;
-  if (side != 0 && side != last_side_) {
+  if (info.kind == CellKind::kFree) cmd.heading_rad = AvoidingHeading(p, bearing);
+  // the helm bears away after a tack only where that heading is clear for twice the lookout.
+  const double lower = WrapAngle(cmd.heading_rad + SideOf(cmd.heading_rad) * bear_away_rad_);
+  if (Blocked(p, lower, 2.0 * lookout_m_)) cmd.bear_away_max_rad = 0.0;
+  const int side = SideOf(cmd.heading_rad);
+  if (side != last_side_) {
     ++stats_.tacks;
     last_side_ = side;
   }

@@ -37,7 +37,30 @@ class PolicyExecutor : public Guidance {
   void Track(Vec2 p);
 
   std::shared_ptr<const Policy> policy_;
+  /// The target the boat steers for from `p`: the centre of the next cell of the greedy path, or
+  /// of the farthest of the next `lookahead_` whose straight line from `p` crosses no obstacle
+  /// cell, so that a staircase of tack and up moves is sailed as one close-hauled leg.
+  Vec2 LookAhead(Vec2 p, Action first) const;
+
+  /// +1 when a heading points port of the wind's axis (upwind + [0, π)), −1 starboard.
+  int SideOf(double heading_rad) const;
+  /// Distance (m) from `p` to the nearest obstacle footprint; +inf without obstacles.
+  double ObstacleDistance(Vec2 p) const;
+  /// True when the leg from `p` on `heading_rad` comes within the clearance of an obstacle, meets
+  /// a border cell or leaves the pool within `distance_m` (the lookout distance when negative).
+  bool Blocked(Vec2 p, double heading_rad, double distance_m = -1.0) const;
+  /// Leaves `*heading_rad` if its leg is clear, else turns it to the nearest clear heading (5°
+  /// steps, up to 90°) outside the no-go zone on the same side; false when there is none.
+  bool ClearHeading(Vec2 p, double* heading_rad) const;
+  /// The heading toward `bearing_rad` with the tacking rules: out of the no-go zone, on the
+  /// present tack unless the target is well past the far edge, no tack near an obstacle, and
+  /// clear of obstacles and the border over the lookout.
+  double AvoidingHeading(Vec2 p, double bearing_rad) const;
+
   double upwind_rad_, no_go_rad_, approach_s_;
+  int lookahead_;
+  double tack_margin_rad_, lookout_m_, bear_away_rad_, clearance_m_, tack_clearance_m_;
+  std::vector<Footprint> footprints_;
   Vec2 goal_m_;
   bool started_ = false;
   State state_;

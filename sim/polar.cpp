@@ -18,6 +18,7 @@ std::vector<PolarPoint> RunPolar(const Scene& scene, const PolarOptions& o) {
   s.current = CurrentParams{};
   s.pool.walls = false;
   s.obstacles.clear();
+  s.control.tack.enabled = false;  // the boat's steady state on a heading, not a helmsman's escape
   s.episode.timeout_s = o.settle_s + o.average_s;
   const double from_rad = std::atan2(-dir.y(), -dir.x());  // where the wind comes from
 

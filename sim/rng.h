@@ -1,7 +1,8 @@
 #pragma once
 // the one source of randomness of an episode, seeded from (scene seed, run index); never a
-// global, never std::random_device. Normal draws use our own Box–Muller so that the numbers do
-// not depend on the standard library's distribution code.
+// global, never std::random_device. Normal draws use our own Marsaglia polar method (Box–Muller
+// without the trigonometry) so that the numbers do not depend on the standard library's
+// distribution code.
 
 #include <cmath>
 #include <cstdint>
@@ -23,13 +24,16 @@ class Rng {
       has_spare_ = false;
       return spare_;
     }
-    double u1 = Uniform();
-    while (u1 <= 0.0) u1 = Uniform();
-    const double u2 = Uniform();
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    spare_ = r * std::sin(2.0 * 3.14159265358979323846 * u2);
+    double x, y, s;
+    do {  // a point uniform in the unit disc (accepted with probability π/4)
+      x = 2.0 * Uniform() - 1.0;
+      y = 2.0 * Uniform() - 1.0;
+      s = x * x + y * y;
+    } while (s >= 1.0 || s == 0.0);
+    const double f = std::sqrt(-2.0 * std::log(s) / s);
+    spare_ = y * f;
     has_spare_ = true;
-    return r * std::cos(2.0 * 3.14159265358979323846 * u2);
+    return x * f;
   }
 
  private:

@@ -118,6 +118,30 @@ struct PidParams {
   }
 };
 
+/// How the helm tacks (sim/control.h, Helm): after the set heading crosses the wind the boat is
+/// steered past the new close-hauled heading by `bear_away_deg` until it has way on again, and in
+/// sternway the rudder is reversed, as a helmsman does to get out of irons.
+struct TackParams {
+  bool enabled = true;
+  double bear_away_rad = 20.0 * kDegToRad;  ///< overshoot past the new heading, [0°, 45°]
+  double fill_speed_mps = 0.2;              ///< surge speed that ends the overshoot, > 0
+  double max_s = 8.0;                       ///< the overshoot ends after this anyway, > 0
+  double sternway_mps = 0.03;               ///< surge below −this reverses the rudder, >= 0
+  double ease_rad = 15.0 * kDegToRad;       ///< extra sheet while bearing away, [0°, 90°]
+  double speed_window_s = 0.3;              ///< surge from mocap fixes this far apart, > 0
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Bool("enabled", enabled);
+    a.Angle("bear_away_deg", bear_away_rad, Between(0.0, 45.0));
+    a.Scalar("fill_speed_mps", fill_speed_mps, kPositive);
+    a.Scalar("max_s", max_s, kPositive);
+    a.Scalar("sternway_mps", sternway_mps, kNonNegative);
+    a.Angle("ease_deg", ease_rad, Between(0.0, 90.0));
+    a.Scalar("speed_window_s", speed_window_s, kPositive);
+  }
+};
+
 /// A servo behind the radio link: it moves toward its command at a limited rate and stops at
 /// its limits.
 struct ServoParams {
@@ -136,7 +160,13 @@ struct ControlParams {
   double latency_s = 0.08;    ///< command latency to the boat (radio, servo board), >= 0
   double upwind_rad = 0.5 * kPi;        ///< where guidance takes the wind to come from
   double no_go_rad = 45.0 * kDegToRad;  ///< headings closer to upwind are moved out to this
+  int lookahead_moves = 3;  ///< the executor aims at the farthest of this many greedy moves in clear sight
+  double tack_margin_rad = 30.0 * kDegToRad;  ///< a target this far past the no-go edge calls for a tack
+  double lookout_m = 0.8;   ///< legs are checked this far ahead for obstacles and the border
+  double clearance_m = 0.25;  ///< a leg passing an obstacle closer than this is blocked
+  double tack_clearance_m = 0.6;  ///< no tack this close to an obstacle while another way is clear
   PidParams pid;
+  TackParams tack;
   ServoParams rudder;
   ServoParams sail{90.0 * kDegToRad, 90.0 * kDegToRad};
   SailTrimParams trim;
@@ -147,7 +177,13 @@ struct ControlParams {
     a.Scalar("latency_s", latency_s, Between(0.0, 5.0));
     a.Angle("upwind_deg", upwind_rad, kAnyValue);
     a.Angle("no_go_deg", no_go_rad, Between(0.0, 89.0));
+    a.Integer("lookahead_moves", lookahead_moves, Between(1.0, 50.0));
+    a.Angle("tack_margin_deg", tack_margin_rad, Between(0.0, 45.0));
+    a.Scalar("lookout_m", lookout_m, kNonNegative);
+    a.Scalar("clearance_m", clearance_m, kNonNegative);
+    a.Scalar("tack_clearance_m", tack_clearance_m, kNonNegative);
     a.Struct("pid", pid);
+    a.Struct("tack", tack);
     a.Struct("rudder", rudder);
     a.Struct("sail", sail);
     a.Struct("trim", trim);

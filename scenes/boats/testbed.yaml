@@ -30,10 +30,10 @@ bulb_radius_m: 0.013
 appendage_volume_m3: 6.0e-5
 rudder: {area_m2: 0.015, aspect_ratio: 2.0, stall_deg: 15, stall_width_deg: 3, cd0: 0.02, cd90: 1.2, efficiency: 0.9}
 rudder_cp_m: [-0.21, 0.0, -0.04]
-sail: {area_m2: 0.2, aspect_ratio: 2.2, stall_deg: 28, stall_width_deg: 6, cd0: 0.25, cd90: 1.3, efficiency: 0.6}
+sail: {area_m2: 0.2, aspect_ratio: 2.2, stall_deg: 28, stall_width_deg: 6, cd0: 0.10, cd90: 1.3, efficiency: 0.75, luff_deg: 12}
 mast_m: [0.06, 0.0, 0.07]
 sail_ce_height_m: 0.30
 sail_ce_aft_m: 0.13
-windage_cda_m2: 0.03
+windage_cda_m2: 0.015
 windage_center_m: [-0.03, 0.0, 0.2]
 inertia_scale: 1.0

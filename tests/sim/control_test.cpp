@@ -77,5 +77,91 @@ TEST(ServoTest, SlewsAtItsRateAndStopsAtItsLimit) {
   EXPECT_NEAR(s.Step(0.1), 0.3, 1e-15);
 }
 
+/// An estimator fed 120 Hz fixes of a boat moving at `speed` along `course`, heading `yaw`.
+SurgeEstimator Moving(double speed, double course_rad, double yaw_rad, double duration_s = 1.0) {
+  SurgeEstimator e(0.3);
+  for (int i = 0; i <= static_cast<int>(duration_s * 120); ++i) {
+    const double t = i / 120.0;
+    e.Add(t, Eigen::Vector2d(1.0, 2.0) + speed * t * Eigen::Vector2d(std::cos(course_rad), std::sin(course_rad)), yaw_rad);
+  }
+  return e;
+}
+
+TEST(SurgeEstimatorTest, SurgeIsTheSpeedAlongTheHeadingOnceTheWindowIsSpanned) {
+  SurgeEstimator e(0.3);
+  e.Add(0.0, Eigen::Vector2d::Zero(), 0.0);
+  e.Add(0.2, Eigen::Vector2d(0.1, 0.0), 0.0);
+  EXPECT_FALSE(e.valid());  // 0.2 s of fixes: not yet
+  EXPECT_NEAR(Moving(0.4, 0.5, 0.5).surge_mps(), 0.4, 1e-12);
+  EXPECT_NEAR(Moving(0.4, 0.5 + kPi, 0.5).surge_mps(), -0.4, 1e-12);    // sternway
+  EXPECT_NEAR(Moving(0.4, 0.5 + 0.5 * kPi, 0.5).surge_mps(), 0.0, 1e-12);  // sliding sideways
+  EXPECT_TRUE(Moving(0.4, 0.5, 0.5).valid());
+}
+
+class HelmTest : public ::testing::Test {
+ protected:
+  static constexpr double kUp = 0.5 * kPi;          // the wind comes from +y
+  static constexpr double kNoGo = 45.0 * kDegToRad;
+  static double Deg(double d) { return d * kDegToRad; }
+  TackParams p_;
+};
+
+TEST_F(HelmTest, DisabledItPassesTheSetHeadingThrough) {
+  p_.enabled = false;
+  Helm h(p_, kUp, kNoGo);
+  const Helm::Order o = h.Update(Deg(135), Deg(80), Moving(0.2, Deg(260), Deg(80)), 0.0);
+  EXPECT_EQ(o.heading_rad, Deg(135));
+  EXPECT_EQ(o.rudder_sign, 1.0);
+  EXPECT_FALSE(o.bearing_away);
+  EXPECT_FALSE(o.ease_sheet);
+}
+
+TEST_F(HelmTest, AfterATackItBearsAwayPastTheNewHeadingUntilTheBoatHasWayOn) {
+  Helm h(p_, kUp, kNoGo);
+  EXPECT_FALSE(h.Update(Deg(45), Deg(45), Moving(0.4, Deg(45), Deg(45)), 0.0).bearing_away);
+  // the set heading goes through the wind to port tack: overshoot by bear_away, away from the wind.
+  Helm::Order o = h.Update(Deg(135), Deg(50), Moving(0.35, Deg(50), Deg(50)), 0.1);
+  EXPECT_TRUE(o.bearing_away);
+  EXPECT_NEAR(o.heading_rad, Deg(135) + p_.bear_away_rad, 1e-12);
+  // through the wind but slow: still bearing away.
+  o = h.Update(Deg(135), Deg(150), Moving(0.1, Deg(150), Deg(150)), 3.0);
+  EXPECT_TRUE(o.bearing_away);
+  // out of the no-go zone on the new side with way on: back to the set heading.
+  o = h.Update(Deg(135), Deg(150), Moving(p_.fill_speed_mps + 0.05, Deg(150), Deg(150)), 4.0);
+  EXPECT_FALSE(o.bearing_away);
+  EXPECT_NEAR(o.heading_rad, Deg(135), 1e-12);
+}
+
+TEST_F(HelmTest, TheOvershootEndsAfterMaxSecondsAndGuidanceMayForbidIt) {
+  Helm h(p_, kUp, kNoGo);
+  h.Update(Deg(45), Deg(45), Moving(0.4, Deg(45), Deg(45)), 0.0);
+  EXPECT_TRUE(h.Update(Deg(135), Deg(60), Moving(0.1, Deg(60), Deg(60)), 0.1).bearing_away);
+  EXPECT_TRUE(h.Update(Deg(135), Deg(150), Moving(0.1, Deg(150), Deg(150)), 0.1 + p_.max_s - 0.1).bearing_away);
+  EXPECT_FALSE(h.Update(Deg(135), Deg(150), Moving(0.1, Deg(150), Deg(150)), 0.1 + p_.max_s).bearing_away);
+  Helm g(p_, kUp, kNoGo);
+  g.Update(Deg(45), Deg(45), Moving(0.4, Deg(45), Deg(45)), 0.0);
+  EXPECT_NEAR(g.Update(Deg(135), Deg(60), Moving(0.1, Deg(60), Deg(60)), 0.1, 0.0).heading_rad, Deg(135), 1e-12);
+}
+
+TEST_F(HelmTest, InIronsItBearsAwayAndInSternwayItReversesTheRudderAndLetsTheSheetGo) {
+  Helm h(p_, kUp, kNoGo);
+  // set close-hauled on starboard, the bow 10° off the wind with no way on: in irons.
+  Helm::Order o = h.Update(Deg(45), Deg(80), Moving(0.0, Deg(80), Deg(80)), 0.0);
+  EXPECT_TRUE(o.bearing_away);
+  EXPECT_NEAR(o.heading_rad, Deg(45) - p_.bear_away_rad, 1e-12);
+  EXPECT_EQ(o.rudder_sign, 1.0);
+  // falling back: the rudder works the other way and the sail is let go.
+  o = h.Update(Deg(45), Deg(80), Moving(0.1, Deg(260), Deg(80)), 0.1);
+  EXPECT_EQ(o.rudder_sign, -1.0);
+  EXPECT_TRUE(o.ease_sheet);
+  // the bow out of the no-go zone, still making sternway: rudder reversed, the sheet trimmed.
+  o = h.Update(Deg(45), Deg(30), Moving(0.02, Deg(210), Deg(30)), 0.2);  // above −sternway: hysteresis
+  EXPECT_EQ(o.rudder_sign, -1.0);
+  EXPECT_FALSE(o.ease_sheet);
+  // way on again.
+  o = h.Update(Deg(45), Deg(30), Moving(0.05, Deg(30), Deg(30)), 0.3);
+  EXPECT_EQ(o.rudder_sign, 1.0);
+}
+
 }  // namespace
 }  // namespace tacksim

@@ -103,7 +103,7 @@ TEST(EpisodeTest, HalvingTheTimestepMovesTheBoatLessThan5cmIn20s) {
 TEST(EpisodeTest, HoldsFortyFiveDegreesOffTheWindInTheTestbed) {
   for (uint64_t seed : {0, 1, 2}) {
     Scene s = Testbed();
-    s.episode.timeout_s = 20.0;
+    s.episode.timeout_s = 15.0;  // before the close-hauled board reaches the side wall
     s.start.heading_rad = 45.0 * kDegToRad;
     Episode e(s, seed, Hold(45.0 * kDegToRad));
     e.Run();
@@ -111,6 +111,36 @@ TEST(EpisodeTest, HoldsFortyFiveDegreesOffTheWindInTheTestbed) {
     EXPECT_LT(e.stats().HeadingRms(), 5.0 * kDegToRad) << seed;
     EXPECT_GT(e.stats().path_length_m, 2.0) << seed;  // sailing, not drifting
   }
+}
+
+/// Close-hauled on starboard, then at t = 10 s the set heading goes through the wind to port.
+class TackAtTen : public Guidance {
+ public:
+  GuidanceCommand Update(const SensedPose&, double t_s) override {
+    return {(t_s < 10.0 ? 45.0 : 135.0) * kDegToRad, "hold", ""};
+  }
+};
+
+TEST(EpisodeTest, TheHelmTacksTheBoatWhereThePidAloneLeavesItInIrons) {
+  // 20 s after the set heading went through the wind, count the seeds whose boat is through it
+  // (on port tack, its bow port of the wind's axis).
+  const auto through = [](bool helm) {
+    int n = 0;
+    for (uint64_t seed = 0; seed < 8; ++seed) {
+      Scene s = Testbed();
+      s.obstacles.clear();
+      s.start.position_m = Eigen::Vector2d(1.5, 1.0);
+      s.episode.timeout_s = 30.0;
+      s.control.tack.enabled = helm;
+      Episode e(s, seed, std::make_unique<TackAtTen>());
+      e.Run();
+      n += WrapAngle(e.state().yaw_rad - s.control.upwind_rad) > 0.0;
+    }
+    return n;
+  };
+  // the PID alone: the turn dies short of head to wind in almost every gust pattern.
+  EXPECT_LE(through(false), 2);
+  EXPECT_EQ(through(true), 8);
 }
 
 TEST(EpisodeTest, WindOnTheBeamDrivesTheBoatAheadAndHeelsItToLeeward) {

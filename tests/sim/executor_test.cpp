@@ -14,6 +14,13 @@ constexpr double kTol = 1e-12;
 
 Scene Scenario3() { return LoadScene(std::string(TACKSIM_SOURCE_DIR) + "/scenes/scenario3_c2f.yaml"); }
 
+/// A table whose greedy action is `a` wherever `a` is allowed.
+void Prefer(QTable& t, Action a) {
+  for (int c = 0; c < t.cols(); ++c)
+    for (int r = 0; r < t.rows(); ++r)
+      for (int k = 0; k < t.counters(); ++k) t.at({c, r}, k, a) = 1.0;
+}
+
 SensedPose At(double x, double y, double yaw_deg = 45.0) {
   SensedPose s;
   s.valid = true;
@@ -35,7 +42,9 @@ TEST(NoGoProjectionTest, BearingsOutsideTheZoneStandAndInsideGoCloseHauled) {
 }
 
 TEST(ExecutorTest, TakesTheTablesGreedyActionForAPoseInAKnownCell) {
-  const Scene s = Scenario3();
+  Scene s = Scenario3();
+  s.control.lookahead_moves = 1;  // the next cell itself
+  s.control.tack_margin_rad = 0.0;
   const Maze maze = BuildMaze(MazeSpecFromScene(s));
   auto policy = std::make_shared<Policy>(Train(maze, s.policy));
   PolicyExecutor ex(policy, s);
@@ -51,6 +60,95 @@ TEST(ExecutorTest, TakesTheTablesGreedyActionForAPoseInAKnownCell) {
   const Vec2 target = StateCentre(maze, Step(maze, ex.state(), a).next);
   const double bearing = std::atan2(target.y - 0.8, target.x - 1.8);
   EXPECT_NEAR(c.heading_rad, NoGoProjection(bearing, s.control.upwind_rad, s.control.no_go_rad, +1), kTol);
+}
+
+TEST(ExecutorTest, AimsAtTheFarthestOfTheNextMovesInClearSight) {
+  Scene s = Scenario3();
+  s.control.tack_margin_rad = 0.0;
+  const Maze maze = BuildMaze(MazeSpecFromScene(s));
+  auto policy = std::make_shared<Policy>(Train(maze, s.policy));
+  for (const int k : {1, 2, 3}) {
+    s.control.lookahead_moves = k;
+    PolicyExecutor ex(policy, s);
+    const GuidanceCommand c = ex.Update(At(1.8, 0.8), 0.0);
+    // from the start, in open water, every one of the first moves is in clear sight: the
+    // target is the centre of the cell after k greedy moves.
+    State st = ex.state();
+    for (int i = 0; i < k; ++i) st = Step(maze, st, policy->Greedy(st)).next;
+    const Vec2 target = StateCentre(maze, st);
+    const double bearing = std::atan2(target.y - 0.8, target.x - 1.8);
+    EXPECT_NEAR(c.heading_rad, NoGoProjection(bearing, s.control.upwind_rad, s.control.no_go_rad, +1), kTol) << k;
+  }
+}
+
+TEST(ExecutorTest, InOpenWaterATargetJustPastTheFarEdgeDoesNotCallForATack) {
+  Scene s = Scenario3();
+  s.obstacles.clear();
+  s.control.lookahead_moves = 1;
+  const Maze maze = BuildMaze(MazeSpecFromScene(s));
+  // a table that says "left" everywhere: from the middle of the pool on starboard tack (NE) the
+  // next cell's centre lies due west-north-west of a pose at the bottom right of its cell.
+  Policy p = MakePolicy(maze, s.policy);
+  Prefer(p.coarse, Action::kLeft);
+  const auto policy = std::make_shared<Policy>(p);
+  const Cell cell{5, 4};
+  const Vec2 ctr = maze.coarse.Centre(cell);
+  const Vec2 pose{ctr.x + 0.3, ctr.y - 0.4};
+  const Vec2 next = maze.coarse.Centre({4, 4});
+  const double bearing = std::atan2(next.y - pose.y, next.x - pose.x);
+  const double off = WrapAngle(bearing - s.control.upwind_rad) * kRadToDeg;
+  ASSERT_GT(off, 45.0);  // past the far edge of the no-go zone ...
+  for (const double margin_deg : {0.0, 30.0}) {
+    s.control.tack_margin_rad = margin_deg * kDegToRad;
+    PolicyExecutor ex(policy, s);
+    const GuidanceCommand c = ex.Update(At(pose.x, pose.y, 45.0), 0.0);
+    if (off < 45.0 + margin_deg) {  // ... but within the margin: the boat stays on starboard
+      EXPECT_NEAR(c.heading_rad, 45.0 * kDegToRad, kTol);
+      EXPECT_EQ(ex.stats().tacks, 0);
+    } else {
+      EXPECT_NEAR(c.heading_rad, bearing, kTol);
+      EXPECT_EQ(ex.stats().tacks, 1);
+    }
+  }
+  // with no margin the bearing stands and the set heading has tacked.
+  s.control.tack_margin_rad = 0.0;
+  PolicyExecutor ex(policy, s);
+  EXPECT_NEAR(ex.Update(At(pose.x, pose.y, 45.0), 0.0).heading_rad, bearing, kTol);
+}
+
+TEST(ExecutorTest, NearTheObstacleItDoesNotTackAndSteersClearOfIt) {
+  Scene s = Scenario3();
+  s.control.lookahead_moves = 1;
+  const Maze maze = BuildMaze(MazeSpecFromScene(s));
+  // a table that says "right" everywhere, asked on port tack (NW) just south-east of the obstacle
+  // (a 0.4 m box at (4, 5)): a tack there would fall back onto it.
+  Policy p = MakePolicy(maze, s.policy);
+  Prefer(p.coarse, Action::kRight);
+  Prefer(p.fine, Action::kRight);
+  const auto policy = std::make_shared<Policy>(p);
+  const Vec2 pose{4.45, 4.6};  // 0.25 m east and 0.2 m south of the box's corner
+  PolicyExecutor ex(policy, s);
+  const GuidanceCommand c = ex.Update(At(pose.x, pose.y, 135.0), 0.0);
+  EXPECT_EQ(ex.stats().tacks, 0);
+  EXPECT_GE(WrapAngle(c.heading_rad - s.control.upwind_rad), 0.0);  // still port of the wind
+  // and the leg it chose keeps the clearance over the lookout, as does the helm's overshoot past
+  // it over twice that when the overshoot is allowed.
+  const Footprint box(s.obstacles[0]);
+  const auto clear = [&](double heading, double distance) {
+    for (double d = 0.05; d <= distance; d += 0.05) {
+      const Eigen::Vector2d q(pose.x + d * std::cos(heading), pose.y + d * std::sin(heading));
+      if (box.Distance(q) < s.control.clearance_m) return false;
+    }
+    return true;
+  };
+  EXPECT_TRUE(clear(c.heading_rad, s.control.lookout_m)) << c.heading_rad * kRadToDeg;
+  EXPECT_FALSE(clear(135.0 * kDegToRad, s.control.lookout_m)) << "close-hauled would hit it";
+  const double lower = c.heading_rad + s.control.tack.bear_away_rad;  // port side: away from the wind
+  EXPECT_EQ(c.bear_away_max_rad == 0.0, !clear(lower, 2.0 * s.control.lookout_m));
+  // far from the obstacle the same table tacks the boat at once.
+  PolicyExecutor open(policy, s);
+  open.Update(At(2.0, 2.0, 135.0), 0.0);
+  EXPECT_EQ(open.stats().tacks, 1);
 }
 
 TEST(ExecutorTest, HandsOverCoarseToFineToCoarseAtTheBlocksEdgesCountingLikeTraining) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "policy/qlearning.h"
+#include "sim/executor.h"
 #include "sim/policy_bridge.h"
 #include "sim/scene_io.h"
 
@@ -70,6 +71,22 @@ TEST(ScenarioTest, AtTheScenesTrainingSeedThreePassesCloserThanTwo) {
   const double d2 = PathClearance(two.maze, two.path), d3 = PathClearance(three.maze, three.path);
   EXPECT_LT(d3, d2) << "scenario 2 " << d2 << " m, scenario 3 " << d3 << " m";
   EXPECT_GT(d3, 0.0);
+}
+
+// closed loop: the trained table sails the Bullet boat through the gusty blower wind.
+TEST(ScenarioTest, ClosedLoopSeedZeroOfThreeSailsToTheGoalWithoutTouchingTheObstacle) {
+  const Scene s = LoadScene(std::string(TACKSIM_SOURCE_DIR) + "/scenes/scenario3_c2f.yaml");
+  const Trained t = TrainScene("scenario3_c2f.yaml");
+  auto executor = std::make_unique<PolicyExecutor>(std::make_shared<const Policy>(t.policy), s);
+  const PolicyExecutor* ex = executor.get();
+  Episode e(s, 0, std::move(executor));
+  const Outcome o = e.Run();
+  EXPECT_TRUE(o == Outcome::kGoal || o == Outcome::kGoalAdjacent) << OutcomeName(o);
+  EXPECT_GT(e.stats().min_clearance_m, 0.1);
+  EXPECT_GE(ex->stats().tacks, 1);  // upwind: it had to tack
+  EXPECT_LT(ex->stats().tacks, 8);
+  // it sailed upwind to the goal row, not around the pool.
+  EXPECT_GT(e.state().p_world.y(), 9.0);
 }
 
 }  // namespace

@@ -28,7 +28,7 @@ std::string ErrorOf(const std::string& yaml, const std::vector<SceneOverride>& s
 TEST(SceneLoaderTest, LoadsTheDefaultSceneAndItsBoat) {
   const Scene s = LoadScene(kScenes + "/testbed.yaml");
   EXPECT_EQ(s.name, "testbed");
-  EXPECT_EQ(s.wind.blowers.size(), 4u);
+  EXPECT_EQ(s.wind.blowers.size(), 8u);
   EXPECT_EQ(s.obstacles.size(), 1u);
   EXPECT_NEAR(s.boat.hull.length_m, 0.465, 1e-15);
   EXPECT_NEAR(s.wind.blowers[0].direction_rad, -0.5 * kPi, 1e-15);  // degrees at the edge only
@@ -52,7 +52,7 @@ TEST(SceneLoaderTest, SetOverridesAnyScalarIncludingListElements) {
                              ParseOverride("control.latency_s=0.2"), ParseOverride("wind.gusts.enabled=false"),
                              ParseOverride("start.position_m[1]=1.5")});
   EXPECT_EQ(s.wind.blowers[1].speed_mps, 3.5);
-  EXPECT_EQ(s.wind.blowers[0].speed_mps, 4.0);
+  EXPECT_EQ(s.wind.blowers[0].speed_mps, 2.5);
   EXPECT_EQ(s.boat.inertia_scale, 2.0);
   EXPECT_EQ(s.control.latency_s, 0.2);
   EXPECT_FALSE(s.wind.gusts.enabled);
@@ -130,7 +130,7 @@ TEST(SceneLoaderTest, BadSetKeyOrValueNamesTheFlag) {
   EXPECT_EQ(err("boat.inertia_scale=-2"), "--set boat.inertia_scale=-2: boat.inertia_scale: must be > 0");
   EXPECT_EQ(err("boat.inertia_scale=big"), "--set boat.inertia_scale=big: boat.inertia_scale: must be a number");
   EXPECT_EQ(err("wind.blowers[9].speed_mps=1"),
-            "--set wind.blowers[9].speed_mps=1: wind.blowers[9]: no such element (the list has 4)");
+            "--set wind.blowers[9].speed_mps=1: wind.blowers[9]: no such element (the list has 8)");
   EXPECT_EQ(err("control.rate_hz=7"),
             "--set control.rate_hz=7: control.rate_hz: must divide physics.rate_hz (240) a whole number of times");
   EXPECT_EQ(err("start.position_m[2]=1"), "--set start.position_m[2]=1: start.position_m[2]: no such element (the vector has 2)");
