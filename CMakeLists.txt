@@ -35,6 +35,12 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Threads REQUIRED)
+# batches under mpirun (Open MPI from Debian); on when MPI is found.
+find_package(MPI COMPONENTS CXX QUIET)
+option(TACKSIM_WITH_MPI "Build tacksim batch with MPI (mpirun -n R tacksim batch ...)" ${MPI_CXX_FOUND})
+if(TACKSIM_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "TACKSIM_WITH_MPI is on but no MPI was found (Debian: libopenmpi-dev)")
+endif()
 
 configure_file(cli/version.h.in ${CMAKE_BINARY_DIR}/generated/tacksim_version.h @ONLY)
 

@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/batch_cmd.h"
 #include "policy/qlearning.h"
 #include "policy/table_file.h"
 #include "sim/episode.h"
@@ -20,6 +23,10 @@
 #include "sim/polar.h"
 #include "sim/scene_io.h"
 #include "tacksim_version.h"
+
+#ifdef TACKSIM_WITH_MPI
+#include <mpi.h>
+#endif
 
 namespace tacksim {
 namespace {
@@ -191,7 +198,38 @@ int RunRun(const RunArgs& a) {
   return 0;
 }
 
-int Main(int argc, char** argv) {
+struct PlotArgs {
+  std::string kind, scene, metric, out;
+  std::vector<std::string> inputs;
+};
+
+int RunPlotCmd(const PlotArgs& a) {
+  for (const std::string& in : a.inputs) ReadTextFile(in);  // a missing input is bad input (exit 2)
+  std::vector<std::string> args{a.kind};
+  args.insert(args.end(), a.inputs.begin(), a.inputs.end());
+  args.insert(args.end(), {"--out", a.out});
+  if (!a.metric.empty()) args.insert(args.end(), {"--metric", a.metric});
+  std::string scene_json;
+  if (a.kind == "trajectories") {
+    if (a.scene.empty()) throw InputError("plot trajectories: --scene is required (the pool to draw them on)");
+    scene_json = a.out + ".scene" + std::to_string(::getpid()) + ".json";
+    OutputSet o;
+    o.Add(scene_json, SceneToJson(LoadScene(a.scene)));
+    o.Commit();
+    args.insert(args.end(), {"--scene-json", scene_json});
+  }
+  try {
+    RunPlot(args);
+  } catch (...) {
+    if (!scene_json.empty()) std::remove(scene_json.c_str());
+    throw;
+  }
+  if (!scene_json.empty()) std::remove(scene_json.c_str());
+  std::printf("%s\n", a.out.c_str());
+  return 0;
+}
+
+int Main(int argc, char** argv, const MpiContext& mpi) {
   CLI::App app{"tacksim: an indoor autonomous-sailboat testbed on Bullet physics.\n"
                "Scenes are YAML files (see scenes/ and docs/); outputs are CSV and JSON.",
                "tacksim"};
@@ -237,6 +275,45 @@ int Main(int argc, char** argv) {
   p->add_option("--set", polar.sets, "override a scene value, KEY.PATH=VALUE (repeatable)");
   p->add_option("--out", polar.out, "output CSV file")->required();
 
+  BatchArgs batch;
+  CLI::App* b = app.add_subcommand("batch", "many closed-loop runs over consecutive seeds: rates with 95% intervals");
+  b->add_option("scene", batch.scene, "scene YAML file")->required();
+  b->add_option("--seeds", batch.seeds, "number of seeds (episodes)")->required();
+  b->add_option("--first-seed", batch.first_seed, "first seed")->capture_default_str();
+  b->add_option("--jobs", batch.jobs, "threads (0: one per hardware thread); results do not depend on it")
+      ->capture_default_str();
+  b->add_option("--policy", batch.policy, "Q-table from tacksim train (default: train the scene's policy now)");
+  b->add_option("--shard", batch.shard, "run share K of N (K/N) for a scheduler's job array; tacksim merge joins them");
+  b->add_flag("--resume", batch.resume, "continue the batch in --out from its runs.csv, skipping finished seeds");
+  b->add_option("--set", batch.sets, "override a scene value, KEY.PATH=VALUE (repeatable)");
+  b->add_option("--out", batch.out, "output directory (batch.json, runs.csv, summary.json)")->required();
+
+  SweepArgs sweep;
+  CLI::App* w = app.add_subcommand("sweep", "batches over every combination of scene values");
+  w->add_option("scene", sweep.scene, "scene YAML file")->required();
+  w->add_option("--set", sweep.sets, "KEY.PATH=V1,V2,... to sweep (repeatable: the cartesian product)")->required();
+  w->add_option("--seeds", sweep.seeds, "seeds per combination")->required();
+  w->add_option("--first-seed", sweep.first_seed, "first seed")->capture_default_str();
+  w->add_option("--jobs", sweep.jobs, "threads (0: one per hardware thread)")->capture_default_str();
+  w->add_option("--policy", sweep.policy, "Q-table from tacksim train (default: train each combination's policy)");
+  w->add_flag("--plot", sweep.plot, "also draw sweep.png, a heatmap (two swept keys)");
+  w->add_option("--out", sweep.out, "output directory (sweep.csv, sweep.png)")->required();
+
+  MergeArgs merge;
+  CLI::App* m = app.add_subcommand("merge", "join the shards of a batch (tacksim batch --shard K/N) into one");
+  m->add_option("dirs", merge.dirs, "the shards' output directories")->required();
+  m->add_option("--out", merge.out, "output directory (batch.json, runs.csv, summary.json)")->required();
+
+  PlotArgs plot;
+  CLI::App* pl = app.add_subcommand("plot", "draw a picture from tacksim's outputs (matplotlib)");
+  pl->add_option("kind", plot.kind, "heatmap (sweep.csv), learning (train --log), polar (polar.csv), trajectories")
+      ->required()
+      ->check(CLI::IsMember({"heatmap", "learning", "polar", "trajectories"}));
+  pl->add_option("inputs", plot.inputs, "input files")->required();
+  pl->add_option("--scene", plot.scene, "scene YAML file (trajectories: the pool, obstacles and goal)");
+  pl->add_option("--metric", plot.metric, "heatmap: the sweep.csv column to colour (default goal_or_adjacent_rate)");
+  pl->add_option("--out", plot.out, "PNG file to write")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -260,23 +337,61 @@ int Main(int argc, char** argv) {
   if (r->parsed()) return RunRun(run);
   if (h->parsed()) return RunHold(hold);
   if (p->parsed()) return RunPolarCmd(polar);
+  if (b->parsed()) return RunBatchCmd(batch, mpi);
+  if (mpi.rank != 0) return 0;  // only batch is split across ranks; the others run on rank 0
+  if (w->parsed()) return RunSweepCmd(sweep);
+  if (m->parsed()) return RunMergeCmd(merge);
+  if (pl->parsed()) return RunPlotCmd(plot);
   return kExitBadInput;
 }
 
 }  // namespace
 }  // namespace tacksim
 
+namespace tacksim {
+namespace {
+
+// errors end the whole MPI job, or the ranks still running would wait for the one that failed.
+int Fail(const MpiContext& mpi, int code) {
+#ifdef TACKSIM_WITH_MPI
+  if (mpi.size > 1) MPI_Abort(MPI_COMM_WORLD, code);
+#else
+  (void)mpi;
+#endif
+  return code;
+}
+
+}  // namespace
+}  // namespace tacksim
+
 int main(int argc, char** argv) {
+  tacksim::MpiContext mpi;
+#ifdef TACKSIM_WITH_MPI
+  // under mpirun (or any launcher that sets the Open MPI or PMI environment) join the job;
+  // a plain start stays a single process.
+  const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
+  if (launched) {
+    int provided = 0;
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+    MPI_Comm_rank(MPI_COMM_WORLD, &mpi.rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &mpi.size);
+  }
+#endif
+  int code;
   try {
-    return tacksim::Main(argc, argv);
+    code = tacksim::Main(argc, argv, mpi);
   } catch (const tacksim::PolicyFileError& e) {
     std::fprintf(stderr, "%s\n", e.what());
-    return tacksim::kExitBadInput;
+    code = tacksim::Fail(mpi, tacksim::kExitBadInput);
   } catch (const tacksim::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
-    return tacksim::kExitBadInput;
+    code = tacksim::Fail(mpi, tacksim::kExitBadInput);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tacksim: %s\n", e.what());
-    return tacksim::kExitFailure;
+    code = tacksim::Fail(mpi, tacksim::kExitFailure);
   }
+#ifdef TACKSIM_WITH_MPI
+  if (launched) MPI_Finalize();
+#endif
+  return code;
 }

@@ -13,6 +13,8 @@ packages=(
   libssl-dev                             # SHA-256 of the resolved scene (libcrypto)
   libgtest-dev libgmock-dev              # the test suite
   libbenchmark-dev                       # benchmarks/
+  libopenmpi-dev openmpi-bin             # tacksim batch under mpirun (Open MPI), and its test
+  python3-matplotlib                     # tools/tacksim_plot.py: heatmaps, learning curves, overlays
 )
 
 missing=()

@@ -317,6 +317,7 @@ void Episode::Control() {
                                                command_.bear_away_max_rad);
       ease_sheet_ = order.ease_sheet;
       bearing_away_ = order.bearing_away;
+      sternway_ = order.rudder_sign < 0.0;
       // the integral would carry the manoeuvre's large errors into the leg after it.
       if (order.bearing_away || order.rudder_sign < 0.0) pid_.ClearIntegral();
       c.rudder_rad = order.rudder_sign * pid_.Update(order.heading_rad, sensed_.yaw_rad, control_every_ * dt_);
@@ -430,14 +431,16 @@ void Episode::Step() {
     if (lower < stats_.min_clearance_m)
       stats_.min_clearance_m = std::min(stats_.min_clearance_m, Clearance(footprints_, outline_body_, p_xy, state_.yaw_rad));
     stats_.max_abs_roll_rad = std::max(stats_.max_abs_roll_rad, std::abs(state_.roll_rad));
-    if (time_s() >= settle_s_ - 1e-9) {
+    // tracking error of the set heading, outside the helm's tack manoeuvres (whose overshoot and
+    // backing down depart from it on purpose).
+    if (time_s() >= settle_s_ - 1e-9 && !bearing_away_ && !ease_sheet_ && !sternway_) {
       const double e = WrapAngle(command_.heading_rad - state_.yaw_rad);
       stats_.heading_sq_sum += e * e;
       ++stats_.heading_samples;
     }
     CheckOutcome();
   }
-  if (step_ % log_every_ == 0 || done()) Log();
+  if (logging_ && (step_ % log_every_ == 0 || done())) Log();
 }
 
 Outcome Episode::Run() {

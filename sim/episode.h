@@ -94,7 +94,7 @@ struct TrajectoryRow {
 struct EpisodeStats {
   double min_clearance_m = kInf;
   double path_length_m = 0.0;
-  double heading_sq_sum = 0.0;  ///< Σ (set − true yaw)² over steps after the settle time
+  double heading_sq_sum = 0.0;  ///< Σ (set − true yaw)² over steps after the settle time, outside tack manoeuvres
   long heading_samples = 0;
   double max_abs_roll_rad = 0.0;
   double HeadingRms() const { return heading_samples ? std::sqrt(heading_sq_sum / heading_samples) : 0.0; }
@@ -134,6 +134,8 @@ class Episode {
   void Step();
   /// Steps until an outcome other than kRunning.
   Outcome Run();
+  /// Whether steps append trajectory rows (on by default; batches turn it off).
+  void set_logging(bool on) { logging_ = on; }
 
   bool done() const { return outcome_ != Outcome::kRunning; }
   Outcome outcome() const { return outcome_; }
@@ -206,8 +208,10 @@ class Episode {
   HeadingPid pid_;
   SurgeEstimator surge_;
   Helm helm_;
+  bool logging_ = true;
   bool ease_sheet_ = false;  // the helm backs the boat out of irons
   bool bearing_away_ = false;  // the helm bears away after a tack
+  bool sternway_ = false;      // the helm has the rudder reversed
   GuidanceCommand command_;
   DelayLine<Commands> command_line_;
   Servo rudder_, sheet_;

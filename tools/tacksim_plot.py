@@ -1,0 +1,166 @@
+#!/usr/bin/python3
+"""tacksim's pictures, drawn with matplotlib (Debian's python3-matplotlib).
+
+    tacksim_plot.py heatmap   sweep.csv                       --out F.png [--metric COLUMN]
+    tacksim_plot.py learning  train.csv [train2.csv ...]      --out F.png
+    tacksim_plot.py polar     polar.csv                       --out F.png
+    tacksim_plot.py trajectories run1.csv [run2.csv ...] --scene-json scene.json --out F.png
+
+`tacksim plot KIND INPUT... --out F.png` calls this script (and writes the scene JSON for
+trajectory overlays); commands that make such data take --plot. Files are written to a
+temporary name and renamed, so a failure leaves no partial PNG.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.patches import Circle, Polygon, Rectangle  # noqa: E402
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def save(fig, out):
+    tmp = out + ".tmp.png"
+    fig.savefig(tmp, dpi=130, bbox_inches="tight")
+    plt.close(fig)
+    os.replace(tmp, out)
+
+
+def heatmap(args):
+    rows = read_csv(args.inputs[0])
+    keys = list(rows[0].keys())[:2]
+    metric = args.metric or "goal_or_adjacent_rate"
+    if metric not in rows[0]:
+        sys.exit(f"{args.inputs[0]}: no column '{metric}'")
+    xs = sorted({float(r[keys[0]]) for r in rows})
+    ys = sorted({float(r[keys[1]]) for r in rows})
+    grid = [[math.nan] * len(xs) for _ in ys]
+    for r in rows:
+        v = r[metric]
+        grid[ys.index(float(r[keys[1]]))][xs.index(float(r[keys[0]]))] = float(v) if v != "" else math.nan
+    fig, ax = plt.subplots(figsize=(1.4 * len(xs) + 2.5, 1.0 * len(ys) + 2))
+    rate = metric.endswith("_rate")
+    im = ax.imshow(grid, origin="lower", cmap="viridis", aspect="auto", vmin=0 if rate else None, vmax=1 if rate else None)
+    for j, row in enumerate(grid):
+        for i, v in enumerate(row):
+            if not math.isnan(v):
+                ax.text(i, j, f"{100 * v:.0f}%" if rate else f"{v:.3g}", ha="center", va="center",
+                        color="white" if (rate and v < 0.6) else "black", fontsize=9)
+    ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs])
+    ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys])
+    ax.set_xlabel(keys[0])
+    ax.set_ylabel(keys[1])
+    n = rows[0].get("episodes", "?")
+    ax.set_title(f"{metric.replace('_', ' ')} ({n} episodes each)")
+    fig.colorbar(im, ax=ax)
+    save(fig, args.out)
+
+
+def learning(args):
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for path in args.inputs:
+        rows = read_csv(path)
+        ep = [int(r["episode"]) for r in rows]
+        label = os.path.splitext(os.path.basename(path))[0]
+        ax.plot(ep, [float(r["collision_rate"]) for r in rows], label=f"{label}: collision rate")
+        ax.plot(ep, [float(r["goal_rate"]) for r in rows], label=f"{label}: goal rate")
+    ax.set_xlabel("training episode")
+    ax.set_ylabel("rate over the last 50 episodes")
+    ax.set_ylim(0, 1)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("learning curves")
+    save(fig, args.out)
+
+
+def polar(args):
+    rows = [r for r in read_csv(args.inputs[0])]
+    twa = [math.radians(float(r["twa_deg"])) for r in rows]
+    speed = [max(0.0, float(r["speed_mps"])) for r in rows]
+    fig = plt.figure(figsize=(5, 6))
+    ax = fig.add_subplot(projection="polar")
+    ax.set_theta_zero_location("N")
+    ax.set_theta_direction(-1)
+    ax.set_thetamin(0)
+    ax.set_thetamax(180)
+    ax.plot(twa, speed, "o-", ms=3)
+    best = max(range(len(rows)), key=lambda i: speed[i] * math.cos(twa[i]))
+    ax.plot([twa[best]], [speed[best]], "r*", ms=12, label=f"best VMG upwind: {math.degrees(twa[best]):.0f}°")
+    ax.set_title("boat speed (m/s) against true wind angle")
+    ax.legend(loc="lower left", fontsize=8)
+    save(fig, args.out)
+
+
+def trajectories(args):
+    if not args.scene_json:
+        sys.exit("trajectories: --scene-json is required")
+    with open(args.scene_json) as f:
+        scene = json.load(f)
+    w, l = scene["pool"]["width_m"], scene["pool"]["length_m"]
+    fig, ax = plt.subplots(figsize=(5.5, 6.5))
+    ax.add_patch(Rectangle((0, 0), w, l, fill=False, lw=1.5, color="0.3"))
+    for o in scene.get("obstacles", []):
+        cx, cy = o["center_m"]
+        if o["shape"] == "box":
+            sx, sy = o["size_m"]
+            yaw = math.radians(o.get("yaw_deg", 0.0))
+            c, s = math.cos(yaw), math.sin(yaw)
+            pts = [(cx + c * dx - s * dy, cy + s * dx + c * dy)
+                   for dx, dy in ((-sx / 2, -sy / 2), (sx / 2, -sy / 2), (sx / 2, sy / 2), (-sx / 2, sy / 2))]
+            ax.add_patch(Polygon(pts, color="black"))
+        else:
+            ax.add_patch(Circle((cx, cy), o["size_m"][0] / 2, color="black"))
+    gx, gy = scene["goal"]["position_m"]
+    ax.add_patch(Circle((gx, gy), scene["goal"]["radius_m"], fill=False, color="green", lw=2))
+    for b in scene["wind"].get("blowers", []):
+        bx, by = b["position_m"][0], b["position_m"][1]
+        d = math.radians(b["direction_deg"])
+        ax.annotate("", xy=(bx + 0.5 * math.cos(d), min(by, l) + 0.5 * math.sin(d)), xytext=(bx, min(by, l)),
+                    arrowprops=dict(arrowstyle="->", color="tab:blue"))
+    for path in args.inputs:
+        rows = read_csv(path)
+        x = [float(r["x"]) for r in rows]
+        y = [float(r["y"]) for r in rows]
+        label = args.labels.pop(0) if args.labels else os.path.basename(os.path.dirname(os.path.abspath(path)))
+        line, = ax.plot(x, y, lw=1, label=label)
+        ax.plot(x[-1:], y[-1:], "x", color=line.get_color())
+    ax.set_xlim(-0.2, w + 0.2)
+    ax.set_ylim(-0.2, l + 0.5)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m), toward the blowers")
+    ax.set_title(args.title or scene.get("name", ""))
+    if len(args.inputs) <= 12:
+        ax.legend(fontsize=7, loc="lower right")
+    save(fig, args.out)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("kind", choices=["heatmap", "learning", "polar", "trajectories"])
+    p.add_argument("inputs", nargs="+")
+    p.add_argument("--out", required=True)
+    p.add_argument("--metric")
+    p.add_argument("--scene-json")
+    p.add_argument("--title")
+    p.add_argument("--labels", nargs="*", default=[])
+    args = p.parse_args()
+    for path in args.inputs:
+        if not os.path.exists(path):
+            sys.exit(f"{path}: no such file")
+    {"heatmap": heatmap, "learning": learning, "polar": polar, "trajectories": trajectories}[args.kind](args)
+
+
+if __name__ == "__main__":
+    main()
