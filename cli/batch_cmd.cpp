@@ -44,16 +44,20 @@ int Jobs(int jobs) {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
+std::string TrainingNote(const Scene& scene) {
+  return std::to_string(scene.policy.episodes) + " episodes, seed " + std::to_string(scene.policy.seed);
+}
+
+/// How the batch got its policy, for batch.json and summary.json.
+std::string PolicyLabel(const Scene& scene, const std::string& file) {
+  return file.empty() ? "trained on the fly (" + TrainingNote(scene) + ")" : file;
+}
+
 /// The scene's policy: read from --policy (it must fit the scene's maze) or trained now.
-std::shared_ptr<const Policy> ScenePolicy(const Scene& scene, const std::string& file, std::string* label, bool say) {
+std::shared_ptr<const Policy> ScenePolicy(const Scene& scene, const std::string& file, bool say) {
   const Maze maze = BuildMaze(MazeSpecFromScene(scene));
-  if (!file.empty()) {
-    *label = file;
-    return std::make_shared<const Policy>(PolicyFromYaml(ReadTextFile(file), file, maze));
-  }
-  const std::string how = std::to_string(scene.policy.episodes) + " episodes, seed " + std::to_string(scene.policy.seed);
-  *label = "trained on the fly (" + how + ")";
-  if (say) std::fprintf(stderr, "no --policy: training the scene's policy (%s)\n", how.c_str());
+  if (!file.empty()) return std::make_shared<const Policy>(PolicyFromYaml(ReadTextFile(file), file, maze));
+  if (say) std::fprintf(stderr, "no --policy: training the scene's policy (%s)\n", TrainingNote(scene).c_str());
   return std::make_shared<const Policy>(Train(maze, scene.policy));
 }
 
@@ -159,14 +163,12 @@ int RunBatchCmd(const BatchArgs& a, const MpiContext& mpi) {
   const Shard shard = ParseShard(a.shard);
   if (shard.set && mpi.size > 1) throw InputError("--shard: not under mpirun (ranks already split the seeds)");
   const Scene scene = LoadScene(a.scene, Overrides(a.sets));
-  std::string policy_label;
-  const auto policy = ScenePolicy(scene, a.policy, &policy_label, mpi.rank == 0);
 
   BatchIdentity id;
   id.scene_name = scene.name;
   id.scene_sha256 = SceneSha256(scene);
-  id.maze_hash = policy->maze.spec.Hash();
-  id.policy = policy_label;
+  id.maze_hash = MazeSpecFromScene(scene).Hash();
+  id.policy = PolicyLabel(scene, a.policy);
   id.tacksim_version = TACKSIM_VERSION;
   id.first_seed = a.first_seed;
   id.seeds = a.seeds;
@@ -210,6 +212,7 @@ int RunBatchCmd(const BatchArgs& a, const MpiContext& mpi) {
 #ifdef TACKSIM_WITH_MPI
   if (mpi.size > 1) MPI_Bcast(&done_before, 1, MPI_LONG, 0, MPI_COMM_WORLD);
 #endif
+  const auto policy = ScenePolicy(scene, a.policy, mpi.rank == 0);
   const long total = end - begin;
   // this process's runs: all of them, or every size-th under MPI (interleaved, so that rank 0
   // can write in seed order while the ranks work).
@@ -374,6 +377,8 @@ int RunSweepCmd(const SweepArgs& a) {
       }
     combos = std::move(next);
   }
+  if (a.plot && std::count_if(axes.begin(), axes.end(), [](const Axis& ax) { return ax.values.size() > 1; }) != 2)
+    throw InputError("--plot: a heatmap needs exactly two keys with more than one value each");
   std::vector<Scene> scenes;
   for (const auto& c : combos) {
     std::vector<SceneOverride> o;
@@ -393,8 +398,7 @@ int RunSweepCmd(const SweepArgs& a) {
   for (int i = 0; i < a.seeds; ++i) indices[static_cast<size_t>(i)] = i;
   const auto t0 = std::chrono::steady_clock::now();
   for (size_t c = 0; c < combos.size(); ++c) {
-    std::string label;
-    const auto policy = ScenePolicy(scenes[c], a.policy, &label, false);
+    const auto policy = ScenePolicy(scenes[c], a.policy, false);
     BatchAccumulator acc;
     RunSeeds(scenes[c], policy, a.first_seed, indices, jobs, [&](const RunRecord& r) {
       acc.Add(r);
@@ -417,9 +421,11 @@ int RunSweepCmd(const SweepArgs& a) {
   std::printf("%s", csv.c_str());
   std::printf("%s\n", csv_path.c_str());
   if (a.plot) {
-    if (axes.size() != 2) throw InputError("--plot: a heatmap needs exactly two swept keys");
+    std::vector<std::string> swept;
+    for (const Axis& ax : axes)
+      if (ax.values.size() > 1) swept.push_back(ax.key);
     const std::string png = a.out + "/sweep.png";
-    RunPlot({"heatmap", csv_path, "--out", png});
+    RunPlot({"heatmap", csv_path, "--out", png, "--keys", swept[0] + "," + swept[1]});
     std::printf("%s\n", png.c_str());
   }
   return 0;

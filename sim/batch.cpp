@@ -171,8 +171,8 @@ Proportion Wilson(int k, int n, double z) {
   const double centre = (ph + z2 / (2 * nn)) / (1 + z2 / nn);
   const double half = z / (1 + z2 / nn) * std::sqrt(ph * (1 - ph) / nn + z2 / (4 * nn * nn));
   p.p = ph;
-  p.lo = std::max(0.0, centre - half);
-  p.hi = std::min(1.0, centre + half);
+  p.lo = k == 0 ? 0.0 : std::max(0.0, centre - half);
+  p.hi = k == n ? 1.0 : std::min(1.0, centre + half);
   return p;
 }
 

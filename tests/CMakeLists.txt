@@ -16,10 +16,13 @@ tacksim_test_program(models_tests
   models/boat_test.cpp)
 tacksim_test_program(sim_tests
   sim/control_test.cpp sim/scene_test.cpp sim/episode_test.cpp sim/polar_test.cpp sim/precision_test.cpp
-  sim/scenario_test.cpp sim/executor_test.cpp)
+  sim/scenario_test.cpp sim/executor_test.cpp sim/batch_test.cpp)
 # the precision check reaches into Bullet itself.
 target_link_libraries(sim_tests PRIVATE PkgConfig::BULLET)
 tacksim_test_program(cli_tests cli/cli_test.cpp)
 add_dependencies(cli_tests tacksim)
+if(TACKSIM_WITH_MPI)
+  target_compile_definitions(cli_tests PRIVATE TACKSIM_WITH_MPI)
+endif()
 tacksim_test_program(policy_tests policy/maze_test.cpp policy/qlearning_test.cpp)
 target_link_libraries(policy_tests PRIVATE tacksim_policy)

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """tacksim's pictures, drawn with matplotlib (Debian's python3-matplotlib).
 
-    tacksim_plot.py heatmap   sweep.csv                       --out F.png [--metric COLUMN]
+    tacksim_plot.py heatmap   sweep.csv                       --out F.png [--metric COLUMN] [--keys K1,K2]
     tacksim_plot.py learning  train.csv [train2.csv ...]      --out F.png
     tacksim_plot.py polar     polar.csv                       --out F.png
     tacksim_plot.py trajectories run1.csv [run2.csv ...] --scene-json scene.json --out F.png
@@ -39,7 +39,7 @@ def save(fig, out):
 
 def heatmap(args):
     rows = read_csv(args.inputs[0])
-    keys = list(rows[0].keys())[:2]
+    keys = args.keys.split(",") if args.keys else list(rows[0].keys())[:2]
     metric = args.metric or "goal_or_adjacent_rate"
     if metric not in rows[0]:
         sys.exit(f"{args.inputs[0]}: no column '{metric}'")
@@ -152,6 +152,7 @@ def main():
     p.add_argument("inputs", nargs="+")
     p.add_argument("--out", required=True)
     p.add_argument("--metric")
+    p.add_argument("--keys", help="heatmap: the two swept columns, K1,K2 (default: the first two)")
     p.add_argument("--scene-json")
     p.add_argument("--title")
     p.add_argument("--labels", nargs="*", default=[])

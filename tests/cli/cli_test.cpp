@@ -199,4 +199,132 @@ TEST_F(CliTest, UnwritableOutputExits2AndLeavesNothing) {
   EXPECT_EQ(Slurp(dir_ / "ro/file"), "x");
 }
 
+// batches: a short scenario-3 run per seed (timeout 20 s) keeps these quick.
+const std::string kShort = " --set episode.timeout_s=20";
+
+TEST_F(CliTest, BatchGivesTheSameFilesOnOneOrTwoThreadsAndSummarisesWithIntervals) {
+  const std::string batch = "batch " + kScenes + "/scenario3_c2f.yaml --seeds 12" + kShort;
+  const Result one = Tacksim(batch + " --jobs 1 --out " + (dir_ / "j1").string());
+  ASSERT_EQ(one.status, 0) << one.out;
+  ASSERT_EQ(Tacksim(batch + " --jobs 2 --out " + (dir_ / "j2").string()).status, 0);
+  EXPECT_EQ(Slurp(dir_ / "j1/runs.csv"), Slurp(dir_ / "j2/runs.csv"));
+  EXPECT_EQ(Slurp(dir_ / "j1/summary.json"), Slurp(dir_ / "j2/summary.json"));
+  const std::string runs = Slurp(dir_ / "j1/runs.csv");
+  EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 13);  // header + 12
+  const nlohmann::json j = nlohmann::json::parse(Slurp(dir_ / "j1/summary.json"));
+  EXPECT_EQ(j["episodes"], 12);
+  EXPECT_EQ(j["rates"]["collision_free"]["n"], 12);
+  const double lo = j["rates"]["goal_or_adjacent"]["ci95"][0], hi = j["rates"]["goal_or_adjacent"]["ci95"][1];
+  EXPECT_LE(lo, j["rates"]["goal_or_adjacent"]["rate"].get<double>());
+  EXPECT_GE(hi, j["rates"]["goal_or_adjacent"]["rate"].get<double>());
+  EXPECT_TRUE(j.contains("scene_sha256"));
+  EXPECT_THAT(one.out, HasSubstr("95% CI"));
+  // an existing batch is not overwritten by accident.
+  ExpectBadInput(Tacksim(batch + " --out " + (dir_ / "j1").string()), "--resume", dir_ / "none");
+}
+
+TEST_F(CliTest, AKilledBatchResumedEqualsAnUninterruptedOne) {
+  const std::string batch = "batch " + kScenes + "/scenario3_c2f.yaml --seeds 60 --jobs 1";
+  ASSERT_EQ(Tacksim(batch + " --out " + (dir_ / "whole").string()).status, 0);
+  // SIGKILL part-way: whole rows (and maybe a torn one) in runs.csv, no summary.json.
+  const fs::path cut = dir_ / "cut";
+  std::system(("timeout -s KILL 1.0 " + kBin + " " + batch + " --out " + cut.string() + " >/dev/null 2>&1").c_str());
+  ASSERT_TRUE(fs::exists(cut / "runs.csv"));
+  EXPECT_FALSE(fs::exists(cut / "summary.json"));
+  const std::string partial = Slurp(cut / "runs.csv");
+  EXPECT_LT(std::count(partial.begin(), partial.end(), '\n'), 61) << "killed too late to test anything";
+  const Result r = Tacksim(batch + " --resume --out " + cut.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(Slurp(cut / "runs.csv"), Slurp(dir_ / "whole/runs.csv"));
+  EXPECT_EQ(Slurp(cut / "summary.json"), Slurp(dir_ / "whole/summary.json"));
+  // resuming a different batch is refused.
+  ExpectBadInput(Tacksim("batch " + kScenes + "/scenario3_c2f.yaml --seeds 61 --jobs 1 --resume --out " + cut.string()),
+                 "another batch", dir_ / "none");
+}
+
+TEST_F(CliTest, ShardsMergedEqualTheWholeBatch) {
+  const std::string batch = "batch " + kScenes + "/scenario3_c2f.yaml --seeds 10" + kShort;
+  ASSERT_EQ(Tacksim(batch + " --out " + (dir_ / "whole").string()).status, 0);
+  std::string dirs;
+  for (int k = 1; k <= 3; ++k) {
+    const std::string d = (dir_ / ("s" + std::to_string(k))).string();
+    ASSERT_EQ(Tacksim(batch + " --shard " + std::to_string(k) + "/3 --out " + d).status, 0);
+    dirs += " " + d;
+  }
+  const Result m = Tacksim("merge" + dirs + " --out " + (dir_ / "merged").string());
+  ASSERT_EQ(m.status, 0) << m.out;
+  for (const char* f : {"runs.csv", "summary.json", "batch.json"})
+    EXPECT_EQ(Slurp(dir_ / "merged" / f), Slurp(dir_ / "whole" / f)) << f;
+  // a missing shard is named.
+  ExpectBadInput(Tacksim("merge " + (dir_ / "s1").string() + " " + (dir_ / "s3").string() + " --out " +
+                         (dir_ / "m2").string()),
+                 "2 of 3 shards", dir_ / "m2");
+}
+
+TEST_F(CliTest, MpiRanksWriteTheSameFilesAsOneProcess) {
+#ifndef TACKSIM_WITH_MPI
+  GTEST_SKIP() << "built without MPI";
+#else
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
+  const std::string batch = " batch " + kScenes + "/scenario3_c2f.yaml --seeds 10 --jobs 1" + kShort;
+  ASSERT_EQ(Tacksim(batch.substr(1) + " --out " + (dir_ / "one").string()).status, 0);
+  // sanitizer builds: Open MPI's own allocations are not ours to report.
+  const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 mpirun --oversubscribe --allow-run-as-root -n 2 " + kBin + batch +
+                          " --out " + (dir_ / "mpi").string() + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  ASSERT_EQ(pclose(p), 0) << out;
+  EXPECT_EQ(Slurp(dir_ / "mpi/runs.csv"), Slurp(dir_ / "one/runs.csv"));
+  EXPECT_EQ(Slurp(dir_ / "mpi/summary.json"), Slurp(dir_ / "one/summary.json"));
+  EXPECT_THAT(out, HasSubstr("2 ranks"));
+#endif
+}
+
+TEST_F(CliTest, SweepRunsEveryCombinationAndNamesABadKey) {
+  // every --set is an axis; a single value (the short timeout here) is a column that never varies.
+  const std::string sweep = "sweep " + kScenes + "/scenario3_c2f.yaml --seeds 3";
+  const Result r = Tacksim(sweep + " --set boat.inertia_scale=0.5,1,2 --set control.latency_s=0,0.2" + kShort +
+                           " --out " + (dir_ / "sw").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::istringstream csv(Slurp(dir_ / "sw/sweep.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("boat.inertia_scale,control.latency_s,episode.timeout_s,episodes,goal_rate,", 0), 0u) << line;
+  std::vector<std::string> combos;
+  while (std::getline(csv, line)) combos.push_back(line.substr(0, line.find(',', line.find(',') + 1)));
+  EXPECT_EQ(combos, (std::vector<std::string>{"0.5,0", "0.5,0.2", "1,0", "1,0.2", "2,0", "2,0.2"}));
+  ExpectBadInput(Tacksim(sweep + " --set boat.inertia_scael=1,2 --out " + (dir_ / "bad").string()), "boat.inertia_scael",
+                 dir_ / "bad");
+  ExpectBadInput(Tacksim(sweep + " --set boat.inertia_scale=1,x --out " + (dir_ / "bad").string()),
+                 "boat.inertia_scale", dir_ / "bad");
+  ExpectBadInput(Tacksim("batch " + kScenes + "/scenario3_c2f.yaml --seeds 2 --set control.latency_s=-1 --out " +
+                         (dir_ / "bad").string()),
+                 "control.latency_s", dir_ / "bad");
+}
+
+TEST_F(CliTest, PlotDrawsPngsAndRefusesMissingInput) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) GTEST_SKIP() << "no matplotlib";
+  ASSERT_EQ(Tacksim("train " + kScenes + "/scenario3_c2f.yaml --out " + (dir_ / "p.yaml").string() + " --log " +
+                    (dir_ / "train.csv").string())
+                .status,
+            0);
+  const Result l = Tacksim("plot learning " + (dir_ / "train.csv").string() + " --out " + (dir_ / "l.png").string());
+  ASSERT_EQ(l.status, 0) << l.out;
+  EXPECT_EQ(Slurp(dir_ / "l.png").substr(1, 3), "PNG");
+  ASSERT_EQ(Tacksim("run " + kScenes + "/scenario3_c2f.yaml --policy " + (dir_ / "p.yaml").string() + kShort +
+                    " --out " + (dir_ / "r").string())
+                .status,
+            0);
+  const Result t = Tacksim("plot trajectories " + (dir_ / "r/trajectory.csv").string() + " --scene " + kScenes +
+                           "/scenario3_c2f.yaml --out " + (dir_ / "t.png").string());
+  ASSERT_EQ(t.status, 0) << t.out;
+  EXPECT_EQ(Slurp(dir_ / "t.png").substr(1, 3), "PNG");
+  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().string().find(".json"), std::string::npos);
+  ExpectBadInput(Tacksim("plot polar " + (dir_ / "missing.csv").string() + " --out " + (dir_ / "x.png").string()),
+                 "missing.csv", dir_ / "x.png");
+}
+
 }  // namespace
