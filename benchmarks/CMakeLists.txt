@@ -5,3 +5,6 @@ target_compile_definitions(bench_physics PRIVATE TACKSIM_SOURCE_DIR="${PROJECT_S
 add_executable(bench_policy bench_policy.cpp)
 target_link_libraries(bench_policy PRIVATE tacksim_sim tacksim_policy benchmark::benchmark)
 target_compile_definitions(bench_policy PRIVATE TACKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(bench_batch bench_batch.cpp)
+target_link_libraries(bench_batch PRIVATE tacksim_sim benchmark::benchmark)
+target_compile_definitions(bench_batch PRIVATE TACKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

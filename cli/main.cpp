@@ -199,8 +199,8 @@ int RunRun(const RunArgs& a) {
 }
 
 struct PlotArgs {
-  std::string kind, scene, metric, out;
-  std::vector<std::string> inputs;
+  std::string kind, scene, metric, title, out;
+  std::vector<std::string> inputs, labels;
 };
 
 int RunPlotCmd(const PlotArgs& a) {
@@ -209,6 +209,11 @@ int RunPlotCmd(const PlotArgs& a) {
   args.insert(args.end(), a.inputs.begin(), a.inputs.end());
   args.insert(args.end(), {"--out", a.out});
   if (!a.metric.empty()) args.insert(args.end(), {"--metric", a.metric});
+  if (!a.title.empty()) args.insert(args.end(), {"--title", a.title});
+  if (!a.labels.empty()) {
+    args.push_back("--labels");
+    args.insert(args.end(), a.labels.begin(), a.labels.end());
+  }
   std::string scene_json;
   if (a.kind == "trajectories") {
     if (a.scene.empty()) throw InputError("plot trajectories: --scene is required (the pool to draw them on)");
@@ -312,6 +317,8 @@ int Main(int argc, char** argv, const MpiContext& mpi) {
   pl->add_option("inputs", plot.inputs, "input files")->required();
   pl->add_option("--scene", plot.scene, "scene YAML file (trajectories: the pool, obstacles and goal)");
   pl->add_option("--metric", plot.metric, "heatmap: the sweep.csv column to colour (default goal_or_adjacent_rate)");
+  pl->add_option("--label", plot.labels, "trajectories: a legend label per input, in order (repeatable)");
+  pl->add_option("--title", plot.title, "title of the picture");
   pl->add_option("--out", plot.out, "PNG file to write")->required();
 
   try {
