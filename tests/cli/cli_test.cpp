@@ -13,6 +13,7 @@
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 namespace fs = std::filesystem;
 
 const std::string kBin = TACKSIM_BINARY;
@@ -221,6 +222,33 @@ TEST_F(CliTest, BatchGivesTheSameFilesOnOneOrTwoThreadsAndSummarisesWithInterval
   EXPECT_THAT(one.out, HasSubstr("95% CI"));
   // an existing batch is not overwritten by accident.
   ExpectBadInput(Tacksim(batch + " --out " + (dir_ / "j1").string()), "--resume", dir_ / "none");
+}
+
+TEST_F(CliTest, ADivergedEpisodeIsRecordedAndTheBatchGoesOn) {
+  // a speed limit below the release speed: every episode diverges at once, with its reason.
+  const Result r = Tacksim("batch " + kScenes + "/scenario3_c2f.yaml --seeds 3 --set physics.max_speed_mps=0.1 --out " +
+                           (dir_ / "d").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string runs = Slurp(dir_ / "d/runs.csv");
+  EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 4);
+  EXPECT_THAT(runs, HasSubstr("\n2,diverged,"));
+  const nlohmann::json j = nlohmann::json::parse(Slurp(dir_ / "d/summary.json"));
+  EXPECT_EQ(j["outcomes"]["diverged"], 3);
+}
+
+TEST_F(CliTest, ProgressIsDrawnOnATerminalOnly) {
+  const std::string batch = "batch " + kScenes + "/scenario3_c2f.yaml --seeds 4" + kShort + " --out ";
+  EXPECT_THAT(Tacksim(batch + (dir_ / "plain").string()).out, Not(HasSubstr("ep/s")));
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "no script(1) for a pseudo-terminal";
+  const std::string cmd = "script -qec \"" + kBin + " " + batch + (dir_ / "tty").string() + "\" /dev/null 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  pclose(p);
+  EXPECT_THAT(out, HasSubstr("4/4"));
+  EXPECT_THAT(out, HasSubstr("ep/s"));
 }
 
 TEST_F(CliTest, AKilledBatchResumedEqualsAnUninterruptedOne) {
