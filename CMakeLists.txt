@@ -35,6 +35,18 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Threads REQUIRED)
+# rendering: software OpenGL without a display (OSMesa), PNG and video (OpenCV's FFmpeg backend).
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# Debian's modular OpenCV packages (libopencv-{core,imgproc,imgcodecs,videoio}-dev) ship no
+# OpenCVConfig.cmake (that comes with the meta package and all of OpenCV, VTK included), so the
+# four libraries are found one by one.
+find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+foreach(m core imgproc imgcodecs videoio)
+  find_library(OPENCV_${m}_LIBRARY opencv_${m} REQUIRED)
+  add_library(opencv_${m} UNKNOWN IMPORTED)
+  set_target_properties(opencv_${m} PROPERTIES IMPORTED_LOCATION ${OPENCV_${m}_LIBRARY}
+                        INTERFACE_INCLUDE_DIRECTORIES ${OPENCV_INCLUDE_DIR})
+endforeach()
 # batches under mpirun (Open MPI from Debian); on when MPI is found.
 find_package(MPI COMPONENTS CXX QUIET)
 option(TACKSIM_WITH_MPI "Build tacksim batch with MPI (mpirun -n R tacksim batch ...)" ${MPI_CXX_FOUND})
@@ -47,6 +59,7 @@ configure_file(cli/version.h.in ${CMAKE_BINARY_DIR}/generated/tacksim_version.h 
 add_subdirectory(models)
 add_subdirectory(policy)
 add_subdirectory(sim)
+add_subdirectory(render)
 add_subdirectory(cli)
 
 if(TACKSIM_BUILD_TESTS)

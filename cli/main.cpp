@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "cli/batch_cmd.h"
+#include "cli/render_cmd.h"
 #include "policy/qlearning.h"
 #include "policy/table_file.h"
 #include "sim/episode.h"
@@ -163,11 +164,29 @@ struct RunArgs {
   std::string scene, policy, out;
   uint64_t seed = 0;
   std::vector<std::string> sets;
+  PictureArgs pictures;
 };
+
+void AddPictureOptions(CLI::App* c, PictureArgs& p, bool with_outputs) {
+  if (with_outputs) {
+    c->add_option("--video", p.video, "also write the run as a video (H.264 .mp4; MPEG-4 when H.264 is missing)");
+    c->add_option("--frames", p.frames, "also write the run as PNG frames into this new directory");
+  }
+  c->add_option("--fps", p.fps, "frames per second of sim time (must divide physics.rate_hz)")->capture_default_str();
+  c->add_option("--size", p.size, "image size WIDTHxHEIGHT")->capture_default_str();
+  c->add_option("--camera", p.camera, "top (orthographic, like the motion capture) or oblique (perspective)")
+      ->capture_default_str();
+  c->add_option("--aa", p.aa, "anti-aliasing: draw at this many times the size and average down (1-4)")
+      ->capture_default_str();
+  c->add_flag("--no-grid", p.no_grid, "leave out the maze's cells");
+}
 
 int RunRun(const RunArgs& a) {
   const Scene scene = LoadScene(a.scene, ParseOverrides(a.sets));
   const Maze maze = BuildMaze(MazeSpecFromScene(scene));
+  // picture flags are checked (and the renderer made) before anything runs.
+  std::unique_ptr<RunRecorder> recorder;
+  if (a.pictures.any()) recorder = std::make_unique<RunRecorder>(scene, &maze, a.pictures);
   std::shared_ptr<const Policy> policy;
   if (a.policy.empty()) {
     std::fprintf(stderr, "no --policy: training the scene's policy (%d episodes, seed %d)\n", scene.policy.episodes,
@@ -179,7 +198,10 @@ int RunRun(const RunArgs& a) {
   auto executor = std::make_unique<PolicyExecutor>(policy, scene);
   const PolicyExecutor* exec = executor.get();
   Episode e(scene, a.seed, std::move(executor));
-  e.Run();
+  while (!e.done()) {
+    if (recorder) recorder->BeforeStep(e);
+    e.Step();
+  }
   nlohmann::ordered_json summary = EpisodeSummary(e, a.seed, TACKSIM_VERSION);
   summary["tacks"] = exec->stats().tacks;
   summary["fine_entries"] = exec->stats().fine_entries;
@@ -190,6 +212,7 @@ int RunRun(const RunArgs& a) {
   out.Add(a.out + "/trajectory.csv", TrajectoryCsv(e.trajectory()));
   out.Add(a.out + "/summary.json", summary.dump(2) + "\n");
   out.Commit();
+  if (recorder) std::fprintf(stderr, "%s", recorder->Finish().c_str());
   const double clearance = e.stats().min_clearance_m;
   std::fprintf(stderr, "run seed %llu: %s after %.2f s, %d tacks, %d fine entries, min clearance %s m\n",
                static_cast<unsigned long long>(a.seed), OutcomeName(e.outcome()), e.time_s(), exec->stats().tacks,
@@ -269,6 +292,16 @@ int Main(int argc, char** argv, const MpiContext& mpi) {
   r->add_option("--seed", run.seed, "seed of gusts and sensor noise")->capture_default_str();
   r->add_option("--set", run.sets, "override a scene value, KEY.PATH=VALUE (repeatable)");
   r->add_option("--out", run.out, "output directory (trajectory.csv, summary.json)")->required();
+  AddPictureOptions(r, run.pictures, true);
+
+  RenderArgs rend;
+  CLI::App* rd = app.add_subcommand("render", "draw a recorded trajectory (from tacksim or any t,x,y,yaw CSV)");
+  rd->add_option("trajectory", rend.trajectory, "trajectory CSV: t,x,y,yaw at least; other columns as tacksim writes them")
+      ->required();
+  rd->add_option("--scene", rend.scene, "scene YAML file: the pool to draw it in")->required();
+  rd->add_option("--out", rend.out, "FILE.mp4 (video), FILE.png (one still with the whole trail) or a new DIR (PNG frames)")
+      ->required();
+  AddPictureOptions(rd, rend.pictures, false);
 
   PolarArgs polar;
   CLI::App* p = app.add_subcommand("polar", "steady speed against true wind angle in a uniform wind");
@@ -349,6 +382,7 @@ int Main(int argc, char** argv, const MpiContext& mpi) {
   if (w->parsed()) return RunSweepCmd(sweep);
   if (m->parsed()) return RunMergeCmd(merge);
   if (pl->parsed()) return RunPlotCmd(plot);
+  if (rd->parsed()) return RunRenderCmd(rend);
   return kExitBadInput;
 }
 

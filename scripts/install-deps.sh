@@ -15,6 +15,8 @@ packages=(
   libbenchmark-dev                       # benchmarks/
   libopenmpi-dev openmpi-bin             # tacksim batch under mpirun (Open MPI), and its test
   python3-matplotlib                     # tools/tacksim_plot.py: heatmaps, learning curves, overlays
+  libosmesa6-dev                         # render/: off-screen OpenGL in software (no display, no GPU)
+  libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev  # PNG frames and H.264 video
 )
 
 missing=()

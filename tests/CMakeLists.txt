@@ -26,3 +26,7 @@ if(TACKSIM_WITH_MPI)
 endif()
 tacksim_test_program(policy_tests policy/maze_test.cpp policy/qlearning_test.cpp)
 target_link_libraries(policy_tests PRIVATE tacksim_policy)
+tacksim_test_program(render_tests render/render_test.cpp)
+target_link_libraries(render_tests PRIVATE tacksim_render opencv_imgproc)
+# the CLI's video tests read the files back.
+target_link_libraries(cli_tests PRIVATE opencv_core opencv_videoio)

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/videoio.hpp>
 #include <sstream>
 
 namespace {
@@ -353,6 +354,82 @@ TEST_F(CliTest, PlotDrawsPngsAndRefusesMissingInput) {
   for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().string().find(".json"), std::string::npos);
   ExpectBadInput(Tacksim("plot polar " + (dir_ / "missing.csv").string() + " --out " + (dir_ / "x.png").string()),
                  "missing.csv", dir_ / "x.png");
+}
+
+// frames and sizes of a video as read back, frame by frame.
+struct VideoInfo {
+  long frames = 0;
+  int width = 0, height = 0;
+};
+VideoInfo ReadVideo(const fs::path& p) {
+  cv::VideoCapture cap(p.string(), cv::CAP_FFMPEG);
+  VideoInfo v;
+  cv::Mat f;
+  while (cap.read(f)) {
+    ++v.frames;
+    v.width = f.cols;
+    v.height = f.rows;
+  }
+  return v;
+}
+
+TEST_F(CliTest, RunVideoHasExactlyOneFramePerFrameIntervalOfSimTime) {
+  // 3 s at 20 fps: 60 frames, every 12th of the 240 Hz physics steps.
+  const Result r = Tacksim("run " + kScenes + "/scenario3_c2f.yaml --set episode.timeout_s=3 --fps 20 --size 320x240 --video " +
+                           (dir_ / "v.mp4").string() + " --frames " + (dir_ / "f").string() + " --out " +
+                           (dir_ / "r").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const VideoInfo v = ReadVideo(dir_ / "v.mp4");
+  EXPECT_EQ(v.frames, 60);
+  EXPECT_EQ(v.width, 320);
+  EXPECT_EQ(v.height, 240);
+  long pngs = 0;
+  for (const auto& e : fs::directory_iterator(dir_ / "f")) pngs += e.path().extension() == ".png";
+  EXPECT_EQ(pngs, 60);
+  EXPECT_TRUE(fs::exists(dir_ / "f/frame_000059.png"));
+  EXPECT_THAT(r.out, HasSubstr("60 frames 320x240 at 20 fps"));
+  // nothing temporary left beside the outputs.
+  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos);
+}
+
+TEST_F(CliTest, RenderDrawsATrajectoryFromOutsideTheSim) {
+  // a hand-made log with only the four columns a tracker gives: t,x,y,yaw.
+  {
+    std::ofstream csv(dir_ / "log.csv");
+    csv << "t,x,y,yaw\n";
+    for (int i = 0; i <= 40; ++i) csv << i * 0.05 << "," << 2 + 0.02 * i << "," << 1 + 0.03 * i << ",0.9\n";
+  }
+  const std::string scene = " --scene " + kScenes + "/testbed.yaml";
+  Result r = Tacksim("render " + (dir_ / "log.csv").string() + scene + " --size 320x240 --out " + (dir_ / "still.png").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(Slurp(dir_ / "still.png").substr(1, 3), "PNG");
+  r = Tacksim("render " + (dir_ / "log.csv").string() + scene + " --size 320x240 --fps 10 --camera oblique --out " +
+              (dir_ / "log.mp4").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(ReadVideo(dir_ / "log.mp4").frames, 20);  // 2 s at 10 fps
+  r = Tacksim("render " + (dir_ / "log.csv").string() + scene + " --size 320x240 --fps 5 --out " + (dir_ / "frames").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(fs::exists(dir_ / "frames/frame_000009.png"));
+  EXPECT_FALSE(fs::exists(dir_ / "frames/frame_000010.png"));
+  // a log without yaw is refused, naming the column.
+  {
+    std::ofstream csv(dir_ / "bad.csv");
+    csv << "t,x,y\n0,1,1\n";
+  }
+  ExpectBadInput(Tacksim("render " + (dir_ / "bad.csv").string() + scene + " --out " + (dir_ / "bad.png").string()),
+                 "bad.csv:1: no column 'yaw'", dir_ / "bad.png");
+}
+
+TEST_F(CliTest, BadPictureFlagsExit2AndLeaveNoFile) {
+  const std::string run = "run " + kScenes + "/scenario3_c2f.yaml --set episode.timeout_s=1 --out " + (dir_ / "r").string();
+  ExpectBadInput(Tacksim(run + " --size 640by480 --video " + (dir_ / "v.mp4").string()), "--size 640by480", dir_ / "v.mp4");
+  EXPECT_FALSE(fs::exists(dir_ / "r"));
+  ExpectBadInput(Tacksim(run + " --size 641x480 --video " + (dir_ / "v.mp4").string()), "even", dir_ / "v.mp4");
+  ExpectBadInput(Tacksim(run + " --fps 7 --video " + (dir_ / "v.mp4").string()), "physics.rate_hz", dir_ / "v.mp4");
+  ExpectBadInput(Tacksim(run + " --camera side --video " + (dir_ / "v.mp4").string()), "--camera", dir_ / "v.mp4");
+  ExpectBadInput(Tacksim(run + " --video " + (dir_ / "missing/v.mp4").string()), "no such directory", dir_ / "missing");
+  EXPECT_FALSE(fs::exists(dir_ / "r"));
+  for (const auto& e : fs::directory_iterator(dir_)) ADD_FAILURE() << "left behind: " << e.path();
 }
 
 }  // namespace

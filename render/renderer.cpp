@@ -1,0 +1,521 @@
+#include "render/renderer.h"
+
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+namespace tacksim::render {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Eigen::Matrix4d Ortho(double l, double r, double b, double t, double n, double f) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m(0, 0) = 2 / (r - l);
+  m(1, 1) = 2 / (t - b);
+  m(2, 2) = -2 / (f - n);
+  m(0, 3) = -(r + l) / (r - l);
+  m(1, 3) = -(t + b) / (t - b);
+  m(2, 3) = -(f + n) / (f - n);
+  return m;
+}
+
+Eigen::Matrix4d Perspective(double fovy_rad, double aspect, double n, double f) {
+  const double t = 1.0 / std::tan(fovy_rad / 2);
+  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+  m(0, 0) = t / aspect;
+  m(1, 1) = t;
+  m(2, 2) = (f + n) / (n - f);
+  m(2, 3) = 2 * f * n / (n - f);
+  m(3, 2) = -1;
+  return m;
+}
+
+Eigen::Matrix4d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& at, const Eigen::Vector3d& up) {
+  const Eigen::Vector3d f = (at - eye).normalized();
+  const Eigen::Vector3d s = f.cross(up).normalized();
+  const Eigen::Vector3d u = s.cross(f);
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.block<1, 3>(0, 0) = s.transpose();
+  m.block<1, 3>(1, 0) = u.transpose();
+  m.block<1, 3>(2, 0) = -f.transpose();
+  m(0, 3) = -s.dot(eye);
+  m(1, 3) = -u.dot(eye);
+  m(2, 3) = f.dot(eye);
+  return m;
+}
+
+Eigen::Matrix3d Rzyx(double roll, double pitch, double yaw) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+void Vertex(const Eigen::Vector3d& p) { glVertex3d(p.x(), p.y(), p.z()); }
+void Colour(double r, double g, double b, double a = 1.0) { glColor4d(r, g, b, a); }
+
+// blue → cyan → green → yellow → red over [0, 1].
+Eigen::Vector3d Speed(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  const double stops[5][3] = {{0.1, 0.2, 0.9}, {0.0, 0.8, 0.9}, {0.1, 0.8, 0.2}, {0.95, 0.85, 0.1}, {0.9, 0.15, 0.1}};
+  const double s = x * 4;
+  const int i = std::min(3, static_cast<int>(s));
+  const double f = s - i;
+  return {stops[i][0] + f * (stops[i + 1][0] - stops[i][0]), stops[i][1] + f * (stops[i + 1][1] - stops[i][1]),
+          stops[i][2] + f * (stops[i + 1][2] - stops[i][2])};
+}
+
+// an upright box from z0 to z1 over a rotated rectangle.
+void Box(const Eigen::Vector2d& c, const Eigen::Vector2d& size, double yaw, double z0, double z1,
+         const Eigen::Vector3d& side, const Eigen::Vector3d& top) {
+  const double cs = std::cos(yaw), sn = std::sin(yaw);
+  Eigen::Vector3d q[4];
+  const double hx = size.x() / 2, hy = size.y() / 2;
+  const double dx[4] = {-hx, hx, hx, -hx}, dy[4] = {-hy, -hy, hy, hy};
+  for (int i = 0; i < 4; ++i) q[i] = {c.x() + cs * dx[i] - sn * dy[i], c.y() + sn * dx[i] + cs * dy[i], 0};
+  glBegin(GL_QUADS);
+  Colour(side.x(), side.y(), side.z());
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d a = q[i], b = q[(i + 1) % 4];
+    Vertex({a.x(), a.y(), z0});
+    Vertex({b.x(), b.y(), z0});
+    Vertex({b.x(), b.y(), z1});
+    Vertex({a.x(), a.y(), z1});
+  }
+  Colour(top.x(), top.y(), top.z());
+  for (int i = 0; i < 4; ++i) Vertex({q[i].x(), q[i].y(), z1});
+  glEnd();
+}
+
+void Cylinder(const Eigen::Vector2d& c, double r, double z0, double z1, const Eigen::Vector3d& side,
+              const Eigen::Vector3d& top) {
+  constexpr int kN = 32;
+  glBegin(GL_QUAD_STRIP);
+  Colour(side.x(), side.y(), side.z());
+  for (int i = 0; i <= kN; ++i) {
+    const double a = 2 * kPi * i / kN;
+    Vertex({c.x() + r * std::cos(a), c.y() + r * std::sin(a), z0});
+    Vertex({c.x() + r * std::cos(a), c.y() + r * std::sin(a), z1});
+  }
+  glEnd();
+  glBegin(GL_TRIANGLE_FAN);
+  Colour(top.x(), top.y(), top.z());
+  Vertex({c.x(), c.y(), z1});
+  for (int i = 0; i <= kN; ++i) Vertex({c.x() + r * std::cos(2 * kPi * i / kN), c.y() + r * std::sin(2 * kPi * i / kN), z1});
+  glEnd();
+}
+
+void Arrow(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double head) {
+  const Eigen::Vector3d d = to - from;
+  const double len = d.head<2>().norm();
+  if (len < 1e-9) return;
+  const Eigen::Vector2d u = d.head<2>() / len, n(-u.y(), u.x());
+  const double h = std::min(head, 0.5 * len);
+  glBegin(GL_LINES);
+  Vertex(from);
+  Vertex(to);
+  for (const double side : {-1.0, 1.0}) {
+    Vertex(to);
+    Vertex({to.x() - h * u.x() + side * 0.5 * h * n.x(), to.y() - h * u.y() + side * 0.5 * h * n.y(), to.z()});
+  }
+  glEnd();
+}
+
+std::string Deg(double rad) {
+  if (!std::isfinite(rad)) return "-";
+  char b[32];
+  double d = std::fmod(rad * 180 / kPi, 360.0);
+  if (d < 0) d += 360;
+  std::snprintf(b, sizeof b, "%.0f deg", d);
+  return b;
+}
+
+}  // namespace
+
+Camera ParseCamera(const std::string& name) {
+  if (name == "top") return Camera::kTop;
+  if (name == "oblique") return Camera::kOblique;
+  throw std::invalid_argument("camera '" + name + "': expected top or oblique");
+}
+
+struct Renderer::Gl {
+  OSMesaContext ctx = nullptr;
+  std::vector<unsigned char> buffer;
+  int width = 0, height = 0;
+};
+
+Renderer::Renderer(PoolView pool, RenderOptions options)
+    : pool_(std::move(pool)), options_(options), gl_(std::make_unique<Gl>()) {
+  if (options_.width < 16 || options_.height < 16 || options_.width > 8192 || options_.height > 8192)
+    throw std::invalid_argument("image size must be between 16 and 8192 pixels a side");
+  options_.supersample = std::clamp(options_.supersample, 1, 4);
+  gl_->width = options_.width * options_.supersample;
+  gl_->height = options_.height * options_.supersample;
+  gl_->buffer.assign(static_cast<size_t>(gl_->width) * gl_->height * 4, 0);
+  gl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+  if (!gl_->ctx) throw std::runtime_error("OSMesa: cannot create a context");
+  if (!pool_.wind.empty()) {
+    wind_min_ = 1e9;
+    wind_max_ = 0.0;
+    for (const WindSample& w : pool_.wind) {
+      wind_min_ = std::min(wind_min_, w.v_mps.norm());
+      wind_max_ = std::max(wind_max_, w.v_mps.norm());
+    }
+    if (wind_max_ - wind_min_ < 1e-6) wind_min_ = 0.0;
+    wind_max_ = std::max(wind_max_, 1e-6);
+  }
+
+  const double aspect = static_cast<double>(options_.width) / options_.height;
+  const double W = pool_.width_m, L = pool_.length_m;
+  view_ = Eigen::Matrix4d::Identity();
+  if (options_.camera == Camera::kTop) {
+    // the pool (with room for the blowers) fitted into the image, centred.
+    const double mx = 0.45, y0 = -0.45, y1 = L + 0.75;
+    double half_w = 0.5 * (W + 2 * mx), half_h = 0.5 * (y1 - y0);
+    if (half_w / half_h > aspect) half_h = half_w / aspect; else half_w = half_h * aspect;
+    const double cx = 0.5 * W, cy = 0.5 * (y0 + y1);
+    projection_ = Ortho(cx - half_w, cx + half_w, cy - half_h, cy + half_h, -10, 10);
+  } else {
+    projection_ = Perspective(50 * kPi / 180, aspect, 0.05, 60);
+    Follow(Eigen::Vector3d(0.5 * W, 0.5 * L, 0));
+  }
+}
+
+void Renderer::Follow(const Eigen::Vector3d& p) {
+  // the oblique camera rides 2.4 m behind (toward −y, downwind of the blowers) and 1.5 m above
+  // the boat, looking upwind past it: big enough to see the sail, the rudder and the heel.
+  if (options_.camera != Camera::kOblique) return;
+  const Eigen::Vector3d at(p.x(), p.y() + 0.8, 0.0);
+  view_ = LookAt(Eigen::Vector3d(p.x(), p.y() - 2.4, 1.5), at, {0, 0, 1});
+}
+
+Renderer::~Renderer() {
+  if (gl_ && gl_->ctx) OSMesaDestroyContext(gl_->ctx);
+}
+
+Eigen::Vector2d Renderer::Project(const Eigen::Vector3d& p) const {
+  const Eigen::Vector4d c = projection_ * view_ * Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
+  const double x = c.x() / c.w(), y = c.y() / c.w();
+  return {(x + 1) * 0.5 * options_.width, (1 - y) * 0.5 * options_.height};
+}
+
+void Renderer::DrawPool(const BoatFrame& f) {
+  const double W = pool_.width_m, L = pool_.length_m;
+  // water
+  glBegin(GL_QUADS);
+  Colour(0.62, 0.79, 0.92);
+  Vertex({0, 0, 0});
+  Vertex({W, 0, 0});
+  Vertex({W, L, 0});
+  Vertex({0, L, 0});
+  glEnd();
+  // the maze: border columns shaded, coarse lines, the fine block's lines while the boat is in it.
+  const GridView& g = pool_.grid;
+  if (options_.grid && g.present) {
+    const double cw = W / g.cols, ch = L / g.rows;
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glBegin(GL_QUADS);
+    Colour(0.3, 0.4, 0.55, 0.18);
+    for (const auto& [a, b] : {std::pair<double, double>{0, g.border_cols * cw}, {W - g.border_cols * cw, W}}) {
+      Vertex({a, 0, 0.001});
+      Vertex({b, 0, 0.001});
+      Vertex({b, L, 0.001});
+      Vertex({a, L, 0.001});
+    }
+    glEnd();
+    glLineWidth(static_cast<float>(options_.supersample));
+    glBegin(GL_LINES);
+    Colour(0.25, 0.4, 0.6, 0.45);
+    for (int i = 0; i <= g.cols; ++i) {
+      Vertex({i * cw, 0, 0.002});
+      Vertex({i * cw, L, 0.002});
+    }
+    for (int j = 0; j <= g.rows; ++j) {
+      Vertex({0, j * ch, 0.002});
+      Vertex({W, j * ch, 0.002});
+    }
+    glEnd();
+    if (g.has_block) {
+      const double x0 = g.block_col * cw, y0 = g.block_row * ch;
+      const double fw = g.block_cols * cw / g.fine_cols, fh = g.block_rows * ch / g.fine_rows;
+      glBegin(GL_LINES);
+      Colour(0.15, 0.3, 0.55, f.fine ? 0.6 : 0.0);
+      if (f.fine) {
+        for (int i = 0; i <= g.fine_cols; ++i) {
+          Vertex({x0 + i * fw, y0, 0.003});
+          Vertex({x0 + i * fw, y0 + g.block_rows * ch, 0.003});
+        }
+        for (int j = 0; j <= g.fine_rows; ++j) {
+          Vertex({x0, y0 + j * fh, 0.003});
+          Vertex({x0 + g.block_cols * cw, y0 + j * fh, 0.003});
+        }
+      }
+      glEnd();
+      // the block's outline always
+      glLineWidth(2.0f * options_.supersample);
+      glBegin(GL_LINE_LOOP);
+      Colour(0.15, 0.3, 0.55, 0.7);
+      Vertex({x0, y0, 0.003});
+      Vertex({x0 + g.block_cols * cw, y0, 0.003});
+      Vertex({x0 + g.block_cols * cw, y0 + g.block_rows * ch, 0.003});
+      Vertex({x0, y0 + g.block_rows * ch, 0.003});
+      glEnd();
+    }
+    glDisable(GL_BLEND);
+  }
+  // goal and its radius
+  glLineWidth(3.0f * options_.supersample);
+  glBegin(GL_LINE_LOOP);
+  Colour(0.05, 0.6, 0.15);
+  for (int i = 0; i < 48; ++i) {
+    const double a = 2 * kPi * i / 48;
+    Vertex({pool_.goal_m.x() + pool_.goal_radius_m * std::cos(a), pool_.goal_m.y() + pool_.goal_radius_m * std::sin(a), 0.004});
+  }
+  glEnd();
+  glPointSize(6.0f * options_.supersample);
+  glBegin(GL_POINTS);
+  Vertex({pool_.goal_m.x(), pool_.goal_m.y(), 0.004});
+  glEnd();
+  // wind arrows, coloured by speed
+  if (options_.wind) {
+    glLineWidth(1.5f * options_.supersample);
+    const double scale = 0.8 / wind_max_;  // the strongest arrow is 0.8 m long
+    for (const WindSample& w : pool_.wind) {
+      const Eigen::Vector3d c = Speed((w.v_mps.norm() - wind_min_) / (wind_max_ - wind_min_));
+      Colour(c.x(), c.y(), c.z());
+      // centred on its sample point
+      const Eigen::Vector3d h(0.5 * scale * w.v_mps.x(), 0.5 * scale * w.v_mps.y(), 0.0);
+      const Eigen::Vector3d p(w.p_m.x(), w.p_m.y(), 0.02);
+      Arrow(p - h, p + h, 0.12);
+    }
+  }
+  // walls, obstacles, blowers
+  if (pool_.walls) {
+    const double t = pool_.wall_thickness_m, h = pool_.wall_height_m;
+    const Eigen::Vector3d side(0.55, 0.55, 0.58), top(0.75, 0.75, 0.78);
+    Box({W / 2, -t / 2}, {W + 2 * t, t}, 0, -0.1, h, side, top);
+    Box({W / 2, L + t / 2}, {W + 2 * t, t}, 0, -0.1, h, side, top);
+    Box({-t / 2, L / 2}, {t, L}, 0, -0.1, h, side, top);
+    Box({W + t / 2, L / 2}, {t, L}, 0, -0.1, h, side, top);
+  }
+  for (const ObstacleView& o : pool_.obstacles) {
+    if (o.box) Box(o.center_m, o.size_m, o.yaw_rad, -0.05, o.height_m, {0.25, 0.2, 0.2}, {0.12, 0.1, 0.1});
+    else Cylinder(o.center_m, 0.5 * o.size_m.x(), -0.05, o.height_m, {0.25, 0.2, 0.2}, {0.12, 0.1, 0.1});
+  }
+  for (const BlowerView& b : pool_.blowers) {
+    const Eigen::Vector2d c = b.position_m.head<2>();
+    Box(c, {0.25, b.diameter_m}, b.direction_rad, 0, b.position_m.z() + 0.5 * b.diameter_m, {0.15, 0.2, 0.45},
+        {0.25, 0.3, 0.6});
+    glLineWidth(3.0f * options_.supersample);
+    Colour(0.1, 0.15, 0.5);
+    const Eigen::Vector3d a(c.x(), c.y(), b.position_m.z() + 0.5 * b.diameter_m + 0.01);
+    Arrow(a, {a.x() + 0.6 * std::cos(b.direction_rad), a.y() + 0.6 * std::sin(b.direction_rad), a.z()}, 0.18);
+  }
+}
+
+void Renderer::DrawBoat(const BoatFrame& f) {
+  const BoatShape& s = pool_.boat;
+  const Eigen::Matrix3d R = Rzyx(f.roll_rad, f.pitch_rad, f.yaw_rad);
+  const auto W = [&](const Eigen::Vector3d& b) { return Eigen::Vector3d(f.p_world + R * b); };
+  // hull: deck and sides from the waterline outline (ordered round the boat).
+  std::vector<Eigen::Vector2d> ring;
+  for (size_t i = 0; i < s.outline.size(); i += 2) ring.push_back(s.outline[i]);         // port, bow → stern
+  for (size_t i = s.outline.size(); i-- > 0;)
+    if (i % 2 == 1) ring.push_back(s.outline[i]);                                         // starboard, stern → bow
+  glBegin(GL_QUAD_STRIP);
+  Colour(0.85, 0.85, 0.82);
+  for (size_t i = 0; i <= ring.size(); ++i) {
+    const Eigen::Vector2d& q = ring[i % ring.size()];
+    Vertex(W({q.x(), q.y(), s.keel_z_m}));
+    Vertex(W({q.x(), q.y(), s.deck_z_m}));
+  }
+  glEnd();
+  glBegin(GL_POLYGON);
+  Colour(0.98, 0.98, 0.96);
+  for (const Eigen::Vector2d& q : ring) Vertex(W({q.x(), q.y(), s.deck_z_m}));
+  glEnd();
+  glLineWidth(1.5f * options_.supersample);
+  glBegin(GL_LINE_LOOP);
+  Colour(0.1, 0.1, 0.1);
+  for (const Eigen::Vector2d& q : ring) Vertex(W({q.x(), q.y(), s.deck_z_m + 0.001}));
+  glEnd();
+  // sail: a triangle from the tack (mast foot) up the mast and out along the boom.
+  const bool boom_known = std::isfinite(f.boom_rad);
+  const double boom = boom_known ? f.boom_rad : 0.0;
+  const Eigen::Vector3d foot = s.mast_foot + Eigen::Vector3d(0, 0, 0.03);
+  const Eigen::Vector3d head = s.mast_foot + Eigen::Vector3d(0, 0, s.mast_height_m);
+  const Eigen::Vector3d clew = foot + s.boom_length_m * Eigen::Vector3d(-std::cos(boom), -std::sin(boom), 0);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glBegin(GL_TRIANGLES);
+  if (boom_known) Colour(1.0, 0.55, 0.15, 0.85); else Colour(0.7, 0.7, 0.7, 0.8);
+  Vertex(W(foot));
+  Vertex(W(head));
+  Vertex(W(clew));
+  glEnd();
+  glDisable(GL_BLEND);
+  glLineWidth(2.5f * options_.supersample);
+  glBegin(GL_LINES);
+  Colour(0.1, 0.1, 0.1);
+  Vertex(W(s.mast_foot));
+  Vertex(W(head));
+  Vertex(W(foot));
+  Vertex(W(clew));
+  glEnd();
+  // rudder: below the water, drawn through it so that its angle shows from above.
+  const double rudder = std::isfinite(f.rudder_rad) ? f.rudder_rad : 0.0;
+  const Eigen::Vector3d chord(-std::cos(-rudder), -std::sin(-rudder), 0);
+  const Eigen::Vector3d top = s.rudder_pivot + Eigen::Vector3d(0, 0, 0.5 * s.rudder_span_m);
+  glDisable(GL_DEPTH_TEST);
+  glLineWidth(4.0f * options_.supersample);
+  glBegin(GL_LINES);
+  if (std::isfinite(f.rudder_rad)) Colour(0.85, 0.1, 0.1); else Colour(0.5, 0.5, 0.5);
+  Vertex(W(top));
+  Vertex(W(top + s.rudder_chord_m * chord));
+  glEnd();
+  glEnable(GL_DEPTH_TEST);
+}
+
+void Renderer::DrawHud(cv::Mat& img, const BoatFrame& f) const {
+  const double k = options_.height / 720.0;
+  const double fs = 0.6 * k;
+  const int th = std::max(1, static_cast<int>(std::lround(1.5 * k)));
+  char b[128];
+  std::vector<std::string> lines;
+  lines.push_back(pool_.name);
+  std::snprintf(b, sizeof b, "t %.2f s", f.t_s);
+  lines.push_back(b);
+  if (std::isfinite(f.speed_mps)) std::snprintf(b, sizeof b, "speed %.2f m/s", f.speed_mps);
+  else std::snprintf(b, sizeof b, "speed -");
+  lines.push_back(b);
+  lines.push_back("heading " + Deg(f.yaw_rad) + "   set " + Deg(f.heading_set_rad));
+  lines.push_back("mode " + (f.mode.empty() ? std::string("-") : f.mode) + "   action " +
+                  (f.action.empty() ? std::string("-") : f.action));
+  lines.push_back("outcome " + (f.outcome.empty() ? std::string("running") : f.outcome));
+  // a light panel under the text, so that it reads over anything
+  const cv::Rect panel(0, 0, std::min(img.cols, static_cast<int>(360 * k)), std::min(img.rows, static_cast<int>((14 + 26 * lines.size()) * k)));
+  cv::Mat roi = img(panel);
+  cv::addWeighted(roi, 0.35, cv::Mat(roi.size(), roi.type(), cv::Scalar(245, 245, 245)), 0.65, 0.0, roi);
+  int y = static_cast<int>(30 * k);
+  for (const std::string& l : lines) {
+    cv::putText(img, l, {static_cast<int>(14 * k), y}, cv::FONT_HERSHEY_SIMPLEX, fs, {255, 255, 255}, th + 2, cv::LINE_AA);
+    cv::putText(img, l, {static_cast<int>(14 * k), y}, cv::FONT_HERSHEY_SIMPLEX, fs, {30, 30, 30}, th, cv::LINE_AA);
+    y += static_cast<int>(26 * k);
+  }
+}
+
+cv::Mat Renderer::Draw(const BoatFrame& f, const std::vector<Eigen::Vector2d>& trail) {
+  if (!OSMesaMakeCurrent(gl_->ctx, gl_->buffer.data(), GL_UNSIGNED_BYTE, gl_->width, gl_->height))
+    throw std::runtime_error("OSMesa: cannot make the context current");
+  OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as images are stored
+  glViewport(0, 0, gl_->width, gl_->height);
+  glClearColor(0.93f, 0.94f, 0.95f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  Follow(f.p_world);
+  glMatrixMode(GL_PROJECTION);
+  glLoadMatrixd(projection_.data());  // Eigen is column-major, as OpenGL expects
+  glMatrixMode(GL_MODELVIEW);
+  glLoadMatrixd(view_.data());
+  DrawPool(f);
+  if (trail.size() >= 2) {
+    glLineWidth(2.0f * options_.supersample);
+    glBegin(GL_LINE_STRIP);
+    Colour(0.75, 0.1, 0.45);
+    for (const Eigen::Vector2d& q : trail) Vertex({q.x(), q.y(), 0.006});
+    glEnd();
+  }
+  DrawBoat(f);
+  glFinish();
+  cv::Mat rgba(gl_->height, gl_->width, CV_8UC4, gl_->buffer.data());
+  cv::Mat bgr;
+  cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+  if (options_.supersample > 1) {
+    cv::Mat small;
+    cv::resize(bgr, small, {options_.width, options_.height}, 0, 0, cv::INTER_AREA);
+    bgr = small;
+  }
+  if (options_.hud) DrawHud(bgr, f);
+  return bgr;
+}
+
+void WritePng(const std::string& path, const cv::Mat& image) {
+  const std::filesystem::path p(path);
+  const std::string temp = (p.parent_path() / ("." + p.filename().string() + ".tmp" + std::to_string(::getpid()) + ".png")).string();
+  bool ok = false;
+  try {
+    ok = cv::imwrite(temp, image);
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  std::error_code ec;
+  if (ok) std::filesystem::rename(temp, path, ec);
+  if (!ok || ec) {
+    std::filesystem::remove(temp, ec);
+    throw std::runtime_error(path + ": cannot write image");
+  }
+}
+
+struct VideoSink::Impl {
+  cv::VideoWriter writer;
+};
+
+VideoSink::VideoSink(const std::string& path, double fps, int width, int height)
+    : impl_(std::make_unique<Impl>()), path_(path), width_(width), height_(height) {
+  const std::filesystem::path p(path);
+  temp_ = (p.parent_path() / ("." + p.stem().string() + ".tmp" + std::to_string(::getpid()) + p.extension().string())).string();
+  if (impl_->writer.open(temp_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, {width, height})) {
+    codec_ = "h264";
+  } else {
+    std::fprintf(stderr, "warning: %s: H.264 (avc1) is not available to OpenCV here; writing MPEG-4 (mp4v)\n", path.c_str());
+    if (!impl_->writer.open(temp_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, {width, height})) {
+      std::error_code ec;
+      std::filesystem::remove(temp_, ec);
+      throw std::runtime_error(path + ": cannot open a video writer (H.264 or MPEG-4)");
+    }
+    codec_ = "mpeg4";
+  }
+}
+
+VideoSink::~VideoSink() {
+  if (!temp_.empty()) {
+    impl_->writer.release();
+    std::error_code ec;
+    std::filesystem::remove(temp_, ec);
+  }
+}
+
+void VideoSink::Write(const cv::Mat& frame) {
+  if (frame.cols != width_ || frame.rows != height_ || frame.type() != CV_8UC3)
+    throw std::runtime_error(path_ + ": frame of " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
+                             " for a " + std::to_string(width_) + "x" + std::to_string(height_) + " video");
+  impl_->writer.write(frame);
+  ++frames_;
+}
+
+void VideoSink::Close() {
+  impl_->writer.release();
+  std::error_code ec;
+  std::filesystem::rename(temp_, path_, ec);
+  if (ec) {
+    std::filesystem::remove(temp_, ec);
+    temp_.clear();
+    throw std::runtime_error(path_ + ": cannot write video");
+  }
+  temp_.clear();
+}
+
+}  // namespace tacksim::render

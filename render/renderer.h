@@ -1,0 +1,87 @@
+#pragma once
+// off-screen drawing of a pool run with OSMesa (software OpenGL: no display, no GPU), and the
+// PNG and video files the frames go to (OpenCV).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "render/snapshot.h"
+
+namespace tacksim::render {
+
+/// kTop: orthographic from above, the whole pool (like the motion capture). kOblique:
+/// perspective from behind and above the boat, following it.
+enum class Camera { kTop, kOblique };
+
+struct RenderOptions {
+  int width = 1280, height = 720;
+  Camera camera = Camera::kTop;
+  int supersample = 1;  ///< anti-aliasing: draw at this many times the size, then average down
+  bool grid = true;     ///< the maze's cells (and the fine block's while the boat is in it)
+  bool wind = true;     ///< wind arrows
+  bool hud = true;      ///< time, speed, headings, mode, action, outcome
+};
+
+/// Parses "top" or "oblique"; throws std::invalid_argument otherwise.
+Camera ParseCamera(const std::string& name);
+
+class Renderer {
+ public:
+  Renderer(PoolView pool, RenderOptions options);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// One frame (BGR, width × height): the pool, the boat at `f`, and `trail` (pool x–y, m).
+  cv::Mat Draw(const BoatFrame& f, const std::vector<Eigen::Vector2d>& trail);
+  /// The pixel (x right, y down, in the output image) a world point is drawn at, by the camera of
+  /// the last Draw (the oblique camera follows the boat).
+  Eigen::Vector2d Project(const Eigen::Vector3d& p_world) const;
+
+  const RenderOptions& options() const { return options_; }
+
+ private:
+  struct Gl;  // the OSMesa context and buffer
+  void DrawPool(const BoatFrame& f);
+  void DrawBoat(const BoatFrame& f);
+  void DrawHud(cv::Mat& img, const BoatFrame& f) const;
+  void Follow(const Eigen::Vector3d& p_world);
+
+  PoolView pool_;
+  RenderOptions options_;
+  Eigen::Matrix4d projection_, view_;
+  double wind_min_ = 0.0, wind_max_ = 1.0;  // the arrows' colour scale
+  std::unique_ptr<Gl> gl_;
+};
+
+/// Writes an image atomically (temporary file, then rename); throws std::runtime_error.
+void WritePng(const std::string& path, const cv::Mat& image);
+
+/// An H.264 (avc1) video, or MPEG-4 (mp4v) with a warning on stderr when this OpenCV cannot
+/// write H.264. Written to a temporary file and renamed by Close(); destroyed unclosed, it
+/// removes the temporary file. Frames of the wrong size are refused (VideoWriter would drop them
+/// silently).
+class VideoSink {
+ public:
+  VideoSink(const std::string& path, double fps, int width, int height);
+  ~VideoSink();
+  VideoSink(const VideoSink&) = delete;
+  VideoSink& operator=(const VideoSink&) = delete;
+  void Write(const cv::Mat& frame);
+  void Close();
+  const std::string& codec() const { return codec_; }
+  long frames() const { return frames_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::string path_, temp_, codec_;
+  int width_, height_;
+  long frames_ = 0;
+};
+
+}  // namespace tacksim::render

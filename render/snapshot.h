@@ -1,0 +1,81 @@
+#pragma once
+// what render/ draws: plain values of the pool and of one instant of a run. No Bullet, no sim:
+// the command fills these from a scene and an episode, or from a recorded trajectory.
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace tacksim::render {
+
+constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+
+/// The boat's drawn geometry, body frame (x forward, y port, z up) from its centre of gravity.
+struct BoatShape {
+  std::vector<Eigen::Vector2d> outline;  ///< waterline outline, bow to stern, port then starboard
+  double deck_z_m = 0.03;                ///< deck height above the CoG
+  double keel_z_m = -0.05;               ///< keel line
+  Eigen::Vector3d mast_foot = Eigen::Vector3d::Zero();
+  double mast_height_m = 0.6;
+  double boom_length_m = 0.25;
+  Eigen::Vector3d rudder_pivot = Eigen::Vector3d::Zero();
+  double rudder_chord_m = 0.06, rudder_span_m = 0.12;
+};
+
+struct BlowerView {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  double direction_rad = 0.0;
+  double diameter_m = 0.6;
+};
+
+struct ObstacleView {
+  bool box = true;
+  Eigen::Vector2d center_m = Eigen::Vector2d::Zero();
+  Eigen::Vector2d size_m = Eigen::Vector2d::Zero();  ///< box: x, y; cylinder: diameter twice
+  double yaw_rad = 0.0;
+  double height_m = 0.3;
+};
+
+struct WindSample {
+  Eigen::Vector2d p_m, v_mps;
+};
+
+/// The maze drawn over the pool: coarse cells, and the fine block's cells.
+struct GridView {
+  bool present = false;
+  int cols = 0, rows = 0, border_cols = 0;
+  bool has_block = false;
+  int block_col = 0, block_row = 0, block_cols = 0, block_rows = 0;  ///< coarse cells
+  int fine_cols = 0, fine_rows = 0;
+};
+
+/// Everything that does not move.
+struct PoolView {
+  std::string name;
+  double width_m = 8.0, length_m = 10.0;
+  bool walls = true;
+  double wall_height_m = 0.3, wall_thickness_m = 0.1;
+  std::vector<BlowerView> blowers;
+  std::vector<ObstacleView> obstacles;
+  Eigen::Vector2d goal_m = Eigen::Vector2d::Zero();
+  double goal_radius_m = 0.2;
+  std::vector<WindSample> wind;  ///< arrows, sampled from the physics' own wind field
+  GridView grid;
+  BoatShape boat;
+};
+
+/// One instant of a run. NaN (kUnknown) values and empty strings are drawn neutral.
+struct BoatFrame {
+  double t_s = 0.0;
+  Eigen::Vector3d p_world = Eigen::Vector3d::Zero();  ///< CoG
+  double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;
+  double rudder_rad = kUnknown, boom_rad = kUnknown;
+  double speed_mps = kUnknown, heading_set_rad = kUnknown;
+  std::string mode, action, outcome;
+  bool fine = false;  ///< in the fine block: its cells are drawn
+};
+
+}  // namespace tacksim::render

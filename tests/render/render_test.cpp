@@ -1,0 +1,144 @@
+#include "render/renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
+
+namespace tacksim::render {
+namespace {
+
+PoolView Pool() {
+  PoolView v;
+  v.name = "test pool";
+  v.blowers.push_back({{4.0, 10.2, 0.35}, -0.5 * M_PI, 0.6});
+  ObstacleView o;
+  o.center_m = {4.0, 5.0};
+  o.size_m = {0.4, 0.4};
+  v.obstacles.push_back(o);
+  v.goal_m = {4.0, 9.5};
+  for (double y = 0.5; y < 10; y += 1)
+    for (double x = 0.5; x < 8; x += 1) v.wind.push_back({{x, y}, {0.0, -1.0 - 0.1 * y}});
+  v.grid = {true, 11, 11, 2, true, 4, 4, 3, 3, 6, 6};
+  BoatShape& b = v.boat;
+  for (int i = 0; i < 9; ++i) {  // the testbed hull's planform, 0.465 m by 0.11 m
+    const double x = -0.2325 + 0.465 * i / 8, s = 2 * x / 0.465, half = 0.055 * (1 - s * s);
+    b.outline.emplace_back(x, half);
+    if (half > 0) b.outline.emplace_back(x, -half);
+  }
+  b.mast_foot = {0.06, 0, 0.03};
+  b.mast_height_m = 0.66;
+  b.boom_length_m = 0.39;
+  b.rudder_pivot = {-0.21, 0, -0.08};
+  return v;
+}
+
+RenderOptions Plain(Camera c) {
+  RenderOptions o;
+  o.width = 640;
+  o.height = 480;
+  o.camera = c;
+  o.hud = false;
+  return o;
+}
+
+BoatFrame At(double x, double y, double yaw) {
+  BoatFrame f;
+  f.p_world = {x, y, 0.0};
+  f.yaw_rad = yaw;
+  f.rudder_rad = 0.3;
+  f.boom_rad = 0.4;
+  return f;
+}
+
+// the deck is drawn in one flat colour (0.98, 0.98, 0.96) and nothing else is.
+cv::Mat DeckMask(const cv::Mat& bgr) {
+  cv::Mat mask;
+  cv::inRange(bgr, cv::Scalar(244, 249, 249), cv::Scalar(246, 251, 251), mask);
+  return mask;
+}
+
+TEST(RendererTest, AFrameHasItsSizeAndIsNotBlank) {
+  for (const Camera c : {Camera::kTop, Camera::kOblique}) {
+    Renderer r(Pool(), Plain(c));
+    const cv::Mat img = r.Draw(At(2, 3, 0.8), {{1, 1}, {1.5, 2}, {2, 3}});
+    EXPECT_EQ(img.cols, 640);
+    EXPECT_EQ(img.rows, 480);
+    EXPECT_EQ(img.type(), CV_8UC3);
+    cv::Scalar mean, dev;
+    cv::meanStdDev(img, mean, dev);
+    EXPECT_GT(dev[0] + dev[1] + dev[2], 30.0);  // water, walls, arrows, boat: not one colour
+  }
+}
+
+TEST(RendererTest, TheBoatIsDrawnWhereTheCameraProjectsIt) {
+  for (const Camera c : {Camera::kTop, Camera::kOblique}) {
+    for (const auto& [x, y, yaw] : {std::tuple{2.0, 3.0, 0.8}, {6.0, 7.5, 2.5}, {4.5, 2.0, -1.2}}) {
+      Renderer r(Pool(), Plain(c));
+      const BoatFrame f = At(x, y, yaw);
+      const cv::Mat mask = DeckMask(r.Draw(f, {}));
+      const cv::Moments m = cv::moments(mask, true);
+      ASSERT_GT(m.m00, 10) << "no deck pixels";
+      const Eigen::Vector2d seen(m.m10 / m.m00, m.m01 / m.m00);
+      // where the deck's centroid projects (deck at z = 0.03 in the default shape)
+      Eigen::Vector2d expect = Eigen::Vector2d::Zero();
+      const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      const PoolView pool = Pool();
+      for (const Eigen::Vector2d& q : pool.boat.outline)
+        expect += r.Project(f.p_world + R * Eigen::Vector3d(q.x(), q.y(), pool.boat.deck_z_m));
+      expect /= static_cast<double>(pool.boat.outline.size());
+      // the sail hides part of the deck from the oblique camera, which sees the boat about 100 px long.
+      const double tol = c == Camera::kTop ? 3.0 : 8.0;
+      EXPECT_LT((seen - expect).norm(), tol) << (c == Camera::kTop ? "top " : "oblique ") << x << "," << y
+                                             << ": seen " << seen.transpose() << ", expected " << expect.transpose();
+      // and no deck pixel lies outside the projected hull's bounding box (2 px of rasterising).
+      Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+      for (const Eigen::Vector2d& q : pool.boat.outline) {
+        const Eigen::Vector2d px = r.Project(f.p_world + R * Eigen::Vector3d(q.x(), q.y(), pool.boat.deck_z_m));
+        lo = lo.cwiseMin(px);
+        hi = hi.cwiseMax(px);
+      }
+      const cv::Rect box = cv::boundingRect(mask);
+      EXPECT_GE(box.x, lo.x() - 2);
+      EXPECT_GE(box.y, lo.y() - 2);
+      EXPECT_LE(box.x + box.width, hi.x() + 2);
+      EXPECT_LE(box.y + box.height, hi.y() + 2);
+    }
+  }
+}
+
+TEST(RendererTest, TheTopCameraMapsThePoolUprightAndToScale) {
+  Renderer r(Pool(), Plain(Camera::kTop));
+  const Eigen::Vector2d a = r.Project({0, 0, 0}), b = r.Project({8, 10, 0});
+  EXPECT_LT(a.x(), b.x());  // +x to the right
+  EXPECT_GT(a.y(), b.y());  // +y up the image
+  EXPECT_NEAR((b.x() - a.x()) / 8.0, (a.y() - b.y()) / 10.0, 1e-9);  // square pixels
+}
+
+TEST(RendererTest, SupersamplingKeepsTheSizeAndSmoothsEdges) {
+  RenderOptions o = Plain(Camera::kTop);
+  Renderer plain(Pool(), o);
+  o.supersample = 3;
+  Renderer smooth(Pool(), o);
+  const cv::Mat a = plain.Draw(At(2, 3, 0.8), {}), b = smooth.Draw(At(2, 3, 0.8), {});
+  EXPECT_EQ(b.size(), a.size());
+  // averaging down makes in-between colours: more distinct values along the edges.
+  const auto distinct = [](const cv::Mat& m) {
+    std::vector<int> seen(1 << 24, 0);
+    int n = 0;
+    for (int y = 0; y < m.rows; ++y)
+      for (int x = 0; x < m.cols; ++x) {
+        const cv::Vec3b p = m.at<cv::Vec3b>(y, x);
+        int& s = seen[(p[0] << 16) | (p[1] << 8) | p[2]];
+        n += s == 0;
+        s = 1;
+      }
+    return n;
+  };
+  EXPECT_GT(distinct(b), distinct(a));
+}
+
+}  // namespace
+}  // namespace tacksim::render
