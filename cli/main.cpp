@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -31,6 +32,8 @@
 
 namespace tacksim {
 namespace {
+
+namespace fs = std::filesystem;
 
 constexpr int kExitBadInput = 2;
 constexpr int kExitFailure = 1;
@@ -78,6 +81,7 @@ int RunHold(const HoldArgs& a) {
 
 struct PolarArgs {
   std::string scene, out;
+  bool plot = false;
   double wind_speed = 3.0;
   double step_deg = 10.0;
   double start_speed = 0.5;
@@ -107,6 +111,11 @@ int RunPolarCmd(const PolarArgs& a) {
   std::fprintf(stderr, "polar in %.2f m/s wind: %zu headings, fastest %.2f m/s at %.0f deg true wind angle\n",
                a.wind_speed, pts.size(), best, best_twa);
   std::printf("%s\n", a.out.c_str());
+  if (a.plot) {
+    const std::string png = fs::path(a.out).replace_extension(".png").string();
+    RunPlot({"polar", a.out, "--out", png});
+    std::printf("%s\n", png.c_str());
+  }
   return 0;
 }
 
@@ -115,6 +124,7 @@ struct TrainArgs {
   int episodes = -1;  // the scene's
   int seed = -1;      // the scene's
   bool show = false;
+  bool plot = false;
   std::vector<std::string> sets;
 };
 
@@ -132,6 +142,7 @@ int RunTrain(const TrainArgs& a) {
   Scene scene = LoadScene(a.scene, ParseOverrides(a.sets));
   if (a.episodes == 0 || a.episodes < -1) throw InputError("--episodes: must be >= 1");
   if (a.seed < -1) throw InputError("--seed: must be >= 0");
+  if (a.plot && a.log.empty()) throw InputError("--plot: needs --log (the learning curve is drawn from it)");
   if (a.episodes > 0) scene.policy.episodes = a.episodes;
   if (a.seed >= 0) scene.policy.seed = a.seed;
   const Maze maze = BuildMaze(MazeSpecFromScene(scene));
@@ -157,6 +168,11 @@ int RunTrain(const TrainArgs& a) {
   std::fprintf(stderr, "\n");
   if (a.show) std::printf("%s", ShowPolicy(policy, path).c_str());
   std::printf("%s\n", a.out.c_str());
+  if (a.plot) {
+    const std::string png = fs::path(a.log).replace_extension(".png").string();
+    RunPlot({"learning", a.log, "--out", png});
+    std::printf("%s\n", png.c_str());
+  }
   return 0;
 }
 
@@ -283,6 +299,7 @@ int Main(int argc, char** argv, const MpiContext& mpi) {
   t->add_option("--log", train.log, "per-episode CSV: steps, outcome, return, rolling collision and goal rates");
   t->add_option("--export-csv", train.export_csv, "Q-values as CSV: stage,col,row,counter,action,q");
   t->add_flag("--show", train.show, "print the maze and the greedy path");
+  t->add_flag("--plot", train.plot, "also draw the learning curve from --log (the same name, .png)");
   t->add_option("--set", train.sets, "override a scene value, KEY.PATH=VALUE (repeatable)");
 
   RunArgs run;
@@ -312,6 +329,7 @@ int Main(int argc, char** argv, const MpiContext& mpi) {
   p->add_option("--seed", polar.seed, "seed of sensor noise")->capture_default_str();
   p->add_option("--set", polar.sets, "override a scene value, KEY.PATH=VALUE (repeatable)");
   p->add_option("--out", polar.out, "output CSV file")->required();
+  p->add_flag("--plot", polar.plot, "also draw the polar diagram (the same name, .png)");
 
   BatchArgs batch;
   CLI::App* b = app.add_subcommand("batch", "many closed-loop runs over consecutive seeds: rates with 95% intervals");

@@ -313,6 +313,18 @@ render::BoatFrame FrameAt(const Track& t, double time, double z_default) {
   return f;
 }
 
+// the outcome in the summary.json that tacksim writes beside a trajectory, if there is one.
+std::string OutcomeBeside(const std::string& trajectory) {
+  const fs::path summary = fs::path(trajectory).parent_path() / "summary.json";
+  std::error_code ec;
+  if (!fs::exists(summary, ec)) return "";
+  const std::string text = ReadTextFile(summary.string());
+  const size_t k = text.find("\"outcome\": \"");
+  if (k == std::string::npos) return "";
+  const size_t b = k + 12, e = text.find('"', b);
+  return e == std::string::npos ? "" : text.substr(b, e - b);
+}
+
 bool EndsWith(const std::string& s, const char* suffix) {
   const std::string x(suffix);
   return s.size() >= x.size() && std::equal(x.rbegin(), x.rend(), s.rbegin(),
@@ -336,6 +348,7 @@ int RunRenderCmd(const RenderArgs& a) {
     for (size_t i = 0; i < track.rows.size(); ++i) trail.emplace_back(Num(track, i, "x"), Num(track, i, "y"));
     render::BoatFrame f = FrameAt(track, t_end, z_default);
     f.fine = false;
+    f.outcome = OutcomeBeside(a.trajectory);
     const cv::Mat img = r.Draw(f, trail);
     render::WritePng(a.out, img);
     std::printf("%s\n", a.out.c_str());

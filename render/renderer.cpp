@@ -6,7 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
+#include <mutex>
+#include <thread>
 #include <filesystem>
 #include <stdexcept>
 
@@ -469,8 +473,48 @@ void WritePng(const std::string& path, const cv::Mat& image) {
   }
 }
 
+// encoding runs on its own thread behind a short queue, so that drawing the next frame and
+// encoding the last one overlap (on two cores about 1.4x the frames per second of doing both in
+// turn; BENCHMARKS.md).
 struct VideoSink::Impl {
   cv::VideoWriter writer;
+  std::thread thread;
+  std::mutex mu;
+  std::condition_variable cv;
+  std::deque<cv::Mat> queue;
+  bool closing = false;
+
+  void Start() {
+    thread = std::thread([this] {
+      for (;;) {
+        cv::Mat f;
+        {
+          std::unique_lock<std::mutex> lock(mu);
+          cv.wait(lock, [&] { return closing || !queue.empty(); });
+          if (queue.empty()) return;
+          f = std::move(queue.front());
+          queue.pop_front();
+        }
+        cv.notify_all();
+        writer.write(f);
+      }
+    });
+  }
+  void Push(cv::Mat f) {
+    std::unique_lock<std::mutex> lock(mu);
+    cv.wait(lock, [&] { return queue.size() < 4; });
+    queue.push_back(std::move(f));
+    cv.notify_all();
+  }
+  void Stop() {
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      closing = true;
+    }
+    cv.notify_all();
+    if (thread.joinable()) thread.join();
+    writer.release();
+  }
 };
 
 VideoSink::VideoSink(const std::string& path, double fps, int width, int height)
@@ -488,11 +532,12 @@ VideoSink::VideoSink(const std::string& path, double fps, int width, int height)
     }
     codec_ = "mpeg4";
   }
+  impl_->Start();
 }
 
 VideoSink::~VideoSink() {
+  impl_->Stop();
   if (!temp_.empty()) {
-    impl_->writer.release();
     std::error_code ec;
     std::filesystem::remove(temp_, ec);
   }
@@ -502,12 +547,12 @@ void VideoSink::Write(const cv::Mat& frame) {
   if (frame.cols != width_ || frame.rows != height_ || frame.type() != CV_8UC3)
     throw std::runtime_error(path_ + ": frame of " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
                              " for a " + std::to_string(width_) + "x" + std::to_string(height_) + " video");
-  impl_->writer.write(frame);
+  impl_->Push(frame.clone());
   ++frames_;
 }
 
 void VideoSink::Close() {
-  impl_->writer.release();
+  impl_->Stop();
   std::error_code ec;
   std::filesystem::rename(temp_, path_, ec);
   if (ec) {
