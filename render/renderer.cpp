@@ -8,6 +8,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <mutex>
 #include <thread>
@@ -521,7 +522,10 @@ VideoSink::VideoSink(const std::string& path, double fps, int width, int height)
     : impl_(std::make_unique<Impl>()), path_(path), width_(width), height_(height) {
   const std::filesystem::path p(path);
   temp_ = (p.parent_path() / ("." + p.stem().string() + ".tmp" + std::to_string(::getpid()) + p.extension().string())).string();
-  if (impl_->writer.open(temp_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, {width, height})) {
+  // TACKSIM_VIDEO_NO_H264=1 takes the fallback on purpose (its test; builds whose FFmpeg lacks x264).
+  const char* no_h264 = std::getenv("TACKSIM_VIDEO_NO_H264");
+  const bool try_h264 = !(no_h264 && std::string(no_h264) == "1");
+  if (try_h264 && impl_->writer.open(temp_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, {width, height})) {
     codec_ = "h264";
   } else {
     std::fprintf(stderr, "warning: %s: H.264 (avc1) is not available to OpenCV here; writing MPEG-4 (mp4v)\n", path.c_str());

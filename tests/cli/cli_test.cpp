@@ -25,8 +25,8 @@ struct Result {
   std::string out;  // stdout and stderr
 };
 
-Result Tacksim(const std::string& args) {
-  const std::string cmd = kBin + " " + args + " 2>&1";
+Result Tacksim(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + kBin + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
@@ -390,6 +390,19 @@ TEST_F(CliTest, RunVideoHasExactlyOneFramePerFrameIntervalOfSimTime) {
   EXPECT_THAT(r.out, HasSubstr("60 frames 320x240 at 20 fps"));
   // nothing temporary left beside the outputs.
   for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos);
+}
+
+TEST_F(CliTest, WithoutH264TheVideoFallsBackToMpeg4WithAWarning) {
+  const Result r = Tacksim("run " + kScenes + "/scenario3_c2f.yaml --set episode.timeout_s=1 --fps 10 --size 160x120 --video " +
+                           (dir_ / "v.mp4").string() + " --out " + (dir_ / "r").string());
+  ASSERT_EQ(r.status, 0);
+  EXPECT_THAT(r.out, HasSubstr("(h264)"));
+  const Result m = Tacksim("run " + kScenes + "/scenario3_c2f.yaml --set episode.timeout_s=1 --fps 10 --size 160x120 --video " +
+                           (dir_ / "m.mp4").string() + " --out " + (dir_ / "r2").string(), "TACKSIM_VIDEO_NO_H264=1 ");
+  ASSERT_EQ(m.status, 0) << m.out;
+  EXPECT_THAT(m.out, HasSubstr("warning"));
+  EXPECT_THAT(m.out, HasSubstr("(mpeg4)"));
+  EXPECT_EQ(ReadVideo(dir_ / "m.mp4").frames, 10);
 }
 
 TEST_F(CliTest, RenderDrawsATrajectoryFromOutsideTheSim) {
