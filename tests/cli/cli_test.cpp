@@ -25,9 +25,9 @@ struct Result {
   std::string out;  // stdout and stderr
 };
 
-Result Tacksim(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + kBin + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
+// a shell command's exit status and its stdout and stderr.
+Result Shell(const std::string& cmd) {
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
   std::string out;
   char buf[4096];
   size_t n;
@@ -35,6 +35,8 @@ Result Tacksim(const std::string& args, const std::string& env = "") {
   const int st = pclose(p);
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
+
+Result Tacksim(const std::string& args, const std::string& env = "") { return Shell(env + kBin + " " + args); }
 
 std::string Slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -241,13 +243,7 @@ TEST_F(CliTest, ProgressIsDrawnOnATerminalOnly) {
   const std::string batch = "batch " + kScenes + "/scenario3_c2f.yaml --seeds 4" + kShort + " --out ";
   EXPECT_THAT(Tacksim(batch + (dir_ / "plain").string()).out, Not(HasSubstr("ep/s")));
   if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "no script(1) for a pseudo-terminal";
-  const std::string cmd = "script -qec \"" + kBin + " " + batch + (dir_ / "tty").string() + "\" /dev/null 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  pclose(p);
+  const std::string out = Shell("script -qec \"" + kBin + " " + batch + (dir_ / "tty").string() + "\" /dev/null").out;
   EXPECT_THAT(out, HasSubstr("4/4"));
   EXPECT_THAT(out, HasSubstr("ep/s"));
 }
@@ -298,14 +294,10 @@ TEST_F(CliTest, MpiRanksWriteTheSameFilesAsOneProcess) {
   const std::string batch = " batch " + kScenes + "/scenario3_c2f.yaml --seeds 10 --jobs 1" + kShort;
   ASSERT_EQ(Tacksim(batch.substr(1) + " --out " + (dir_ / "one").string()).status, 0);
   // sanitizer builds: Open MPI's own allocations are not ours to report.
-  const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 mpirun --oversubscribe --allow-run-as-root -n 2 " + kBin + batch +
-                          " --out " + (dir_ / "mpi").string() + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  ASSERT_EQ(pclose(p), 0) << out;
+  const Result r = Shell("ASAN_OPTIONS=detect_leaks=0 mpirun --oversubscribe --allow-run-as-root -n 2 " + kBin + batch +
+                         " --out " + (dir_ / "mpi").string());
+  const std::string& out = r.out;
+  ASSERT_EQ(r.status, 0) << out;
   EXPECT_EQ(Slurp(dir_ / "mpi/runs.csv"), Slurp(dir_ / "one/runs.csv"));
   EXPECT_EQ(Slurp(dir_ / "mpi/summary.json"), Slurp(dir_ / "one/summary.json"));
   EXPECT_THAT(out, HasSubstr("2 ranks"));
