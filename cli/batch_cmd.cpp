@@ -32,12 +32,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<SceneOverride> Overrides(const std::vector<std::string>& sets) {
-  std::vector<SceneOverride> out;
-  for (const std::string& s : sets) out.push_back(ParseOverride(s));
-  return out;
-}
-
 int Jobs(int jobs) {
   if (jobs < 0) throw InputError("--jobs: must be >= 0 (0: one per hardware thread)");
   if (jobs > 0) return jobs;
@@ -162,7 +156,7 @@ int RunBatchCmd(const BatchArgs& a, const MpiContext& mpi) {
   const int jobs = Jobs(a.jobs);
   const Shard shard = ParseShard(a.shard);
   if (shard.set && mpi.size > 1) throw InputError("--shard: not under mpirun (ranks already split the seeds)");
-  const Scene scene = LoadScene(a.scene, Overrides(a.sets));
+  const Scene scene = LoadScene(a.scene, ParseOverrides(a.sets));
 
   BatchIdentity id;
   id.scene_name = scene.name;

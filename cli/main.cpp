@@ -38,12 +38,6 @@ namespace fs = std::filesystem;
 constexpr int kExitBadInput = 2;
 constexpr int kExitFailure = 1;
 
-std::vector<SceneOverride> ParseOverrides(const std::vector<std::string>& sets) {
-  std::vector<SceneOverride> out;
-  for (const std::string& s : sets) out.push_back(ParseOverride(s));
-  return out;
-}
-
 void RequireFinite(const char* flag, double v, bool positive) {
   if (!std::isfinite(v) || (positive && !(v > 0.0)))
     throw InputError(std::string(flag) + ": must be " + (positive ? "a finite number > 0" : "finite"));

@@ -430,4 +430,10 @@ std::string SceneSha256(const Scene& s) {
   return hex;
 }
 
+std::vector<SceneOverride> ParseOverrides(const std::vector<std::string>& texts) {
+  std::vector<SceneOverride> out;
+  for (const std::string& t : texts) out.push_back(ParseOverride(t));
+  return out;
+}
+
 }  // namespace tacksim

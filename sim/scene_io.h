@@ -27,6 +27,8 @@ std::string ReadTextFile(const std::string& path);
 
 /// Parses "key.path=value"; throws InputError when there is no '=' or no key.
 SceneOverride ParseOverride(const std::string& text);
+/// ParseOverride of each `--set` value, in order.
+std::vector<SceneOverride> ParseOverrides(const std::vector<std::string>& texts);
 
 /// Loads `path` (following `extends:` and `boat.file:`), applies `overrides` in order, validates.
 /// Throws InputError on any problem.
