@@ -16,7 +16,7 @@ tacksim_test_program(models_tests
   models/boat_test.cpp)
 tacksim_test_program(sim_tests
   sim/control_test.cpp sim/scene_test.cpp sim/episode_test.cpp sim/polar_test.cpp sim/precision_test.cpp
-  sim/scenario_test.cpp sim/executor_test.cpp sim/batch_test.cpp sim/compare_test.cpp)
+  sim/scenario_test.cpp sim/executor_test.cpp sim/batch_test.cpp sim/compare_test.cpp sim/mocap_log_test.cpp)
 # the precision check reaches into Bullet itself.
 target_link_libraries(sim_tests PRIVATE PkgConfig::BULLET)
 tacksim_test_program(cli_tests cli/cli_test.cpp)

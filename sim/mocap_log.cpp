@@ -1,0 +1,309 @@
+#include "sim/mocap_log.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+
+#include <Eigen/Geometry>
+
+#include "models/param.h"
+#include "sim/compare.h"
+#include "sim/scene_io.h"
+
+namespace tacksim {
+namespace {
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> out;
+  size_t pos = 0;
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) pos = 3;  // a byte-order mark
+  while (pos <= text.size()) {
+    size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) nl = text.size();
+    std::string l = text.substr(pos, nl - pos);
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    out.push_back(std::move(l));
+    pos = nl + 1;
+  }
+  while (!out.empty() && out.back().empty()) out.pop_back();
+  return out;
+}
+
+std::vector<std::string> Cells(const std::string& line) {
+  std::vector<std::string> f;
+  std::string c;
+  for (char ch : line) {
+    if (ch == ',') {
+      f.push_back(c);
+      c.clear();
+    } else {
+      c += ch;
+    }
+  }
+  f.push_back(c);
+  for (std::string& s : f) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '"')) s.erase(s.begin());
+    while (!s.empty() && (s.back() == ' ' || s.back() == '"')) s.pop_back();
+  }
+  return f;
+}
+
+bool Number(const std::string& s, double* v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  *v = std::strtod(s.c_str(), &end);
+  return *end == '\0' && std::isfinite(*v);
+}
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// one row as read, before cleaning: pool-frame pose, or occluded.
+struct Raw {
+  double t = 0.0;
+  bool occluded = false, zero = false;
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();
+  double yaw = 0.0;
+  std::vector<double> values;  // the row's pose numbers, for spotting exact repeats
+};
+
+Eigen::Vector2d Ground(const Eigen::Vector3d& v, bool y_up) {
+  return y_up ? Eigen::Vector2d(v.x(), -v.z()) : Eigen::Vector2d(v.x(), v.y());
+}
+
+Eigen::Matrix3d Euler(const std::string& order, const Eigen::Vector3d& deg_xyz) {
+  // rotations about the named axes, applied in the order named (intrinsic): R = R_a·R_b·R_c.
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  for (char ax : order) {
+    const int i = ax == 'X' ? 0 : ax == 'Y' ? 1 : 2;
+    const Eigen::Vector3d axis = Eigen::Vector3d::Unit(i);
+    R = R * Eigen::AngleAxisd(deg_xyz[i] * kDegToRad, axis).toRotationMatrix();
+  }
+  return R;
+}
+
+std::vector<Raw> ReadMotive(const std::vector<std::string>& lines, const std::string& path, const CaptureFrame& cf,
+                            CleaningReport* rep) {
+  std::map<std::string, std::string> meta;
+  const std::vector<std::string> m = Cells(lines[0]);
+  for (size_t i = 0; i + 1 < m.size(); i += 2) meta[m[i]] = m[i + 1];
+  const std::string rot_type = meta.count("Rotation Type") ? meta["Rotation Type"] : "Quaternion";
+  const std::string units = Lower(meta.count("Length Units") ? meta["Length Units"] : "Meters");
+  double scale = cf.scale;
+  if (scale <= 0.0) {
+    if (units.rfind("millimet", 0) == 0) scale = 0.001;
+    else if (units.rfind("centimet", 0) == 0) scale = 0.01;
+    else if (units.rfind("met", 0) == 0) scale = 1.0;
+    else throw InputError(path + ":1: Length Units '" + units + "': expected Meters, Centimeters or Millimeters");
+  }
+  double rate = 0.0;
+  if (meta.count("Export Frame Rate")) Number(meta["Export Frame Rate"], &rate);
+  rep->source_rate_hz = rate;
+  const bool y_up = cf.up == "auto" || cf.up == "y";
+  const bool quat = Lower(rot_type) == "quaternion";
+  if (!quat && (rot_type.size() != 3 || rot_type.find_first_not_of("XYZ") != std::string::npos))
+    throw InputError(path + ":1: Rotation Type '" + rot_type + "': expected Quaternion or an Euler order such as XYZ");
+  // the column header: "Frame,Time (Seconds),X,Y,..."; the row above it says Rotation or Position.
+  size_t h = 0;
+  while (h < lines.size() && Lower(lines[h]).rfind("frame,time", 0) != 0) ++h;
+  if (h == lines.size() || h == 0) throw InputError(path + ": no 'Frame,Time (Seconds),...' header row");
+  const std::vector<std::string> kinds = Cells(lines[h - 1]), axes = Cells(lines[h]);
+  std::vector<int> rot, pos;
+  for (size_t k = 2; k < axes.size() && k < kinds.size(); ++k) {
+    if (kinds[k] == "Rotation" && rot.size() < (quat ? 4u : 3u)) rot.push_back(static_cast<int>(k));
+    if (kinds[k] == "Position" && pos.size() < 3u) pos.push_back(static_cast<int>(k));
+  }
+  if (rot.size() != (quat ? 4u : 3u) || pos.size() != 3u)
+    throw InputError(path + ":" + std::to_string(h) + ": no rigid body's Rotation and Position columns");
+  std::vector<Raw> out;
+  for (size_t li = h + 1; li < lines.size(); ++li) {
+    const std::vector<std::string> c = Cells(lines[li]);
+    if (c.size() == 1 && c[0].empty()) continue;
+    ++rep->rows;
+    Raw r;
+    if (c.size() < 2 || !Number(c[1], &r.t))
+      throw InputError(path + ":" + std::to_string(li + 1) + ": Time (Seconds): not a number");
+    double v[7];
+    bool all = true;
+    const size_t nr = rot.size();
+    for (size_t k = 0; k < nr + 3; ++k) {
+      const int col = k < nr ? rot[k] : pos[k - nr];
+      const bool ok = static_cast<size_t>(col) < c.size() && Number(c[static_cast<size_t>(col)], &v[k]);
+      if (!ok && static_cast<size_t>(col) < c.size() && !c[static_cast<size_t>(col)].empty())
+        throw InputError(path + ":" + std::to_string(li + 1) + ": column " + std::to_string(col + 1) + ": not a number: '" +
+                         c[static_cast<size_t>(col)] + "'");
+      all &= ok;
+    }
+    if (!all) {
+      r.occluded = true;
+      out.push_back(r);
+      continue;
+    }
+    r.values.assign(v, v + nr + 3);
+    r.zero = std::all_of(r.values.begin(), r.values.end(), [](double x) { return x == 0.0; });
+    Eigen::Matrix3d R;
+    if (quat) R = Eigen::Quaterniond(v[3], v[0], v[1], v[2]).normalized().toRotationMatrix();
+    else R = Euler(rot_type, {v[0], v[1], v[2]});
+    const Eigen::Vector2d g = Ground({v[nr], v[nr + 1], v[nr + 2]}, y_up) * scale;
+    const Eigen::Vector2d f = Ground(R * Eigen::Vector3d::UnitX(), y_up);
+    const Eigen::Rotation2Dd turn(cf.rotation_rad);
+    r.p = turn * g + cf.offset_m;
+    r.yaw = WrapAngle(std::atan2(f.y(), f.x()) + cf.rotation_rad);
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::vector<Raw> ReadPlain(const std::vector<std::string>& lines, const std::string& path, const CaptureFrame& cf,
+                           CleaningReport* rep) {
+  const std::vector<std::string> head = Cells(lines[0]);
+  std::map<std::string, int> col;
+  for (size_t i = 0; i < head.size(); ++i) col[head[i]] = static_cast<int>(i);
+  for (const char* need : {"t", "x", "y", "yaw"})
+    if (!col.count(need)) throw InputError(path + ":1: no column '" + need + "' (a plain log needs t,x,y,yaw)");
+  const double scale = cf.scale > 0.0 ? cf.scale : 1.0;
+  const Eigen::Rotation2Dd turn(cf.rotation_rad);
+  std::vector<Raw> out;
+  for (size_t li = 1; li < lines.size(); ++li) {
+    const std::vector<std::string> c = Cells(lines[li]);
+    if (c.size() == 1 && c[0].empty()) continue;
+    ++rep->rows;
+    Raw r;
+    double v[4];
+    bool all = true;
+    int k = 0;
+    for (const char* name : {"t", "x", "y", "yaw"}) {
+      const size_t i = static_cast<size_t>(col[name]);
+      const bool ok = i < c.size() && Number(c[i], &v[k]);
+      if (!ok && i < c.size() && !c[i].empty())
+        throw InputError(path + ":" + std::to_string(li + 1) + ": " + name + ": not a number: '" + c[i] + "'");
+      if (!ok && k == 0) throw InputError(path + ":" + std::to_string(li + 1) + ": t: missing");
+      all &= ok;
+      ++k;
+    }
+    r.t = v[0];
+    if (!all) {
+      r.occluded = true;
+      out.push_back(r);
+      continue;
+    }
+    r.values = {v[1], v[2], v[3]};
+    r.zero = v[1] == 0.0 && v[2] == 0.0 && v[3] == 0.0;
+    r.p = turn * (scale * Eigen::Vector2d(v[1], v[2])) + cf.offset_m;
+    r.yaw = WrapAngle(v[3] + cf.rotation_rad);
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string DetectFormat(const std::string& text, const std::string& path) {
+  const std::vector<std::string> lines = Lines(text);
+  if (lines.empty()) throw InputError(path + ": empty file");
+  if (lines[0].rfind("Format Version,", 0) == 0) return "motive";
+  const std::vector<std::string> head = Cells(lines[0]);
+  const auto has = [&](const char* n) { return std::find(head.begin(), head.end(), n) != head.end(); };
+  if (has("t") && has("x") && has("y") && has("yaw")) return "plain";
+  throw InputError(path + ":1: not a log this reads (Motive CSV export, or plain CSV with t,x,y,yaw)");
+}
+
+RealLog ImportLog(const std::string& text, const std::string& path, const std::string& format, const CaptureFrame& cf,
+                  const CleaningOptions& o) {
+  RealLog log;
+  CleaningReport& rep = log.report;
+  rep.format = format == "auto" ? DetectFormat(text, path) : format;
+  const std::vector<std::string> lines = Lines(text);
+  if (lines.empty()) throw InputError(path + ": empty file");
+  std::vector<Raw> raw;
+  if (rep.format == "motive") raw = ReadMotive(lines, path, cf, &rep);
+  else if (rep.format == "plain") raw = ReadPlain(lines, path, cf, &rep);
+  else throw InputError("--format " + format + ": expected auto, motive or plain");
+
+  // clean: every row removed is counted under its reason.
+  std::vector<Raw> kept;
+  std::vector<double> intervals;
+  for (const Raw& r : raw) {
+    if (r.occluded) {
+      ++rep.occluded;
+      continue;
+    }
+    if (r.zero) {
+      ++rep.zero;
+      continue;
+    }
+    if (!kept.empty() && (r.t <= kept.back().t || r.values == kept.back().values)) {
+      ++rep.repeated;
+      continue;
+    }
+    if (!kept.empty()) {
+      const double dt = r.t - kept.back().t;
+      if ((r.p - kept.back().p).norm() / dt > o.max_speed_mps) {
+        ++rep.jumps;
+        continue;
+      }
+      intervals.push_back(dt);
+    }
+    kept.push_back(r);
+  }
+  rep.kept = static_cast<long>(kept.size());
+  if (kept.empty()) throw InputError(path + ": no usable rows (" + std::to_string(rep.rows) + " read)");
+  double nominal = 1.0 / o.rate_hz;
+  if (!intervals.empty()) {
+    std::vector<double> s = intervals;
+    std::nth_element(s.begin(), s.begin() + static_cast<long>(s.size() / 2), s.end());
+    nominal = s[s.size() / 2];
+  }
+  if (rep.source_rate_hz <= 0.0) rep.source_rate_hz = 1.0 / nominal;
+  // segments at gaps longer than max_gap_s; each resampled at the fixed rate.
+  size_t begin = 0;
+  const auto close = [&](size_t end) {
+    std::vector<double> t;
+    std::vector<Eigen::Vector2d> p;
+    std::vector<double> yaw;
+    for (size_t i = begin; i < end; ++i) {
+      t.push_back(kept[i].t);
+      p.push_back(kept[i].p);
+      yaw.push_back(kept[i].yaw);
+    }
+    const Track2 tr = Resample(t, p, yaw, 1.0 / o.rate_hz);
+    LogSegment seg;
+    seg.t0_s = t.front();
+    seg.t1_s = t.back();
+    for (size_t i = 0; i < tr.p_m.size(); ++i) seg.samples.push_back({tr.t0_s + i * tr.dt_s, tr.p_m[i], tr.yaw_rad[i]});
+    log.segments.push_back(std::move(seg));
+  };
+  for (size_t i = 1; i < kept.size(); ++i) {
+    const double gap = kept[i].t - kept[i - 1].t;
+    if (gap > o.max_gap_s) {
+      ++rep.gaps_split;
+      close(i);
+      begin = i;
+    } else if (gap > 1.5 * nominal) {
+      ++rep.gaps_filled;
+      rep.filled_s += gap - nominal;
+    }
+  }
+  close(kept.size());
+  return log;
+}
+
+nlohmann::ordered_json CleaningReport::ToJson(const std::vector<LogSegment>& segments, const CleaningOptions& o) const {
+  nlohmann::ordered_json segs = nlohmann::ordered_json::array();
+  for (const LogSegment& s : segments) segs.push_back({{"t0_s", s.t0_s}, {"t1_s", s.t1_s}, {"samples", s.samples.size()}});
+  return {{"format", format},
+          {"rows", rows},
+          {"removed", {{"occluded", occluded}, {"all_zero", zero}, {"repeated", repeated}, {"jumps", jumps}}},
+          {"kept", kept},
+          {"gaps_filled", gaps_filled},
+          {"filled_s", filled_s},
+          {"gaps_split", gaps_split},
+          {"source_rate_hz", source_rate_hz},
+          {"options", {{"max_gap_s", o.max_gap_s}, {"max_speed_mps", o.max_speed_mps}, {"rate_hz", o.rate_hz}}},
+          {"segments", segs}};
+}
+
+}  // namespace tacksim
