@@ -206,7 +206,9 @@ void Renderer::Follow(const Eigen::Vector3d& p) {
 }
 
 Renderer::~Renderer() {
-  if (gl_ && gl_->ctx) OSMesaDestroyContext(gl_->ctx);
+  if (!gl_ || !gl_->ctx) return;
+  if (OSMesaGetCurrentContext() == gl_->ctx) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+  OSMesaDestroyContext(gl_->ctx);
 }
 
 Eigen::Vector2d Renderer::Project(const Eigen::Vector3d& p) const {
