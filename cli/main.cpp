@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cli/batch_cmd.h"
+#include "cli/compare_cmd.h"
 #include "cli/render_cmd.h"
 #include "policy/qlearning.h"
 #include "policy/table_file.h"
@@ -366,6 +367,21 @@ int Main(int argc, char** argv, const MpiContext& mpi) {
   pl->add_option("--title", plot.title, "title of the picture");
   pl->add_option("--out", plot.out, "PNG file to write")->required();
 
+  CompareArgs cmp;
+  CLI::App* cp = app.add_subcommand("compare", "a real motion-capture log against a simulated trajectory");
+  cp->add_option("--real", cmp.real, "the real log: OptiTrack Motive CSV export, or plain CSV with t,x,y,yaw")->required();
+  cp->add_option("--sim", cmp.sim, "the simulated trajectory.csv (tacksim run)")->required();
+  cp->add_option("--format", cmp.format, "auto, motive or plain")->capture_default_str();
+  cp->add_option("--transform", cmp.transform, "YAML: up (y|z|auto), scale (m per unit), rotation_deg, offset_m [x, y]");
+  cp->add_option("--scene", cmp.scene, "scene YAML: time-to-goal and clearance differences, and the overlay picture");
+  cp->add_option("--max-gap-s", cmp.max_gap_s, "fill occlusion gaps up to this by interpolation; longer ones split")
+      ->capture_default_str();
+  cp->add_option("--max-speed-mps", cmp.max_speed_mps, "faster apparent motion is a tracking jump")->capture_default_str();
+  cp->add_option("--rate-hz", cmp.rate_hz, "the fixed rate both are resampled at")->capture_default_str();
+  cp->add_option("--max-shift-s", cmp.max_shift_s, "the time shift is searched within this")->capture_default_str();
+  cp->add_flag("!--no-plot", cmp.plot, "leave out error.png and overlay.png");
+  cp->add_option("--out", cmp.out, "output directory (report.json, real_aligned.csv, error.csv, pictures)")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -395,6 +411,7 @@ int Main(int argc, char** argv, const MpiContext& mpi) {
   if (m->parsed()) return RunMergeCmd(merge);
   if (pl->parsed()) return RunPlotCmd(plot);
   if (rd->parsed()) return RunRenderCmd(rend);
+  if (cp->parsed()) return RunCompareCmd(cmp);
   return kExitBadInput;
 }
 

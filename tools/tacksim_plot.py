@@ -5,6 +5,7 @@
     tacksim_plot.py learning  train.csv [train2.csv ...]      --out F.png
     tacksim_plot.py polar     polar.csv                       --out F.png
     tacksim_plot.py trajectories run1.csv [run2.csv ...] --scene-json scene.json --out F.png
+    tacksim_plot.py error     error.csv                       --out F.png   (tacksim compare)
 
 `tacksim plot KIND INPUT... --out F.png` calls this script (and writes the scene JSON for
 trajectory overlays); commands that make such data take --plot. Files are written to a
@@ -146,9 +147,26 @@ def trajectories(args):
     save(fig, args.out)
 
 
+def error(args):
+    rows = read_csv(args.inputs[0])
+    t = [float(r["t"]) for r in rows]
+    e = [float(r["error_m"]) for r in rows]
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    ax.plot(t, e, lw=1)
+    if e:
+        rmse = math.sqrt(sum(x * x for x in e) / len(e))
+        ax.axhline(rmse, color="tab:red", ls="--", lw=1, label=f"RMSE {rmse:.3f} m")
+        ax.legend(fontsize=8)
+    ax.set_xlabel("t (s, sim clock)")
+    ax.set_ylabel("position error (m)")
+    ax.grid(alpha=0.3)
+    ax.set_title(args.title or "real against sim, after the time shift")
+    save(fig, args.out)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("kind", choices=["heatmap", "learning", "polar", "trajectories"])
+    p.add_argument("kind", choices=["heatmap", "learning", "polar", "trajectories", "error"])
     p.add_argument("inputs", nargs="+")
     p.add_argument("--out", required=True)
     p.add_argument("--metric")
@@ -160,7 +178,7 @@ def main():
     for path in args.inputs:
         if not os.path.exists(path):
             sys.exit(f"{path}: no such file")
-    {"heatmap": heatmap, "learning": learning, "polar": polar, "trajectories": trajectories}[args.kind](args)
+    {"heatmap": heatmap, "learning": learning, "polar": polar, "trajectories": trajectories, "error": error}[args.kind](args)
 
 
 if __name__ == "__main__":

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/videoio.hpp>
+#include <array>
+#include <random>
 #include <sstream>
 
 namespace {
@@ -435,6 +437,50 @@ TEST_F(CliTest, BadPictureFlagsExit2AndLeaveNoFile) {
   ExpectBadInput(Tacksim(run + " --video " + (dir_ / "missing/v.mp4").string()), "no such directory", dir_ / "missing");
   EXPECT_FALSE(fs::exists(dir_ / "r"));
   for (const auto& e : fs::directory_iterator(dir_)) ADD_FAILURE() << "left behind: " << e.path();
+}
+
+TEST_F(CliTest, CompareRecoversTheShiftAndNoiseOfARotatedScaledCopyOfASimRun) {
+  ASSERT_EQ(Tacksim("run " + kScenes + "/scenario3_c2f.yaml --set episode.timeout_s=20 --out " + (dir_ / "run").string()).status, 0);
+  // the "real" log: the run 0.35 s late (14 samples at 40 Hz), 5 mm of noise a side, in a capture
+  // frame turned −30° about z, shifted by (1, 2) m and in millimetres.
+  std::istringstream in(Slurp(dir_ / "run/trajectory.csv"));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::array<double, 3>> rows;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string c;
+    std::vector<double> v;
+    for (int k = 0; k < 7 && std::getline(ls, c, ','); ++k) v.push_back(std::stod(c));
+    rows.push_back({v[1], v[2], v[6]});
+  }
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n(0.0, 0.005);
+  {
+    std::ofstream real(dir_ / "real.csv");
+    real << "t,x,y,yaw\n";
+    const double c = std::cos(-M_PI / 6), s = std::sin(-M_PI / 6);
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const auto& q = rows[i >= 14 ? i - 14 : 0];
+      const double x = q[0] + n(rng) - 1.0, y = q[1] + n(rng) - 2.0;
+      real << 0.025 * i << "," << 1000 * (c * x - s * y) << "," << 1000 * (s * x + c * y) << "," << q[2] - M_PI / 6 << "\n";
+    }
+    std::ofstream(dir_ / "tf.yaml") << "scale: 0.001\nrotation_deg: 30\noffset_m: [1.0, 2.0]\n";
+  }
+  const Result r = Tacksim("compare --real " + (dir_ / "real.csv").string() + " --sim " + (dir_ / "run/trajectory.csv").string() +
+                           " --transform " + (dir_ / "tf.yaml").string() + " --no-plot --out " + (dir_ / "cmp").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json m = nlohmann::json::parse(Slurp(dir_ / "cmp/report.json"))["metrics"];
+  EXPECT_NEAR(m["time_shift_s"].get<double>(), 0.35, 0.025 + 1e-9);
+  const double injected = 0.005 * std::sqrt(2.0);
+  EXPECT_NEAR(m["position_rmse_m"].get<double>(), injected, 0.1 * injected);
+  EXPECT_LT(m["heading_rmse_deg"].get<double>(), 0.01);
+  EXPECT_TRUE(fs::exists(dir_ / "cmp/error.csv"));
+  // a transform file with a misspelt key is named with its line.
+  std::ofstream(dir_ / "bad.yaml") << "scale: 0.001\nrotaton_deg: 30\n";
+  ExpectBadInput(Tacksim("compare --real " + (dir_ / "real.csv").string() + " --sim " + (dir_ / "run/trajectory.csv").string() +
+                         " --transform " + (dir_ / "bad.yaml").string() + " --out " + (dir_ / "bad").string()),
+                 "bad.yaml:2:1: rotaton_deg: unknown key", dir_ / "bad");
 }
 
 }  // namespace

@@ -1,0 +1,181 @@
+#include "cli/compare_cmd.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/batch_cmd.h"
+#include "sim/compare.h"
+#include "sim/episode.h"
+#include "sim/mocap_log.h"
+#include "sim/output.h"
+#include "sim/scene_io.h"
+
+namespace tacksim {
+namespace {
+
+std::string Where(const std::string& path, const YAML::Node& n) {
+  return path + ":" + std::to_string(n.Mark().line + 1) + ":" + std::to_string(n.Mark().column + 1);
+}
+
+/// The capture-to-pool transform file: up (y, z or auto), scale (m per unit), rotation_deg, offset_m.
+CaptureFrame ReadTransform(const std::string& path) {
+  CaptureFrame f;
+  YAML::Node root;
+  try {
+    root = YAML::Load(ReadTextFile(path));
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  if (!root.IsMap()) throw InputError(path + ":1:1: expected a mapping of up, scale, rotation_deg, offset_m");
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    const YAML::Node& v = kv.second;
+    try {
+      if (key == "up") {
+        f.up = v.as<std::string>();
+        if (f.up != "y" && f.up != "z" && f.up != "auto") throw InputError(Where(path, v) + ": up: expected y, z or auto");
+      } else if (key == "scale") {
+        f.scale = v.as<double>();
+        if (!(f.scale > 0.0)) throw InputError(Where(path, v) + ": scale: must be > 0");
+      } else if (key == "rotation_deg") {
+        f.rotation_rad = v.as<double>() * kDegToRad;
+      } else if (key == "offset_m") {
+        if (!v.IsSequence() || v.size() != 2) throw InputError(Where(path, v) + ": offset_m: expected [x, y]");
+        f.offset_m = {v[0].as<double>(), v[1].as<double>()};
+      } else {
+        throw InputError(Where(path, kv.first) + ": " + key + ": unknown key (up, scale, rotation_deg, offset_m)");
+      }
+    } catch (const YAML::BadConversion&) {
+      throw InputError(Where(path, v) + ": " + key + ": wrong type");
+    }
+  }
+  return f;
+}
+
+const LogSegment& Longest(const RealLog& log) {
+  size_t best = 0;
+  for (size_t i = 1; i < log.segments.size(); ++i)
+    if (log.segments[i].samples.size() > log.segments[best].samples.size()) best = i;
+  return log.segments[best];
+}
+
+Track2 TrackOf(const LogSegment& s, double dt) {
+  Track2 t;
+  t.t0_s = s.t0_s;
+  t.dt_s = dt;
+  for (const LogSample& q : s.samples) {
+    t.p_m.push_back(q.p_m);
+    t.yaw_rad.push_back(q.yaw_rad);
+  }
+  return t;
+}
+
+double Nan() { return std::numeric_limits<double>::quiet_NaN(); }
+
+// time from the track's start to its first sample within the goal radius; NaN if never.
+double TimeToGoal(const Track2& t, const Scene& s) {
+  for (size_t i = 0; i < t.p_m.size(); ++i)
+    if ((t.p_m[i] - s.goal.position_m).norm() <= s.goal.radius_m) return i * t.dt_s;
+  return Nan();
+}
+
+// smallest distance from the track's points (the boat's reference point) to an obstacle footprint.
+double MinClearance(const Track2& t, const Scene& s) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const ObstacleParams& o : s.obstacles) {
+    const Footprint f(o);
+    for (const Eigen::Vector2d& p : t.p_m) best = std::min(best, f.Distance(p));
+  }
+  return best;
+}
+
+nlohmann::ordered_json Finite(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); }
+
+}  // namespace
+
+int RunCompareCmd(const CompareArgs& a) {
+  if (!(a.rate_hz > 0.0)) throw InputError("--rate-hz: must be > 0");
+  if (!(a.max_gap_s > 0.0)) throw InputError("--max-gap-s: must be > 0");
+  if (!(a.max_speed_mps > 0.0)) throw InputError("--max-speed-mps: must be > 0");
+  const CaptureFrame frame = a.transform.empty() ? CaptureFrame{} : ReadTransform(a.transform);
+  CleaningOptions o;
+  o.max_gap_s = a.max_gap_s;
+  o.max_speed_mps = a.max_speed_mps;
+  o.rate_hz = a.rate_hz;
+  const RealLog real = ImportLog(ReadTextFile(a.real), a.real, a.format, frame, o);
+  // the simulator's own trajectory is read as a plain log in the pool frame, through the same cleaning.
+  const RealLog sim = ImportLog(ReadTextFile(a.sim), a.sim, "plain", CaptureFrame{}, o);
+  const double dt = 1.0 / a.rate_hz;
+  const Track2 ts = TrackOf(Longest(sim), dt), tr = TrackOf(Longest(real), dt);
+  const TrackComparison c = Compare(ts, tr, a.max_shift_s);
+  // the real clock minus the sim clock at matching samples.
+  const double shift_s = (tr.t0_s - ts.t0_s) + c.shift_samples * dt;
+
+  nlohmann::ordered_json rep;
+  rep["real"] = {{"file", a.real}, {"cleaning", real.report.ToJson(real.segments, o)}};
+  rep["sim"] = {{"file", a.sim}, {"cleaning", sim.report.ToJson(sim.segments, o)}};
+  rep["compared"] = "the longest segment of each, resampled at " + FormatDouble(a.rate_hz) + " Hz";
+  nlohmann::ordered_json m;
+  m["time_shift_s"] = shift_s;
+  m["overlap_s"] = c.overlap * dt;
+  m["position_rmse_m"] = c.position_rmse_m;
+  m["heading_rmse_deg"] = Finite(c.heading_rmse_rad * kRadToDeg);
+  m["frechet_m"] = c.frechet_m;
+  m["dtw_mean_m"] = c.dtw_mean_m;
+  m["final_position_error_m"] = c.final_position_error_m;
+  if (!a.scene.empty()) {
+    const Scene s = LoadScene(a.scene);
+    const double gs = TimeToGoal(ts, s), gr = TimeToGoal(tr, s);
+    const double cs = MinClearance(ts, s), cr = MinClearance(tr, s);
+    m["time_to_goal_s"] = {{"sim", Finite(gs)}, {"real", Finite(gr)}, {"real_minus_sim", Finite(gr - gs)}};
+    m["min_clearance_m"] = {{"sim", Finite(cs)}, {"real", Finite(cr)}, {"real_minus_sim", Finite(cr - cs)},
+                            {"of", "the logged reference point to the obstacle footprints"}};
+  }
+  rep["metrics"] = m;
+  // the real track on the sim's clock, and the error along the overlap, for the pictures.
+  std::string clean = "t,x,y,yaw\n", err = "t,error_m\n";
+  for (size_t i = 0; i < tr.p_m.size(); ++i)
+    clean += FormatDouble(tr.t0_s + i * dt - shift_s) + "," + FormatDouble(tr.p_m[i].x()) + "," +
+             FormatDouble(tr.p_m[i].y()) + "," + FormatDouble(tr.yaw_rad[i]) + "\n";
+  for (long i = std::max(0, -c.shift_samples); i < static_cast<long>(ts.p_m.size()); ++i) {
+    const long j = i + c.shift_samples;
+    if (j >= static_cast<long>(tr.p_m.size())) break;
+    err += FormatDouble(ts.t0_s + i * dt) + "," +
+           FormatDouble((ts.p_m[static_cast<size_t>(i)] - tr.p_m[static_cast<size_t>(j)]).norm()) + "\n";
+  }
+  OutputSet out;
+  out.Add(a.out + "/report.json", rep.dump(2) + "\n");
+  out.Add(a.out + "/real_aligned.csv", clean);
+  out.Add(a.out + "/error.csv", err);
+  out.Commit();
+  std::fprintf(stderr, "compare: shift %.3f s, position RMSE %.4f m, Frechet %.4f m, DTW %.4f m over %.1f s\n", shift_s,
+               c.position_rmse_m, c.frechet_m, c.dtw_mean_m, c.overlap * dt);
+  std::printf("%s/report.json\n", a.out.c_str());
+  if (a.plot) {
+    RunPlot({"error", a.out + "/error.csv", "--out", a.out + "/error.png"});
+    std::printf("%s/error.png\n", a.out.c_str());
+    if (!a.scene.empty()) {
+      const std::string json = a.out + "/.scene.json";
+      OutputSet s;
+      s.Add(json, SceneToJson(LoadScene(a.scene)));
+      s.Commit();
+      try {
+        RunPlot({"trajectories", a.sim, a.out + "/real_aligned.csv", "--scene-json", json, "--labels", "sim", "real",
+                 "--title", "real against sim", "--out", a.out + "/overlay.png"});
+      } catch (...) {
+        std::remove(json.c_str());
+        throw;
+      }
+      std::remove(json.c_str());
+      std::printf("%s/overlay.png\n", a.out.c_str());
+    }
+  }
+  return 0;
+}
+
+}  // namespace tacksim
