@@ -1,8 +1,12 @@
 #include "cli/compare_cmd.h"
 
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <map>
 #include <cstdio>
 #include <limits>
 
@@ -98,7 +102,7 @@ nlohmann::ordered_json Finite(double v) { return std::isfinite(v) ? nlohmann::or
 
 }  // namespace
 
-int RunCompareCmd(const CompareArgs& a) {
+nlohmann::ordered_json CompareToDir(const CompareArgs& a) {
   if (!(a.rate_hz > 0.0)) throw InputError("--rate-hz: must be > 0");
   if (!(a.max_gap_s > 0.0)) throw InputError("--max-gap-s: must be > 0");
   if (!(a.max_speed_mps > 0.0)) throw InputError("--max-speed-mps: must be > 0");
@@ -153,12 +157,8 @@ int RunCompareCmd(const CompareArgs& a) {
   out.Add(a.out + "/real_aligned.csv", clean);
   out.Add(a.out + "/error.csv", err);
   out.Commit();
-  std::fprintf(stderr, "compare: shift %.3f s, position RMSE %.4f m, Frechet %.4f m, DTW %.4f m over %.1f s\n", shift_s,
-               c.position_rmse_m, c.frechet_m, c.dtw_mean_m, c.overlap * dt);
-  std::printf("%s/report.json\n", a.out.c_str());
   if (a.plot) {
     RunPlot({"error", a.out + "/error.csv", "--out", a.out + "/error.png"});
-    std::printf("%s/error.png\n", a.out.c_str());
     if (!a.scene.empty()) {
       const std::string json = a.out + "/.scene.json";
       OutputSet s;
@@ -172,9 +172,174 @@ int RunCompareCmd(const CompareArgs& a) {
         throw;
       }
       std::remove(json.c_str());
-      std::printf("%s/overlay.png\n", a.out.c_str());
     }
   }
+  return rep;
+}
+
+int RunCompareCmd(const CompareArgs& a) {
+  const nlohmann::ordered_json rep = CompareToDir(a);
+  const auto& m = rep["metrics"];
+  std::fprintf(stderr, "compare: shift %.3f s, position RMSE %.4f m, Frechet %.4f m, DTW %.4f m over %.1f s\n",
+               m["time_shift_s"].get<double>(), m["position_rmse_m"].get<double>(), m["frechet_m"].get<double>(),
+               m["dtw_mean_m"].get<double>(), m["overlap_s"].get<double>());
+  std::printf("%s/report.json\n", a.out.c_str());
+  if (a.plot) std::printf("%s/error.png\n", a.out.c_str());
+  if (a.plot && !a.scene.empty()) std::printf("%s/overlay.png\n", a.out.c_str());
+  return 0;
+}
+
+}  // namespace tacksim
+
+namespace tacksim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Resolve(const fs::path& base, const std::string& p) {
+  if (p.empty() || fs::path(p).is_absolute()) return p;
+  return (base / p).lexically_normal().string();
+}
+
+struct Stat {
+  std::vector<double> v;
+  void Add(double x) {
+    if (std::isfinite(x)) v.push_back(x);
+  }
+  nlohmann::ordered_json Json() const {
+    if (v.empty()) return {{"n", 0}};
+    std::vector<double> s = v;
+    std::sort(s.begin(), s.end());
+    double sum = 0.0, worst = 0.0;
+    for (double x : s) {
+      sum += x;
+      if (std::abs(x) > std::abs(worst)) worst = x;
+    }
+    const size_t n = s.size();
+    const double median = n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
+    return {{"n", n}, {"mean", sum / n}, {"median", median}, {"worst", worst}};
+  }
+};
+
+double Get(const nlohmann::ordered_json& j, std::initializer_list<const char*> path) {
+  const nlohmann::ordered_json* p = &j;
+  for (const char* k : path) {
+    if (!p->contains(k)) return std::numeric_limits<double>::quiet_NaN();
+    p = &(*p)[k];
+  }
+  return p->is_number() ? p->get<double>() : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+int RunValidateCmd(const ValidateArgs& a) {
+  const std::string text = ReadTextFile(a.manifest);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(a.manifest + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  if (!root.IsMap() || !root["runs"] || !root["runs"].IsSequence() || root["runs"].size() == 0)
+    throw InputError(a.manifest + ":1:1: expected 'runs:', a list of {name, real, sim, ...}");
+  const fs::path base = fs::path(a.manifest).parent_path();
+  CompareArgs defaults;
+  defaults.plot = a.plot;
+  const auto apply = [&](const YAML::Node& m, CompareArgs* c, std::string* name, bool run) {
+    for (const auto& kv : m) {
+      const std::string key = kv.first.as<std::string>();
+      const YAML::Node& v = kv.second;
+      try {
+        if (run && key == "name") *name = v.as<std::string>();
+        else if (run && key == "real") c->real = Resolve(base, v.as<std::string>());
+        else if (run && key == "sim") c->sim = Resolve(base, v.as<std::string>());
+        else if (key == "scene") c->scene = Resolve(base, v.as<std::string>());
+        else if (key == "transform") c->transform = Resolve(base, v.as<std::string>());
+        else if (key == "format") c->format = v.as<std::string>();
+        else if (key == "rate_hz") c->rate_hz = v.as<double>();
+        else if (key == "max_gap_s") c->max_gap_s = v.as<double>();
+        else if (key == "max_speed_mps") c->max_speed_mps = v.as<double>();
+        else if (key == "max_shift_s") c->max_shift_s = v.as<double>();
+        else throw InputError(Where(a.manifest, kv.first) + ": " + key + ": unknown key");
+      } catch (const YAML::BadConversion&) {
+        throw InputError(Where(a.manifest, v) + ": " + key + ": wrong type");
+      }
+    }
+  };
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    if (key == "defaults") {
+      std::string unused;
+      apply(kv.second, &defaults, &unused, false);
+    } else if (key != "runs") {
+      throw InputError(Where(a.manifest, kv.first) + ": " + key + ": unknown key (defaults, runs)");
+    }
+  }
+  std::error_code ec;
+  if (fs::exists(a.out, ec)) throw InputError(a.out + ": exists; validate writes a new directory");
+  const fs::path out(a.out);
+  const std::string tmp = (out.parent_path() / ("." + out.filename().string() + ".tmp" + std::to_string(::getpid()))).string();
+  std::vector<std::pair<std::string, CompareArgs>> runs;
+  for (const YAML::Node& r : root["runs"]) {
+    if (!r.IsMap()) throw InputError(Where(a.manifest, r) + ": a run is a mapping {name, real, sim, ...}");
+    CompareArgs c = defaults;
+    std::string name = "run" + std::to_string(runs.size() + 1);
+    apply(r, &c, &name, true);
+    if (c.real.empty() || c.sim.empty()) throw InputError(Where(a.manifest, r) + ": a run needs real and sim");
+    for (const auto& [n, _] : runs)
+      if (n == name) throw InputError(Where(a.manifest, r) + ": name " + name + " given twice");
+    runs.emplace_back(name, c);
+  }
+  std::string table =
+      "name,real,time_shift_s,overlap_s,position_rmse_m,heading_rmse_deg,frechet_m,dtw_mean_m,final_position_error_m,"
+      "time_to_goal_diff_s,min_clearance_diff_m,rows,removed,segments\n";
+  std::map<std::string, Stat> stats;
+  const char* metrics[] = {"time_shift_s", "position_rmse_m", "heading_rmse_deg", "frechet_m", "dtw_mean_m",
+                           "final_position_error_m"};
+  try {
+    for (auto& [name, c] : runs) {
+      c.out = tmp + "/runs/" + name;
+      const nlohmann::ordered_json rep = CompareToDir(c);
+      const auto& m = rep["metrics"];
+      const auto& cl = rep["real"]["cleaning"];
+      const double removed = Get(cl, {"removed", "occluded"}) + Get(cl, {"removed", "all_zero"}) +
+                             Get(cl, {"removed", "repeated"}) + Get(cl, {"removed", "jumps"});
+      std::string row = name + "," + c.real;
+      for (const char* k : {"time_shift_s", "overlap_s", "position_rmse_m", "heading_rmse_deg", "frechet_m", "dtw_mean_m",
+                            "final_position_error_m"}) {
+        const double v = Get(m, {k});
+        row += "," + (std::isfinite(v) ? FormatDouble(v) : std::string());
+      }
+      const double dg = Get(m, {"time_to_goal_s", "real_minus_sim"}), dc = Get(m, {"min_clearance_m", "real_minus_sim"});
+      row += "," + (std::isfinite(dg) ? FormatDouble(dg) : std::string()) + "," +
+             (std::isfinite(dc) ? FormatDouble(dc) : std::string());
+      row += "," + FormatDouble(Get(cl, {"rows"})) + "," + FormatDouble(removed) + "," +
+             std::to_string(cl["segments"].size()) + "\n";
+      table += row;
+      for (const char* k : metrics) stats[k].Add(Get(m, {k}));
+      stats["time_to_goal_diff_s"].Add(dg);
+      stats["min_clearance_diff_m"].Add(dc);
+      std::fprintf(stderr, "validate %s: RMSE %.4f m, shift %.3f s\n", name.c_str(), Get(m, {"position_rmse_m"}),
+                   Get(m, {"time_shift_s"}));
+    }
+    nlohmann::ordered_json summary;
+    summary["manifest"] = a.manifest;
+    summary["runs"] = runs.size();
+    for (const auto& [k, st] : stats) summary["metrics"][k] = st.Json();
+    OutputSet o;
+    o.Add(tmp + "/validation.csv", table);
+    o.Add(tmp + "/summary.json", summary.dump(2) + "\n");
+    o.Commit();
+    if (a.plot) RunPlot({"campaign", tmp + "/validation.csv", "--out", tmp + "/campaign.png"});
+    fs::rename(tmp, a.out, ec);
+    if (ec) throw std::runtime_error(a.out + ": cannot write: " + ec.message());
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  std::printf("%zu runs\n%s", runs.size(), table.c_str());
+  std::printf("%s/validation.csv\n%s/summary.json\n", a.out.c_str(), a.out.c_str());
+  if (a.plot) std::printf("%s/campaign.png\n", a.out.c_str());
   return 0;
 }
 

@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 namespace tacksim {
 
 struct CompareArgs {
@@ -10,6 +12,16 @@ struct CompareArgs {
   double max_gap_s = 0.1, max_speed_mps = 3.0, rate_hz = 40.0, max_shift_s = 5.0;
   bool plot = true;
 };
+/// Compares and writes report.json, real_aligned.csv, error.csv (and the pictures) into a.out;
+/// returns the report.
+nlohmann::ordered_json CompareToDir(const CompareArgs& a);
 int RunCompareCmd(const CompareArgs& a);
+
+/// tacksim validate MANIFEST --out DIR: a campaign of real runs, each compared with its sim run.
+struct ValidateArgs {
+  std::string manifest, out;
+  bool plot = true;
+};
+int RunValidateCmd(const ValidateArgs& a);
 
 }  // namespace tacksim

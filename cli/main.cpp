@@ -369,9 +369,9 @@ int Main(int argc, char** argv, const MpiContext& mpi) {
 
   CompareArgs cmp;
   CLI::App* cp = app.add_subcommand("compare", "a real motion-capture log against a simulated trajectory");
-  cp->add_option("--real", cmp.real, "the real log: OptiTrack Motive CSV export, or plain CSV with t,x,y,yaw")->required();
+  cp->add_option("--real", cmp.real, "the real log: OptiTrack Motive or Vicon CSV export, or plain CSV with t,x,y,yaw")->required();
   cp->add_option("--sim", cmp.sim, "the simulated trajectory.csv (tacksim run)")->required();
-  cp->add_option("--format", cmp.format, "auto, motive or plain")->capture_default_str();
+  cp->add_option("--format", cmp.format, "auto, motive, vicon or plain")->capture_default_str();
   cp->add_option("--transform", cmp.transform, "YAML: up (y|z|auto), scale (m per unit), rotation_deg, offset_m [x, y]");
   cp->add_option("--scene", cmp.scene, "scene YAML: time-to-goal and clearance differences, and the overlay picture");
   cp->add_option("--max-gap-s", cmp.max_gap_s, "fill occlusion gaps up to this by interpolation; longer ones split")
@@ -381,6 +381,14 @@ int Main(int argc, char** argv, const MpiContext& mpi) {
   cp->add_option("--max-shift-s", cmp.max_shift_s, "the time shift is searched within this")->capture_default_str();
   cp->add_flag("!--no-plot", cmp.plot, "leave out error.png and overlay.png");
   cp->add_option("--out", cmp.out, "output directory (report.json, real_aligned.csv, error.csv, pictures)")->required();
+
+  ValidateArgs val;
+  CLI::App* va = app.add_subcommand("validate", "a campaign: every real run of a manifest against its sim run");
+  va->add_option("manifest", val.manifest, "manifest YAML: defaults {scene, format, transform, ...}, runs [{name, real, sim, ...}]")
+      ->required();
+  va->add_flag("!--no-plot", val.plot, "leave out the pictures");
+  va->add_option("--out", val.out, "a new output directory (validation.csv, summary.json, campaign.png, runs/NAME/)")
+      ->required();
 
   try {
     app.parse(argc, argv);
@@ -412,6 +420,7 @@ int Main(int argc, char** argv, const MpiContext& mpi) {
   if (pl->parsed()) return RunPlotCmd(plot);
   if (rd->parsed()) return RunRenderCmd(rend);
   if (cp->parsed()) return RunCompareCmd(cmp);
+  if (va->parsed()) return RunValidateCmd(val);
   return kExitBadInput;
 }
 

@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 if [ "${1:-}" = "--sanitize" ]; then
   export BUILD_DIR=build-asan
-  export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+  export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
   bash scripts/build.sh -DTACKSIM_SANITIZE=ON -DTACKSIM_BUILD_BENCHMARKS=OFF
 else
   export BUILD_DIR=build

@@ -55,46 +55,76 @@ int BestShift(const Track2& a, const Track2& b, int max_shift) {
   return best;
 }
 
-double DiscreteFrechet(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b) {
+namespace {
+
+// the columns j of row i inside the band |j − i − offset| ≤ band (all of them for band < 0).
+struct Band {
+  long band, offset, m;
+  long Lo(long i) const { return band < 0 ? 0 : std::max(0L, i + offset - band); }
+  long Hi(long i) const { return band < 0 ? m - 1 : std::min(m - 1, i + offset + band); }
+};
+
+Band MakeBand(size_t n, size_t m, int band, int offset) {
+  Band b{band, offset, static_cast<long>(m)};
+  // the band must hold both corners, or no alignment fits in it.
+  if (band >= 0) {
+    const long end_off = static_cast<long>(m) - static_cast<long>(n) - offset;
+    b.band = std::max({static_cast<long>(band), std::abs(static_cast<long>(offset)), std::abs(end_off)});
+  }
+  return b;
+}
+
+}  // namespace
+
+double DiscreteFrechet(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b, int band,
+                       int offset) {
   if (a.empty() || b.empty()) return kInf;
-  std::vector<double> prev(b.size()), cur(b.size());
-  for (size_t i = 0; i < a.size(); ++i) {
-    for (size_t j = 0; j < b.size(); ++j) {
-      const double d = (a[i] - b[j]).norm();
+  const Band w = MakeBand(a.size(), b.size(), band, offset);
+  std::vector<double> prev(b.size(), kInf), cur(b.size(), kInf);
+  for (long i = 0; i < static_cast<long>(a.size()); ++i) {
+    std::fill(cur.begin(), cur.end(), kInf);
+    for (long j = w.Lo(i); j <= w.Hi(i); ++j) {
+      const double d = (a[static_cast<size_t>(i)] - b[static_cast<size_t>(j)]).norm();
       double reach;
       if (i == 0 && j == 0) reach = d;
-      else if (i == 0) reach = std::max(cur[j - 1], d);
+      else if (i == 0) reach = std::max(cur[static_cast<size_t>(j - 1)], d);
       else if (j == 0) reach = std::max(prev[0], d);
-      else reach = std::max(std::min({prev[j], prev[j - 1], cur[j - 1]}), d);
-      cur[j] = reach;
+      else
+        reach = std::max(std::min({prev[static_cast<size_t>(j)], prev[static_cast<size_t>(j - 1)], cur[static_cast<size_t>(j - 1)]}), d);
+      cur[static_cast<size_t>(j)] = reach;
     }
     std::swap(prev, cur);
   }
   return prev.back();
 }
 
-double DtwMeanDistance(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b) {
+double DtwMeanDistance(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b, int band,
+                       int offset) {
   if (a.empty() || b.empty()) return kInf;
+  const Band w = MakeBand(a.size(), b.size(), band, offset);
   // cost and length of the best alignment ending at (i, j).
-  std::vector<double> pc(b.size()), cc(b.size());
-  std::vector<long> pl(b.size()), cl(b.size());
-  for (size_t i = 0; i < a.size(); ++i) {
-    for (size_t j = 0; j < b.size(); ++j) {
-      const double d = (a[i] - b[j]).norm();
-      double c = 0.0;
+  std::vector<double> pc(b.size(), kInf), cc(b.size(), kInf);
+  std::vector<long> pl(b.size(), 0), cl(b.size(), 0);
+  for (long i = 0; i < static_cast<long>(a.size()); ++i) {
+    std::fill(cc.begin(), cc.end(), kInf);
+    for (long j = w.Lo(i); j <= w.Hi(i); ++j) {
+      const size_t u = static_cast<size_t>(j);
+      const double d = (a[static_cast<size_t>(i)] - b[u]).norm();
+      double c = kInf;
       long l = 0;
       if (i == 0 && j == 0) {
+        c = 0.0;
       } else if (i == 0) {
-        c = cc[j - 1], l = cl[j - 1];
+        c = cc[u - 1], l = cl[u - 1];
       } else if (j == 0) {
         c = pc[0], l = pl[0];
       } else {
-        c = pc[j - 1], l = pl[j - 1];  // diagonal first: ties keep the shorter path
-        if (pc[j] < c) c = pc[j], l = pl[j];
-        if (cc[j - 1] < c) c = cc[j - 1], l = cl[j - 1];
+        c = pc[u - 1], l = pl[u - 1];  // diagonal first: ties keep the shorter path
+        if (pc[u] < c) c = pc[u], l = pl[u];
+        if (cc[u - 1] < c) c = cc[u - 1], l = cl[u - 1];
       }
-      cc[j] = c + d;
-      cl[j] = l + 1;
+      cc[u] = c + d;
+      cl[u] = l + 1;
     }
     std::swap(pc, cc);
     std::swap(pl, cl);
@@ -122,8 +152,10 @@ TrackComparison Compare(const Track2& a, const Track2& b, double max_shift_s) {
   }
   c.overlap = static_cast<int>(overlap);
   c.heading_rmse_rad = n ? std::sqrt(sum / n) : std::numeric_limits<double>::quiet_NaN();
-  c.frechet_m = DiscreteFrechet(a.p_m, b.p_m);
-  c.dtw_mean_m = DtwMeanDistance(a.p_m, b.p_m);
+  // both within the shift search's band around the aligned diagonal: O(n·band), not O(n·m).
+  const int band = static_cast<int>(std::lround(max_shift_s / a.dt_s));
+  c.frechet_m = DiscreteFrechet(a.p_m, b.p_m, band, c.shift_samples);
+  c.dtw_mean_m = DtwMeanDistance(a.p_m, b.p_m, band, c.shift_samples);
   c.final_position_error_m = a.p_m.empty() || b.p_m.empty() ? kInf : (a.p_m.back() - b.p_m.back()).norm();
   return c;
 }

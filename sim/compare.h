@@ -27,13 +27,17 @@ double ShiftedRmse(const Track2& a, const Track2& b, int shift);
 /// ties go to the smallest |shift|.
 int BestShift(const Track2& a, const Track2& b, int max_shift);
 
-/// Discrete Fréchet distance (Eiter & Mannila 1994) between two polylines, m. O(n·m) time,
+/// Discrete Fréchet distance (Eiter & Mannila 1994) between two polylines, m. With `band` >= 0
+/// only couplings (i, j) with |j − i − offset| <= band are allowed (a Sakoe–Chiba band, widened to
+/// hold both ends), which bounds the full distance from above; band < 0: all. O(n·band) time,
 /// O(m) memory.
-double DiscreteFrechet(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b);
+double DiscreteFrechet(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b, int band = -1,
+                       int offset = 0);
 
 /// Dynamic time warping distance: the least sum of point distances along a monotone alignment,
-/// divided by the alignment's length (a mean distance, m). O(n·m) time, O(m) memory.
-double DtwMeanDistance(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b);
+/// divided by the alignment's length (a mean distance, m); `band` and `offset` as above.
+double DtwMeanDistance(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b, int band = -1,
+                       int offset = 0);
 
 struct TrackComparison {
   int shift_samples = 0;
@@ -46,7 +50,8 @@ struct TrackComparison {
   double final_position_error_m = 0.0;
 };
 
-/// All metrics of `b` against `a` (same dt), the shift searched within ±max_shift_s.
+/// All metrics of `b` against `a` (same dt), the shift searched within ±max_shift_s; Fréchet
+/// and DTW within that band around the best shift.
 TrackComparison Compare(const Track2& a, const Track2& b, double max_shift_s);
 
 }  // namespace tacksim

@@ -157,6 +157,76 @@ std::vector<Raw> ReadMotive(const std::vector<std::string>& lines, const std::st
   return out;
 }
 
+// Vicon Nexus CSV export: "Objects" (or "Segments"), the rate, the object's name row, the column
+// header Frame,Sub Frame,RX,RY,RZ,TX,TY,TZ and the units row (deg or rad; mm, cm or m). Z up;
+// RX, RY, RZ are read as XYZ Euler angles.
+std::vector<Raw> ReadVicon(const std::vector<std::string>& lines, const std::string& path, const CaptureFrame& cf,
+                           CleaningReport* rep) {
+  if (lines.size() < 5) throw InputError(path + ": too short for a Vicon export (Objects, rate, name, header, units)");
+  double rate = 0.0;
+  if (!Number(Cells(lines[1])[0], &rate) || !(rate > 0.0)) throw InputError(path + ":2: expected the frame rate");
+  rep->source_rate_hz = rate;
+  size_t h = 2;
+  while (h < lines.size() && lines[h].rfind("Frame,Sub Frame", 0) != 0) ++h;
+  if (h + 1 >= lines.size()) throw InputError(path + ": no 'Frame,Sub Frame,RX,...' header row");
+  const std::vector<std::string> head = Cells(lines[h]), units = Cells(lines[h + 1]);
+  std::map<std::string, int> col;
+  for (size_t i = 0; i < head.size(); ++i)
+    if (!col.count(head[i])) col[head[i]] = static_cast<int>(i);
+  for (const char* need : {"RX", "RY", "RZ", "TX", "TY", "TZ"})
+    if (!col.count(need)) throw InputError(path + ":" + std::to_string(h + 1) + ": no column '" + need + "'");
+  const auto unit = [&](const char* c) {
+    const size_t i = static_cast<size_t>(col[c]);
+    return i < units.size() ? Lower(units[i]) : std::string();
+  };
+  const std::string au = unit("RX"), lu = unit("TX");
+  const double ang = au == "rad" ? 1.0 : au == "deg" || au.empty() ? kDegToRad : 0.0;
+  if (ang == 0.0) throw InputError(path + ":" + std::to_string(h + 2) + ": angle unit '" + au + "': expected deg or rad");
+  double scale = cf.scale;
+  if (scale <= 0.0) {
+    scale = lu == "mm" || lu.empty() ? 0.001 : lu == "cm" ? 0.01 : lu == "m" ? 1.0 : 0.0;
+    if (scale == 0.0) throw InputError(path + ":" + std::to_string(h + 2) + ": length unit '" + lu + "': expected mm, cm or m");
+  }
+  const bool y_up = cf.up == "y";
+  const Eigen::Rotation2Dd turn(cf.rotation_rad);
+  std::vector<Raw> out;
+  for (size_t li = h + 2; li < lines.size(); ++li) {
+    const std::vector<std::string> c = Cells(lines[li]);
+    if (c.size() == 1 && c[0].empty()) continue;
+    ++rep->rows;
+    Raw r;
+    double frame = 0.0, sub = 0.0;
+    if (!Number(c[0], &frame)) throw InputError(path + ":" + std::to_string(li + 1) + ": Frame: not a number");
+    if (c.size() > 1) Number(c[1], &sub);
+    r.t = (frame - 1.0 + sub) / rate;
+    double v[6];
+    bool all = true;
+    int k = 0;
+    for (const char* name : {"RX", "RY", "RZ", "TX", "TY", "TZ"}) {
+      const size_t i = static_cast<size_t>(col[name]);
+      const bool ok = i < c.size() && Number(c[i], &v[k]);
+      if (!ok && i < c.size() && !c[i].empty())
+        throw InputError(path + ":" + std::to_string(li + 1) + ": " + name + ": not a number: '" + c[i] + "'");
+      all &= ok;
+      ++k;
+    }
+    if (!all) {
+      r.occluded = true;
+      out.push_back(r);
+      continue;
+    }
+    r.values.assign(v, v + 6);
+    r.zero = std::all_of(r.values.begin(), r.values.end(), [](double x) { return x == 0.0; });
+    const Eigen::Matrix3d R = Euler("XYZ", Eigen::Vector3d(v[0], v[1], v[2]) * (ang / kDegToRad));
+    const Eigen::Vector2d g = Ground({v[3], v[4], v[5]}, y_up) * scale;
+    const Eigen::Vector2d f = Ground(R * Eigen::Vector3d::UnitX(), y_up);
+    r.p = turn * g + cf.offset_m;
+    r.yaw = WrapAngle(std::atan2(f.y(), f.x()) + cf.rotation_rad);
+    out.push_back(r);
+  }
+  return out;
+}
+
 std::vector<Raw> ReadPlain(const std::vector<std::string>& lines, const std::string& path, const CaptureFrame& cf,
                            CleaningReport* rep) {
   const std::vector<std::string> head = Cells(lines[0]);
@@ -205,10 +275,12 @@ std::string DetectFormat(const std::string& text, const std::string& path) {
   const std::vector<std::string> lines = Lines(text);
   if (lines.empty()) throw InputError(path + ": empty file");
   if (lines[0].rfind("Format Version,", 0) == 0) return "motive";
+  const std::string first = Cells(lines[0])[0];
+  if (first == "Objects" || first == "Segments") return "vicon";
   const std::vector<std::string> head = Cells(lines[0]);
   const auto has = [&](const char* n) { return std::find(head.begin(), head.end(), n) != head.end(); };
   if (has("t") && has("x") && has("y") && has("yaw")) return "plain";
-  throw InputError(path + ":1: not a log this reads (Motive CSV export, or plain CSV with t,x,y,yaw)");
+  throw InputError(path + ":1: not a log this reads (Motive or Vicon CSV export, or plain CSV with t,x,y,yaw)");
 }
 
 RealLog ImportLog(const std::string& text, const std::string& path, const std::string& format, const CaptureFrame& cf,
@@ -220,8 +292,9 @@ RealLog ImportLog(const std::string& text, const std::string& path, const std::s
   if (lines.empty()) throw InputError(path + ": empty file");
   std::vector<Raw> raw;
   if (rep.format == "motive") raw = ReadMotive(lines, path, cf, &rep);
+  else if (rep.format == "vicon") raw = ReadVicon(lines, path, cf, &rep);
   else if (rep.format == "plain") raw = ReadPlain(lines, path, cf, &rep);
-  else throw InputError("--format " + format + ": expected auto, motive or plain");
+  else throw InputError("--format " + format + ": expected auto, motive, vicon or plain");
 
   // clean: every row removed is counted under its reason.
   std::vector<Raw> kept;

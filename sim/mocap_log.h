@@ -1,5 +1,5 @@
 #pragma once
-// real motion-capture logs in: OptiTrack Motive CSV exports and plain t,x,y,yaw CSV, brought into
+// real motion-capture logs in: OptiTrack Motive and Vicon CSV exports and plain t,x,y,yaw CSV, brought into
 // the pool frame and cleaned, with a report of everything removed or filled and why. Nothing is
 // dropped or patched silently.
 
@@ -13,7 +13,7 @@ namespace tacksim {
 
 /// From the capture system's frame to the pool frame.
 struct CaptureFrame {
-  std::string up = "auto";      ///< the capture's up axis: "y", "z", or "auto" (Motive: y; plain: z)
+  std::string up = "auto";      ///< the capture's up axis: "y", "z", or "auto" (Motive: y; Vicon, plain: z)
   double scale = 0.0;           ///< metres per file unit; 0: from the file (Motive's Length Units; plain: 1)
   double rotation_rad = 0.0;    ///< the capture's ground axes turned by this about up, onto the pool's
   Eigen::Vector2d offset_m = Eigen::Vector2d::Zero();  ///< pool position of the capture origin
@@ -37,7 +37,7 @@ struct LogSegment {
 };
 
 struct CleaningReport {
-  std::string format;            ///< motive or plain
+  std::string format;            ///< motive, vicon or plain
   long rows = 0;                 ///< data rows read
   long occluded = 0;             ///< rows with empty pose cells (marker occlusion)
   long zero = 0;                 ///< all-zero poses (a tracker's lost frame)
@@ -56,11 +56,12 @@ struct RealLog {
   CleaningReport report;
 };
 
-/// "motive" when the text starts with Motive's "Format Version," metadata row, "plain" when its
-/// header has t, x, y and yaw; throws InputError naming `path` otherwise.
+/// "motive" when the text starts with Motive's "Format Version," metadata row, "vicon" when it
+/// starts with Vicon's "Objects" (or "Segments") block, "plain" when its header has t, x, y and
+/// yaw; throws InputError naming `path` otherwise.
 std::string DetectFormat(const std::string& text, const std::string& path);
 
-/// Reads, transforms and cleans a log. `format`: auto, motive or plain. Malformed files throw
+/// Reads, transforms and cleans a log. `format`: auto, motive, vicon or plain. Malformed files throw
 /// InputError naming `path`:line. A byte-order mark and CRLF line ends are accepted.
 RealLog ImportLog(const std::string& text, const std::string& path, const std::string& format,
                   const CaptureFrame& frame, const CleaningOptions& options);

@@ -6,6 +6,7 @@
     tacksim_plot.py polar     polar.csv                       --out F.png
     tacksim_plot.py trajectories run1.csv [run2.csv ...] --scene-json scene.json --out F.png
     tacksim_plot.py error     error.csv                       --out F.png   (tacksim compare)
+    tacksim_plot.py campaign  validation.csv                  --out F.png   (tacksim validate)
 
 `tacksim plot KIND INPUT... --out F.png` calls this script (and writes the scene JSON for
 trajectory overlays); commands that make such data take --plot. Files are written to a
@@ -164,9 +165,25 @@ def error(args):
     save(fig, args.out)
 
 
+def campaign(args):
+    rows = read_csv(args.inputs[0])
+    names = [r["name"] for r in rows]
+    fig, ax = plt.subplots(figsize=(max(6, 0.45 * len(rows) + 2), 4))
+    xs = range(len(rows))
+    val = lambda r, k: float(r[k]) if r[k] != "" else math.nan
+    ax.bar([x - 0.2 for x in xs], [val(r, "position_rmse_m") for r in rows], 0.4, label="position RMSE")
+    ax.bar([x + 0.2 for x in xs], [val(r, "frechet_m") for r in rows], 0.4, label="Fréchet")
+    ax.set_xticks(list(xs), names, rotation=60, ha="right", fontsize=7)
+    ax.set_ylabel("m")
+    ax.grid(alpha=0.3, axis="y")
+    ax.legend(fontsize=8)
+    ax.set_title(args.title or f"sim against real, {len(rows)} runs")
+    save(fig, args.out)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("kind", choices=["heatmap", "learning", "polar", "trajectories", "error"])
+    p.add_argument("kind", choices=["heatmap", "learning", "polar", "trajectories", "error", "campaign"])
     p.add_argument("inputs", nargs="+")
     p.add_argument("--out", required=True)
     p.add_argument("--metric")
@@ -178,7 +195,7 @@ def main():
     for path in args.inputs:
         if not os.path.exists(path):
             sys.exit(f"{path}: no such file")
-    {"heatmap": heatmap, "learning": learning, "polar": polar, "trajectories": trajectories, "error": error}[args.kind](args)
+    {"heatmap": heatmap, "learning": learning, "polar": polar, "trajectories": trajectories, "error": error, "campaign": campaign}[args.kind](args)
 
 
 if __name__ == "__main__":

@@ -483,4 +483,48 @@ TEST_F(CliTest, CompareRecoversTheShiftAndNoiseOfARotatedScaledCopyOfASimRun) {
                  "bad.yaml:2:1: rotaton_deg: unknown key", dir_ / "bad");
 }
 
+TEST_F(CliTest, ValidateRunsACampaignWithATableAggregatesAndPictures) {
+  // two "real" logs: the sim's own runs, written as plain logs with a known lag.
+  std::string manifest = "defaults: {scene: " + kScenes + "/scenario3_c2f.yaml}\nruns:\n";
+  for (int k = 0; k < 2; ++k) {
+    const std::string run = (dir_ / ("sim" + std::to_string(k))).string();
+    ASSERT_EQ(Tacksim("run " + kScenes + "/scenario3_c2f.yaml --seed " + std::to_string(k) +
+                      " --set episode.timeout_s=10 --out " + run).status, 0);
+    std::istringstream in(Slurp(run + "/trajectory.csv"));
+    std::string line;
+    std::getline(in, line);
+    std::ofstream real(dir_ / ("real" + std::to_string(k) + ".csv"));
+    real << "t,x,y,yaw\n";
+    std::vector<std::string> rows;
+    while (std::getline(in, line)) rows.push_back(line);
+    for (size_t i = 0; i < rows.size(); ++i) {
+      std::istringstream ls(rows[i >= 4 ? i - 4 : 0]);
+      std::string c;
+      std::vector<std::string> f;
+      while (std::getline(ls, c, ',')) f.push_back(c);
+      real << 0.025 * i << "," << f[1] << "," << f[2] << "," << f[6] << "\n";
+    }
+    manifest += "  - {name: take" + std::to_string(k) + ", real: real" + std::to_string(k) + ".csv, sim: sim" +
+                std::to_string(k) + "/trajectory.csv}\n";
+  }
+  std::ofstream(dir_ / "manifest.yaml") << manifest;
+  const Result r = Tacksim("validate " + (dir_ / "manifest.yaml").string() + " --out " + (dir_ / "v").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string table = Slurp(dir_ / "v/validation.csv");
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 3);
+  EXPECT_THAT(table, HasSubstr("take1,"));
+  const nlohmann::json j = nlohmann::json::parse(Slurp(dir_ / "v/summary.json"));
+  EXPECT_EQ(j["runs"], 2);
+  EXPECT_NEAR(j["metrics"]["time_shift_s"]["mean"].get<double>(), 0.1, 1e-9);  // 4 samples at 40 Hz
+  EXPECT_LT(j["metrics"]["position_rmse_m"]["worst"].get<double>(), 1e-6);    // no noise was added
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0) {
+    for (const char* f : {"v/campaign.png", "v/runs/take0/overlay.png", "v/runs/take0/error.png"})
+      EXPECT_EQ(Slurp(dir_ / f).substr(1, 3), "PNG") << f;
+  }
+  // a misspelt key in the manifest is named; nothing is written.
+  std::ofstream(dir_ / "bad.yaml") << "runs:\n  - {name: a, real: real0.csv, simm: x.csv}\n";
+  ExpectBadInput(Tacksim("validate " + (dir_ / "bad.yaml").string() + " --out " + (dir_ / "bad").string()),
+                 "bad.yaml:2:", dir_ / "bad");
+}
+
 }  // namespace

@@ -33,6 +33,19 @@ TEST(CompareTest, DtwMeanIsTheMeanDistanceAlongTheBestAlignment) {
   EXPECT_NEAR(DtwMeanDistance(Line(0, 20), dense), 0.0, 0.05 * 0.5);
 }
 
+TEST(CompareTest, ABandWideEnoughGivesTheFullDistancesAndANarrowOneNoLess) {
+  std::vector<Eigen::Vector2d> a, b;
+  for (int i = 0; i < 300; ++i) {
+    a.emplace_back(0.01 * i, std::sin(0.05 * i));
+    b.emplace_back(0.01 * i, std::sin(0.05 * (i - 9)) + 0.01 * std::cos(0.3 * i));
+  }
+  const double f = DiscreteFrechet(a, b), d = DtwMeanDistance(a, b);
+  EXPECT_DOUBLE_EQ(DiscreteFrechet(a, b, 300, 0), f);
+  EXPECT_DOUBLE_EQ(DtwMeanDistance(a, b, 300, 0), d);
+  EXPECT_GE(DiscreteFrechet(a, b, 3, 0), f);  // a band restricts the couplings: never shorter
+  EXPECT_NEAR(DiscreteFrechet(a, b, 20, 9), f, 1e-12);  // the band around the true lag holds the best coupling
+}
+
 TEST(CompareTest, TheShiftOfADelayedCopyIsFoundAndItsRmseIsTheNoise) {
   Track2 a;
   a.dt_s = 0.025;

@@ -132,6 +132,30 @@ TEST(MocapLogTest, OcclusionGapsFillOrSplitJumpsAndZerosAreRemovedAndCounted) {
   EXPECT_NEAR(log.segments[0].samples[101].p_m.x(), 1.0 + 0.01 * 101, 1e-9);
 }
 
+TEST(MocapLogTest, ViconExportsReadInMillimetresZUpWithOcclusions) {
+  std::string text = "Objects\r\n100\r\n,boat:boat,,,,,\r\nFrame,Sub Frame,RX,RY,RZ,TX,TY,TZ\r\n,,deg,deg,deg,mm,mm,mm\r\n";
+  for (int i = 1; i <= 200; ++i) {
+    char b[160];
+    if (i == 50) {
+      std::snprintf(b, sizeof b, "%d,0,,,,,,\r\n", i);  // occluded
+    } else {
+      std::snprintf(b, sizeof b, "%d,0,0,0,30,%.3f,%.3f,120\r\n", i, 1000.0 + 5.0 * i, 2000.0);
+    }
+    text += b;
+  }
+  const RealLog log = ImportLog(text, "v.csv", "auto", CaptureFrame{}, CleaningOptions{});
+  EXPECT_EQ(log.report.format, "vicon");
+  EXPECT_EQ(log.report.rows, 200);
+  EXPECT_EQ(log.report.occluded, 1);
+  EXPECT_DOUBLE_EQ(log.report.source_rate_hz, 100.0);
+  ASSERT_EQ(log.segments.size(), 1u);
+  const LogSample& s0 = log.segments[0].samples[0];
+  EXPECT_NEAR(s0.p_m.x(), 1.005, 1e-9);  // frame 1: 1005 mm
+  EXPECT_NEAR(s0.p_m.y(), 2.0, 1e-9);
+  EXPECT_NEAR(s0.yaw_rad, 30.0 * M_PI / 180.0, 1e-9);
+  EXPECT_NEAR(log.segments[0].t1_s - log.segments[0].t0_s, 1.99, 1e-9);
+}
+
 TEST(MocapLogTest, PlainCsvWithBomAndCrlfAndMalformedFilesNamedByLine) {
   const std::string text = "\xEF\xBB\xBFt,x,y,yaw\r\n0,1,2,0.1\r\n0.025,1.01,2,0.1\r\n0.05,,2,0.1\r\n0.075,1.03,2,0.1\r\n";
   const RealLog log = ImportLog(text, "p.csv", "auto", CaptureFrame{}, CleaningOptions{});
