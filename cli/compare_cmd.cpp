@@ -7,12 +7,17 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <sstream>
 #include <cstdio>
 #include <limits>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/batch_cmd.h"
+#include "policy/table_file.h"
+#include "sim/executor.h"
+#include "sim/policy_bridge.h"
+#include "tacksim_version.h"
 #include "sim/compare.h"
 #include "sim/episode.h"
 #include "sim/mocap_log.h"
@@ -340,6 +345,127 @@ int RunValidateCmd(const ValidateArgs& a) {
   std::printf("%zu runs\n%s", runs.size(), table.c_str());
   std::printf("%s/validation.csv\n%s/summary.json\n", a.out.c_str(), a.out.c_str());
   if (a.plot) std::printf("%s/campaign.png\n", a.out.c_str());
+  return 0;
+}
+
+}  // namespace tacksim
+
+namespace tacksim {
+namespace {
+
+// the recorded actuator columns of a plain log: t and rudder, and sheet (or sail) — radians.
+struct Commands {
+  std::vector<double> t, rudder, sheet;
+};
+
+bool ReadCommands(const std::string& text, Commands* c) {
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line)) return false;
+  if (line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  std::map<std::string, int> col;
+  {
+    std::istringstream h(line);
+    std::string name;
+    int i = 0;
+    while (std::getline(h, name, ',')) col[name] = i++;
+  }
+  const char* sheet = col.count("sheet") ? "sheet" : "sail";
+  if (!col.count("t") || !col.count("rudder") || !col.count(sheet)) return false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::vector<std::string> f;
+    std::istringstream ls(line);
+    std::string cell;
+    while (std::getline(ls, cell, ',')) f.push_back(cell);
+    const auto at = [&](const char* n, double* v) {
+      const size_t i = static_cast<size_t>(col[n]);
+      if (i >= f.size() || f[i].empty()) return false;
+      char* end = nullptr;
+      *v = std::strtod(f[i].c_str(), &end);
+      return *end == '\0';
+    };
+    double t, r, s;
+    if (at("t", &t) && at("rudder", &r) && at(sheet, &s)) {
+      c->t.push_back(t);
+      c->rudder.push_back(r);
+      c->sheet.push_back(s);
+    }
+  }
+  return c->t.size() >= 2;
+}
+
+}  // namespace
+
+int RunReplayCmd(const ReplayArgs& a) {
+  const Scene base = LoadScene(a.scene, ParseOverrides(a.sets));
+  const CaptureFrame frame = a.compare.transform.empty() ? CaptureFrame{} : ReadTransform(a.compare.transform);
+  CleaningOptions o;
+  o.max_gap_s = a.compare.max_gap_s;
+  o.max_speed_mps = a.compare.max_speed_mps;
+  o.rate_hz = a.compare.rate_hz;
+  const std::string text = ReadTextFile(a.real);
+  const RealLog real = ImportLog(text, a.real, a.compare.format, frame, o);
+  const LogSegment& seg = Longest(real);
+  if (seg.samples.size() < 2) throw InputError(a.real + ": too short to replay (fewer than two samples)");
+  // start where and as the real boat started: pose, and surge from the first two samples.
+  Scene s = base;
+  const LogSample& p0 = seg.samples[0];
+  const LogSample& p1 = seg.samples[1];
+  const Eigen::Vector2d v = (p1.p_m - p0.p_m) / (p1.t_s - p0.t_s);
+  s.start.position_m = p0.p_m;
+  s.start.heading_rad = p0.yaw_rad;
+  s.start.speed_mps = std::clamp(v.dot(Eigen::Vector2d(std::cos(p0.yaw_rad), std::sin(p0.yaw_rad))), 0.0, 2.0);
+  s.episode.timeout_s = seg.samples.back().t_s - p0.t_s;
+  Commands cmd;
+  const bool open_loop = real.report.format == "plain" && ReadCommands(text, &cmd);
+  const Maze maze = BuildMaze(MazeSpecFromScene(s));
+  std::shared_ptr<const Policy> policy;
+  std::unique_ptr<Guidance> guidance;
+  if (open_loop) {
+    guidance = std::make_unique<HoldHeading>(p0.yaw_rad);  // steers nothing: the actuators are replayed
+  } else {
+    if (a.policy.empty()) {
+      std::fprintf(stderr, "no rudder and sheet columns: closed loop with the scene's policy (trained now)\n");
+      policy = std::make_shared<const Policy>(Train(maze, s.policy));
+    } else {
+      policy = std::make_shared<const Policy>(PolicyFromYaml(ReadTextFile(a.policy), a.policy, maze));
+    }
+    guidance = std::make_unique<PolicyExecutor>(policy, s);
+  }
+  Episode e(s, a.seed, std::move(guidance));
+  if (open_loop) {
+    const double t0 = p0.t_s;
+    size_t k = 0;
+    e.set_actuator_source([&cmd, t0, k](double t, double* rudder, double* sheet) mutable {
+      const double tt = t + t0;
+      while (k + 1 < cmd.t.size() && cmd.t[k + 1] <= tt) ++k;
+      const size_t j = std::min(k + 1, cmd.t.size() - 1);
+      const double f = j == k || cmd.t[j] <= cmd.t[k] ? 0.0 : std::clamp((tt - cmd.t[k]) / (cmd.t[j] - cmd.t[k]), 0.0, 1.0);
+      *rudder = cmd.rudder[k] + f * (cmd.rudder[j] - cmd.rudder[k]);
+      *sheet = cmd.sheet[k] + f * (cmd.sheet[j] - cmd.sheet[k]);
+      return true;
+    });
+  }
+  e.Run();
+  nlohmann::ordered_json summary = EpisodeSummary(e, a.seed, TACKSIM_VERSION);
+  summary["replay_of"] = a.real;
+  summary["replay"] = open_loop ? "open loop: recorded rudder and sheet" : "closed loop: the scene's policy";
+  OutputSet out;
+  out.Add(a.compare.out + "/sim/trajectory.csv", TrajectoryCsv(e.trajectory()));
+  out.Add(a.compare.out + "/sim/summary.json", summary.dump(2) + "\n");
+  out.Commit();
+  CompareArgs c = a.compare;
+  c.real = a.real;
+  c.sim = a.compare.out + "/sim/trajectory.csv";
+  if (c.scene.empty()) c.scene = a.scene;
+  const nlohmann::ordered_json rep = CompareToDir(c);
+  const auto& m = rep["metrics"];
+  std::fprintf(stderr, "replay (%s): %s after %.1f s; against the log: RMSE %.4f m, Frechet %.4f m, shift %.3f s\n",
+               open_loop ? "open loop" : "closed loop", OutcomeName(e.outcome()), e.time_s(),
+               m["position_rmse_m"].get<double>(), m["frechet_m"].get<double>(), m["time_shift_s"].get<double>());
+  std::printf("%s/sim/trajectory.csv\n%s/report.json\n", a.compare.out.c_str(), a.compare.out.c_str());
   return 0;
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 // tacksim compare: a real motion-capture log against a simulated trajectory.
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -23,5 +25,15 @@ struct ValidateArgs {
   bool plot = true;
 };
 int RunValidateCmd(const ValidateArgs& a);
+
+/// tacksim replay REAL --scene SCENE --out DIR: the sim from the real start, driven by the log's
+/// rudder and sheet when it has them (open loop), else by the scene's policy; then compared.
+struct ReplayArgs {
+  std::string real, scene, policy;
+  uint64_t seed = 0;
+  std::vector<std::string> sets;
+  CompareArgs compare;  ///< format, transform, cleaning and the output directory
+};
+int RunReplayCmd(const ReplayArgs& a);
 
 }  // namespace tacksim

@@ -382,6 +382,19 @@ int Main(int argc, char** argv, const MpiContext& mpi) {
   cp->add_flag("!--no-plot", cmp.plot, "leave out error.png and overlay.png");
   cp->add_option("--out", cmp.out, "output directory (report.json, real_aligned.csv, error.csv, pictures)")->required();
 
+  ReplayArgs rep;
+  CLI::App* rp = app.add_subcommand("replay", "the sim from a real log's start, driven by its recorded commands, then compared");
+  rp->add_option("real", rep.real, "the real log (commands need a plain CSV with t,x,y,yaw,rudder and sheet or sail)")
+      ->required();
+  rp->add_option("--scene", rep.scene, "scene YAML: the pool, wind and boat to replay in")->required();
+  rp->add_option("--policy", rep.policy, "Q-table for the closed loop when the log has no commands");
+  rp->add_option("--seed", rep.seed, "seed of the sim's gusts and sensor noise")->capture_default_str();
+  rp->add_option("--format", rep.compare.format, "auto, motive, vicon or plain")->capture_default_str();
+  rp->add_option("--transform", rep.compare.transform, "capture-to-pool transform YAML");
+  rp->add_option("--set", rep.sets, "override a scene value, KEY.PATH=VALUE (repeatable)");
+  rp->add_flag("!--no-plot", rep.compare.plot, "leave out the pictures");
+  rp->add_option("--out", rep.compare.out, "output directory (sim/, report.json, pictures)")->required();
+
   ValidateArgs val;
   CLI::App* va = app.add_subcommand("validate", "a campaign: every real run of a manifest against its sim run");
   va->add_option("manifest", val.manifest, "manifest YAML: defaults {scene, format, transform, ...}, runs [{name, real, sim, ...}]")
@@ -421,6 +434,7 @@ int Main(int argc, char** argv, const MpiContext& mpi) {
   if (rd->parsed()) return RunRenderCmd(rend);
   if (cp->parsed()) return RunCompareCmd(cmp);
   if (va->parsed()) return RunValidateCmd(val);
+  if (rp->parsed()) return RunReplayCmd(rep);
   return kExitBadInput;
 }
 

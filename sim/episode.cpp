@@ -332,6 +332,11 @@ void Episode::Control() {
     rudder_.SetTarget(due.rudder_rad);
     sheet_.SetTarget(due.sheet_rad);
   }
+  double rudder = 0.0, sheet = 0.0;
+  if (actuator_source_ && actuator_source_(t, &rudder, &sheet)) {
+    rudder_.SetTarget(rudder);
+    sheet_.SetTarget(sheet);
+  }
   rudder_.Step(dt_);
   sheet_.Step(dt_);
 }

@@ -3,6 +3,7 @@
 // fields, the sensors, the controller and the actuators, stepped at a fixed rate.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -136,6 +137,11 @@ class Episode {
   Outcome Run();
   /// Whether steps append trajectory rows (on by default; batches turn it off).
   void set_logging(bool on) { logging_ = on; }
+  /// Recorded actuator positions to replay: called every step with the time; when it returns
+  /// true the rudder and sheet servos are sent straight to the values it gives (no PID, no trim
+  /// law, no link delay), while guidance and sensing run as usual.
+  using ActuatorSource = std::function<bool(double t_s, double* rudder_rad, double* sheet_rad)>;
+  void set_actuator_source(ActuatorSource s) { actuator_source_ = std::move(s); }
 
   bool done() const { return outcome_ != Outcome::kRunning; }
   Outcome outcome() const { return outcome_; }
@@ -209,6 +215,7 @@ class Episode {
   SurgeEstimator surge_;
   Helm helm_;
   bool logging_ = true;
+  ActuatorSource actuator_source_;
   bool ease_sheet_ = false;  // the helm backs the boat out of irons
   bool bearing_away_ = false;  // the helm bears away after a tack
   bool sternway_ = false;      // the helm has the rudder reversed

@@ -527,4 +527,36 @@ TEST_F(CliTest, ValidateRunsACampaignWithATableAggregatesAndPictures) {
                  "bad.yaml:2:", dir_ / "bad");
 }
 
+TEST_F(CliTest, ReplayOfTheSimsOwnLogFromItsOwnCommandsReproducesIt) {
+  const std::string scene = kScenes + "/scenario3_c2f.yaml";
+  ASSERT_EQ(Tacksim("run " + scene + " --seed 3 --set episode.timeout_s=15 --out " + (dir_ / "src").string()).status, 0);
+  const Result r = Tacksim("replay " + (dir_ / "src/trajectory.csv").string() + " --scene " + scene +
+                           " --seed 3 --no-plot --out " + (dir_ / "rp").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("open loop"));
+  const nlohmann::json m = nlohmann::json::parse(Slurp(dir_ / "rp/report.json"))["metrics"];
+  EXPECT_LT(m["position_rmse_m"].get<double>(), 0.02);  // 15 s of sailing, the same gusts
+  EXPECT_NEAR(m["time_shift_s"].get<double>(), 0.0, 0.025 + 1e-9);
+  EXPECT_TRUE(fs::exists(dir_ / "rp/sim/trajectory.csv"));
+  // without rudder and sheet columns it sails the scene's policy from the log's start instead.
+  {
+    std::istringstream in(Slurp(dir_ / "src/trajectory.csv"));
+    std::string line;
+    std::getline(in, line);
+    std::ofstream pose(dir_ / "pose.csv");
+    pose << "t,x,y,yaw\n";
+    while (std::getline(in, line)) {
+      std::istringstream ls(line);
+      std::string c;
+      std::vector<std::string> f;
+      while (std::getline(ls, c, ',')) f.push_back(c);
+      pose << f[0] << "," << f[1] << "," << f[2] << "," << f[6] << "\n";
+    }
+  }
+  const Result c = Tacksim("replay " + (dir_ / "pose.csv").string() + " --scene " + scene + " --no-plot --out " +
+                           (dir_ / "cl").string());
+  ASSERT_EQ(c.status, 0) << c.out;
+  EXPECT_THAT(c.out, HasSubstr("closed loop"));
+}
+
 }  // namespace
