@@ -250,6 +250,7 @@ int RunValidateCmd(const ValidateArgs& a) {
   const fs::path base = fs::path(a.manifest).parent_path();
   CompareArgs defaults;
   defaults.plot = a.plot;
+  std::map<std::string, uint64_t> seeds;  // a replayed run's sim seed, by name
   const auto apply = [&](const YAML::Node& m, CompareArgs* c, std::string* name, bool run) {
     for (const auto& kv : m) {
       const std::string key = kv.first.as<std::string>();
@@ -265,6 +266,7 @@ int RunValidateCmd(const ValidateArgs& a) {
         else if (key == "max_gap_s") c->max_gap_s = v.as<double>();
         else if (key == "max_speed_mps") c->max_speed_mps = v.as<double>();
         else if (key == "max_shift_s") c->max_shift_s = v.as<double>();
+        else if (run && key == "seed") v.as<uint64_t>();  // read with its run below
         else throw InputError(Where(a.manifest, kv.first) + ": " + key + ": unknown key");
       } catch (const YAML::BadConversion&) {
         throw InputError(Where(a.manifest, v) + ": " + key + ": wrong type");
@@ -290,9 +292,12 @@ int RunValidateCmd(const ValidateArgs& a) {
     CompareArgs c = defaults;
     std::string name = "run" + std::to_string(runs.size() + 1);
     apply(r, &c, &name, true);
-    if (c.real.empty() || c.sim.empty()) throw InputError(Where(a.manifest, r) + ": a run needs real and sim");
+    if (c.real.empty()) throw InputError(Where(a.manifest, r) + ": a run needs real (and sim, or a scene to replay in)");
+    if (c.sim.empty() && c.scene.empty())
+      throw InputError(Where(a.manifest, r) + ": a run without sim is replayed, and needs a scene");
     for (const auto& [n, _] : runs)
       if (n == name) throw InputError(Where(a.manifest, r) + ": name " + name + " given twice");
+    if (r["seed"]) seeds[name] = r["seed"].as<uint64_t>();
     runs.emplace_back(name, c);
   }
   std::string table =
@@ -304,7 +309,18 @@ int RunValidateCmd(const ValidateArgs& a) {
   try {
     for (auto& [name, c] : runs) {
       c.out = tmp + "/runs/" + name;
-      const nlohmann::ordered_json rep = CompareToDir(c);
+      nlohmann::ordered_json rep;
+      if (c.sim.empty()) {  // no sim run named: replay the log in its scene
+        ReplayArgs ra;
+        ra.real = c.real;
+        ra.scene = c.scene;
+        ra.seed = seeds.count(name) ? seeds[name] : 0;
+        ra.compare = c;
+        std::string line;
+        rep = ReplayToDir(ra, &line);
+      } else {
+        rep = CompareToDir(c);
+      }
       const auto& m = rep["metrics"];
       const auto& cl = rep["real"]["cleaning"];
       const double removed = Get(cl, {"removed", "occluded"}) + Get(cl, {"removed", "all_zero"}) +
@@ -398,7 +414,7 @@ bool ReadCommands(const std::string& text, Commands* c) {
 
 }  // namespace
 
-int RunReplayCmd(const ReplayArgs& a) {
+nlohmann::ordered_json ReplayToDir(const ReplayArgs& a, std::string* line) {
   const Scene base = LoadScene(a.scene, ParseOverrides(a.sets));
   const CaptureFrame frame = a.compare.transform.empty() ? CaptureFrame{} : ReadTransform(a.compare.transform);
   CleaningOptions o;
@@ -460,11 +476,21 @@ int RunReplayCmd(const ReplayArgs& a) {
   c.real = a.real;
   c.sim = a.compare.out + "/sim/trajectory.csv";
   if (c.scene.empty()) c.scene = a.scene;
-  const nlohmann::ordered_json rep = CompareToDir(c);
+  nlohmann::ordered_json rep = CompareToDir(c);
+  rep["replay"] = summary["replay"];
   const auto& m = rep["metrics"];
-  std::fprintf(stderr, "replay (%s): %s after %.1f s; against the log: RMSE %.4f m, Frechet %.4f m, shift %.3f s\n",
-               open_loop ? "open loop" : "closed loop", OutcomeName(e.outcome()), e.time_s(),
-               m["position_rmse_m"].get<double>(), m["frechet_m"].get<double>(), m["time_shift_s"].get<double>());
+  char b[256];
+  std::snprintf(b, sizeof b, "replay (%s): %s after %.1f s; against the log: RMSE %.4f m, Frechet %.4f m, shift %.3f s",
+                open_loop ? "open loop" : "closed loop", OutcomeName(e.outcome()), e.time_s(),
+                m["position_rmse_m"].get<double>(), m["frechet_m"].get<double>(), m["time_shift_s"].get<double>());
+  *line = b;
+  return rep;
+}
+
+int RunReplayCmd(const ReplayArgs& a) {
+  std::string line;
+  ReplayToDir(a, &line);
+  std::fprintf(stderr, "%s\n", line.c_str());
   std::printf("%s/sim/trajectory.csv\n%s/report.json\n", a.compare.out.c_str(), a.compare.out.c_str());
   return 0;
 }

@@ -34,6 +34,8 @@ struct ReplayArgs {
   std::vector<std::string> sets;
   CompareArgs compare;  ///< format, transform, cleaning and the output directory
 };
+/// Replays into a.compare.out and returns the comparison report; `line` gets a one-line summary.
+nlohmann::ordered_json ReplayToDir(const ReplayArgs& a, std::string* line);
 int RunReplayCmd(const ReplayArgs& a);
 
 }  // namespace tacksim

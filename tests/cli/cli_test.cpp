@@ -507,16 +507,20 @@ TEST_F(CliTest, ValidateRunsACampaignWithATableAggregatesAndPictures) {
     manifest += "  - {name: take" + std::to_string(k) + ", real: real" + std::to_string(k) + ".csv, sim: sim" +
                 std::to_string(k) + "/trajectory.csv}\n";
   }
+  // a run without a sim trajectory is replayed in the scene from the log's own commands.
+  manifest += "  - {name: replayed, real: sim1/trajectory.csv, seed: 1}\n";
   std::ofstream(dir_ / "manifest.yaml") << manifest;
   const Result r = Tacksim("validate " + (dir_ / "manifest.yaml").string() + " --out " + (dir_ / "v").string());
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string table = Slurp(dir_ / "v/validation.csv");
-  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 3);
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 4);
   EXPECT_THAT(table, HasSubstr("take1,"));
   const nlohmann::json j = nlohmann::json::parse(Slurp(dir_ / "v/summary.json"));
-  EXPECT_EQ(j["runs"], 2);
-  EXPECT_NEAR(j["metrics"]["time_shift_s"]["mean"].get<double>(), 0.1, 1e-9);  // 4 samples at 40 Hz
-  EXPECT_LT(j["metrics"]["position_rmse_m"]["worst"].get<double>(), 1e-6);    // no noise was added
+  EXPECT_EQ(j["runs"], 3);
+  // the two compared logs are 4 samples (0.1 s) late, the replayed one on time.
+  EXPECT_NEAR(j["metrics"]["time_shift_s"]["mean"].get<double>(), 0.2 / 3, 1e-9);
+  EXPECT_LT(j["metrics"]["position_rmse_m"]["worst"].get<double>(), 0.02);  // the replay's few mm
+  EXPECT_TRUE(fs::exists(dir_ / "v/runs/replayed/sim/trajectory.csv"));
   if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0) {
     for (const char* f : {"v/campaign.png", "v/runs/take0/overlay.png", "v/runs/take0/error.png"})
       EXPECT_EQ(Slurp(dir_ / f).substr(1, 3), "PNG") << f;

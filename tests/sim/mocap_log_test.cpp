@@ -79,7 +79,12 @@ TEST(MocapLogTest, ASimRunWrittenAsMotiveComesBackWithItsShiftAndNoise) {
     rp.emplace_back(sp[k].x() + n(rng), sp[k].y() + n(rng), syaw[k]);
   }
   for (const std::string rot : {"Quaternion", "XYZ"}) {
-    const std::string text = Motive(rt, rp, rot, "Millimeters", 0.001);
+    std::string text = Motive(rt, rp, rot, "Millimeters", 0.001);
+    if (rot == "XYZ") {  // as Windows tools write it: a byte-order mark and CRLF line ends
+      std::string crlf = "\xEF\xBB\xBF";
+      for (char ch : text) crlf += ch == '\n' ? std::string("\r\n") : std::string(1, ch);
+      text = crlf;
+    }
     const RealLog log = ImportLog(text, "run.csv", "auto", CaptureFrame{}, CleaningOptions{});
     EXPECT_EQ(log.report.format, "motive");
     ASSERT_EQ(log.segments.size(), 1u);
