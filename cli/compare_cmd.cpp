@@ -7,7 +7,6 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <sstream>
 #include <cstdio>
 #include <limits>
 
@@ -19,6 +18,7 @@
 #include "sim/policy_bridge.h"
 #include "tacksim_version.h"
 #include "sim/compare.h"
+#include "sim/csv.h"
 #include "sim/episode.h"
 #include "sim/mocap_log.h"
 #include "sim/output.h"
@@ -375,26 +375,15 @@ struct Commands {
 };
 
 bool ReadCommands(const std::string& text, Commands* c) {
-  std::istringstream in(text);
-  std::string line;
-  if (!std::getline(in, line)) return false;
-  if (line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
-  if (!line.empty() && line.back() == '\r') line.pop_back();
+  const std::vector<std::string> lines = CsvLines(text);
+  if (lines.empty()) return false;
   std::map<std::string, int> col;
-  {
-    std::istringstream h(line);
-    std::string name;
-    int i = 0;
-    while (std::getline(h, name, ',')) col[name] = i++;
-  }
+  const std::vector<std::string> head = CsvCells(lines[0]);
+  for (size_t i = 0; i < head.size(); ++i) col[head[i]] = static_cast<int>(i);
   const char* sheet = col.count("sheet") ? "sheet" : "sail";
   if (!col.count("t") || !col.count("rudder") || !col.count(sheet)) return false;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::vector<std::string> f;
-    std::istringstream ls(line);
-    std::string cell;
-    while (std::getline(ls, cell, ',')) f.push_back(cell);
+  for (size_t li = 1; li < lines.size(); ++li) {
+    const std::vector<std::string> f = CsvCells(lines[li]);
     const auto at = [&](const char* n, double* v) {
       const size_t i = static_cast<size_t>(col[n]);
       if (i >= f.size() || f[i].empty()) return false;

@@ -9,9 +9,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <sstream>
 
 #include "models/wind.h"
+#include "sim/csv.h"
 #include "sim/output.h"
 #include "sim/policy_bridge.h"
 #include "sim/scene_io.h"
@@ -230,19 +230,13 @@ struct Track {
 };
 
 Track ReadTrack(const std::string& path) {
-  std::istringstream in(ReadTextFile(path));
+  const std::vector<std::string> lines = CsvLines(ReadTextFile(path));
   Track t;
-  std::string line;
   int line_no = 0;
-  while (std::getline(in, line)) {
+  for (const std::string& line : lines) {
     ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line_no == 1 && line.size() >= 3 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
     if (line.empty()) continue;
-    std::vector<std::string> f;
-    std::string cell;
-    std::istringstream ls(line);
-    while (std::getline(ls, cell, ',')) f.push_back(cell);
+    std::vector<std::string> f = CsvCells(line);
     if (t.names.empty()) {
       t.names = f;
       for (size_t i = 0; i < f.size(); ++i) t.col[f[i]] = static_cast<int>(i);

@@ -8,9 +8,9 @@
 #include <exception>
 #include <mutex>
 #include <optional>
-#include <sstream>
 #include <thread>
 
+#include "sim/csv.h"
 #include "sim/executor.h"
 #include "sim/output.h"
 #include "sim/scene_io.h"
@@ -115,11 +115,7 @@ std::string RunsCsvRow(const RunRecord& r) {
 }
 
 RunRecord ParseRunsCsvRow(const std::string& line, const std::string& where) {
-  std::vector<std::string> f;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) f.push_back(cell);
-  if (!line.empty() && line.back() == ',') f.emplace_back();
+  const std::vector<std::string> f = CsvCells(line);
   if (static_cast<int>(f.size()) != kColumnCount)
     throw InputError(where + ": expected " + std::to_string(kColumnCount) + " fields, found " + std::to_string(f.size()));
   try {

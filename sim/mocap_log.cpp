@@ -9,45 +9,11 @@
 
 #include "models/param.h"
 #include "sim/compare.h"
+#include "sim/csv.h"
 #include "sim/scene_io.h"
 
 namespace tacksim {
 namespace {
-
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> out;
-  size_t pos = 0;
-  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) pos = 3;  // a byte-order mark
-  while (pos <= text.size()) {
-    size_t nl = text.find('\n', pos);
-    if (nl == std::string::npos) nl = text.size();
-    std::string l = text.substr(pos, nl - pos);
-    if (!l.empty() && l.back() == '\r') l.pop_back();
-    out.push_back(std::move(l));
-    pos = nl + 1;
-  }
-  while (!out.empty() && out.back().empty()) out.pop_back();
-  return out;
-}
-
-std::vector<std::string> Cells(const std::string& line) {
-  std::vector<std::string> f;
-  std::string c;
-  for (char ch : line) {
-    if (ch == ',') {
-      f.push_back(c);
-      c.clear();
-    } else {
-      c += ch;
-    }
-  }
-  f.push_back(c);
-  for (std::string& s : f) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '"')) s.erase(s.begin());
-    while (!s.empty() && (s.back() == ' ' || s.back() == '"')) s.pop_back();
-  }
-  return f;
-}
 
 bool Number(const std::string& s, double* v) {
   if (s.empty()) return false;
@@ -88,7 +54,7 @@ Eigen::Matrix3d Euler(const std::string& order, const Eigen::Vector3d& deg_xyz) 
 std::vector<Raw> ReadMotive(const std::vector<std::string>& lines, const std::string& path, const CaptureFrame& cf,
                             CleaningReport* rep) {
   std::map<std::string, std::string> meta;
-  const std::vector<std::string> m = Cells(lines[0]);
+  const std::vector<std::string> m = CsvCells(lines[0]);
   for (size_t i = 0; i + 1 < m.size(); i += 2) meta[m[i]] = m[i + 1];
   const std::string rot_type = meta.count("Rotation Type") ? meta["Rotation Type"] : "Quaternion";
   const std::string units = Lower(meta.count("Length Units") ? meta["Length Units"] : "Meters");
@@ -110,7 +76,7 @@ std::vector<Raw> ReadMotive(const std::vector<std::string>& lines, const std::st
   size_t h = 0;
   while (h < lines.size() && Lower(lines[h]).rfind("frame,time", 0) != 0) ++h;
   if (h == lines.size() || h == 0) throw InputError(path + ": no 'Frame,Time (Seconds),...' header row");
-  const std::vector<std::string> kinds = Cells(lines[h - 1]), axes = Cells(lines[h]);
+  const std::vector<std::string> kinds = CsvCells(lines[h - 1]), axes = CsvCells(lines[h]);
   std::vector<int> rot, pos;
   for (size_t k = 2; k < axes.size() && k < kinds.size(); ++k) {
     if (kinds[k] == "Rotation" && rot.size() < (quat ? 4u : 3u)) rot.push_back(static_cast<int>(k));
@@ -120,7 +86,7 @@ std::vector<Raw> ReadMotive(const std::vector<std::string>& lines, const std::st
     throw InputError(path + ":" + std::to_string(h) + ": no rigid body's Rotation and Position columns");
   std::vector<Raw> out;
   for (size_t li = h + 1; li < lines.size(); ++li) {
-    const std::vector<std::string> c = Cells(lines[li]);
+    const std::vector<std::string> c = CsvCells(lines[li]);
     if (c.size() == 1 && c[0].empty()) continue;
     ++rep->rows;
     Raw r;
@@ -164,12 +130,12 @@ std::vector<Raw> ReadVicon(const std::vector<std::string>& lines, const std::str
                            CleaningReport* rep) {
   if (lines.size() < 5) throw InputError(path + ": too short for a Vicon export (Objects, rate, name, header, units)");
   double rate = 0.0;
-  if (!Number(Cells(lines[1])[0], &rate) || !(rate > 0.0)) throw InputError(path + ":2: expected the frame rate");
+  if (!Number(CsvCells(lines[1])[0], &rate) || !(rate > 0.0)) throw InputError(path + ":2: expected the frame rate");
   rep->source_rate_hz = rate;
   size_t h = 2;
   while (h < lines.size() && lines[h].rfind("Frame,Sub Frame", 0) != 0) ++h;
   if (h + 1 >= lines.size()) throw InputError(path + ": no 'Frame,Sub Frame,RX,...' header row");
-  const std::vector<std::string> head = Cells(lines[h]), units = Cells(lines[h + 1]);
+  const std::vector<std::string> head = CsvCells(lines[h]), units = CsvCells(lines[h + 1]);
   std::map<std::string, int> col;
   for (size_t i = 0; i < head.size(); ++i)
     if (!col.count(head[i])) col[head[i]] = static_cast<int>(i);
@@ -191,7 +157,7 @@ std::vector<Raw> ReadVicon(const std::vector<std::string>& lines, const std::str
   const Eigen::Rotation2Dd turn(cf.rotation_rad);
   std::vector<Raw> out;
   for (size_t li = h + 2; li < lines.size(); ++li) {
-    const std::vector<std::string> c = Cells(lines[li]);
+    const std::vector<std::string> c = CsvCells(lines[li]);
     if (c.size() == 1 && c[0].empty()) continue;
     ++rep->rows;
     Raw r;
@@ -229,7 +195,7 @@ std::vector<Raw> ReadVicon(const std::vector<std::string>& lines, const std::str
 
 std::vector<Raw> ReadPlain(const std::vector<std::string>& lines, const std::string& path, const CaptureFrame& cf,
                            CleaningReport* rep) {
-  const std::vector<std::string> head = Cells(lines[0]);
+  const std::vector<std::string> head = CsvCells(lines[0]);
   std::map<std::string, int> col;
   for (size_t i = 0; i < head.size(); ++i) col[head[i]] = static_cast<int>(i);
   for (const char* need : {"t", "x", "y", "yaw"})
@@ -238,7 +204,7 @@ std::vector<Raw> ReadPlain(const std::vector<std::string>& lines, const std::str
   const Eigen::Rotation2Dd turn(cf.rotation_rad);
   std::vector<Raw> out;
   for (size_t li = 1; li < lines.size(); ++li) {
-    const std::vector<std::string> c = Cells(lines[li]);
+    const std::vector<std::string> c = CsvCells(lines[li]);
     if (c.size() == 1 && c[0].empty()) continue;
     ++rep->rows;
     Raw r;
@@ -272,12 +238,12 @@ std::vector<Raw> ReadPlain(const std::vector<std::string>& lines, const std::str
 }  // namespace
 
 std::string DetectFormat(const std::string& text, const std::string& path) {
-  const std::vector<std::string> lines = Lines(text);
+  const std::vector<std::string> lines = CsvLines(text);
   if (lines.empty()) throw InputError(path + ": empty file");
   if (lines[0].rfind("Format Version,", 0) == 0) return "motive";
-  const std::string first = Cells(lines[0])[0];
+  const std::string first = CsvCells(lines[0])[0];
   if (first == "Objects" || first == "Segments") return "vicon";
-  const std::vector<std::string> head = Cells(lines[0]);
+  const std::vector<std::string> head = CsvCells(lines[0]);
   const auto has = [&](const char* n) { return std::find(head.begin(), head.end(), n) != head.end(); };
   if (has("t") && has("x") && has("y") && has("yaw")) return "plain";
   throw InputError(path + ":1: not a log this reads (Motive or Vicon CSV export, or plain CSV with t,x,y,yaw)");
@@ -288,7 +254,7 @@ RealLog ImportLog(const std::string& text, const std::string& path, const std::s
   RealLog log;
   CleaningReport& rep = log.report;
   rep.format = format == "auto" ? DetectFormat(text, path) : format;
-  const std::vector<std::string> lines = Lines(text);
+  const std::vector<std::string> lines = CsvLines(text);
   if (lines.empty()) throw InputError(path + ": empty file");
   std::vector<Raw> raw;
   if (rep.format == "motive") raw = ReadMotive(lines, path, cf, &rep);
