@@ -354,6 +354,22 @@ void RunPlot(const std::vector<std::string>& args) {
   if (std::system(cmd.c_str()) != 0) throw std::runtime_error("plotting failed: " + cmd);
 }
 
+void RunPlotOnPool(const std::string& scene_file, std::vector<std::string> args, const std::string& out_png) {
+  // the script draws the pool from the resolved scene as JSON, in a file beside the picture.
+  const std::string json = out_png + ".scene" + std::to_string(::getpid()) + ".json";
+  OutputSet o;
+  o.Add(json, SceneToJson(LoadScene(scene_file)));
+  o.Commit();
+  args.insert(args.end(), {"--scene-json", json, "--out", out_png});
+  try {
+    RunPlot(args);
+  } catch (...) {
+    std::remove(json.c_str());
+    throw;
+  }
+  std::remove(json.c_str());
+}
+
 int RunSweepCmd(const SweepArgs& a) {
   if (a.seeds < 1) throw InputError("--seeds: must be >= 1");
   if (a.sets.empty()) throw InputError("--set: at least one KEY=V1,V2,... to sweep");

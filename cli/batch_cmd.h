@@ -42,5 +42,7 @@ int RunMergeCmd(const MergeArgs& a);
 
 /// The plotting script (tools/tacksim_plot.py) on `args`; throws when it fails.
 void RunPlot(const std::vector<std::string>& args);
+/// RunPlot with the pool of `scene_file` passed as --scene-json, writing `out_png`.
+void RunPlotOnPool(const std::string& scene_file, std::vector<std::string> args, const std::string& out_png);
 
 }  // namespace tacksim

@@ -66,6 +66,17 @@ CaptureFrame ReadTransform(const std::string& path) {
   return f;
 }
 
+CleaningOptions CleaningOf(const CompareArgs& a) {
+  if (!(a.rate_hz > 0.0)) throw InputError("--rate-hz: must be > 0");
+  if (!(a.max_gap_s > 0.0)) throw InputError("--max-gap-s: must be > 0");
+  if (!(a.max_speed_mps > 0.0)) throw InputError("--max-speed-mps: must be > 0");
+  CleaningOptions o;
+  o.max_gap_s = a.max_gap_s;
+  o.max_speed_mps = a.max_speed_mps;
+  o.rate_hz = a.rate_hz;
+  return o;
+}
+
 const LogSegment& Longest(const RealLog& log) {
   size_t best = 0;
   for (size_t i = 1; i < log.segments.size(); ++i)
@@ -108,14 +119,8 @@ nlohmann::ordered_json Finite(double v) { return std::isfinite(v) ? nlohmann::or
 }  // namespace
 
 nlohmann::ordered_json CompareToDir(const CompareArgs& a) {
-  if (!(a.rate_hz > 0.0)) throw InputError("--rate-hz: must be > 0");
-  if (!(a.max_gap_s > 0.0)) throw InputError("--max-gap-s: must be > 0");
-  if (!(a.max_speed_mps > 0.0)) throw InputError("--max-speed-mps: must be > 0");
   const CaptureFrame frame = a.transform.empty() ? CaptureFrame{} : ReadTransform(a.transform);
-  CleaningOptions o;
-  o.max_gap_s = a.max_gap_s;
-  o.max_speed_mps = a.max_speed_mps;
-  o.rate_hz = a.rate_hz;
+  const CleaningOptions o = CleaningOf(a);
   const RealLog real = ImportLog(ReadTextFile(a.real), a.real, a.format, frame, o);
   // the simulator's own trajectory is read as a plain log in the pool frame, through the same cleaning.
   const RealLog sim = ImportLog(ReadTextFile(a.sim), a.sim, "plain", CaptureFrame{}, o);
@@ -165,18 +170,9 @@ nlohmann::ordered_json CompareToDir(const CompareArgs& a) {
   if (a.plot) {
     RunPlot({"error", a.out + "/error.csv", "--out", a.out + "/error.png"});
     if (!a.scene.empty()) {
-      const std::string json = a.out + "/.scene.json";
-      OutputSet s;
-      s.Add(json, SceneToJson(LoadScene(a.scene)));
-      s.Commit();
-      try {
-        RunPlot({"trajectories", a.sim, a.out + "/real_aligned.csv", "--scene-json", json, "--labels", "sim", "real",
-                 "--title", "real against sim", "--out", a.out + "/overlay.png"});
-      } catch (...) {
-        std::remove(json.c_str());
-        throw;
-      }
-      std::remove(json.c_str());
+      RunPlotOnPool(a.scene, {"trajectories", a.sim, a.out + "/real_aligned.csv", "--labels", "sim", "real", "--title",
+                              "real against sim"},
+                    a.out + "/overlay.png");
     }
   }
   return rep;
@@ -406,10 +402,7 @@ bool ReadCommands(const std::string& text, Commands* c) {
 nlohmann::ordered_json ReplayToDir(const ReplayArgs& a, std::string* line) {
   const Scene base = LoadScene(a.scene, ParseOverrides(a.sets));
   const CaptureFrame frame = a.compare.transform.empty() ? CaptureFrame{} : ReadTransform(a.compare.transform);
-  CleaningOptions o;
-  o.max_gap_s = a.compare.max_gap_s;
-  o.max_speed_mps = a.compare.max_speed_mps;
-  o.rate_hz = a.compare.rate_hz;
+  const CleaningOptions o = CleaningOf(a.compare);
   const std::string text = ReadTextFile(a.real);
   const RealLog real = ImportLog(text, a.real, a.compare.format, frame, o);
   const LogSegment& seg = Longest(real);

@@ -4,8 +4,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include <unistd.h>
-
 #include <chrono>
 #include <filesystem>
 #include <cmath>
@@ -241,29 +239,19 @@ int RunPlotCmd(const PlotArgs& a) {
   for (const std::string& in : a.inputs) ReadTextFile(in);  // a missing input is bad input (exit 2)
   std::vector<std::string> args{a.kind};
   args.insert(args.end(), a.inputs.begin(), a.inputs.end());
-  args.insert(args.end(), {"--out", a.out});
   if (!a.metric.empty()) args.insert(args.end(), {"--metric", a.metric});
   if (!a.title.empty()) args.insert(args.end(), {"--title", a.title});
   if (!a.labels.empty()) {
     args.push_back("--labels");
     args.insert(args.end(), a.labels.begin(), a.labels.end());
   }
-  std::string scene_json;
   if (a.kind == "trajectories") {
     if (a.scene.empty()) throw InputError("plot trajectories: --scene is required (the pool to draw them on)");
-    scene_json = a.out + ".scene" + std::to_string(::getpid()) + ".json";
-    OutputSet o;
-    o.Add(scene_json, SceneToJson(LoadScene(a.scene)));
-    o.Commit();
-    args.insert(args.end(), {"--scene-json", scene_json});
-  }
-  try {
+    RunPlotOnPool(a.scene, args, a.out);
+  } else {
+    args.insert(args.end(), {"--out", a.out});
     RunPlot(args);
-  } catch (...) {
-    if (!scene_json.empty()) std::remove(scene_json.c_str());
-    throw;
   }
-  if (!scene_json.empty()) std::remove(scene_json.c_str());
   std::printf("%s\n", a.out.c_str());
   return 0;
 }

@@ -147,12 +147,78 @@ render::RenderOptions RenderOptionsOf(const PictureArgs& a) {
   return o;
 }
 
+namespace {
+
+/// Where frames go: a video and/or a new directory of PNGs, both under temporary names until
+/// Finish(); dropped unfinished, nothing is left behind.
+class FrameSink {
+ public:
+  FrameSink(const PictureArgs& a, const render::RenderOptions& o) : fps_(a.fps), width_(o.width), height_(o.height) {
+    if (!a.frames.empty()) {
+      dir_ = a.frames;
+      tmp_ = TempDir(a.frames);
+    }
+    try {
+      if (!a.video.empty()) {
+        std::error_code ec;
+        const fs::path dir = fs::path(a.video).parent_path();
+        if (!dir.empty() && !fs::is_directory(dir, ec)) throw InputError(a.video + ": no such directory " + dir.string());
+        video_path_ = a.video;
+        video_ = std::make_unique<render::VideoSink>(a.video, a.fps, o.width, o.height);
+      }
+    } catch (...) {
+      Discard();
+      throw;
+    }
+  }
+  ~FrameSink() { Discard(); }
+  FrameSink(const FrameSink&) = delete;
+  FrameSink& operator=(const FrameSink&) = delete;
+
+  void Write(const cv::Mat& img) {
+    if (video_) video_->Write(img);
+    if (!tmp_.empty()) render::WritePng(FramePath(tmp_, frames_), img);
+    ++frames_;
+  }
+
+  /// Commits the files; returns a line for each.
+  std::string Finish() {
+    std::string msg;
+    const std::string dims = std::to_string(width_) + "x" + std::to_string(height_);
+    if (video_) {
+      video_->Close();
+      msg += "video " + video_path_ + ": " + std::to_string(frames_) + " frames " + dims + " at " + FormatDouble(fps_) +
+             " fps (" + video_->codec() + ")\n";
+    }
+    if (!tmp_.empty()) {
+      std::error_code ec;
+      fs::rename(tmp_, dir_, ec);
+      if (ec) throw std::runtime_error(dir_ + ": cannot write frames: " + ec.message());
+      tmp_.clear();
+      msg += "frames " + dir_ + "/: " + std::to_string(frames_) + " PNGs " + dims + "\n";
+    }
+    return msg;
+  }
+
+ private:
+  void Discard() {
+    std::error_code ec;
+    if (!tmp_.empty()) fs::remove_all(tmp_, ec);
+  }
+
+  double fps_;
+  int width_, height_;
+  std::string video_path_, dir_, tmp_;
+  std::unique_ptr<render::VideoSink> video_;
+  long frames_ = 0;
+};
+
+}  // namespace
+
 struct RunRecorder::Impl {
   std::unique_ptr<render::Renderer> renderer;
-  std::unique_ptr<render::VideoSink> video;
-  std::string video_path, frames_dir, frames_tmp;
-  long every = 1, frames = 0;
-  double fps = 30.0;
+  std::unique_ptr<FrameSink> sink;
+  long every = 1;
   std::vector<Eigen::Vector2d> trail;
 };
 
@@ -163,61 +229,21 @@ RunRecorder::RunRecorder(const Scene& scene, const Maze* maze, const PictureArgs
     throw InputError("--fps " + FormatDouble(a.fps) + ": must divide physics.rate_hz (" +
                      FormatDouble(scene.physics.rate_hz) + "), so that frames fall on physics steps");
   impl_->every = std::lround(k);
-  impl_->fps = a.fps;
   const render::RenderOptions o = RenderOptionsOf(a);
-  if (!a.frames.empty()) {
-    impl_->frames_dir = a.frames;
-    impl_->frames_tmp = TempDir(a.frames);
-  }
-  try {
-    impl_->renderer = std::make_unique<render::Renderer>(MakePoolView(scene, maze), o);
-    if (!a.video.empty()) {
-      impl_->video_path = a.video;
-      std::error_code ec;
-      const fs::path dir = fs::path(a.video).parent_path();
-      if (!dir.empty() && !fs::is_directory(dir, ec)) throw InputError(a.video + ": no such directory " + dir.string());
-      impl_->video = std::make_unique<render::VideoSink>(a.video, a.fps, o.width, o.height);
-    }
-  } catch (...) {
-    std::error_code ec;
-    if (!impl_->frames_tmp.empty()) fs::remove_all(impl_->frames_tmp, ec);
-    throw;
-  }
+  impl_->renderer = std::make_unique<render::Renderer>(MakePoolView(scene, maze), o);
+  impl_->sink = std::make_unique<FrameSink>(a, o);
 }
 
-RunRecorder::~RunRecorder() {
-  std::error_code ec;
-  if (impl_ && !impl_->frames_tmp.empty()) fs::remove_all(impl_->frames_tmp, ec);
-}
+RunRecorder::~RunRecorder() = default;
 
 void RunRecorder::BeforeStep(const Episode& e) {
   if (e.steps() % impl_->every != 0) return;
   const render::BoatFrame f = FrameOf(e);
   impl_->trail.emplace_back(f.p_world.x(), f.p_world.y());
-  const cv::Mat img = impl_->renderer->Draw(f, impl_->trail);
-  if (impl_->video) impl_->video->Write(img);
-  if (!impl_->frames_tmp.empty()) render::WritePng(FramePath(impl_->frames_tmp, impl_->frames), img);
-  ++impl_->frames;
+  impl_->sink->Write(impl_->renderer->Draw(f, impl_->trail));
 }
 
-std::string RunRecorder::Finish() {
-  std::string msg;
-  const render::RenderOptions& o = impl_->renderer->options();
-  const std::string dims = std::to_string(o.width) + "x" + std::to_string(o.height);
-  if (impl_->video) {
-    impl_->video->Close();
-    msg += "video " + impl_->video_path + ": " + std::to_string(impl_->frames) + " frames " + dims + " at " +
-           FormatDouble(impl_->fps) + " fps (" + impl_->video->codec() + ")\n";
-  }
-  if (!impl_->frames_tmp.empty()) {
-    std::error_code ec;
-    fs::rename(impl_->frames_tmp, impl_->frames_dir, ec);
-    if (ec) throw std::runtime_error(impl_->frames_dir + ": cannot write frames: " + ec.message());
-    impl_->frames_tmp.clear();
-    msg += "frames " + impl_->frames_dir + "/: " + std::to_string(impl_->frames) + " PNGs " + dims + "\n";
-  }
-  return msg;
-}
+std::string RunRecorder::Finish() { return impl_->sink->Finish(); }
 
 namespace {
 
@@ -354,34 +380,15 @@ int RunRenderCmd(const RenderArgs& a) {
   if (!(p.fps > 0.0) || !std::isfinite(p.fps)) throw InputError("--fps: must be > 0");
   const render::RenderOptions o = RenderOptionsOf(p);
   render::Renderer r(MakePoolView(scene, &maze), o);
-  std::unique_ptr<render::VideoSink> video;
-  std::string tmp;
-  if (!p.video.empty()) video = std::make_unique<render::VideoSink>(p.video, p.fps, o.width, o.height);
-  else tmp = TempDir(p.frames);
+  FrameSink sink(p, o);
   std::vector<Eigen::Vector2d> trail;
   const long n = static_cast<long>(std::ceil((t_end - t_begin) * p.fps - 1e-9));
-  try {
-    for (long i = 0; i < std::max(1L, n); ++i) {
-      const render::BoatFrame f = FrameAt(track, t_begin + i / p.fps, z_default);
-      trail.emplace_back(f.p_world.x(), f.p_world.y());
-      const cv::Mat img = r.Draw(f, trail);
-      if (video) video->Write(img);
-      else render::WritePng(FramePath(tmp, i), img);
-    }
-  } catch (...) {
-    std::error_code ec;
-    if (!tmp.empty()) fs::remove_all(tmp, ec);
-    throw;
+  for (long i = 0; i < std::max(1L, n); ++i) {
+    const render::BoatFrame f = FrameAt(track, t_begin + i / p.fps, z_default);
+    trail.emplace_back(f.p_world.x(), f.p_world.y());
+    sink.Write(r.Draw(f, trail));
   }
-  if (video) {
-    video->Close();
-    std::fprintf(stderr, "video %s: %ld frames %dx%d at %s fps (%s)\n", p.video.c_str(), video->frames(), o.width,
-                 o.height, FormatDouble(p.fps).c_str(), video->codec().c_str());
-  } else {
-    std::error_code ec;
-    fs::rename(tmp, p.frames, ec);
-    if (ec) throw std::runtime_error(p.frames + ": cannot write frames: " + ec.message());
-  }
+  std::fprintf(stderr, "%s", sink.Finish().c_str());
   std::printf("%s\n", a.out.c_str());
   return 0;
 }

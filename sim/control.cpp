@@ -43,7 +43,7 @@ int Helm::Side(double heading_rad) const {
 
 Helm::Order Helm::Update(double set_rad, double yaw_rad, const SurgeEstimator& surge, double t_s,
                          double bear_away_max_rad) {
-  if (!p_.enabled) return {set_rad, 1.0, false, false};
+  if (!p_.enabled) return {set_rad, 1.0, false, false};  // steer the set heading as it is
   const bool known = surge.valid();
   const double u = surge.surge_mps();
   const int set_side = Side(set_rad);

@@ -66,10 +66,11 @@ class Helm {
   Helm(const TackParams& p, double upwind_rad, double no_go_rad);
 
   struct Order {
-    double heading_rad;    ///< for the PID
-    double rudder_sign;    ///< +1, or −1 in sternway
-    bool bearing_away;     ///< the overshoot is on
-    bool ease_sheet;       ///< let the sheet go: backing down out of irons
+    double heading_rad = 0.0;    ///< for the PID
+    double rudder_sign = 1.0;    ///< +1, or −1 in sternway
+    bool bearing_away = false;   ///< the overshoot is on
+    bool ease_sheet = false;     ///< let the sheet go: backing down out of irons
+    bool Manoeuvring() const { return bearing_away || ease_sheet || rudder_sign < 0.0; }
   };
   /// One control tick: `set_rad` from guidance, `yaw_rad` and `surge` as sensed; guidance may
   /// allow less overshoot than the parameters (`bear_away_max_rad`, near obstacles).

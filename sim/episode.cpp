@@ -313,18 +313,14 @@ void Episode::Control() {
     Commands c;
     if (sensed_.valid) {
       command_ = guidance_->Update(sensed_, t);
-      const Helm::Order order = helm_.Update(command_.heading_rad, sensed_.yaw_rad, surge_, t,
-                                               command_.bear_away_max_rad);
-      ease_sheet_ = order.ease_sheet;
-      bearing_away_ = order.bearing_away;
-      sternway_ = order.rudder_sign < 0.0;
+      order_ = helm_.Update(command_.heading_rad, sensed_.yaw_rad, surge_, t, command_.bear_away_max_rad);
       // the integral would carry the manoeuvre's large errors into the leg after it.
-      if (order.bearing_away || order.rudder_sign < 0.0) pid_.ClearIntegral();
-      c.rudder_rad = order.rudder_sign * pid_.Update(order.heading_rad, sensed_.yaw_rad, control_every_ * dt_);
+      if (order_.bearing_away || order_.rudder_sign < 0.0) pid_.ClearIntegral();
+      c.rudder_rad = order_.rudder_sign * pid_.Update(order_.heading_rad, sensed_.yaw_rad, control_every_ * dt_);
     }
     c.sheet_rad = TrimSheet(scene_.control.trim, awa_rad_);
-    if (ease_sheet_) c.sheet_rad = scene_.control.trim.sheet_max_rad;
-    else if (bearing_away_) c.sheet_rad = std::min(c.sheet_rad + scene_.control.tack.ease_rad, scene_.control.trim.sheet_max_rad);
+    if (order_.ease_sheet) c.sheet_rad = scene_.control.trim.sheet_max_rad;
+    else if (order_.bearing_away) c.sheet_rad = std::min(c.sheet_rad + scene_.control.tack.ease_rad, scene_.control.trim.sheet_max_rad);
     command_line_.Push(t, c);
   }
   Commands due;
@@ -438,7 +434,7 @@ void Episode::Step() {
     stats_.max_abs_roll_rad = std::max(stats_.max_abs_roll_rad, std::abs(state_.roll_rad));
     // tracking error of the set heading, outside the helm's tack manoeuvres (whose overshoot and
     // backing down depart from it on purpose).
-    if (time_s() >= settle_s_ - 1e-9 && !bearing_away_ && !ease_sheet_ && !sternway_) {
+    if (time_s() >= settle_s_ - 1e-9 && !order_.Manoeuvring()) {
       const double e = WrapAngle(command_.heading_rad - state_.yaw_rad);
       stats_.heading_sq_sum += e * e;
       ++stats_.heading_samples;

@@ -216,9 +216,7 @@ class Episode {
   Helm helm_;
   bool logging_ = true;
   ActuatorSource actuator_source_;
-  bool ease_sheet_ = false;  // the helm backs the boat out of irons
-  bool bearing_away_ = false;  // the helm bears away after a tack
-  bool sternway_ = false;      // the helm has the rudder reversed
+  Helm::Order order_;  // the helm's last order (its manoeuvres)
   GuidanceCommand command_;
   DelayLine<Commands> command_line_;
   Servo rudder_, sheet_;

@@ -40,6 +40,15 @@ Eigen::Vector2d Ground(const Eigen::Vector3d& v, bool y_up) {
   return y_up ? Eigen::Vector2d(v.x(), -v.z()) : Eigen::Vector2d(v.x(), v.y());
 }
 
+// a tracked pose into the pool frame: position from the ground plane, heading from the body's +X.
+void Place(const Eigen::Matrix3d& R, const Eigen::Vector3d& position, bool y_up, double scale, const CaptureFrame& cf,
+           Raw* r) {
+  const Eigen::Vector2d f = Ground(R * Eigen::Vector3d::UnitX(), y_up);
+  r->p = Eigen::Rotation2Dd(cf.rotation_rad) * (Ground(position, y_up) * scale) + cf.offset_m;
+  r->yaw = WrapAngle(std::atan2(f.y(), f.x()) + cf.rotation_rad);
+  r->zero = std::all_of(r->values.begin(), r->values.end(), [](double x) { return x == 0.0; });
+}
+
 Eigen::Matrix3d Euler(const std::string& order, const Eigen::Vector3d& deg_xyz) {
   // rotations about the named axes, applied in the order named (intrinsic): R = R_a·R_b·R_c.
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
@@ -109,15 +118,9 @@ std::vector<Raw> ReadMotive(const std::vector<std::string>& lines, const std::st
       continue;
     }
     r.values.assign(v, v + nr + 3);
-    r.zero = std::all_of(r.values.begin(), r.values.end(), [](double x) { return x == 0.0; });
-    Eigen::Matrix3d R;
-    if (quat) R = Eigen::Quaterniond(v[3], v[0], v[1], v[2]).normalized().toRotationMatrix();
-    else R = Euler(rot_type, {v[0], v[1], v[2]});
-    const Eigen::Vector2d g = Ground({v[nr], v[nr + 1], v[nr + 2]}, y_up) * scale;
-    const Eigen::Vector2d f = Ground(R * Eigen::Vector3d::UnitX(), y_up);
-    const Eigen::Rotation2Dd turn(cf.rotation_rad);
-    r.p = turn * g + cf.offset_m;
-    r.yaw = WrapAngle(std::atan2(f.y(), f.x()) + cf.rotation_rad);
+    const Eigen::Matrix3d R = quat ? Eigen::Quaterniond(v[3], v[0], v[1], v[2]).normalized().toRotationMatrix()
+                                   : Euler(rot_type, {v[0], v[1], v[2]});
+    Place(R, {v[nr], v[nr + 1], v[nr + 2]}, y_up, scale, cf, &r);
     out.push_back(r);
   }
   return out;
@@ -154,7 +157,6 @@ std::vector<Raw> ReadVicon(const std::vector<std::string>& lines, const std::str
     if (scale == 0.0) throw InputError(path + ":" + std::to_string(h + 2) + ": length unit '" + lu + "': expected mm, cm or m");
   }
   const bool y_up = cf.up == "y";
-  const Eigen::Rotation2Dd turn(cf.rotation_rad);
   std::vector<Raw> out;
   for (size_t li = h + 2; li < lines.size(); ++li) {
     const std::vector<std::string> c = CsvCells(lines[li]);
@@ -182,12 +184,7 @@ std::vector<Raw> ReadVicon(const std::vector<std::string>& lines, const std::str
       continue;
     }
     r.values.assign(v, v + 6);
-    r.zero = std::all_of(r.values.begin(), r.values.end(), [](double x) { return x == 0.0; });
-    const Eigen::Matrix3d R = Euler("XYZ", Eigen::Vector3d(v[0], v[1], v[2]) * (ang / kDegToRad));
-    const Eigen::Vector2d g = Ground({v[3], v[4], v[5]}, y_up) * scale;
-    const Eigen::Vector2d f = Ground(R * Eigen::Vector3d::UnitX(), y_up);
-    r.p = turn * g + cf.offset_m;
-    r.yaw = WrapAngle(std::atan2(f.y(), f.x()) + cf.rotation_rad);
+    Place(Euler("XYZ", Eigen::Vector3d(v[0], v[1], v[2]) * (ang / kDegToRad)), {v[3], v[4], v[5]}, y_up, scale, cf, &r);
     out.push_back(r);
   }
   return out;
