@@ -31,39 +31,14 @@ std::string Where(const std::string& path, const YAML::Node& n) {
   return path + ":" + std::to_string(n.Mark().line + 1) + ":" + std::to_string(n.Mark().column + 1);
 }
 
-/// The capture-to-pool transform file: up (y, z or auto), scale (m per unit), rotation_deg, offset_m.
-CaptureFrame ReadTransform(const std::string& path) {
-  CaptureFrame f;
-  YAML::Node root;
-  try {
-    root = YAML::Load(ReadTextFile(path));
-  } catch (const YAML::Exception& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " + e.msg);
-  }
-  if (!root.IsMap()) throw InputError(path + ":1:1: expected a mapping of up, scale, rotation_deg, offset_m");
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    const YAML::Node& v = kv.second;
-    try {
-      if (key == "up") {
-        f.up = v.as<std::string>();
-        if (f.up != "y" && f.up != "z" && f.up != "auto") throw InputError(Where(path, v) + ": up: expected y, z or auto");
-      } else if (key == "scale") {
-        f.scale = v.as<double>();
-        if (!(f.scale > 0.0)) throw InputError(Where(path, v) + ": scale: must be > 0");
-      } else if (key == "rotation_deg") {
-        f.rotation_rad = v.as<double>() * kDegToRad;
-      } else if (key == "offset_m") {
-        if (!v.IsSequence() || v.size() != 2) throw InputError(Where(path, v) + ": offset_m: expected [x, y]");
-        f.offset_m = {v[0].as<double>(), v[1].as<double>()};
-      } else {
-        throw InputError(Where(path, kv.first) + ": " + key + ": unknown key (up, scale, rotation_deg, offset_m)");
-      }
-    } catch (const YAML::BadConversion&) {
-      throw InputError(Where(path, v) + ": " + key + ": wrong type");
-    }
-  }
-  return f;
+/// The capture-to-pool transform: --transform FILE, else the scene's `capture:` section, else the
+/// formats' defaults; --body names the rigid body over either.
+CaptureParams CaptureOf(const CompareArgs& a) {
+  CaptureParams c = !a.transform.empty() ? LoadCaptureFile(a.transform)
+                    : !a.scene.empty()   ? LoadScene(a.scene).capture
+                                         : CaptureParams{};
+  if (!a.body.empty()) c.body = a.body;
+  return c;
 }
 
 CleaningOptions CleaningOf(const CompareArgs& a) {
@@ -118,19 +93,19 @@ nlohmann::ordered_json Finite(double v) { return std::isfinite(v) ? nlohmann::or
 
 }  // namespace
 
-nlohmann::ordered_json CompareToDir(const CompareArgs& a) {
-  const CaptureFrame frame = a.transform.empty() ? CaptureFrame{} : ReadTransform(a.transform);
+nlohmann::ordered_json CompareToDir(const CompareArgs& a, const nlohmann::ordered_json& extra) {
+  const CaptureParams frame = CaptureOf(a);
   const CleaningOptions o = CleaningOf(a);
   const RealLog real = ImportLog(ReadTextFile(a.real), a.real, a.format, frame, o);
   // the simulator's own trajectory is read as a plain log in the pool frame, through the same cleaning.
-  const RealLog sim = ImportLog(ReadTextFile(a.sim), a.sim, "plain", CaptureFrame{}, o);
+  const RealLog sim = ImportLog(ReadTextFile(a.sim), a.sim, "plain", CaptureParams{}, o);
   const double dt = 1.0 / a.rate_hz;
   const Track2 ts = TrackOf(Longest(sim), dt), tr = TrackOf(Longest(real), dt);
   const TrackComparison c = Compare(ts, tr, a.max_shift_s);
   // the real clock minus the sim clock at matching samples.
   const double shift_s = (tr.t0_s - ts.t0_s) + c.shift_samples * dt;
 
-  nlohmann::ordered_json rep;
+  nlohmann::ordered_json rep = extra;
   rep["real"] = {{"file", a.real}, {"cleaning", real.report.ToJson(real.segments, o)}};
   rep["sim"] = {{"file", a.sim}, {"cleaning", sim.report.ToJson(sim.segments, o)}};
   rep["compared"] = "the longest segment of each, resampled at " + FormatDouble(a.rate_hz) + " Hz";
@@ -246,8 +221,14 @@ int RunValidateCmd(const ValidateArgs& a) {
   const fs::path base = fs::path(a.manifest).parent_path();
   CompareArgs defaults;
   defaults.plot = a.plot;
-  std::map<std::string, uint64_t> seeds;  // a replayed run's sim seed, by name
-  const auto apply = [&](const YAML::Node& m, CompareArgs* c, std::string* name, bool run) {
+  // what a replayed run adds to its comparison: the sim's seed and a commands file.
+  struct Replayed {
+    uint64_t seed = 0;
+    std::string commands;
+    double commands_offset_s = 0.0;
+  };
+  Replayed replay_defaults;
+  const auto apply = [&](const YAML::Node& m, CompareArgs* c, Replayed* rp, std::string* name, bool run) {
     for (const auto& kv : m) {
       const std::string key = kv.first.as<std::string>();
       const YAML::Node& v = kv.second;
@@ -257,12 +238,15 @@ int RunValidateCmd(const ValidateArgs& a) {
         else if (run && key == "sim") c->sim = Resolve(base, v.as<std::string>());
         else if (key == "scene") c->scene = Resolve(base, v.as<std::string>());
         else if (key == "transform") c->transform = Resolve(base, v.as<std::string>());
+        else if (key == "body") c->body = v.as<std::string>();
+        else if (key == "seed") rp->seed = v.as<uint64_t>();
+        else if (run && key == "commands") rp->commands = Resolve(base, v.as<std::string>());
+        else if (key == "commands_offset_s") rp->commands_offset_s = v.as<double>();
         else if (key == "format") c->format = v.as<std::string>();
         else if (key == "rate_hz") c->rate_hz = v.as<double>();
         else if (key == "max_gap_s") c->max_gap_s = v.as<double>();
         else if (key == "max_speed_mps") c->max_speed_mps = v.as<double>();
         else if (key == "max_shift_s") c->max_shift_s = v.as<double>();
-        else if (run && key == "seed") v.as<uint64_t>();  // read with its run below
         else throw InputError(Where(a.manifest, kv.first) + ": " + key + ": unknown key");
       } catch (const YAML::BadConversion&) {
         throw InputError(Where(a.manifest, v) + ": " + key + ": wrong type");
@@ -273,7 +257,8 @@ int RunValidateCmd(const ValidateArgs& a) {
     const std::string key = kv.first.as<std::string>();
     if (key == "defaults") {
       std::string unused;
-      apply(kv.second, &defaults, &unused, false);
+      if (!kv.second.IsMap()) throw InputError(Where(a.manifest, kv.second) + ": defaults: expected a mapping");
+      apply(kv.second, &defaults, &replay_defaults, &unused, false);
     } else if (key != "runs") {
       throw InputError(Where(a.manifest, kv.first) + ": " + key + ": unknown key (defaults, runs)");
     }
@@ -282,19 +267,26 @@ int RunValidateCmd(const ValidateArgs& a) {
   if (fs::exists(a.out, ec)) throw InputError(a.out + ": exists; validate writes a new directory");
   const fs::path out(a.out);
   const std::string tmp = (out.parent_path() / ("." + out.filename().string() + ".tmp" + std::to_string(::getpid()))).string();
-  std::vector<std::pair<std::string, CompareArgs>> runs;
+  struct Run {
+    std::string name;
+    CompareArgs c;
+    Replayed replay;
+  };
+  std::vector<Run> runs;
   for (const YAML::Node& r : root["runs"]) {
     if (!r.IsMap()) throw InputError(Where(a.manifest, r) + ": a run is a mapping {name, real, sim, ...}");
     CompareArgs c = defaults;
+    Replayed rp = replay_defaults;
     std::string name = "run" + std::to_string(runs.size() + 1);
-    apply(r, &c, &name, true);
+    apply(r, &c, &rp, &name, true);
     if (c.real.empty()) throw InputError(Where(a.manifest, r) + ": a run needs real (and sim, or a scene to replay in)");
     if (c.sim.empty() && c.scene.empty())
       throw InputError(Where(a.manifest, r) + ": a run without sim is replayed, and needs a scene");
-    for (const auto& [n, _] : runs)
-      if (n == name) throw InputError(Where(a.manifest, r) + ": name " + name + " given twice");
-    if (r["seed"]) seeds[name] = r["seed"].as<uint64_t>();
-    runs.emplace_back(name, c);
+    if (!rp.commands.empty() && !c.sim.empty())
+      throw InputError(Where(a.manifest, r) + ": commands drive a replay; this run names its sim run");
+    for (const Run& o : runs)
+      if (o.name == name) throw InputError(Where(a.manifest, r) + ": name " + name + " given twice");
+    runs.push_back({name, c, rp});
   }
   std::string table =
       "name,real,time_shift_s,overlap_s,position_rmse_m,heading_rmse_deg,frechet_m,dtw_mean_m,final_position_error_m,"
@@ -303,14 +295,16 @@ int RunValidateCmd(const ValidateArgs& a) {
   const char* metrics[] = {"time_shift_s", "position_rmse_m", "heading_rmse_deg", "frechet_m", "dtw_mean_m",
                            "final_position_error_m"};
   try {
-    for (auto& [name, c] : runs) {
+    for (auto& [name, c, replay] : runs) {
       c.out = tmp + "/runs/" + name;
       nlohmann::ordered_json rep;
       if (c.sim.empty()) {  // no sim run named: replay the log in its scene
         ReplayArgs ra;
         ra.real = c.real;
         ra.scene = c.scene;
-        ra.seed = seeds.count(name) ? seeds[name] : 0;
+        ra.seed = replay.seed;
+        ra.commands = replay.commands;
+        ra.commands_offset_s = replay.commands_offset_s;
         ra.compare = c;
         std::string line;
         rep = ReplayToDir(ra, &line);
@@ -365,12 +359,16 @@ int RunValidateCmd(const ValidateArgs& a) {
 namespace tacksim {
 namespace {
 
-// the recorded actuator columns of a plain log: t and rudder, and sheet (or sail) — radians.
+// recorded actuator positions: t and rudder, and sheet (or sail), radians, on the log's clock.
 struct Commands {
+  std::string file;
   std::vector<double> t, rudder, sheet;
+  long rows = 0, skipped = 0;  ///< data rows, and rows left out for an empty command cell
 };
 
-bool ReadCommands(const std::string& text, Commands* c) {
+// reads the t, rudder and sheet (or sail) columns of a CSV, `offset_s` added to its times; false
+// when the header lacks them. A cell that is not a number throws naming the file and line.
+bool ReadCommands(const std::string& text, const std::string& path, double offset_s, Commands* c) {
   const std::vector<std::string> lines = CsvLines(text);
   if (lines.empty()) return false;
   std::map<std::string, int> col;
@@ -378,30 +376,44 @@ bool ReadCommands(const std::string& text, Commands* c) {
   for (size_t i = 0; i < head.size(); ++i) col[head[i]] = static_cast<int>(i);
   const char* sheet = col.count("sheet") ? "sheet" : "sail";
   if (!col.count("t") || !col.count("rudder") || !col.count(sheet)) return false;
+  c->file = path;
   for (size_t li = 1; li < lines.size(); ++li) {
     const std::vector<std::string> f = CsvCells(lines[li]);
-    const auto at = [&](const char* n, double* v) {
+    if (f.size() == 1 && f[0].empty()) continue;
+    ++c->rows;
+    bool empty = false;
+    const auto at = [&](const char* n) {
       const size_t i = static_cast<size_t>(col[n]);
-      if (i >= f.size() || f[i].empty()) return false;
+      if (i >= f.size() || f[i].empty()) {
+        empty = true;
+        return 0.0;
+      }
       char* end = nullptr;
-      *v = std::strtod(f[i].c_str(), &end);
-      return *end == '\0';
+      const double v = std::strtod(f[i].c_str(), &end);
+      if (*end != '\0' || !std::isfinite(v))
+        throw InputError(path + ":" + std::to_string(li + 1) + ": " + n + ": not a number: '" + f[i] + "'");
+      return v;
     };
-    double t, r, s;
-    if (at("t", &t) && at("rudder", &r) && at(sheet, &s)) {
-      c->t.push_back(t);
-      c->rudder.push_back(r);
-      c->sheet.push_back(s);
+    const double t = at("t"), r = at("rudder"), sh = at(sheet);
+    if (empty) {
+      ++c->skipped;
+      continue;
     }
+    if (!c->t.empty() && t + offset_s <= c->t.back())
+      throw InputError(path + ":" + std::to_string(li + 1) + ": t: not after the previous row");
+    c->t.push_back(t + offset_s);
+    c->rudder.push_back(r);
+    c->sheet.push_back(sh);
   }
-  return c->t.size() >= 2;
+  return true;
 }
 
 }  // namespace
 
 nlohmann::ordered_json ReplayToDir(const ReplayArgs& a, std::string* line) {
   const Scene base = LoadScene(a.scene, ParseOverrides(a.sets));
-  const CaptureFrame frame = a.compare.transform.empty() ? CaptureFrame{} : ReadTransform(a.compare.transform);
+  CaptureParams frame = a.compare.transform.empty() ? base.capture : LoadCaptureFile(a.compare.transform);
+  if (!a.compare.body.empty()) frame.body = a.compare.body;
   const CleaningOptions o = CleaningOf(a.compare);
   const std::string text = ReadTextFile(a.real);
   const RealLog real = ImportLog(text, a.real, a.compare.format, frame, o);
@@ -416,8 +428,21 @@ nlohmann::ordered_json ReplayToDir(const ReplayArgs& a, std::string* line) {
   s.start.heading_rad = p0.yaw_rad;
   s.start.speed_mps = std::clamp(v.dot(Eigen::Vector2d(std::cos(p0.yaw_rad), std::sin(p0.yaw_rad))), 0.0, 2.0);
   s.episode.timeout_s = seg.samples.back().t_s - p0.t_s;
+  // the recorded commands: a side file (--commands), else a plain log's own columns.
   Commands cmd;
-  const bool open_loop = real.report.format == "plain" && ReadCommands(text, &cmd);
+  bool open_loop = false;
+  if (!a.commands.empty()) {
+    if (!ReadCommands(ReadTextFile(a.commands), a.commands, a.commands_offset_s, &cmd))
+      throw InputError(a.commands + ":1: expected columns t, rudder and sheet (or sail)");
+    open_loop = true;
+  } else if (real.report.format == "plain") {
+    open_loop = ReadCommands(text, a.real, a.commands_offset_s, &cmd);
+  }
+  if (open_loop && cmd.t.size() < 2)
+    throw InputError(cmd.file + ": fewer than two rows with rudder and sheet (" + std::to_string(cmd.skipped) + " with empty cells)");
+  if (open_loop && (cmd.t.front() > p0.t_s + 0.5 || cmd.t.back() < seg.samples.back().t_s - 0.5))
+    std::fprintf(stderr, "warning: %s: the commands cover %.2f-%.2f s of the log's %.2f-%.2f s; the ends are held\n",
+                 cmd.file.c_str(), cmd.t.front(), cmd.t.back(), p0.t_s, seg.samples.back().t_s);
   const Maze maze = BuildMaze(MazeSpecFromScene(s));
   std::shared_ptr<const Policy> policy;
   std::unique_ptr<Guidance> guidance;
@@ -450,6 +475,9 @@ nlohmann::ordered_json ReplayToDir(const ReplayArgs& a, std::string* line) {
   nlohmann::ordered_json summary = EpisodeSummary(e, a.seed, TACKSIM_VERSION);
   summary["replay_of"] = a.real;
   summary["replay"] = open_loop ? "open loop: recorded rudder and sheet" : "closed loop: the scene's policy";
+  if (open_loop)
+    summary["commands"] = {{"file", cmd.file}, {"rows", cmd.rows}, {"used", cmd.t.size()}, {"skipped_empty", cmd.skipped},
+                           {"offset_s", a.commands_offset_s}};
   OutputSet out;
   out.Add(a.compare.out + "/sim/trajectory.csv", TrajectoryCsv(e.trajectory()));
   out.Add(a.compare.out + "/sim/summary.json", summary.dump(2) + "\n");
@@ -458,8 +486,9 @@ nlohmann::ordered_json ReplayToDir(const ReplayArgs& a, std::string* line) {
   c.real = a.real;
   c.sim = a.compare.out + "/sim/trajectory.csv";
   if (c.scene.empty()) c.scene = a.scene;
-  nlohmann::ordered_json rep = CompareToDir(c);
-  rep["replay"] = summary["replay"];
+  nlohmann::ordered_json what = {{"replay", summary["replay"]}};
+  if (open_loop) what["commands"] = summary["commands"];
+  const nlohmann::ordered_json rep = CompareToDir(c, what);
   const auto& m = rep["metrics"];
   char b[256];
   std::snprintf(b, sizeof b, "replay (%s): %s after %.1f s; against the log: RMSE %.4f m, Frechet %.4f m, shift %.3f s",

@@ -190,6 +190,19 @@ void AddPictureOptions(CLI::App* c, PictureArgs& p, bool with_outputs) {
   c->add_flag("--no-grid", p.no_grid, "leave out the maze's cells");
 }
 
+// the options compare and replay share: how a log is read, brought into the pool frame and cleaned.
+void AddCaptureOptions(CLI::App* app, CompareArgs* c) {
+  app->add_option("--format", c->format, "auto, motive, vicon or plain")->capture_default_str();
+  app->add_option("--transform", c->transform,
+                  "capture-to-pool YAML (the keys of a scene's capture: section; default: the scene's)");
+  app->add_option("--body", c->body, "the Motive rigid body or Vicon object to read, by name (default: the first)");
+  app->add_option("--max-gap-s", c->max_gap_s, "fill occlusion gaps up to this by interpolation; longer ones split")
+      ->capture_default_str();
+  app->add_option("--max-speed-mps", c->max_speed_mps, "faster apparent motion is a tracking jump")->capture_default_str();
+  app->add_option("--rate-hz", c->rate_hz, "the fixed rate both are resampled at")->capture_default_str();
+  app->add_option("--max-shift-s", c->max_shift_s, "the time shift is searched within this")->capture_default_str();
+}
+
 int RunRun(const RunArgs& a) {
   const Scene scene = LoadScene(a.scene, ParseOverrides(a.sets));
   const Maze maze = BuildMaze(MazeSpecFromScene(scene));
@@ -359,26 +372,24 @@ int Main(int argc, char** argv, const MpiContext& mpi) {
   CLI::App* cp = app.add_subcommand("compare", "a real motion-capture log against a simulated trajectory");
   cp->add_option("--real", cmp.real, "the real log: OptiTrack Motive or Vicon CSV export, or plain CSV with t,x,y,yaw")->required();
   cp->add_option("--sim", cmp.sim, "the simulated trajectory.csv (tacksim run)")->required();
-  cp->add_option("--format", cmp.format, "auto, motive, vicon or plain")->capture_default_str();
-  cp->add_option("--transform", cmp.transform, "YAML: up (y|z|auto), scale (m per unit), rotation_deg, offset_m [x, y]");
-  cp->add_option("--scene", cmp.scene, "scene YAML: time-to-goal and clearance differences, and the overlay picture");
-  cp->add_option("--max-gap-s", cmp.max_gap_s, "fill occlusion gaps up to this by interpolation; longer ones split")
-      ->capture_default_str();
-  cp->add_option("--max-speed-mps", cmp.max_speed_mps, "faster apparent motion is a tracking jump")->capture_default_str();
-  cp->add_option("--rate-hz", cmp.rate_hz, "the fixed rate both are resampled at")->capture_default_str();
-  cp->add_option("--max-shift-s", cmp.max_shift_s, "the time shift is searched within this")->capture_default_str();
+  AddCaptureOptions(cp, &cmp);
+  cp->add_option("--scene", cmp.scene,
+                 "scene YAML: its capture: section (unless --transform), time-to-goal and clearance differences, "
+                 "and the overlay picture");
   cp->add_flag("!--no-plot", cmp.plot, "leave out error.png and overlay.png");
   cp->add_option("--out", cmp.out, "output directory (report.json, real_aligned.csv, error.csv, pictures)")->required();
 
   ReplayArgs rep;
   CLI::App* rp = app.add_subcommand("replay", "the sim from a real log's start, driven by its recorded commands, then compared");
-  rp->add_option("real", rep.real, "the real log (commands need a plain CSV with t,x,y,yaw,rudder and sheet or sail)")
+  rp->add_option("real", rep.real, "the real log; a plain CSV may carry its own rudder and sheet (or sail) columns")
       ->required();
   rp->add_option("--scene", rep.scene, "scene YAML: the pool, wind and boat to replay in")->required();
   rp->add_option("--policy", rep.policy, "Q-table for the closed loop when the log has no commands");
   rp->add_option("--seed", rep.seed, "seed of the sim's gusts and sensor noise")->capture_default_str();
-  rp->add_option("--format", rep.compare.format, "auto, motive, vicon or plain")->capture_default_str();
-  rp->add_option("--transform", rep.compare.transform, "capture-to-pool transform YAML");
+  rp->add_option("--commands", rep.commands,
+                 "CSV of t, rudder, sheet (or sail) in radians on the log's clock, for a Motive or Vicon log");
+  rp->add_option("--commands-offset-s", rep.commands_offset_s, "added to the commands' times")->capture_default_str();
+  AddCaptureOptions(rp, &rep.compare);
   rp->add_option("--set", rep.sets, "override a scene value, KEY.PATH=VALUE (repeatable)");
   rp->add_flag("!--no-plot", rep.compare.plot, "leave out the pictures");
   rp->add_option("--out", rep.compare.out, "output directory (sim/, report.json, pictures)")->required();

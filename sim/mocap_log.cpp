@@ -36,17 +36,53 @@ struct Raw {
   std::vector<double> values;  // the row's pose numbers, for spotting exact repeats
 };
 
-Eigen::Vector2d Ground(const Eigen::Vector3d& v, bool y_up) {
-  return y_up ? Eigen::Vector2d(v.x(), -v.z()) : Eigen::Vector2d(v.x(), v.y());
+Eigen::Vector3d AxisOf(const std::string& a) {
+  return (a[0] == '-' ? -1.0 : 1.0) * Eigen::Vector3d::Unit(a.back() - 'x');
 }
 
-// a tracked pose into the pool frame: position from the ground plane, heading from the body's +X.
-void Place(const Eigen::Matrix3d& R, const Eigen::Vector3d& position, bool y_up, double scale, const CaptureFrame& cf,
-           Raw* r) {
-  const Eigen::Vector2d f = Ground(R * Eigen::Vector3d::UnitX(), y_up);
-  r->p = Eigen::Rotation2Dd(cf.rotation_rad) * (Ground(position, y_up) * scale) + cf.offset_m;
+// the capture's ground plane as seen from the pool: rows are the capture axes that become pool x
+// and pool y (from pool_x and pool_y, or from the up axis: Y up → x, −z; Z up → x, y).
+struct GroundMap {
+  Eigen::Matrix<double, 2, 3> M;
+  Eigen::Vector3d forward;  // the body's bow axis
+};
+
+GroundMap MapOf(const CaptureParams& cf, bool default_y_up) {
+  std::string px = cf.pool_x, py = cf.pool_y;
+  if (px == "auto") {
+    const bool y_up = cf.up == "y" || (cf.up == "auto" && default_y_up);
+    px = "x";
+    py = y_up ? "-z" : "y";
+  }
+  GroundMap g;
+  g.M.row(0) = AxisOf(px).transpose();
+  g.M.row(1) = AxisOf(py).transpose();
+  g.forward = AxisOf(cf.forward);
+  return g;
+}
+
+// a tracked pose into the pool frame: position from the ground plane, heading from the body's bow axis.
+void Place(const Eigen::Matrix3d& R, const Eigen::Vector3d& position, const GroundMap& g, double scale,
+           const CaptureParams& cf, Raw* r) {
+  const Eigen::Vector2d f = g.M * (R * g.forward);
+  r->p = Eigen::Rotation2Dd(cf.rotation_rad) * (g.M * position * scale) + cf.offset_m;
   r->yaw = WrapAngle(std::atan2(f.y(), f.x()) + cf.rotation_rad);
   r->zero = std::all_of(r->values.begin(), r->values.end(), [](double x) { return x == 0.0; });
+}
+
+// the body to read among those a file holds: the one named, or the first.
+std::string Choose(const std::vector<std::string>& bodies, const std::string& wanted, const std::string& where) {
+  if (bodies.empty()) return {};
+  if (wanted.empty()) return bodies[0];
+  for (const std::string& b : bodies) {
+    // Vicon names a segment "Subject:Segment"; either part, or the whole, selects it.
+    const size_t colon = b.find(':');
+    if (b == wanted || (colon != std::string::npos && (b.substr(0, colon) == wanted || b.substr(colon + 1) == wanted)))
+      return b;
+  }
+  std::string list;
+  for (const std::string& b : bodies) list += (list.empty() ? "" : ", ") + b;
+  throw InputError(where + ": body '" + wanted + "' not in the file (it has " + list + ")");
 }
 
 Eigen::Matrix3d Euler(const std::string& order, const Eigen::Vector3d& deg_xyz) {
@@ -60,7 +96,7 @@ Eigen::Matrix3d Euler(const std::string& order, const Eigen::Vector3d& deg_xyz) 
   return R;
 }
 
-std::vector<Raw> ReadMotive(const std::vector<std::string>& lines, const std::string& path, const CaptureFrame& cf,
+std::vector<Raw> ReadMotive(const std::vector<std::string>& lines, const std::string& path, const CaptureParams& cf,
                             CleaningReport* rep) {
   std::map<std::string, std::string> meta;
   const std::vector<std::string> m = CsvCells(lines[0]);
@@ -77,17 +113,34 @@ std::vector<Raw> ReadMotive(const std::vector<std::string>& lines, const std::st
   double rate = 0.0;
   if (meta.count("Export Frame Rate")) Number(meta["Export Frame Rate"], &rate);
   rep->source_rate_hz = rate;
-  const bool y_up = cf.up == "auto" || cf.up == "y";
+  const GroundMap g = MapOf(cf, true);
   const bool quat = Lower(rot_type) == "quaternion";
   if (!quat && (rot_type.size() != 3 || rot_type.find_first_not_of("XYZ") != std::string::npos))
     throw InputError(path + ":1: Rotation Type '" + rot_type + "': expected Quaternion or an Euler order such as XYZ");
-  // the column header: "Frame,Time (Seconds),X,Y,..."; the row above it says Rotation or Position.
+  // the column header: "Frame,Time (Seconds),X,Y,..."; above it the Type, Name and ID rows and the
+  // row that says Rotation or Position.
   size_t h = 0;
   while (h < lines.size() && Lower(lines[h]).rfind("frame,time", 0) != 0) ++h;
   if (h == lines.size() || h == 0) throw InputError(path + ": no 'Frame,Time (Seconds),...' header row");
   const std::vector<std::string> kinds = CsvCells(lines[h - 1]), axes = CsvCells(lines[h]);
+  std::vector<std::string> types, names;
+  for (size_t k = 1; k + 1 < h; ++k) {
+    const std::vector<std::string> c = CsvCells(lines[k]);
+    if (c.size() > 1 && c[1] == "Type") types = c;
+    if (c.size() > 1 && c[1] == "Name") names = c;
+  }
+  if (types.empty() && h >= 5) types = CsvCells(lines[h - 4]);  // rows without their labels
+  if (names.empty() && h >= 4) names = CsvCells(lines[h - 3]);
+  const auto rigid = [&](size_t k) { return k < types.size() && k < names.size() && types[k] == "Rigid Body"; };
+  for (size_t k = 2; k < axes.size(); ++k)
+    if (rigid(k) && std::find(rep->bodies.begin(), rep->bodies.end(), names[k]) == rep->bodies.end())
+      rep->bodies.push_back(names[k]);
+  if (rep->bodies.empty() && !cf.body.empty())
+    throw InputError(path + ":" + std::to_string(h - 2) + ": body '" + cf.body + "': the file names no rigid body");
+  rep->body = Choose(rep->bodies, cf.body, path + ":" + std::to_string(h - 2));
   std::vector<int> rot, pos;
   for (size_t k = 2; k < axes.size() && k < kinds.size(); ++k) {
+    if (!rep->bodies.empty() && !(rigid(k) && names[k] == rep->body)) continue;
     if (kinds[k] == "Rotation" && rot.size() < (quat ? 4u : 3u)) rot.push_back(static_cast<int>(k));
     if (kinds[k] == "Position" && pos.size() < 3u) pos.push_back(static_cast<int>(k));
   }
@@ -120,7 +173,7 @@ std::vector<Raw> ReadMotive(const std::vector<std::string>& lines, const std::st
     r.values.assign(v, v + nr + 3);
     const Eigen::Matrix3d R = quat ? Eigen::Quaterniond(v[3], v[0], v[1], v[2]).normalized().toRotationMatrix()
                                    : Euler(rot_type, {v[0], v[1], v[2]});
-    Place(R, {v[nr], v[nr + 1], v[nr + 2]}, y_up, scale, cf, &r);
+    Place(R, {v[nr], v[nr + 1], v[nr + 2]}, g, scale, cf, &r);
     out.push_back(r);
   }
   return out;
@@ -129,7 +182,7 @@ std::vector<Raw> ReadMotive(const std::vector<std::string>& lines, const std::st
 // Vicon Nexus CSV export: "Objects" (or "Segments"), the rate, the object's name row, the column
 // header Frame,Sub Frame,RX,RY,RZ,TX,TY,TZ and the units row (deg or rad; mm, cm or m). Z up;
 // RX, RY, RZ are read as XYZ Euler angles.
-std::vector<Raw> ReadVicon(const std::vector<std::string>& lines, const std::string& path, const CaptureFrame& cf,
+std::vector<Raw> ReadVicon(const std::vector<std::string>& lines, const std::string& path, const CaptureParams& cf,
                            CleaningReport* rep) {
   if (lines.size() < 5) throw InputError(path + ": too short for a Vicon export (Objects, rate, name, header, units)");
   double rate = 0.0;
@@ -139,11 +192,28 @@ std::vector<Raw> ReadVicon(const std::vector<std::string>& lines, const std::str
   while (h < lines.size() && lines[h].rfind("Frame,Sub Frame", 0) != 0) ++h;
   if (h + 1 >= lines.size()) throw InputError(path + ": no 'Frame,Sub Frame,RX,...' header row");
   const std::vector<std::string> head = CsvCells(lines[h]), units = CsvCells(lines[h + 1]);
+  // the name row: each object's name stands above (or just before) its first column; its
+  // channels are the first RX..TZ from there.
+  std::vector<size_t> starts;
+  if (h >= 3) {
+    const std::vector<std::string> name_row = CsvCells(lines[h - 1]);
+    for (size_t i = 0; i < name_row.size(); ++i)
+      if (!name_row[i].empty()) {
+        starts.push_back(i);
+        rep->bodies.push_back(name_row[i]);
+      }
+  }
+  rep->body = Choose(rep->bodies, cf.body, path + ":" + std::to_string(h));
+  size_t first = 0;
+  for (size_t b = 0; b < starts.size(); ++b)
+    if (rep->bodies[b] == rep->body) first = starts[b];
   std::map<std::string, int> col;
-  for (size_t i = 0; i < head.size(); ++i)
+  for (size_t i = first; i < head.size(); ++i)
     if (!col.count(head[i])) col[head[i]] = static_cast<int>(i);
   for (const char* need : {"RX", "RY", "RZ", "TX", "TY", "TZ"})
-    if (!col.count(need)) throw InputError(path + ":" + std::to_string(h + 1) + ": no column '" + need + "'");
+    if (!col.count(need))
+      throw InputError(path + ":" + std::to_string(h + 1) + ": no column '" + need + "'" +
+                       (rep->body.empty() ? "" : " for " + rep->body));
   const auto unit = [&](const char* c) {
     const size_t i = static_cast<size_t>(col[c]);
     return i < units.size() ? Lower(units[i]) : std::string();
@@ -156,7 +226,7 @@ std::vector<Raw> ReadVicon(const std::vector<std::string>& lines, const std::str
     scale = lu == "mm" || lu.empty() ? 0.001 : lu == "cm" ? 0.01 : lu == "m" ? 1.0 : 0.0;
     if (scale == 0.0) throw InputError(path + ":" + std::to_string(h + 2) + ": length unit '" + lu + "': expected mm, cm or m");
   }
-  const bool y_up = cf.up == "y";
+  const GroundMap g = MapOf(cf, false);
   std::vector<Raw> out;
   for (size_t li = h + 2; li < lines.size(); ++li) {
     const std::vector<std::string> c = CsvCells(lines[li]);
@@ -184,13 +254,13 @@ std::vector<Raw> ReadVicon(const std::vector<std::string>& lines, const std::str
       continue;
     }
     r.values.assign(v, v + 6);
-    Place(Euler("XYZ", Eigen::Vector3d(v[0], v[1], v[2]) * (ang / kDegToRad)), {v[3], v[4], v[5]}, y_up, scale, cf, &r);
+    Place(Euler("XYZ", Eigen::Vector3d(v[0], v[1], v[2]) * (ang / kDegToRad)), {v[3], v[4], v[5]}, g, scale, cf, &r);
     out.push_back(r);
   }
   return out;
 }
 
-std::vector<Raw> ReadPlain(const std::vector<std::string>& lines, const std::string& path, const CaptureFrame& cf,
+std::vector<Raw> ReadPlain(const std::vector<std::string>& lines, const std::string& path, const CaptureParams& cf,
                            CleaningReport* rep) {
   const std::vector<std::string> head = CsvCells(lines[0]);
   std::map<std::string, int> col;
@@ -199,6 +269,12 @@ std::vector<Raw> ReadPlain(const std::vector<std::string>& lines, const std::str
     if (!col.count(need)) throw InputError(path + ":1: no column '" + need + "' (a plain log needs t,x,y,yaw)");
   const double scale = cf.scale > 0.0 ? cf.scale : 1.0;
   const Eigen::Rotation2Dd turn(cf.rotation_rad);
+  // a plain log's x and y are the capture's ground axes (its z is up); its yaw is the heading.
+  const GroundMap g = MapOf(cf, false);
+  if (g.M.col(2).any()) throw InputError(path + ": capture.pool_x/pool_y: a plain log has only x and y (z is up)");
+  if (cf.forward != "x") throw InputError(path + ": capture.forward: a plain log's yaw is the heading already");
+  if (!cf.body.empty()) throw InputError(path + ": capture.body: a plain log holds one body");
+  const Eigen::Matrix2d M = g.M.leftCols<2>();
   std::vector<Raw> out;
   for (size_t li = 1; li < lines.size(); ++li) {
     const std::vector<std::string> c = CsvCells(lines[li]);
@@ -225,8 +301,9 @@ std::vector<Raw> ReadPlain(const std::vector<std::string>& lines, const std::str
     }
     r.values = {v[1], v[2], v[3]};
     r.zero = v[1] == 0.0 && v[2] == 0.0 && v[3] == 0.0;
-    r.p = turn * (scale * Eigen::Vector2d(v[1], v[2])) + cf.offset_m;
-    r.yaw = WrapAngle(v[3] + cf.rotation_rad);
+    const Eigen::Vector2d f = M * Eigen::Vector2d(std::cos(v[3]), std::sin(v[3]));
+    r.p = turn * (scale * (M * Eigen::Vector2d(v[1], v[2]))) + cf.offset_m;
+    r.yaw = WrapAngle(std::atan2(f.y(), f.x()) + cf.rotation_rad);
     out.push_back(r);
   }
   return out;
@@ -246,7 +323,7 @@ std::string DetectFormat(const std::string& text, const std::string& path) {
   throw InputError(path + ":1: not a log this reads (Motive or Vicon CSV export, or plain CSV with t,x,y,yaw)");
 }
 
-RealLog ImportLog(const std::string& text, const std::string& path, const std::string& format, const CaptureFrame& cf,
+RealLog ImportLog(const std::string& text, const std::string& path, const std::string& format, const CaptureParams& cf,
                   const CleaningOptions& o) {
   RealLog log;
   CleaningReport& rep = log.report;
@@ -338,6 +415,8 @@ nlohmann::ordered_json CleaningReport::ToJson(const std::vector<LogSegment>& seg
           {"filled_s", filled_s},
           {"gaps_split", gaps_split},
           {"source_rate_hz", source_rate_hz},
+          {"body", body},
+          {"bodies", bodies},
           {"options", {{"max_gap_s", o.max_gap_s}, {"max_speed_mps", o.max_speed_mps}, {"rate_hz", o.rate_hz}}},
           {"segments", segs}};
 }

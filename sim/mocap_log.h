@@ -9,15 +9,9 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-namespace tacksim {
+#include "sim/scene.h"
 
-/// From the capture system's frame to the pool frame.
-struct CaptureFrame {
-  std::string up = "auto";      ///< the capture's up axis: "y", "z", or "auto" (Motive: y; Vicon, plain: z)
-  double scale = 0.0;           ///< metres per file unit; 0: from the file (Motive's Length Units; plain: 1)
-  double rotation_rad = 0.0;    ///< the capture's ground axes turned by this about up, onto the pool's
-  Eigen::Vector2d offset_m = Eigen::Vector2d::Zero();  ///< pool position of the capture origin
-};
+namespace tacksim {
 
 struct CleaningOptions {
   double max_gap_s = 0.1;       ///< gaps up to this are filled by interpolation; longer ones split
@@ -48,6 +42,8 @@ struct CleaningReport {
   double filled_s = 0.0;
   long gaps_split = 0;           ///< gaps longer than max_gap_s: a new segment starts
   double source_rate_hz = 0.0;   ///< from the file's metadata, or the median row interval
+  std::string body;              ///< the rigid body (Motive) or object (Vicon) read
+  std::vector<std::string> bodies;  ///< every one the file holds
   nlohmann::ordered_json ToJson(const std::vector<LogSegment>& segments, const CleaningOptions& o) const;
 };
 
@@ -64,6 +60,6 @@ std::string DetectFormat(const std::string& text, const std::string& path);
 /// Reads, transforms and cleans a log. `format`: auto, motive, vicon or plain. Malformed files throw
 /// InputError naming `path`:line. A byte-order mark and CRLF line ends are accepted.
 RealLog ImportLog(const std::string& text, const std::string& path, const std::string& format,
-                  const CaptureFrame& frame, const CleaningOptions& options);
+                  const CaptureParams& frame, const CleaningOptions& options);
 
 }  // namespace tacksim

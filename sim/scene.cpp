@@ -40,6 +40,7 @@ std::pair<std::string, std::string> Scene::Validate() const {
       return {"wind.blowers[" + std::to_string(i) + "].position_m", "must be above the water (z >= 0)"};
   }
   if (const auto [key, what] = policy.Validate(); !key.empty()) return {"policy." + key, what};
+  if (const auto [key, what] = capture.Validate(); !key.empty()) return {"capture." + key, what};
   // the boat must float: its hull fully under, plus fin and bulb, must displace its mass.
   const MassProperties m = ComputeMassProperties(boat);
   const double volume = boat.hull.WaterplaneArea() * boat.hull.depth_m + boat.appendage_volume_m3;
@@ -48,6 +49,17 @@ std::pair<std::string, std::string> Scene::Validate() const {
     return {"boat.bulb_mass_kg", "the boat sinks: " + std::to_string(m.mass_kg) +
                                      " kg, but the hull displaces at most " + std::to_string(can_float_kg) + " kg"};
   }
+  return {};
+}
+
+std::pair<std::string, std::string> CaptureParams::Validate() const {
+  if ((pool_x == "auto") != (pool_y == "auto")) return {"pool_x", "pool_x and pool_y are given together, or both auto"};
+  if (pool_x == "auto") return {};
+  const char ax = pool_x.back(), ay = pool_y.back();
+  if (ax == ay) return {"pool_y", "must be another capture axis than pool_x (" + pool_x + ")"};
+  const char third = static_cast<char>('x' + 'y' + 'z' - ax - ay);
+  if (up != "auto" && up[0] != third)
+    return {"up", "the capture's up axis is " + std::string(1, third) + " when pool_x is " + pool_x + " and pool_y " + pool_y};
   return {};
 }
 

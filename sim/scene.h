@@ -209,6 +209,34 @@ struct PhysicsParams {
   }
 };
 
+/// How a motion-capture system's frame maps onto the pool, for reading real logs
+/// (docs/sim-to-real.md). Pool position = rotation · (scale · ground) + offset, where ground is
+/// the capture position along the capture axes named by pool_x and pool_y.
+struct CaptureParams {
+  std::string up = "auto";      ///< y, z, or auto (Motive y; Vicon, plain z); names the pool axes when they are auto
+  std::string pool_x = "auto";  ///< the capture axis that becomes pool x: x, -x, y, -y, z, -z, or auto (from up)
+  std::string pool_y = "auto";  ///< the capture axis that becomes pool y
+  std::string forward = "x";    ///< the rigid body's own axis that points at the bow (Motive, Vicon)
+  std::string body;             ///< the Motive rigid body or Vicon object read, by name; empty: the first
+  double scale = 0.0;           ///< metres per file unit; 0: from the file (Motive, Vicon units; plain 1)
+  double rotation_rad = 0.0;    ///< the capture's ground axes turned by this about up, onto the pool's
+  Eigen::Vector2d offset_m = Eigen::Vector2d::Zero();  ///< the pool position of the capture origin
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Choice("up", up, {"auto", "y", "z"});
+    a.Choice("pool_x", pool_x, {"auto", "x", "-x", "y", "-y", "z", "-z"});
+    a.Choice("pool_y", pool_y, {"auto", "x", "-x", "y", "-y", "z", "-z"});
+    a.Choice("forward", forward, {"x", "-x", "y", "-y", "z", "-z"});
+    a.String("body", body);
+    a.Scalar("scale", scale, kNonNegative);
+    a.Angle("rotation_deg", rotation_rad, kAnyValue);
+    a.Vector("offset_m", offset_m);
+  }
+  /// (key, what is wrong) of the first inconsistency, or an empty key.
+  std::pair<std::string, std::string> Validate() const;
+};
+
 struct EpisodeParams {
   double timeout_s = 120.0;    ///< > 0
   double log_rate_hz = 40.0;   ///< trajectory rows per second, must divide physics.rate_hz
@@ -266,6 +294,7 @@ struct Scene {
   PhysicsParams physics;
   EpisodeParams episode;
   PolicyParams policy;
+  CaptureParams capture;
 
   template <class A>
   void Serialize(A& a) {
@@ -283,6 +312,7 @@ struct Scene {
     a.Struct("episode", episode);
     PolicySection ps{policy};
     a.Struct("policy", ps);
+    a.Struct("capture", capture);
   }
 
   /// Checks that involve more than one field. Returns (key path, what is wrong) of the first

@@ -361,6 +361,20 @@ Scene LoadSceneFromString(const std::string& yaml, const std::string& name,
   return Finish(std::move(scene), &ctx, name, overrides);
 }
 
+CaptureParams LoadCaptureFile(const std::string& path) {
+  YAML::Node root = ParseYaml(ReadFile(path, ""), path);
+  if (!root.IsMap()) Fail(Where(path, root.Mark()), "", "expected a mapping (up, pool_x, pool_y, forward, body, scale, rotation_deg, offset_m)");
+  LoadContext ctx;
+  CaptureParams c;
+  YamlReader(root, path, fs::path(path).parent_path().string(), "", &ctx, false).Read(c);
+  const auto [key, what] = c.Validate();
+  if (!key.empty()) {
+    const auto it = ctx.where_set.find(key);
+    Fail(it != ctx.where_set.end() ? it->second : path, key, what);
+  }
+  return c;
+}
+
 namespace {
 
 // writes every field of a struct into ordered JSON, in Serialize order.

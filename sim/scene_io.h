@@ -40,6 +40,9 @@ Scene LoadSceneFromString(const std::string& yaml, const std::string& name,
                           const std::string& base_dir,
                           const std::vector<SceneOverride>& overrides = {});
 
+/// Loads a capture-to-pool transform file: the keys of a scene's `capture:` section at its root.
+CaptureParams LoadCaptureFile(const std::string& path);
+
 /// The fully resolved scene as canonical JSON text (degrees where the YAML keys say so).
 std::string SceneToJson(const Scene& s);
 

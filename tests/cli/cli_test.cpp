@@ -507,19 +507,40 @@ TEST_F(CliTest, ValidateRunsACampaignWithATableAggregatesAndPictures) {
     manifest += "  - {name: take" + std::to_string(k) + ", real: real" + std::to_string(k) + ".csv, sim: sim" +
                 std::to_string(k) + "/trajectory.csv}\n";
   }
-  // a run without a sim trajectory is replayed in the scene from the log's own commands.
+  // a run without a sim trajectory is replayed in the scene from the log's own commands, or from a
+  // servo log beside a pose-only log (on a clock 50 s behind).
   manifest += "  - {name: replayed, real: sim1/trajectory.csv, seed: 1}\n";
+  {
+    std::istringstream in(Slurp(dir_ / "sim1/trajectory.csv"));
+    std::string line;
+    std::getline(in, line);
+    std::ofstream pose(dir_ / "pose1.csv"), servo(dir_ / "servo1.csv");
+    pose << "t,x,y,yaw\n";
+    servo.precision(10);
+    servo << "t,rudder,sail\n";
+    while (std::getline(in, line)) {
+      std::istringstream ls(line);
+      std::string c;
+      std::vector<std::string> f;
+      while (std::getline(ls, c, ',')) f.push_back(c);
+      pose << f[0] << "," << f[1] << "," << f[2] << "," << f[6] << "\n";
+      servo << std::stod(f[0]) - 50.0 << "," << f[10] << "," << f[16] << "\n";
+    }
+  }
+  manifest += "  - {name: servo, real: pose1.csv, commands: servo1.csv, commands_offset_s: 50, seed: 1}\n";
   std::ofstream(dir_ / "manifest.yaml") << manifest;
   const Result r = Tacksim("validate " + (dir_ / "manifest.yaml").string() + " --out " + (dir_ / "v").string());
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string table = Slurp(dir_ / "v/validation.csv");
-  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 4);
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 5);
   EXPECT_THAT(table, HasSubstr("take1,"));
   const nlohmann::json j = nlohmann::json::parse(Slurp(dir_ / "v/summary.json"));
-  EXPECT_EQ(j["runs"], 3);
-  // the two compared logs are 4 samples (0.1 s) late, the replayed one on time.
-  EXPECT_NEAR(j["metrics"]["time_shift_s"]["mean"].get<double>(), 0.2 / 3, 1e-9);
-  EXPECT_LT(j["metrics"]["position_rmse_m"]["worst"].get<double>(), 0.02);  // the replay's few mm
+  EXPECT_EQ(j["runs"], 4);
+  // the two compared logs are 4 samples (0.1 s) late, the replayed ones on time.
+  EXPECT_NEAR(j["metrics"]["time_shift_s"]["mean"].get<double>(), 0.2 / 4, 1e-9);
+  EXPECT_LT(j["metrics"]["position_rmse_m"]["worst"].get<double>(), 0.02);  // the replays' few mm
+  EXPECT_EQ(nlohmann::json::parse(Slurp(dir_ / "v/runs/servo/report.json"))["commands"]["file"],
+            (dir_ / "servo1.csv").lexically_normal().string());
   EXPECT_TRUE(fs::exists(dir_ / "v/runs/replayed/sim/trajectory.csv"));
   if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0) {
     for (const char* f : {"v/campaign.png", "v/runs/take0/overlay.png", "v/runs/take0/error.png"})
@@ -561,6 +582,67 @@ TEST_F(CliTest, ReplayOfTheSimsOwnLogFromItsOwnCommandsReproducesIt) {
                            (dir_ / "cl").string());
   ASSERT_EQ(c.status, 0) << c.out;
   EXPECT_THAT(c.out, HasSubstr("closed loop"));
+}
+
+TEST_F(CliTest, AMotiveTakeIsReadThroughTheScenesCaptureSectionAndReplayedFromASideCommandsFile) {
+  const std::string scene = kScenes + "/scenario3_c2f.yaml";
+  ASSERT_EQ(Tacksim("run " + scene + " --seed 3 --set episode.timeout_s=15 --out " + (dir_ / "src").string()).status, 0);
+  // the take as Motive exports it: a calibration wand first, then the boat; Y up, millimetres. The
+  // boat's servo log, on its own clock (100 s behind the capture's), is a separate file.
+  std::istringstream in(Slurp(dir_ / "src/trajectory.csv"));
+  std::string line;
+  std::getline(in, line);
+  std::ofstream take(dir_ / "take.csv"), cmds(dir_ / "servo.csv");
+  take << "Format Version,1.23,Export Frame Rate,40,Rotation Type,Quaternion,Length Units,Millimeters\n\n"
+       << ",Type";
+  for (int k = 0; k < 14; ++k) take << ",Rigid Body";
+  take << "\n,Name";
+  for (int k = 0; k < 14; ++k) take << (k < 7 ? ",wand" : ",boat");
+  take << "\n,ID";
+  for (int k = 0; k < 14; ++k) take << (k < 7 ? ",1" : ",2");
+  take << "\n,";
+  for (int k = 0; k < 14; ++k) take << (k % 7 < 4 ? ",Rotation" : ",Position");
+  take << "\nFrame,Time (Seconds),X,Y,Z,W,X,Y,Z,X,Y,Z,W,X,Y,Z\n";
+  take.precision(10);
+  cmds.precision(10);
+  cmds << "t,rudder,sheet\n";
+  for (int i = 0; std::getline(in, line); ++i) {
+    std::istringstream ls(line);
+    std::string c;
+    std::vector<std::string> f;
+    while (std::getline(ls, c, ',')) f.push_back(c);
+    const double t = std::stod(f[0]), x = std::stod(f[1]), y = std::stod(f[2]), yaw = std::stod(f[6]);
+    take << i << "," << t << ",0,0,0,1,500,100,-500," << 0.0 << "," << std::sin(yaw / 2) << ",0," << std::cos(yaw / 2) << ","
+         << 1000 * x << ",100," << -1000 * y << "\n";
+    cmds << t - 100.0 << "," << f[10] << "," << f[16] << "\n";
+  }
+  take.close();
+  cmds.close();
+  std::ofstream(dir_ / "pool.yaml") << "extends: " << scene << "\ncapture: {up: y, body: boat}\n";
+  const std::string pool = (dir_ / "pool.yaml").string();
+  // compare takes the transform from the scene: the boat, not the wand, comes back as the sim run.
+  const Result c = Tacksim("compare --real " + (dir_ / "take.csv").string() + " --sim " +
+                           (dir_ / "src/trajectory.csv").string() + " --scene " + pool + " --no-plot --out " +
+                           (dir_ / "cmp").string());
+  ASSERT_EQ(c.status, 0) << c.out;
+  const nlohmann::json cr = nlohmann::json::parse(Slurp(dir_ / "cmp/report.json"));
+  EXPECT_EQ(cr["real"]["cleaning"]["body"], "boat");
+  EXPECT_LT(cr["metrics"]["position_rmse_m"].get<double>(), 1e-4);
+  // replay: the pose from the take, the rudder and sheet from the servo log put on the take's clock.
+  const Result r = Tacksim("replay " + (dir_ / "take.csv").string() + " --scene " + pool + " --seed 3 --commands " +
+                           (dir_ / "servo.csv").string() + " --commands-offset-s 100 --no-plot --out " +
+                           (dir_ / "rp").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("open loop"));
+  const nlohmann::json rr = nlohmann::json::parse(Slurp(dir_ / "rp/report.json"));
+  EXPECT_LT(rr["metrics"]["position_rmse_m"].get<double>(), 0.02);
+  EXPECT_EQ(rr["commands"]["skipped_empty"], 0);
+  EXPECT_GT(rr["commands"]["used"].get<int>(), 500);
+  // a servo log with a cell that is not a number is named with its line; nothing is written.
+  std::ofstream(dir_ / "bad.csv") << "t,rudder,sheet\n0,0.1,0.5\n0.1,left,0.5\n";
+  ExpectBadInput(Tacksim("replay " + (dir_ / "take.csv").string() + " --scene " + pool + " --commands " +
+                         (dir_ / "bad.csv").string() + " --out " + (dir_ / "bad").string()),
+                 "bad.csv:3: rudder: not a number: 'left'", dir_ / "bad");
 }
 
 }  // namespace

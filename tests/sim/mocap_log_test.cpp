@@ -85,7 +85,7 @@ TEST(MocapLogTest, ASimRunWrittenAsMotiveComesBackWithItsShiftAndNoise) {
       for (char ch : text) crlf += ch == '\n' ? std::string("\r\n") : std::string(1, ch);
       text = crlf;
     }
-    const RealLog log = ImportLog(text, "run.csv", "auto", CaptureFrame{}, CleaningOptions{});
+    const RealLog log = ImportLog(text, "run.csv", "auto", CaptureParams{}, CleaningOptions{});
     EXPECT_EQ(log.report.format, "motive");
     ASSERT_EQ(log.segments.size(), 1u);
     EXPECT_EQ(log.report.kept, static_cast<long>(rt.size()));  // nothing to remove in a clean log
@@ -122,7 +122,7 @@ TEST(MocapLogTest, OcclusionGapsFillOrSplitJumpsAndZerosAreRemovedAndCounted) {
   std::string row = text.substr(at + 1, end - at);
   row.replace(0, row.find(','), "50");
   text.insert(end + 1, row.substr(0, row.find(',') + 1) + row.substr(row.find(',') + 1));
-  const RealLog log = ImportLog(text, "gaps.csv", "motive", CaptureFrame{}, CleaningOptions{});
+  const RealLog log = ImportLog(text, "gaps.csv", "motive", CaptureParams{}, CleaningOptions{});
   const CleaningReport& r = log.report;
   EXPECT_EQ(r.rows, 401);
   EXPECT_EQ(r.occluded, 42);
@@ -148,7 +148,7 @@ TEST(MocapLogTest, ViconExportsReadInMillimetresZUpWithOcclusions) {
     }
     text += b;
   }
-  const RealLog log = ImportLog(text, "v.csv", "auto", CaptureFrame{}, CleaningOptions{});
+  const RealLog log = ImportLog(text, "v.csv", "auto", CaptureParams{}, CleaningOptions{});
   EXPECT_EQ(log.report.format, "vicon");
   EXPECT_EQ(log.report.rows, 200);
   EXPECT_EQ(log.report.occluded, 1);
@@ -163,14 +163,14 @@ TEST(MocapLogTest, ViconExportsReadInMillimetresZUpWithOcclusions) {
 
 TEST(MocapLogTest, PlainCsvWithBomAndCrlfAndMalformedFilesNamedByLine) {
   const std::string text = "\xEF\xBB\xBFt,x,y,yaw\r\n0,1,2,0.1\r\n0.025,1.01,2,0.1\r\n0.05,,2,0.1\r\n0.075,1.03,2,0.1\r\n";
-  const RealLog log = ImportLog(text, "p.csv", "auto", CaptureFrame{}, CleaningOptions{});
+  const RealLog log = ImportLog(text, "p.csv", "auto", CaptureParams{}, CleaningOptions{});
   EXPECT_EQ(log.report.format, "plain");
   EXPECT_EQ(log.report.rows, 4);
   EXPECT_EQ(log.report.occluded, 1);
   EXPECT_EQ(log.segments.size(), 1u);
   const auto err = [](const std::string& t, const std::string& fmt) {
     try {
-      ImportLog(t, "bad.csv", fmt, CaptureFrame{}, CleaningOptions{});
+      ImportLog(t, "bad.csv", fmt, CaptureParams{}, CleaningOptions{});
     } catch (const InputError& e) {
       return std::string(e.what());
     }
@@ -181,6 +181,115 @@ TEST(MocapLogTest, PlainCsvWithBomAndCrlfAndMalformedFilesNamedByLine) {
   EXPECT_EQ(err("hello\n", "auto").rfind("bad.csv:1: not a log", 0), 0u);
   EXPECT_EQ(err("Format Version,1.23,Rotation Type,Quaternion,Length Units,Meters\n\nno header\n", "auto"),
             "bad.csv: no 'Frame,Time (Seconds),...' header row");
+}
+
+// a Motive export with two rigid bodies, each with a labelled Type / Name / ID row as Motive writes
+// them: "wand" first at (0.5, 0.5), then "boat" moving along x.
+std::string TwoBodyMotive() {
+  std::string s = "Format Version,1.23,Export Frame Rate,100,Rotation Type,Quaternion,Length Units,Meters\n\n";
+  s += ",Type,Rigid Body,Rigid Body,Rigid Body,Rigid Body,Rigid Body,Rigid Body,Rigid Body,"
+       "Rigid Body,Rigid Body,Rigid Body,Rigid Body,Rigid Body,Rigid Body,Rigid Body\n";
+  s += ",Name,wand,wand,wand,wand,wand,wand,wand,boat,boat,boat,boat,boat,boat,boat\n";
+  s += ",ID,1,1,1,1,1,1,1,2,2,2,2,2,2,2\n";
+  s += ",,Rotation,Rotation,Rotation,Rotation,Position,Position,Position,"
+       "Rotation,Rotation,Rotation,Rotation,Position,Position,Position\n";
+  s += "Frame,Time (Seconds),X,Y,Z,W,X,Y,Z,X,Y,Z,W,X,Y,Z\n";
+  char b[200];
+  for (int i = 0; i < 100; ++i) {
+    std::snprintf(b, sizeof b, "%d,%.3f,0,0,0,1,0.5,0.1,-0.5,0,0,0,1,%.4f,0.1,-3\n", i, 0.01 * i, 1.0 + 0.005 * i);
+    s += b;
+  }
+  return s;
+}
+
+TEST(MocapLogTest, AMotiveRigidBodyIsReadByNameAndTheFirstByDefault) {
+  const std::string text = TwoBodyMotive();
+  const RealLog first = ImportLog(text, "m.csv", "auto", CaptureParams{}, CleaningOptions{});
+  EXPECT_EQ(first.report.body, "wand");
+  EXPECT_EQ(first.report.bodies, (std::vector<std::string>{"wand", "boat"}));
+  EXPECT_NEAR(first.segments[0].samples[0].p_m.x(), 0.5, 1e-9);
+  EXPECT_NEAR(first.segments[0].samples[0].p_m.y(), 0.5, 1e-9);
+  CaptureParams c;
+  c.body = "boat";
+  const RealLog boat = ImportLog(text, "m.csv", "auto", c, CleaningOptions{});
+  EXPECT_EQ(boat.report.body, "boat");
+  EXPECT_NEAR(boat.segments[0].samples[0].p_m.x(), 1.0, 1e-9);
+  EXPECT_NEAR(boat.segments[0].samples[0].p_m.y(), 3.0, 1e-9);
+  const LogSample& last = boat.segments[0].samples.back();  // resampled at 40 Hz: 0.5 m/s along x
+  EXPECT_NEAR(last.p_m.x(), 1.0 + 0.5 * last.t_s, 1e-9);
+  c.body = "ghost";
+  try {
+    ImportLog(text, "m.csv", "auto", c, CleaningOptions{});
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "m.csv:4: body 'ghost' not in the file (it has wand, boat)");
+  }
+}
+
+TEST(MocapLogTest, AViconObjectIsChosenBySubjectName) {
+  std::string text = "Objects\n100\n,,buoy:buoy,,,,,,boat:hull,,,,,\n"
+                     "Frame,Sub Frame,RX,RY,RZ,TX,TY,TZ,RX,RY,RZ,TX,TY,TZ\n,,deg,deg,deg,mm,mm,mm,deg,deg,deg,mm,mm,mm\n";
+  for (int i = 1; i <= 50; ++i) text += std::to_string(i) + ",0,0,0,0,4000,5000,0,0,0,90," + std::to_string(1000 + 10 * i) + ",2000,100\n";
+  CaptureParams c;
+  c.body = "boat";  // the subject's name; "boat:hull" and "hull" select it too
+  const RealLog log = ImportLog(text, "v.csv", "auto", c, CleaningOptions{});
+  EXPECT_EQ(log.report.body, "boat:hull");
+  EXPECT_NEAR(log.segments[0].samples[0].p_m.x(), 1.01, 1e-9);
+  EXPECT_NEAR(log.segments[0].samples[0].p_m.y(), 2.0, 1e-9);
+  EXPECT_NEAR(log.segments[0].samples[0].yaw_rad, M_PI / 2, 1e-9);
+  const RealLog buoy = ImportLog(text, "v.csv", "auto", CaptureParams{}, CleaningOptions{});
+  EXPECT_EQ(buoy.report.body, "buoy:buoy");
+  EXPECT_NEAR(buoy.segments[0].samples[0].p_m.x(), 4.0, 1e-9);
+}
+
+TEST(MocapLogTest, AnAxisMappingAndABowAxisPlaceAQuarterTurnedCapture) {
+  // a Z-up capture whose X runs along the pool's y and whose Y runs along the pool's −x, with the
+  // rigid body defined bow along its own +Y: pool (x, y) = (−Y, X), and the bow axis at RZ = yaw + 180°.
+  const std::vector<Eigen::Vector3d> pool = {{1.0, 2.0, 0.3}, {1.5, 2.5, -1.2}, {3.0, 7.0, 2.9}};
+  std::string text = "Objects\n100\n,,boat:boat,,,,,\nFrame,Sub Frame,RX,RY,RZ,TX,TY,TZ\n,,deg,deg,deg,m,m,m\n";
+  for (size_t i = 0; i < pool.size(); ++i) {
+    char b[160];
+    std::snprintf(b, sizeof b, "%zu,0,0,0,%.9f,%.9f,%.9f,0.05\n", i + 1, (pool[i].z() + M_PI) * 180 / M_PI, pool[i].y(),
+                  -pool[i].x());
+    text += b;
+  }
+  CaptureParams c;
+  c.pool_x = "-y";
+  c.pool_y = "x";
+  c.forward = "y";
+  CleaningOptions o;
+  o.max_speed_mps = 1000.0;
+  o.rate_hz = 100.0;
+  const RealLog log = ImportLog(text, "v.csv", "vicon", c, o);
+  ASSERT_EQ(log.segments[0].samples.size(), pool.size());
+  for (size_t i = 0; i < pool.size(); ++i) {
+    const LogSample& q = log.segments[0].samples[i];
+    EXPECT_NEAR(q.p_m.x(), pool[i].x(), 1e-9) << i;
+    EXPECT_NEAR(q.p_m.y(), pool[i].y(), 1e-9) << i;
+    EXPECT_NEAR(q.yaw_rad, pool[i].z(), 1e-9) << i;
+  }
+  // a plain log has no z to map, and no body to choose.
+  c.forward = "x";
+  c.pool_x = "z";
+  c.pool_y = "x";
+  EXPECT_THROW(ImportLog("t,x,y,yaw\n0,1,2,0\n", "p.csv", "plain", c, o), InputError);
+}
+
+TEST(MocapLogTest, AnInconsistentCaptureSectionIsNamedWithItsLine) {
+  const auto err = [](const std::string& capture) {
+    try {
+      LoadSceneFromString("name: s\ncapture:\n" + capture, "s.yaml", ".");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(err("  pool_x: x\n"), "s.yaml:3:11: capture.pool_x: pool_x and pool_y are given together, or both auto");
+  EXPECT_EQ(err("  pool_x: x\n  pool_y: -x\n"), "s.yaml:4:11: capture.pool_y: must be another capture axis than pool_x (x)");
+  EXPECT_EQ(err("  up: y\n  pool_x: x\n  pool_y: y\n"),
+            "s.yaml:3:7: capture.up: the capture's up axis is z when pool_x is x and pool_y y");
+  EXPECT_EQ(err("  pool_x: w\n").rfind("s.yaml:3:11: capture.pool_x: must be one of", 0), 0u);
+  EXPECT_EQ(err("  up: z\n  pool_x: -y\n  pool_y: x\n  forward: y\n  body: boat\n"), "no error");
 }
 
 }  // namespace
