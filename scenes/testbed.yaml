@@ -79,3 +79,6 @@ policy:
   seed: 0
   max_steps: 1000
   maze: {cols: 11, rows: 11, border_cols: 2, goal_rewards: [0.1, 0.2, 0.5, 1.0, 0.5, 0.2, 0.1], max_tacks: 4, max_tacks_fine: 2}
+# how the pool's motion capture maps onto the pool, for real logs (docs/sim-to-real.md); these are
+# the defaults: each format's own up axis, the units its file names, the first rigid body.
+capture: {up: auto, pool_x: auto, pool_y: auto, forward: x, body: "", scale: 0, rotation_deg: 0, offset_m: [0, 0]}
