@@ -271,7 +271,7 @@ int RunPlotCmd(const PlotArgs& a) {
 
 int Main(int argc, char** argv, const MpiContext& mpi) {
   CLI::App app{"tacksim: an indoor autonomous-sailboat testbed on Bullet physics.\n"
-               "Scenes are YAML files (see scenes/ and docs/); outputs are CSV and JSON.",
+               "Scenes are YAML files (see scenes/ and docs/); outputs are CSV and JSON, pictures PNG, videos MP4.\nEvery subcommand has --help; bad input exits 2 naming the file, line and key.",
                "tacksim"};
   app.set_version_flag("--version", std::string("tacksim ") + TACKSIM_VERSION);
   app.require_subcommand(1);
