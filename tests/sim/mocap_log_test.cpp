@@ -183,6 +183,92 @@ TEST(MocapLogTest, PlainCsvWithBomAndCrlfAndMalformedFilesNamedByLine) {
             "bad.csv: no 'Frame,Time (Seconds),...' header row");
 }
 
+// one messy track written by each importer's format: occlusion gaps (one filled, one split), a
+// tracking jump, an all-zero row, a byte-order mark and CRLF line ends. Every importer must clean
+// it the same way and give the same track.
+std::string Messy(const std::string& format) {
+  const std::string nl = "\r\n";
+  std::string s = "\xEF\xBB\xBF";
+  if (format == "motive_quaternion" || format == "motive_euler") {
+    const bool q = format == "motive_quaternion";
+    const int nr = q ? 4 : 3;
+    s += "Format Version,1.23,Export Frame Rate,40,Rotation Type," + std::string(q ? "Quaternion" : "XYZ") +
+         ",Length Units,Millimeters" + nl + nl + ",Type";
+    for (int i = 0; i < nr + 3; ++i) s += ",Rigid Body";
+    s += nl + ",Name";
+    for (int i = 0; i < nr + 3; ++i) s += ",boat";
+    s += nl + ",";
+    for (int i = 0; i < nr + 3; ++i) s += i < nr ? ",Rotation" : ",Position";
+    s += nl + (q ? "Frame,Time (Seconds),X,Y,Z,W,X,Y,Z" : "Frame,Time (Seconds),X,Y,Z,X,Y,Z") + nl;
+  } else if (format == "vicon") {
+    s += "Objects" + nl + "40" + nl + ",,boat:boat,,,,," + nl + "Frame,Sub Frame,RX,RY,RZ,TX,TY,TZ" + nl +
+         ",,deg,deg,deg,mm,mm,mm" + nl;
+  } else {
+    s += "t,x,y,yaw" + nl;
+  }
+  char b[256];
+  for (int i = 0; i < 300; ++i) {
+    const double t = 0.025 * i, yaw = 0.3 + 0.002 * i;
+    double x = 1.0 + 0.0125 * i * std::cos(0.3), y = 2.0 + 0.0125 * i * std::sin(0.3);
+    if (i == 150) x += 3.0;  // a tracking jump
+    const bool occluded = (i >= 100 && i < 102) || (i >= 200 && i < 230), zero = i == 250;
+    if (format == "motive_quaternion") {
+      const Eigen::Quaterniond r(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()));
+      if (occluded) std::snprintf(b, sizeof b, "%d,%.3f,,,,,,,", i, t);
+      else if (zero) std::snprintf(b, sizeof b, "%d,%.3f,0,0,0,0,0,0,0", i, t);
+      else std::snprintf(b, sizeof b, "%d,%.3f,%.12f,%.12f,%.12f,%.12f,%.6f,100,%.6f", i, t, r.x(), r.y(), r.z(), r.w(), 1000 * x, -1000 * y);
+    } else if (format == "motive_euler") {
+      if (occluded) std::snprintf(b, sizeof b, "%d,%.3f,,,,,,", i, t);
+      else if (zero) std::snprintf(b, sizeof b, "%d,%.3f,0,0,0,0,0,0", i, t);
+      else std::snprintf(b, sizeof b, "%d,%.3f,0,%.12f,0,%.6f,100,%.6f", i, t, yaw * 180 / M_PI, 1000 * x, -1000 * y);
+    } else if (format == "vicon") {
+      if (occluded) std::snprintf(b, sizeof b, "%d,0,,,,,,", i + 1);
+      else if (zero) std::snprintf(b, sizeof b, "%d,0,0,0,0,0,0,0", i + 1);
+      else std::snprintf(b, sizeof b, "%d,0,0,0,%.12f,%.6f,%.6f,100", i + 1, yaw * 180 / M_PI, 1000 * x, 1000 * y);
+    } else {
+      if (occluded) std::snprintf(b, sizeof b, "%.3f,,%.9f,%.9f", t, y, yaw);  // one empty cell is enough
+      else if (zero) std::snprintf(b, sizeof b, "%.3f,0,0,0", t);
+      else std::snprintf(b, sizeof b, "%.3f,%.9f,%.9f,%.12f", t, x, y, yaw);
+    }
+    s += b + nl;
+  }
+  return s;
+}
+
+TEST(MocapLogTest, EveryImporterCleansTheSameMessyTrackTheSameWay) {
+  const RealLog ref = ImportLog(Messy("plain"), "plain.csv", "auto", CaptureParams{}, CleaningOptions{});
+  EXPECT_EQ(ref.report.rows, 300);
+  EXPECT_EQ(ref.report.occluded, 32);
+  EXPECT_EQ(ref.report.zero, 1);
+  EXPECT_EQ(ref.report.jumps, 1);
+  EXPECT_EQ(ref.report.gaps_filled, 3);  // the 75 ms occlusion, and the holes the jump and the zero row leave
+  EXPECT_EQ(ref.report.gaps_split, 1);   // the 0.775 s occlusion
+  ASSERT_EQ(ref.segments.size(), 2u);
+  for (const char* f : {"motive_quaternion", "motive_euler", "vicon"}) {
+    const std::string text = Messy(f);
+    const RealLog log = ImportLog(text, "log.csv", "auto", CaptureParams{}, CleaningOptions{});
+    const std::string expect_format = std::string(f).substr(0, 5) == "vicon" ? "vicon" : "motive";
+    EXPECT_EQ(log.report.format, expect_format) << f;
+    EXPECT_EQ(log.report.rows, ref.report.rows) << f;
+    EXPECT_EQ(log.report.occluded, ref.report.occluded) << f;
+    EXPECT_EQ(log.report.zero, ref.report.zero) << f;
+    EXPECT_EQ(log.report.jumps, ref.report.jumps) << f;
+    EXPECT_EQ(log.report.repeated, 0) << f;
+    EXPECT_EQ(log.report.gaps_filled, ref.report.gaps_filled) << f;
+    EXPECT_EQ(log.report.gaps_split, ref.report.gaps_split) << f;
+    ASSERT_EQ(log.segments.size(), ref.segments.size()) << f;
+    for (size_t k = 0; k < ref.segments.size(); ++k) {
+      ASSERT_EQ(log.segments[k].samples.size(), ref.segments[k].samples.size()) << f;
+      for (size_t i = 0; i < ref.segments[k].samples.size(); ++i) {
+        const LogSample &a = log.segments[k].samples[i], &r = ref.segments[k].samples[i];
+        ASSERT_NEAR(a.t_s, r.t_s, 1e-9) << f << " " << i;
+        ASSERT_NEAR((a.p_m - r.p_m).norm(), 0.0, 1e-6) << f << " " << i;
+        ASSERT_NEAR(WrapAngle(a.yaw_rad - r.yaw_rad), 0.0, 1e-9) << f << " " << i;
+      }
+    }
+  }
+}
+
 // a Motive export with two rigid bodies, each with a labelled Type / Name / ID row as Motive writes
 // them: "wand" first at (0.5, 0.5), then "boat" moving along x.
 std::string TwoBodyMotive() {
