@@ -10,5 +10,5 @@ target_link_libraries(bench_batch PRIVATE tacksim_sim benchmark::benchmark)
 target_compile_definitions(bench_batch PRIVATE TACKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # the renderer with the CLI's bridge from scenes to pictures (cli/render_cmd.cpp).
 add_executable(bench_render bench_render.cpp ${PROJECT_SOURCE_DIR}/cli/render_cmd.cpp)
-target_link_libraries(bench_render PRIVATE tacksim_sim tacksim_render benchmark::benchmark)
+target_link_libraries(bench_render PRIVATE tacksim_sim tacksim_render tacksim_render_loader benchmark::benchmark)
 target_compile_definitions(bench_render PRIVATE TACKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "cli/render_cmd.h"
+#include "render/renderer.h"
 #include "sim/policy_bridge.h"
 #include "sim/scene_io.h"
 

@@ -1,7 +1,7 @@
 add_executable(tacksim main.cpp batch_cmd.cpp render_cmd.cpp compare_cmd.cpp)
 target_include_directories(tacksim PRIVATE ${CMAKE_BINARY_DIR}/generated ${PROJECT_SOURCE_DIR})
 target_compile_definitions(tacksim PRIVATE TACKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(tacksim PRIVATE tacksim_sim tacksim_models tacksim_policy tacksim_render CLI11::CLI11 Threads::Threads yaml-cpp)
+target_link_libraries(tacksim PRIVATE tacksim_sim tacksim_models tacksim_policy tacksim_render_loader CLI11::CLI11 Threads::Threads yaml-cpp)
 if(TACKSIM_WITH_MPI)
   target_compile_definitions(tacksim PRIVATE TACKSIM_WITH_MPI)
   target_link_libraries(tacksim PRIVATE MPI::MPI_CXX)

@@ -11,6 +11,7 @@
 #include <map>
 
 #include "models/wind.h"
+#include "render/module.h"
 #include "sim/csv.h"
 #include "sim/output.h"
 #include "sim/policy_bridge.h"
@@ -164,7 +165,7 @@ class FrameSink {
         const fs::path dir = fs::path(a.video).parent_path();
         if (!dir.empty() && !fs::is_directory(dir, ec)) throw InputError(a.video + ": no such directory " + dir.string());
         video_path_ = a.video;
-        video_ = std::make_unique<render::VideoSink>(a.video, a.fps, o.width, o.height);
+        video_ = render::LoadModule().video(a.video, a.fps, o.width, o.height);
       }
     } catch (...) {
       Discard();
@@ -175,9 +176,9 @@ class FrameSink {
   FrameSink(const FrameSink&) = delete;
   FrameSink& operator=(const FrameSink&) = delete;
 
-  void Write(const cv::Mat& img) {
+  void Write(const render::Image& img) {
     if (video_) video_->Write(img);
-    if (!tmp_.empty()) render::WritePng(FramePath(tmp_, frames_), img);
+    if (!tmp_.empty()) render::LoadModule().write_png(FramePath(tmp_, frames_), img);
     ++frames_;
   }
 
@@ -209,14 +210,14 @@ class FrameSink {
   double fps_;
   int width_, height_;
   std::string video_path_, dir_, tmp_;
-  std::unique_ptr<render::VideoSink> video_;
+  std::unique_ptr<render::Video> video_;
   long frames_ = 0;
 };
 
 }  // namespace
 
 struct RunRecorder::Impl {
-  std::unique_ptr<render::Renderer> renderer;
+  std::unique_ptr<render::Drawing> renderer;
   std::unique_ptr<FrameSink> sink;
   long every = 1;
   std::vector<Eigen::Vector2d> trail;
@@ -230,7 +231,7 @@ RunRecorder::RunRecorder(const Scene& scene, const Maze* maze, const PictureArgs
                      FormatDouble(scene.physics.rate_hz) + "), so that frames fall on physics steps");
   impl_->every = std::lround(k);
   const render::RenderOptions o = RenderOptionsOf(a);
-  impl_->renderer = std::make_unique<render::Renderer>(MakePoolView(scene, maze), o);
+  impl_->renderer = render::LoadModule().drawing(MakePoolView(scene, maze), o);
   impl_->sink = std::make_unique<FrameSink>(a, o);
 }
 
@@ -363,14 +364,13 @@ int RunRenderCmd(const RenderArgs& a) {
   if (EndsWith(a.out, ".png")) {
     // one still: the whole run's trail, the boat where the run ended.
     render::RenderOptions o = RenderOptionsOf(a.pictures);
-    render::Renderer r(MakePoolView(scene, &maze), o);
+    const std::unique_ptr<render::Drawing> r = render::LoadModule().drawing(MakePoolView(scene, &maze), o);
     std::vector<Eigen::Vector2d> trail;
     for (size_t i = 0; i < track.rows.size(); ++i) trail.emplace_back(Num(track, i, "x"), Num(track, i, "y"));
     render::BoatFrame f = FrameAt(track, t_end, z_default);
     f.fine = false;
     f.outcome = OutcomeBeside(a.trajectory);
-    const cv::Mat img = r.Draw(f, trail);
-    render::WritePng(a.out, img);
+    render::LoadModule().write_png(a.out, r->Draw(f, trail));
     std::printf("%s\n", a.out.c_str());
     return 0;
   }
@@ -379,14 +379,14 @@ int RunRenderCmd(const RenderArgs& a) {
   else p.frames = a.out;
   if (!(p.fps > 0.0) || !std::isfinite(p.fps)) throw InputError("--fps: must be > 0");
   const render::RenderOptions o = RenderOptionsOf(p);
-  render::Renderer r(MakePoolView(scene, &maze), o);
+  const std::unique_ptr<render::Drawing> r = render::LoadModule().drawing(MakePoolView(scene, &maze), o);
   FrameSink sink(p, o);
   std::vector<Eigen::Vector2d> trail;
   const long n = static_cast<long>(std::ceil((t_end - t_begin) * p.fps - 1e-9));
   for (long i = 0; i < std::max(1L, n); ++i) {
     const render::BoatFrame f = FrameAt(track, t_begin + i / p.fps, z_default);
     trail.emplace_back(f.p_world.x(), f.p_world.y());
-    sink.Write(r.Draw(f, trail));
+    sink.Write(r->Draw(f, trail));
   }
   std::fprintf(stderr, "%s", sink.Finish().c_str());
   std::printf("%s\n", a.out.c_str());

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "policy/maze.h"
-#include "render/renderer.h"
+#include "render/snapshot.h"
 #include "sim/episode.h"
 #include "sim/scene.h"
 

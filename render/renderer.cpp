@@ -148,12 +148,6 @@ std::string Deg(double rad) {
 
 }  // namespace
 
-Camera ParseCamera(const std::string& name) {
-  if (name == "top") return Camera::kTop;
-  if (name == "oblique") return Camera::kOblique;
-  throw std::invalid_argument("camera '" + name + "': expected top or oblique");
-}
-
 struct Renderer::Gl {
   OSMesaContext ctx = nullptr;
   std::vector<unsigned char> buffer;

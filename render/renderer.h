@@ -13,22 +13,6 @@
 
 namespace tacksim::render {
 
-/// kTop: orthographic from above, the whole pool (like the motion capture). kOblique:
-/// perspective from behind and above the boat, following it.
-enum class Camera { kTop, kOblique };
-
-struct RenderOptions {
-  int width = 1280, height = 720;
-  Camera camera = Camera::kTop;
-  int supersample = 1;  ///< anti-aliasing: draw at this many times the size, then average down
-  bool grid = true;     ///< the maze's cells (and the fine block's while the boat is in it)
-  bool wind = true;     ///< wind arrows
-  bool hud = true;      ///< time, speed, headings, mode, action, outcome
-};
-
-/// Parses "top" or "oblique"; throws std::invalid_argument otherwise.
-Camera ParseCamera(const std::string& name);
-
 class Renderer {
  public:
   Renderer(PoolView pool, RenderOptions options);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -77,5 +78,25 @@ struct BoatFrame {
   std::string mode, action, outcome;
   bool fine = false;  ///< in the fine block: its cells are drawn
 };
+
+/// kTop: orthographic from above, the whole pool (like the motion capture). kOblique:
+/// perspective from behind and above the boat, following it.
+enum class Camera { kTop, kOblique };
+
+struct RenderOptions {
+  int width = 1280, height = 720;
+  Camera camera = Camera::kTop;
+  int supersample = 1;  ///< anti-aliasing: draw at this many times the size, then average down
+  bool grid = true;     ///< the maze's cells (and the fine block's while the boat is in it)
+  bool wind = true;     ///< wind arrows
+  bool hud = true;      ///< time, speed, headings, mode, action, outcome
+};
+
+/// Parses "top" or "oblique"; throws std::invalid_argument otherwise.
+inline Camera ParseCamera(const std::string& name) {
+  if (name == "top") return Camera::kTop;
+  if (name == "oblique") return Camera::kOblique;
+  throw std::invalid_argument("camera '" + name + "': expected top or oblique");
+}
 
 }  // namespace tacksim::render

@@ -645,4 +645,20 @@ TEST_F(CliTest, AMotiveTakeIsReadThroughTheScenesCaptureSectionAndReplayedFromAS
                  "bad.csv:3: rudder: not a number: 'left'", dir_ / "bad");
 }
 
+TEST_F(CliTest, OnlyPicturesNeedTheRenderModule) {
+  // the executable does not link OSMesa or OpenCV; it loads libtacksim_render.so for pictures.
+  const std::string missing = "TACKSIM_RENDER_MODULE=" + (dir_ / "nowhere.so").string() + " ";
+  const std::string run = "run " + kScenes + "/scenario3_c2f.yaml --set episode.timeout_s=1 --out ";
+  EXPECT_EQ(Tacksim(run + (dir_ / "plain").string(), missing).status, 0);
+  const Result r = Tacksim(run + (dir_ / "pic").string() + " --video " + (dir_ / "v.mp4").string(), missing);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_THAT(r.out, HasSubstr("libtacksim_render.so"));
+  EXPECT_THAT(r.out, HasSubstr("nowhere.so: no such file"));
+  EXPECT_FALSE(fs::exists(dir_ / "pic"));
+  EXPECT_FALSE(fs::exists(dir_ / "v.mp4"));
+  const Result ldd = Shell("ldd " + kBin);
+  EXPECT_THAT(ldd.out, Not(HasSubstr("OSMesa")));
+  EXPECT_THAT(ldd.out, Not(HasSubstr("opencv")));
+}
+
 }  // namespace
