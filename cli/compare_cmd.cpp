@@ -31,12 +31,13 @@ std::string Where(const std::string& path, const YAML::Node& n) {
   return path + ":" + std::to_string(n.Mark().line + 1) + ":" + std::to_string(n.Mark().column + 1);
 }
 
-/// The capture-to-pool transform: --transform FILE, else the scene's `capture:` section, else the
-/// formats' defaults; --body names the rigid body over either.
+/// The capture-to-pool transform: one already resolved, else --transform FILE, else the scene's
+/// `capture:` section, else the formats' defaults; --body names the rigid body over any.
 CaptureParams CaptureOf(const CompareArgs& a) {
-  CaptureParams c = !a.transform.empty() ? LoadCaptureFile(a.transform)
-                    : !a.scene.empty()   ? LoadScene(a.scene).capture
-                                         : CaptureParams{};
+  CaptureParams c = a.capture            ? *a.capture
+                    : !a.transform.empty() ? LoadCaptureFile(a.transform)
+                    : !a.scene.empty()     ? LoadScene(a.scene).capture
+                                           : CaptureParams{};
   if (!a.body.empty()) c.body = a.body;
   return c;
 }
@@ -412,8 +413,12 @@ bool ReadCommands(const std::string& text, const std::string& path, double offse
 
 nlohmann::ordered_json ReplayToDir(const ReplayArgs& a, std::string* line) {
   const Scene base = LoadScene(a.scene, ParseOverrides(a.sets));
-  CaptureParams frame = a.compare.transform.empty() ? base.capture : LoadCaptureFile(a.compare.transform);
-  if (!a.compare.body.empty()) frame.body = a.compare.body;
+  CompareArgs c = a.compare;
+  c.real = a.real;
+  if (c.scene.empty()) c.scene = a.scene;
+  if (c.transform.empty()) c.capture = base.capture;  // with the replay's --set
+  const CaptureParams frame = CaptureOf(c);
+  c.capture = frame;
   const CleaningOptions o = CleaningOf(a.compare);
   const std::string text = ReadTextFile(a.real);
   const RealLog real = ImportLog(text, a.real, a.compare.format, frame, o);
@@ -482,10 +487,7 @@ nlohmann::ordered_json ReplayToDir(const ReplayArgs& a, std::string* line) {
   out.Add(a.compare.out + "/sim/trajectory.csv", TrajectoryCsv(e.trajectory()));
   out.Add(a.compare.out + "/sim/summary.json", summary.dump(2) + "\n");
   out.Commit();
-  CompareArgs c = a.compare;
-  c.real = a.real;
   c.sim = a.compare.out + "/sim/trajectory.csv";
-  if (c.scene.empty()) c.scene = a.scene;
   nlohmann::ordered_json what = {{"replay", summary["replay"]}};
   if (open_loop) what["commands"] = summary["commands"];
   const nlohmann::ordered_json rep = CompareToDir(c, what);

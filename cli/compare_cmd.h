@@ -2,16 +2,20 @@
 // tacksim compare: a real motion-capture log against a simulated trajectory.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "sim/scene.h"
 
 namespace tacksim {
 
 struct CompareArgs {
   std::string real, sim, out, format = "auto", transform, scene;
   std::string body;  ///< the rigid body or object to read, over the transform's
+  std::optional<CaptureParams> capture;  ///< already resolved (replay: the scene with its --set)
   double max_gap_s = 0.1, max_speed_mps = 3.0, rate_hz = 40.0, max_shift_s = 5.0;
   bool plot = true;
 };
