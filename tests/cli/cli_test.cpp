@@ -47,6 +47,21 @@ std::string Slurp(const fs::path& p) {
   return s.str();
 }
 
+// the data rows of a CSV file (its header left out), each split into its cells.
+std::vector<std::vector<std::string>> DataRows(const fs::path& p) {
+  std::istringstream in(Slurp(p));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string c;
+    rows.emplace_back();
+    while (std::getline(ls, c, ',')) rows.back().push_back(c);
+  }
+  return rows;
+}
+
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -443,17 +458,8 @@ TEST_F(CliTest, CompareRecoversTheShiftAndNoiseOfARotatedScaledCopyOfASimRun) {
   ASSERT_EQ(Tacksim("run " + kScenes + "/scenario3_c2f.yaml --set episode.timeout_s=20 --out " + (dir_ / "run").string()).status, 0);
   // the "real" log: the run 0.35 s late (14 samples at 40 Hz), 5 mm of noise a side, in a capture
   // frame turned −30° about z, shifted by (1, 2) m and in millimetres.
-  std::istringstream in(Slurp(dir_ / "run/trajectory.csv"));
-  std::string line;
-  std::getline(in, line);
   std::vector<std::array<double, 3>> rows;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string c;
-    std::vector<double> v;
-    for (int k = 0; k < 7 && std::getline(ls, c, ','); ++k) v.push_back(std::stod(c));
-    rows.push_back({v[1], v[2], v[6]});
-  }
+  for (const auto& f : DataRows(dir_ / "run/trajectory.csv")) rows.push_back({std::stod(f[1]), std::stod(f[2]), std::stod(f[6])});
   std::mt19937_64 rng(3);
   std::normal_distribution<double> n(0.0, 0.005);
   {
@@ -490,18 +496,11 @@ TEST_F(CliTest, ValidateRunsACampaignWithATableAggregatesAndPictures) {
     const std::string run = (dir_ / ("sim" + std::to_string(k))).string();
     ASSERT_EQ(Tacksim("run " + kScenes + "/scenario3_c2f.yaml --seed " + std::to_string(k) +
                       " --set episode.timeout_s=10 --out " + run).status, 0);
-    std::istringstream in(Slurp(run + "/trajectory.csv"));
-    std::string line;
-    std::getline(in, line);
     std::ofstream real(dir_ / ("real" + std::to_string(k) + ".csv"));
     real << "t,x,y,yaw\n";
-    std::vector<std::string> rows;
-    while (std::getline(in, line)) rows.push_back(line);
+    const auto rows = DataRows(run + "/trajectory.csv");
     for (size_t i = 0; i < rows.size(); ++i) {
-      std::istringstream ls(rows[i >= 4 ? i - 4 : 0]);
-      std::string c;
-      std::vector<std::string> f;
-      while (std::getline(ls, c, ',')) f.push_back(c);
+      const auto& f = rows[i >= 4 ? i - 4 : 0];
       real << 0.025 * i << "," << f[1] << "," << f[2] << "," << f[6] << "\n";
     }
     manifest += "  - {name: take" + std::to_string(k) + ", real: real" + std::to_string(k) + ".csv, sim: sim" +
@@ -511,18 +510,11 @@ TEST_F(CliTest, ValidateRunsACampaignWithATableAggregatesAndPictures) {
   // servo log beside a pose-only log (on a clock 50 s behind).
   manifest += "  - {name: replayed, real: sim1/trajectory.csv, seed: 1}\n";
   {
-    std::istringstream in(Slurp(dir_ / "sim1/trajectory.csv"));
-    std::string line;
-    std::getline(in, line);
     std::ofstream pose(dir_ / "pose1.csv"), servo(dir_ / "servo1.csv");
     pose << "t,x,y,yaw\n";
     servo.precision(10);
     servo << "t,rudder,sail\n";
-    while (std::getline(in, line)) {
-      std::istringstream ls(line);
-      std::string c;
-      std::vector<std::string> f;
-      while (std::getline(ls, c, ',')) f.push_back(c);
+    for (const auto& f : DataRows(dir_ / "sim1/trajectory.csv")) {
       pose << f[0] << "," << f[1] << "," << f[2] << "," << f[6] << "\n";
       servo << std::stod(f[0]) - 50.0 << "," << f[10] << "," << f[16] << "\n";
     }
@@ -565,16 +557,9 @@ TEST_F(CliTest, ReplayOfTheSimsOwnLogFromItsOwnCommandsReproducesIt) {
   EXPECT_TRUE(fs::exists(dir_ / "rp/sim/trajectory.csv"));
   // without rudder and sheet columns it sails the scene's policy from the log's start instead.
   {
-    std::istringstream in(Slurp(dir_ / "src/trajectory.csv"));
-    std::string line;
-    std::getline(in, line);
     std::ofstream pose(dir_ / "pose.csv");
     pose << "t,x,y,yaw\n";
-    while (std::getline(in, line)) {
-      std::istringstream ls(line);
-      std::string c;
-      std::vector<std::string> f;
-      while (std::getline(ls, c, ',')) f.push_back(c);
+    for (const auto& f : DataRows(dir_ / "src/trajectory.csv")) {
       pose << f[0] << "," << f[1] << "," << f[2] << "," << f[6] << "\n";
     }
   }
@@ -589,9 +574,6 @@ TEST_F(CliTest, AMotiveTakeIsReadThroughTheScenesCaptureSectionAndReplayedFromAS
   ASSERT_EQ(Tacksim("run " + scene + " --seed 3 --set episode.timeout_s=15 --out " + (dir_ / "src").string()).status, 0);
   // the take as Motive exports it: a calibration wand first, then the boat; Y up, millimetres. The
   // boat's servo log, on its own clock (100 s behind the capture's), is a separate file.
-  std::istringstream in(Slurp(dir_ / "src/trajectory.csv"));
-  std::string line;
-  std::getline(in, line);
   std::ofstream take(dir_ / "take.csv"), cmds(dir_ / "servo.csv");
   take << "Format Version,1.23,Export Frame Rate,40,Rotation Type,Quaternion,Length Units,Millimeters\n\n"
        << ",Type";
@@ -606,13 +588,10 @@ TEST_F(CliTest, AMotiveTakeIsReadThroughTheScenesCaptureSectionAndReplayedFromAS
   take.precision(10);
   cmds.precision(10);
   cmds << "t,rudder,sheet\n";
-  for (int i = 0; std::getline(in, line); ++i) {
-    std::istringstream ls(line);
-    std::string c;
-    std::vector<std::string> f;
-    while (std::getline(ls, c, ',')) f.push_back(c);
+  int i = 0;
+  for (const auto& f : DataRows(dir_ / "src/trajectory.csv")) {
     const double t = std::stod(f[0]), x = std::stod(f[1]), y = std::stod(f[2]), yaw = std::stod(f[6]);
-    take << i << "," << t << ",0,0,0,1,500,100,-500," << 0.0 << "," << std::sin(yaw / 2) << ",0," << std::cos(yaw / 2) << ","
+    take << i++ << "," << t << ",0,0,0,1,500,100,-500," << 0.0 << "," << std::sin(yaw / 2) << ",0," << std::cos(yaw / 2) << ","
          << 1000 * x << ",100," << -1000 * y << "\n";
     cmds << t - 100.0 << "," << f[10] << "," << f[16] << "\n";
   }
