@@ -37,6 +37,13 @@ namespace fs = std::filesystem;
 constexpr int kExitBadInput = 2;
 constexpr int kExitFailure = 1;
 
+// `tacksim plot KIND DATA` into the PNG beside DATA (its extension replaced); prints the PNG's path.
+void PlotBeside(const char* kind, const std::string& data) {
+  const std::string png = fs::path(data).replace_extension(".png").string();
+  RunPlot({kind, data, "--out", png});
+  std::printf("%s\n", png.c_str());
+}
+
 void RequireFinite(const char* flag, double v, bool positive) {
   if (!std::isfinite(v) || (positive && !(v > 0.0)))
     throw InputError(std::string(flag) + ": must be " + (positive ? "a finite number > 0" : "finite"));
@@ -104,11 +111,7 @@ int RunPolarCmd(const PolarArgs& a) {
   std::fprintf(stderr, "polar in %.2f m/s wind: %zu headings, fastest %.2f m/s at %.0f deg true wind angle\n",
                a.wind_speed, pts.size(), best, best_twa);
   std::printf("%s\n", a.out.c_str());
-  if (a.plot) {
-    const std::string png = fs::path(a.out).replace_extension(".png").string();
-    RunPlot({"polar", a.out, "--out", png});
-    std::printf("%s\n", png.c_str());
-  }
+  if (a.plot) PlotBeside("polar", a.out);
   return 0;
 }
 
@@ -161,11 +164,7 @@ int RunTrain(const TrainArgs& a) {
   std::fprintf(stderr, "\n");
   if (a.show) std::printf("%s", ShowPolicy(policy, path).c_str());
   std::printf("%s\n", a.out.c_str());
-  if (a.plot) {
-    const std::string png = fs::path(a.log).replace_extension(".png").string();
-    RunPlot({"learning", a.log, "--out", png});
-    std::printf("%s\n", png.c_str());
-  }
+  if (a.plot) PlotBeside("learning", a.log);
   return 0;
 }
 
