@@ -2,7 +2,6 @@
 // depends on nothing but the dynamic loader.
 
 #include <dlfcn.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
