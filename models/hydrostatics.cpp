@@ -1,6 +1,7 @@
 #include "models/hydrostatics.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace tacksim {
 
@@ -27,6 +28,12 @@ HullColumns BuildHullColumns(const HullParams& p, const Eigen::Vector3d& p_ref_h
   }
   c.appendage_volume_m3 = appendage_volume_m3;
   c.appendage_centroid_body = appendage_centroid_hull - p_ref_hull;
+  for (size_t i = 0; i < c.area_m2.size(); ++i) {
+    const double a = c.area_m2[i], x = c.x_m[i], y = c.y_m[i];
+    c.a += a, c.ax += a * x, c.ay += a * y, c.axx += a * x * x, c.axy += a * x * y, c.ayy += a * y * y;
+    c.max_abs_x_m = std::max(c.max_abs_x_m, std::abs(x));
+    c.max_abs_y_m = std::max(c.max_abs_y_m, std::abs(y));
+  }
   return c;
 }
 
@@ -51,7 +58,18 @@ HydrostaticResult Hydrostatics(const HullColumns& c, double rho_kgm3, double g_m
     mz += v * (c.base_z_m + 0.5 * (lo + hi));
   };
   // one loop per attitude case, so that the common upright loop has no branch on it.
-  if (upright) {
+  const double spread = std::abs(up_row.x()) * c.max_abs_x_m + std::abs(up_row.y()) * c.max_abs_y_m;
+  if (upright && z0 + spread <= 0.0 && z0 - spread >= -h * rate) {
+    // every column's base is under water and its deck above: its wet length is linear in its
+    // position, w = w0 + wx·x + wy·y, and the sums over the columns follow from the area moments.
+    const double w0 = -z0 * inv_rate, wx = -up_row.x() * inv_rate, wy = -up_row.y() * inv_rate;
+    volume = w0 * c.a + wx * c.ax + wy * c.ay;
+    mx = w0 * c.ax + wx * c.axx + wy * c.axy;
+    my = w0 * c.ay + wx * c.axy + wy * c.ayy;
+    const double sum_aw2 = w0 * w0 * c.a + wx * wx * c.axx + wy * wy * c.ayy +
+                           2.0 * (w0 * wx * c.ax + w0 * wy * c.ay + wx * wy * c.axy);
+    mz = c.base_z_m * volume + 0.5 * sum_aw2;
+  } else if (upright) {
     for (size_t i = 0; i < n; ++i) {
       const double z_base = z0 + up_row.x() * c.x_m[i] + up_row.y() * c.y_m[i];
       add(i, 0.0, std::clamp(-z_base * inv_rate, 0.0, h));

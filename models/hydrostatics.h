@@ -21,6 +21,11 @@ struct HullColumns {
   double height_m = 0.0;                   ///< keel line to deck, m
   double appendage_volume_m3 = 0.0;        ///< keel fin and bulb, always-wet volume, m³
   Eigen::Vector3d appendage_centroid_body = Eigen::Vector3d::Zero();
+  /// Area moments of the columns, Σa, Σa·x, Σa·y, Σa·x², Σa·x·y, Σa·y², and the largest |x|, |y|:
+  /// while every column crosses the surface between its base and the deck, the wet volume and its
+  /// moments are polynomials in these (Hydrostatics' fast path). Filled by BuildHullColumns.
+  double a = 0.0, ax = 0.0, ay = 0.0, axx = 0.0, axy = 0.0, ayy = 0.0;
+  double max_abs_x_m = 0.0, max_abs_y_m = 0.0;
 };
 
 /// Columns of hull `p`, moved so that positions are relative to `p_ref_hull` (the centre of

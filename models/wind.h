@@ -70,6 +70,9 @@ struct GustParams {
   double direction_tau_s = 3.0;
   double blower_jitter_frac = 0.04;            ///< each blower's exit speed, fraction of U0
   double blower_jitter_tau_s = 1.5;
+  /// how often the gusts are drawn (exact OU steps of 1/update_hz, held in between), Hz; must
+  /// divide physics.rate_hz. The correlation times are seconds: 24 Hz resolves them finely.
+  double update_hz = 24.0;
 
   template <class A>
   void Serialize(A& a) {
@@ -80,6 +83,7 @@ struct GustParams {
     a.Scalar("direction_tau_s", direction_tau_s, kPositive);
     a.Scalar("blower_jitter_frac", blower_jitter_frac, Between(0.0, 0.5));
     a.Scalar("blower_jitter_tau_s", blower_jitter_tau_s, kPositive);
+    a.Scalar("update_hz", update_hz, kPositive);
   }
 };
 

@@ -27,6 +27,7 @@ wind:
     direction_tau_s: 3.0
     blower_jitter_frac: 0.04
     blower_jitter_tau_s: 1.5
+    update_hz: 24   # drawn 24 times a second (exact OU steps), held in between
 current:
   uniform_mps: [0.0, 0.0, 0.0]
   wind_drift_factor: 0.0

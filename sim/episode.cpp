@@ -153,14 +153,15 @@ Episode::Episode(const Scene& scene, uint64_t seed, std::unique_ptr<Guidance> gu
       control_every_(scene.StepsPer(scene.control.rate_hz)),
       mocap_every_(scene.StepsPer(scene.sensors.mocap.rate_hz)),
       log_every_(scene.StepsPer(scene.episode.log_rate_hz)),
+      gust_every_(scene.StepsPer(scene.wind.gusts.update_hz)),
       settle_s_(settle_s),
       guidance_(std::move(guidance)),
       rng_(seed),
       bullet_(std::make_unique<Bullet>()),
       wind_(scene.wind),
-      gust_speed_({scene.wind.gusts.speed_sigma_mps, scene.wind.gusts.speed_tau_s}, dt_),
-      gust_direction_({scene.wind.gusts.direction_sigma_rad, scene.wind.gusts.direction_tau_s}, dt_),
-      blower_jitter_({scene.wind.gusts.blower_jitter_frac, scene.wind.gusts.blower_jitter_tau_s}, dt_),
+      gust_speed_({scene.wind.gusts.speed_sigma_mps, scene.wind.gusts.speed_tau_s}, gust_every_ * dt_),
+      gust_direction_({scene.wind.gusts.direction_sigma_rad, scene.wind.gusts.direction_tau_s}, gust_every_ * dt_),
+      blower_jitter_({scene.wind.gusts.blower_jitter_frac, scene.wind.gusts.blower_jitter_tau_s}, gust_every_ * dt_),
       mocap_line_(scene.sensors.mocap.latency_s),
       pid_(scene.control.pid, scene.control.rudder.max_rad),
       surge_(scene.control.tack.speed_window_s),
@@ -338,9 +339,9 @@ void Episode::Control() {
 }
 
 void Episode::StepGusts() {
-  // Ornstein–Uhlenbeck gusts, exact update over one step.
+  // Ornstein–Uhlenbeck gusts, exact update over 1/update_hz, held in between.
   const GustParams& g = scene_.wind.gusts;
-  if (!g.enabled) return;
+  if (!g.enabled || step_ % gust_every_ != 0) return;
   gusts_.speed_mps = gust_speed_.Step(0.0, gusts_.speed_mps, rng_.Normal());
   gusts_.direction_rad = gust_direction_.Step(0.0, gusts_.direction_rad, rng_.Normal());
   for (double& s : gusts_.blower_scale) s = blower_jitter_.Step(1.0, s, rng_.Normal());
@@ -479,6 +480,12 @@ void Episode::CheckOutcome() {
 }
 
 void Episode::Log() {
+  // room for a whole run at once: growing the rows by doubling cost a tenth of an episode in
+  // copies and page faults.
+  if (rows_.empty()) {
+    const double steps = scene_.episode.timeout_s * scene_.physics.rate_hz;
+    rows_.reserve(static_cast<size_t>(std::max(0.0, steps) / log_every_) + 2);
+  }
   const BoatState& s = state_;
   TrajectoryRow r;
   r.t = time_s();

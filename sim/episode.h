@@ -161,6 +161,7 @@ class Episode {
   const GuidanceCommand& command() const { return command_; }
   const Guidance& guidance() const { return *guidance_; }
   const Eigen::Vector3d& wind_at_sail() const { return wind_at_sail_; }
+  const GustState& gusts() const { return gusts_; }
 
  private:
   struct Bullet;  // the Bullet objects, kept out of this header
@@ -180,7 +181,7 @@ class Episode {
 
   Scene scene_;
   double dt_;
-  int control_every_, mocap_every_, log_every_;
+  int control_every_, mocap_every_, log_every_, gust_every_;
   double settle_s_;
   std::unique_ptr<Guidance> guidance_;
   Rng rng_;

@@ -21,6 +21,7 @@ std::pair<std::string, std::string> Scene::Validate() const {
   if (!divides(control.rate_hz)) return {"control.rate_hz", rate_msg};
   if (!divides(sensors.mocap.rate_hz)) return {"sensors.mocap.rate_hz", rate_msg};
   if (!divides(episode.log_rate_hz)) return {"episode.log_rate_hz", rate_msg};
+  if (!divides(wind.gusts.update_hz)) return {"wind.gusts.update_hz", rate_msg};
   if (control.trim.sheet_min_rad > control.trim.sheet_max_rad)
     return {"control.trim.sheet_min_deg", "must be <= control.trim.sheet_max_deg"};
   const auto inside = [&](const Eigen::Vector2d& p) {

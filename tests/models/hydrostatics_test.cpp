@@ -87,5 +87,52 @@ TEST(HydrostaticsTest, PitchAndHeaveRestoreByThemselves) {
   EXPECT_LT(Hydrostatics(c, kRho, kG, FloatHeight(c, R, m.mass_kg), R).wrench.torque.y(), 0.0);
 }
 
+// the volume and its centroid as a plain sum over the columns, each wet from its base to the
+// surface (clipped to the column), for any attitude.
+HydrostaticResult ColumnSum(const HullColumns& c, double z_ref, const Eigen::Matrix3d& R) {
+  HydrostaticResult out;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  constexpr int kSlices = 2000;  // along each column: no closed form of ours enters
+  for (size_t i = 0; i < c.area_m2.size(); ++i) {
+    for (int k = 0; k < kSlices; ++k) {
+      const Eigen::Vector3d r(c.x_m[i], c.y_m[i], c.base_z_m + (k + 0.5) * c.height_m / kSlices);
+      if (z_ref + R.row(2).dot(r) >= 0.0) continue;
+      const double v = c.area_m2[i] * c.height_m / kSlices;
+      out.volume_m3 += v;
+      moment += v * r;
+    }
+  }
+  out.centroid_body = moment / out.volume_m3;
+  return out;
+}
+
+TEST(HydrostaticsTest, VolumeAndCentreOfBuoyancyMatchAColumnSumAtAnyAttitude) {
+  const BoatParams b;
+  const MassProperties m = ComputeMassProperties(b);
+  const HullColumns c = BuildHullColumns(b.hull, m.cog_hull, 0.0, b.BulbCentre());
+  const double z_float = FloatHeight(c, Eigen::Matrix3d::Identity(), m.mass_kg);
+  // small attitudes, where every column crosses the surface (the moments' fast path), and large
+  // ones, where the bilge lifts out or the deck goes under (the per-column loop); both must agree
+  // with the sum to its slicing error.
+  int checked = 0;
+  for (double roll_deg : {0.0, 2.0, -3.0, 8.0, 25.0, 60.0, 120.0}) {
+    for (double pitch_deg : {0.0, 1.5, -4.0, 15.0}) {
+      for (double dz : {0.0, 0.004, -0.006, 0.03}) {
+        const Eigen::Matrix3d R = (Eigen::AngleAxisd(roll_deg * kDegToRad, Eigen::Vector3d::UnitX()) *
+                                   Eigen::AngleAxisd(pitch_deg * kDegToRad, Eigen::Vector3d::UnitY()))
+                                      .toRotationMatrix();
+        const HydrostaticResult want = ColumnSum(c, z_float + dz, R);
+        if (want.volume_m3 <= 0.0) continue;
+        const HydrostaticResult got = Hydrostatics(c, kRho, kG, z_float + dz, R);
+        const double tol_v = 2e-3 * want.volume_m3, tol_r = 2e-3 * b.hull.length_m;
+        EXPECT_NEAR(got.volume_m3, want.volume_m3, tol_v) << roll_deg << " " << pitch_deg << " " << dz;
+        EXPECT_LT((got.centroid_body - want.centroid_body).norm(), tol_r) << roll_deg << " " << pitch_deg << " " << dz;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 80);
+}
+
 }  // namespace
 }  // namespace tacksim

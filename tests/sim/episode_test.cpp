@@ -198,6 +198,52 @@ TEST(EpisodeTest, NoWindTimesOut) {
   EXPECT_LT(e.stats().path_length_m, 1e-3);
 }
 
+TEST(EpisodeTest, GustsAreExactOrnsteinUhlenbeckStepsAtTheirRateHeldInBetween) {
+  Scene s = Calm();
+  s.wind.gusts.enabled = true;
+  s.episode.timeout_s = 600.0;
+  const GustParams& g = s.wind.gusts;
+  const int every = s.StepsPer(g.update_hz);
+  ASSERT_EQ(every, 10);  // 24 Hz of the 240 Hz steps
+  Episode e(s, 3, Hold(s.start.heading_rad));
+  std::vector<double> speed, direction;  // one sample per update
+  double last = e.gusts().speed_mps;
+  while (!e.done()) {
+    const long n = e.steps();
+    e.Step();
+    const double now = e.gusts().speed_mps;
+    if (n % every == 0) {
+      speed.push_back(now);
+      direction.push_back(e.gusts().direction_rad);
+    } else {
+      ASSERT_EQ(now, last) << "changed between updates, step " << n;
+    }
+    last = now;
+  }
+  ASSERT_EQ(speed.size(), 600u * 24u);
+  // stationary variance σ² and one-update correlation e^(−Δ/τ), Δ = 1/24 s: 300 and 200
+  // correlation times give the variances to about ±10%.
+  const auto moments = [](const std::vector<double>& x, double* var, double* rho) {
+    double m = 0.0;
+    for (double v : x) m += v;
+    m /= x.size();
+    double c0 = 0.0, c1 = 0.0;
+    for (size_t i = 0; i < x.size(); ++i) {
+      c0 += (x[i] - m) * (x[i] - m);
+      if (i > 0) c1 += (x[i] - m) * (x[i - 1] - m);
+    }
+    *var = c0 / x.size();
+    *rho = c1 / c0;
+  };
+  double var, rho;
+  moments(speed, &var, &rho);
+  EXPECT_NEAR(std::sqrt(var) / g.speed_sigma_mps, 1.0, 0.15);
+  EXPECT_NEAR(rho, std::exp(-1.0 / (g.update_hz * g.speed_tau_s)), 0.005);
+  moments(direction, &var, &rho);
+  EXPECT_NEAR(std::sqrt(var) / g.direction_sigma_rad, 1.0, 0.2);
+  EXPECT_NEAR(rho, std::exp(-1.0 / (g.update_hz * g.direction_tau_s)), 0.005);
+}
+
 TEST(EpisodeTest, RunawayStateEndsAsDivergedAndSaysWhy) {
   Scene s = Testbed({"physics.max_speed_mps=0.05"});
   Episode e(s, 0, Hold(s.start.heading_rad));
