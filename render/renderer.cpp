@@ -162,6 +162,11 @@ Renderer::Renderer(PoolView pool, RenderOptions options)
   gl_->width = options_.width * options_.supersample;
   gl_->height = options_.height * options_.supersample;
   gl_->buffer.assign(static_cast<size_t>(gl_->width) * gl_->height * 4, 0);
+  // llvmpipe rasterises on worker threads, one a core by default. On two cores or fewer the
+  // drawing thread alone is faster (bench_render: 259 against 242 frames/s at 1280x720, 157
+  // against 148 with H.264 encoding on its own thread) and leaves no worker threads running at
+  // exit. Mesa reads the variable when it makes its first context; a value already set wins.
+  if (std::thread::hardware_concurrency() <= 2) setenv("LP_NUM_THREADS", "0", 0);
   gl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   if (!gl_->ctx) throw std::runtime_error("OSMesa: cannot create a context");
   if (!pool_.wind.empty()) {

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <string>
+#include <thread>
 
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
@@ -70,6 +73,21 @@ TEST(RendererTest, AFrameHasItsSizeAndIsNotBlank) {
     cv::Scalar mean, dev;
     cv::meanStdDev(img, mean, dev);
     EXPECT_GT(dev[0] + dev[1] + dev[2], 30.0);  // water, walls, arrows, boat: not one colour
+  }
+}
+
+TEST(RendererTest, OnTwoCoresLlvmpipeDrawsOnTheCallingThreadUnlessToldOtherwise) {
+  const char* before = std::getenv("LP_NUM_THREADS");
+  const std::string was = before ? before : "";
+  Renderer r(Pool(), Plain(Camera::kTop));
+  const char* after = std::getenv("LP_NUM_THREADS");
+  if (before) {
+    EXPECT_EQ(std::string(after), was);  // the user's value stands
+  } else if (std::thread::hardware_concurrency() <= 2) {
+    ASSERT_NE(after, nullptr);
+    EXPECT_EQ(std::string(after), "0");
+  } else {
+    EXPECT_EQ(after, nullptr);
   }
 }
 
