@@ -140,6 +140,9 @@ struct Episode::Bullet {
     o->setCollisionShape(shape);
     o->setWorldTransform(pose);
     o->setUserIndex(tag);
+    // static: its bounding box never changes, so the world need not recompute it every step
+    // (with setForceUpdateAllAabbs(false) below); contacts with the active boat still count.
+    o->setActivationState(ISLAND_SLEEPING);
     world.addCollisionObject(o.get(), btBroadphaseProxy::StaticFilter,
                              btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
     statics.push_back(std::move(o));
@@ -194,6 +197,7 @@ Episode::Episode(const Scene& scene, uint64_t seed, std::unique_ptr<Guidance> gu
 
   btDiscreteDynamicsWorld& world = bullet_->world;
   world.setGravity(btVector3(0, 0, -g));
+  world.setForceUpdateAllAabbs(false);
 
   // the pool's walls, from below the keel to above the deck.
   const PoolParams& pool = scene_.pool;
