@@ -112,12 +112,34 @@ btDefaultCollisionConstructionInfo SmallPools() {
   return info;
 }
 
+// Bullet's world, less one integration a step: before the collision pass it integrates every
+// body's transform once more only to see whether the body moves far enough for continuous
+// collision detection (4% of an episode). Without a body that asks for it (a CCD motion
+// threshold) this does what Bullet then does: drops last step's predictive contacts and resets
+// the hit fraction.
+class World : public btDiscreteDynamicsWorld {
+ public:
+  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
+
+ protected:
+  void createPredictiveContacts(btScalar dt) override {
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
+      if (m_nonStaticRigidBodies[i]->getCcdSquareMotionThreshold() != 0) {
+        btDiscreteDynamicsWorld::createPredictiveContacts(dt);
+        return;
+      }
+    }
+    releasePredictiveContacts();
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) m_nonStaticRigidBodies[i]->setHitFraction(1);
+  }
+};
+
 struct Episode::Bullet {
   btDefaultCollisionConfiguration config{SmallPools()};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  World world{&dispatcher, &broadphase, &solver, &config};
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btCollisionObject>> statics;
   std::unique_ptr<btCompoundShape> boat_shape;
