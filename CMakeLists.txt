@@ -25,6 +25,14 @@ if(TACKSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# link-time optimisation of the Release build: the physics step calls across models/ and sim/, and
+# inlining there takes 5% off a closed-loop episode (BENCHMARKS.md); the results are the same to the
+# bit, since no multiply-add is contracted either way. It costs the build half a minute.
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT TACKSIM_SANITIZE AND NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT tacksim_ipo)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ${tacksim_ipo})
+endif()
 
 find_package(PkgConfig REQUIRED)
 # double-precision Bullet; Debian's BulletConfig.cmake is broken, so pkg-config it is.
