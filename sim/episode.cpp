@@ -117,6 +117,7 @@ btDefaultCollisionConstructionInfo SmallPools() {
 // collision detection (4% of an episode). Without a body that asks for it (a CCD motion
 // threshold) this does what Bullet then does: drops last step's predictive contacts and resets
 // the hit fraction.
+namespace {
 class World : public btDiscreteDynamicsWorld {
  public:
   using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
@@ -133,6 +134,7 @@ class World : public btDiscreteDynamicsWorld {
     for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) m_nonStaticRigidBodies[i]->setHitFraction(1);
   }
 };
+}  // namespace
 
 struct Episode::Bullet {
   btDefaultCollisionConfiguration config{SmallPools()};
