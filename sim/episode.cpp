@@ -45,10 +45,6 @@ std::vector<Eigen::Vector2d> HullOutline(const HullParams& h, const Eigen::Vecto
   return pts;
 }
 
-namespace {
-
-}  // namespace
-
 Footprint::Footprint(const ObstacleParams& o)
     : cylinder(o.shape == "cylinder"),
       center(o.center_m),
