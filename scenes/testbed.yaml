@@ -55,7 +55,7 @@ control:
   lookout_m: 0.8
   clearance_m: 0.25
   tack_clearance_m: 0.6
-  tack: {enabled: true, bear_away_deg: 20, fill_speed_mps: 0.2, max_s: 8, sternway_mps: 0.03, ease_deg: 15, speed_window_s: 0.3}
+  tack: {enabled: true, bear_away_deg: 20, fill_speed_mps: 0.2, max_s: 8, sternway_mps: 0.03, ease_deg: 0, speed_window_s: 0.3}
   pid: {kp: 0.5, ki: 0.2, kd: 0.1, integral_limit: 4.0}
   rudder: {max_deg: 45, rate_deg_s: 360}
   sail: {max_deg: 90, rate_deg_s: 90}

@@ -127,7 +127,7 @@ struct TackParams {
   double fill_speed_mps = 0.2;              ///< surge speed that ends the overshoot, > 0
   double max_s = 8.0;                       ///< the overshoot ends after this anyway, > 0
   double sternway_mps = 0.03;               ///< surge below −this reverses the rudder, >= 0
-  double ease_rad = 15.0 * kDegToRad;       ///< extra sheet while bearing away, [0°, 90°]
+  double ease_rad = 0.0;                    ///< extra sheet while bearing away (0: the trim law), [0°, 90°]
   double speed_window_s = 0.3;              ///< surge from mocap fixes this far apart, > 0
 
   template <class A>

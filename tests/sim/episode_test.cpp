@@ -143,6 +143,34 @@ TEST(EpisodeTest, TheHelmTacksTheBoatWhereThePidAloneLeavesItInIrons) {
   EXPECT_EQ(through(true), 8);
 }
 
+TEST(EpisodeTest, EasingTheSheetWhileBearingAwayLuffsTheSailAndSlowsTheTack) {
+  // the trim law sheets for a 15° angle of attack; easing 15° beyond it leaves none, so the sail
+  // luffs through the bear-away and the boat fills later on the new tack.
+  const auto mean_fill_s = [](double ease_deg) {
+    double sum = 0.0;
+    for (uint64_t seed = 0; seed < 8; ++seed) {
+      Scene s = Testbed();
+      s.obstacles.clear();
+      s.start.position_m = Eigen::Vector2d(1.5, 1.0);
+      s.episode.timeout_s = 40.0;
+      s.control.tack.ease_rad = ease_deg * kDegToRad;
+      Episode e(s, seed, std::make_unique<TackAtTen>());
+      e.Run();
+      double filled = s.episode.timeout_s;  // out of the no-go zone on port, 0.3 m/s ahead
+      for (const TrajectoryRow& row : e.trajectory()) {
+        if (row.t > 10.0 && WrapAngle(row.yaw - s.control.upwind_rad) >= s.control.no_go_rad && row.u >= 0.3) {
+          filled = row.t;
+          break;
+        }
+      }
+      sum += filled - 10.0;
+    }
+    return sum / 8.0;
+  };
+  const double eased = mean_fill_s(15.0), drawing = mean_fill_s(0.0);
+  EXPECT_LT(drawing, 0.8 * eased) << "eased " << eased << " s, drawing " << drawing << " s";
+}
+
 TEST(EpisodeTest, WindOnTheBeamDrivesTheBoatAheadAndHeelsItToLeeward) {
   Scene s = LoadScene(kScenes + "/open_water.yaml");  // wind toward −y
   s.start.heading_rad = 0.0;                             // beam reach, wind from port
