@@ -121,17 +121,23 @@ class TackAtTen : public Guidance {
   }
 };
 
+// the testbed without its obstacle, the boat released close-hauled from (1.5, 1) m: room to tack.
+Scene TackScene(double timeout_s) {
+  Scene s = Testbed();
+  s.obstacles.clear();
+  s.start.position_m = Eigen::Vector2d(1.5, 1.0);
+  s.episode.timeout_s = timeout_s;
+  return s;
+}
+
 TEST(EpisodeTest, TheHelmTacksTheBoatWhereThePidAloneLeavesItInIrons) {
   // 20 s after the set heading went through the wind, count the seeds whose boat is through it
   // (on port tack, its bow port of the wind's axis).
   const auto through = [](bool helm) {
+    Scene s = TackScene(30.0);
+    s.control.tack.enabled = helm;
     int n = 0;
     for (uint64_t seed = 0; seed < 8; ++seed) {
-      Scene s = Testbed();
-      s.obstacles.clear();
-      s.start.position_m = Eigen::Vector2d(1.5, 1.0);
-      s.episode.timeout_s = 30.0;
-      s.control.tack.enabled = helm;
       Episode e(s, seed, std::make_unique<TackAtTen>());
       e.Run();
       n += WrapAngle(e.state().yaw_rad - s.control.upwind_rad) > 0.0;
@@ -147,13 +153,10 @@ TEST(EpisodeTest, EasingTheSheetWhileBearingAwayLuffsTheSailAndSlowsTheTack) {
   // the trim law sheets for a 15° angle of attack; easing 15° beyond it leaves none, so the sail
   // luffs through the bear-away and the boat fills later on the new tack.
   const auto mean_fill_s = [](double ease_deg) {
+    Scene s = TackScene(40.0);
+    s.control.tack.ease_rad = ease_deg * kDegToRad;
     double sum = 0.0;
     for (uint64_t seed = 0; seed < 8; ++seed) {
-      Scene s = Testbed();
-      s.obstacles.clear();
-      s.start.position_m = Eigen::Vector2d(1.5, 1.0);
-      s.episode.timeout_s = 40.0;
-      s.control.tack.ease_rad = ease_deg * kDegToRad;
       Episode e(s, seed, std::make_unique<TackAtTen>());
       e.Run();
       double filled = s.episode.timeout_s;  // out of the no-go zone on port, 0.3 m/s ahead
