@@ -64,9 +64,13 @@ endif()
 
 configure_file(cli/version.h.in ${CMAKE_BINARY_DIR}/generated/tacksim_version.h @ONLY)
 
+# one folder, one library; dependencies flow one way (DESIGN.md §1, docs/design-notes.md).
+add_subdirectory(base)
 add_subdirectory(models)
 add_subdirectory(policy)
 add_subdirectory(sim)
+add_subdirectory(batch)
+add_subdirectory(sim2real)
 add_subdirectory(render)
 add_subdirectory(cli)
 

@@ -7,7 +7,8 @@
 #include <memory>
 #include <numeric>
 
-#include "sim/batch.h"
+#include "batch/runs.h"
+#include "batch/stats.h"
 #include "sim/policy_bridge.h"
 #include "sim/scene_io.h"
 

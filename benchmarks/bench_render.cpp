@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <unistd.h>
 
-#include "cli/render_cmd.h"
+#include "sim/pool_view.h"
 #include "render/renderer.h"
 #include "sim/policy_bridge.h"
 #include "sim/scene_io.h"

@@ -4,15 +4,11 @@
 // the strict YAML reader, the JSON writer and the scene hash all walk that one list.
 
 #include <cmath>
-#include <limits>
 #include <string>
 
-namespace tacksim {
+#include "base/angles.h"
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
-constexpr double kRadToDeg = 180.0 / kPi;
-constexpr double kInf = std::numeric_limits<double>::infinity();
+namespace tacksim {
 
 /// Closed or open interval a scalar parameter must lie in; values are also always finite.
 struct Range {
@@ -36,11 +32,5 @@ inline constexpr Range kPositive{0.0, kInf, true, false};
 inline constexpr Range kNonNegative{0.0, kInf, false, false};
 inline constexpr Range kFraction{0.0, 1.0, false, false};
 inline constexpr Range Between(double lo, double hi) { return Range{lo, hi, false, false}; }
-
-/// Wraps an angle to (-pi, pi].
-inline double WrapAngle(double a) {
-  a = std::remainder(a, 2.0 * kPi);  // [-pi, pi]
-  return a <= -kPi ? a + 2.0 * kPi : a;
-}
 
 }  // namespace tacksim

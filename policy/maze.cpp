@@ -1,6 +1,6 @@
 #include "policy/maze.h"
 
-#include "policy/text.h"
+#include "base/format.h"
 
 #include <algorithm>
 #include <cmath>
@@ -85,16 +85,16 @@ double Footprint2::DistanceToRect(double x0, double x1, double y0, double y1) co
 }
 
 std::string MazeSpec::Canonical() const {
-  std::string s = "pool " + ShortestText(pool_width_m) + " " + ShortestText(pool_length_m) + "\n";
+  std::string s = "pool " + FormatDouble(pool_width_m) + " " + FormatDouble(pool_length_m) + "\n";
   s += "grid " + std::to_string(maze.cols) + " " + std::to_string(maze.rows) + " border " +
        std::to_string(maze.border_cols) + " tacks " + std::to_string(maze.max_tacks) + " " +
        std::to_string(maze.max_tacks_fine) + "\ngoal_rewards";
-  for (double r : maze.goal_rewards) s += " " + ShortestText(r);
-  s += "\nhalf_beam " + ShortestText(half_beam_m) + "\nstart " + ShortestText(start_m.x) + " " + ShortestText(start_m.y) + "\ngoal " +
-       ShortestText(goal_m.x) + " " + ShortestText(goal_m.y) + "\nc2f " + (coarse_to_fine ? "1" : "0") + "\n";
+  for (double r : maze.goal_rewards) s += " " + FormatDouble(r);
+  s += "\nhalf_beam " + FormatDouble(half_beam_m) + "\nstart " + FormatDouble(start_m.x) + " " + FormatDouble(start_m.y) + "\ngoal " +
+       FormatDouble(goal_m.x) + " " + FormatDouble(goal_m.y) + "\nc2f " + (coarse_to_fine ? "1" : "0") + "\n";
   for (const Footprint2& o : obstacles) {
-    s += std::string("obstacle ") + (o.circle ? "circle " : "box ") + ShortestText(o.center.x) + " " + ShortestText(o.center.y) +
-         " " + ShortestText(o.half_x_m) + " " + ShortestText(o.half_y_m) + " " + ShortestText(o.radius_m) + " " + ShortestText(o.yaw_rad) + "\n";
+    s += std::string("obstacle ") + (o.circle ? "circle " : "box ") + FormatDouble(o.center.x) + " " + FormatDouble(o.center.y) +
+         " " + FormatDouble(o.half_x_m) + " " + FormatDouble(o.half_y_m) + " " + FormatDouble(o.radius_m) + " " + FormatDouble(o.yaw_rad) + "\n";
   }
   return s;
 }

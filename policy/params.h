@@ -17,8 +17,12 @@ struct MazeParams {
   int max_tacks_fine = 2;  ///< the same in the fine maze
 };
 
+/// Which maze guides the boat past an obstacle: the coarse one alone (scenario 2) or the coarse
+/// one with the fine block around the obstacle (scenario 3). Without an obstacle: scenario 1.
+enum class PolicyMode { kCoarse, kCoarseToFine };
+
 struct PolicyParams {
-  std::string mode = "c2f";  ///< "coarse" (scenario 2) or "c2f" (scenario 3); no obstacle: scenario 1
+  PolicyMode mode = PolicyMode::kCoarseToFine;
   double alpha = 1.0;        ///< learning rate, (0, 1]
   double gamma = 0.9;        ///< discount, [0, 1]
   double greedy = 0.9;       ///< probability of the greedy action while training, [0, 1]

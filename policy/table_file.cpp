@@ -1,6 +1,6 @@
 #include "policy/table_file.h"
 
-#include "policy/text.h"
+#include "base/format.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -15,7 +15,7 @@ void WriteTable(const QTable& t, std::string* out) {
     for (int c = 0; c < t.cols(); ++c) {
       for (int k = 0; k < t.counters(); ++k) {
         *out += "    - [" + std::to_string(c) + ", " + std::to_string(r) + ", " + std::to_string(k);
-        for (int a = 0; a < kActionCount; ++a) *out += ", " + ShortestText(t.at({c, r}, k, static_cast<Action>(a)));
+        for (int a = 0; a < kActionCount; ++a) *out += ", " + FormatDouble(t.at({c, r}, k, static_cast<Action>(a)));
         *out += "]\n";
       }
     }
@@ -24,8 +24,7 @@ void WriteTable(const QTable& t, std::string* out) {
 
 [[noreturn]] void Fail(const std::string& name, const YAML::Node& n, const std::string& what) {
   const YAML::Mark m = n.Mark();
-  throw PolicyFileError(name + (m.is_null() ? "" : ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1)) +
-                        ": " + what);
+  ThrowInputError(m.is_null() ? name : Where(name, m.line + 1, m.column + 1), "", what);
 }
 
 void ReadTable(const YAML::Node& node, const std::string& name, const char* key, QTable* t) {
@@ -58,14 +57,14 @@ std::string PolicyToYaml(const Policy& p) {
   s += "maze:\n  cols: " + std::to_string(mp.cols) + "\n  rows: " + std::to_string(mp.rows) +
        "\n  border_cols: " + std::to_string(mp.border_cols) + "\n  max_tacks: " + std::to_string(mp.max_tacks) +
        "\n  max_tacks_fine: " + std::to_string(mp.max_tacks_fine) + "\n  goal_rewards: [";
-  for (size_t i = 0; i < mp.goal_rewards.size(); ++i) s += (i ? ", " : "") + ShortestText(mp.goal_rewards[i]);
+  for (size_t i = 0; i < mp.goal_rewards.size(); ++i) s += (i ? ", " : "") + FormatDouble(mp.goal_rewards[i]);
   s += "]\n  start_cell: [" + std::to_string(p.maze.start.col) + ", " + std::to_string(p.maze.start.row) + "]\n";
   s += "  goal_cell: [" + std::to_string(p.maze.goal.col) + ", " + std::to_string(p.maze.goal.row) + "]\n";
   if (p.maze.has_block) {
     s += "  block_origin: [" + std::to_string(p.maze.block_origin.col) + ", " + std::to_string(p.maze.block_origin.row) +
          "]\n  block_size: [" + std::to_string(p.maze.block_cols) + ", " + std::to_string(p.maze.block_rows) + "]\n";
   }
-  s += "training: {alpha: " + ShortestText(pp.alpha) + ", gamma: " + ShortestText(pp.gamma) + ", greedy: " + ShortestText(pp.greedy) +
+  s += "training: {alpha: " + FormatDouble(pp.alpha) + ", gamma: " + FormatDouble(pp.gamma) + ", greedy: " + FormatDouble(pp.greedy) +
        ", episodes: " + std::to_string(pp.episodes) + ", seed: " + std::to_string(pp.seed) + "}\n";
   s += "coarse:\n  cols: " + std::to_string(p.coarse.cols()) + "\n  rows: " + std::to_string(p.coarse.rows()) +
        "\n  counters: " + std::to_string(p.coarse.counters()) + "\n  q:\n";
@@ -83,8 +82,7 @@ Policy PolicyFromYaml(const std::string& text, const std::string& name, const Ma
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw PolicyFileError(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                          ": syntax error: " + e.msg);
+    ThrowInputError(Where(name, e.mark.line + 1, e.mark.column + 1), "", "syntax error: " + e.msg);
   }
   try {
     if (!root.IsMap() || root["format"].as<std::string>("") != "tacksim-qtable")
@@ -97,7 +95,7 @@ Policy PolicyFromYaml(const std::string& text, const std::string& name, const Ma
       Fail(name, root["maze_hash"], "trained for another scene (maze hash " + hash + ", this scene's is " +
                                         m.spec.Hash() + "): retrain it with tacksim train");
     PolicyParams pp;
-    pp.mode = m.has_block ? "c2f" : "coarse";
+    pp.mode = m.has_block ? PolicyMode::kCoarseToFine : PolicyMode::kCoarse;
     pp.maze = m.spec.maze;
     const YAML::Node tr = root["training"];
     pp.alpha = tr["alpha"].as<double>(pp.alpha);
@@ -110,7 +108,7 @@ Policy PolicyFromYaml(const std::string& text, const std::string& name, const Ma
     if (m.has_block) ReadTable(root, name, "fine", &p.fine);
     return p;
   } catch (const YAML::Exception& e) {
-    throw PolicyFileError(name + ": malformed Q-table: " + e.what());
+    throw InputError(name + ": malformed Q-table: " + e.what());
   }
 }
 
@@ -128,7 +126,7 @@ std::string PolicyToCsv(const Policy& p) {
             if (!ok[a]) continue;
             s += std::string(fine ? "fine," : "coarse,") + std::to_string(c) + "," + std::to_string(r) + "," +
                  std::to_string(k) + "," + ActionName(static_cast<Action>(a)) + "," +
-                 ShortestText(t.at({c, r}, k, static_cast<Action>(a))) + "\n";
+                 FormatDouble(t.at({c, r}, k, static_cast<Action>(a))) + "\n";
           }
         }
       }

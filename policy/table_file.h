@@ -3,18 +3,12 @@
 // the scene fields the mazes came from, and every Q(s, a). A table trained for another scene is
 // refused. See docs/policy.md for the layout.
 
-#include <stdexcept>
 #include <string>
 
+#include "base/error.h"
 #include "policy/qlearning.h"
 
 namespace tacksim {
-
-/// A table file that cannot be used: the message is one line naming the file (and line).
-class PolicyFileError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 constexpr int kPolicyFormatVersion = 1;
 
@@ -22,7 +16,7 @@ constexpr int kPolicyFormatVersion = 1;
 std::string PolicyToYaml(const Policy& p);
 
 /// Reads a table for maze `m` (built from the present scene) from `text`; `name` stands for the
-/// file in messages. Throws PolicyFileError when the format, version or maze hash differ or the
+/// file in messages. Throws InputError (one line naming the file and line) when the format, version or maze hash differ or the
 /// tables do not fit.
 Policy PolicyFromYaml(const std::string& text, const std::string& name, const Maze& m);
 

@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "render/snapshot.h"
+#include "sim/snapshot.h"
 
 namespace tacksim::render {
 

@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-#include "render/snapshot.h"
+#include "sim/snapshot.h"
 
 namespace tacksim::render {
 

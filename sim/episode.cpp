@@ -33,39 +33,6 @@ std::string Fmt(const char* fmt, double a) {
 
 }  // namespace
 
-std::vector<Eigen::Vector2d> HullOutline(const HullParams& h, const Eigen::Vector3d& cog_hull) {
-  std::vector<Eigen::Vector2d> pts;
-  constexpr int kStations = 9;
-  for (int i = 0; i < kStations; ++i) {
-    const double x = -0.5 * h.length_m + h.length_m * i / (kStations - 1);
-    const double b = h.HalfBreadth(x);
-    pts.emplace_back(x - cog_hull.x(), b);
-    if (b > 0.0) pts.emplace_back(x - cog_hull.x(), -b);
-  }
-  return pts;
-}
-
-Footprint::Footprint(const ObstacleParams& o)
-    : cylinder(o.shape == "cylinder"),
-      center(o.center_m),
-      half_size(0.5 * o.size_m),
-      radius(o.radius_m),
-      cos_yaw(std::cos(o.yaw_rad)),
-      sin_yaw(std::sin(o.yaw_rad)) {}
-
-double Footprint::Distance(const Eigen::Vector2d& p) const {
-  const Eigen::Vector2d d = p - center;
-  if (cylinder) return d.norm() - radius;
-  const Eigen::Vector2d local(cos_yaw * d.x() + sin_yaw * d.y(), -sin_yaw * d.x() + cos_yaw * d.y());
-  const Eigen::Vector2d q = local.cwiseAbs() - half_size;
-  return q.cwiseMax(0.0).norm() + std::min(std::max(q.x(), q.y()), 0.0);
-}
-
-Eigen::Vector3d EulerZyx(const Eigen::Matrix3d& R) {
-  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
-  return Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0)));
-}
-
 Wrench ForceBreakdown::Total() const {
   Wrench w;
   for (const Wrench& s : by_source) w += s;  // fixed order: sail, windage, keel, rudder, hull, hydro
@@ -85,18 +52,27 @@ const char* OutcomeName(Outcome o) {
   return "unknown";
 }
 
-double Clearance(const std::vector<Footprint>& obstacles,
-                 const std::vector<Eigen::Vector2d>& outline_body, const Eigen::Vector2d& p_world,
-                 double yaw_rad) {
-  const double c = std::cos(yaw_rad), sn = std::sin(yaw_rad);
-  double best = kInf;
-  for (const Footprint& o : obstacles) {
-    for (const Eigen::Vector2d& b : outline_body) {
-      const Eigen::Vector2d q = p_world + Eigen::Vector2d(c * b.x() - sn * b.y(), sn * b.x() + c * b.y());
-      best = std::min(best, o.Distance(q));
-    }
+const char* GuidanceModeName(GuidanceMode m) {
+  switch (m) {
+    case GuidanceMode::kHold: return "hold";
+    case GuidanceMode::kCoarse: return "coarse";
+    case GuidanceMode::kFine: return "fine";
+    case GuidanceMode::kGoal: return "goal";
   }
-  return best;
+  return "unknown";
+}
+
+const char* GuidanceActionName(GuidanceAction a) {
+  switch (a) {
+    case GuidanceAction::kNone: return "";
+    case GuidanceAction::kLeft: return "left";
+    case GuidanceAction::kRight: return "right";
+    case GuidanceAction::kUp: return "up";
+    case GuidanceAction::kApproach: return "approach";
+    case GuidanceAction::kRecover: return "recover";
+    case GuidanceAction::kHold: return "hold";
+  }
+  return "unknown";
 }
 
 // one boat touching a few objects needs small pools; the defaults (4096 manifolds and
@@ -169,52 +145,90 @@ struct Episode::Bullet {
   }
 };
 
-Episode::Episode(const Scene& scene, uint64_t seed, std::unique_ptr<Guidance> guidance,
-                 double settle_s)
-    : scene_(scene),
-      dt_(1.0 / scene.physics.rate_hz),
-      control_every_(scene.StepsPer(scene.control.rate_hz)),
-      mocap_every_(scene.StepsPer(scene.sensors.mocap.rate_hz)),
-      log_every_(scene.StepsPer(scene.episode.log_rate_hz)),
-      gust_every_(scene.StepsPer(scene.wind.gusts.update_hz)),
-      settle_s_(settle_s),
-      guidance_(std::move(guidance)),
-      rng_(seed),
-      bullet_(std::make_unique<Bullet>()),
-      wind_(scene.wind),
-      gust_speed_({scene.wind.gusts.speed_sigma_mps, scene.wind.gusts.speed_tau_s}, gust_every_ * dt_),
-      gust_direction_({scene.wind.gusts.direction_sigma_rad, scene.wind.gusts.direction_tau_s}, gust_every_ * dt_),
-      blower_jitter_({scene.wind.gusts.blower_jitter_frac, scene.wind.gusts.blower_jitter_tau_s}, gust_every_ * dt_),
-      mocap_line_(scene.sensors.mocap.latency_s),
-      pid_(scene.control.pid, scene.control.rudder.max_rad),
-      surge_(scene.control.tack.speed_window_s),
-      helm_(scene.control.tack, scene.control.upwind_rad, scene.control.no_go_rad),
-      command_line_(scene.control.latency_s),
-      rudder_(scene.control.rudder),
-      sheet_(scene.control.sail) {
-  const BoatParams& b = scene_.boat;
-  const double g = scene_.physics.gravity_mps2;
-  const double rho_w = scene_.physics.water_density_kgm3;
+SceneModel::SceneModel(Scene s)
+    : scene(std::move(s)),
+      dt_s(1.0 / scene.physics.rate_hz),
+      control_every(scene.StepsPer(scene.control.rate_hz)),
+      mocap_every(scene.StepsPer(scene.sensors.mocap.rate_hz)),
+      log_every(scene.StepsPer(scene.episode.log_rate_hz)),
+      gust_every(scene.StepsPer(scene.wind.gusts.update_hz)),
+      wind(scene.wind) {
+  const BoatParams& b = scene.boat;
+  const double g = scene.physics.gravity_mps2;
+  const double rho_w = scene.physics.water_density_kgm3;
 
   // mass properties and the geometry of the force points, relative to the CoG.
-  mass_ = ComputeMassProperties(b);
-  const Eigen::Vector3d cog = mass_.cog_hull;
-  columns_ = BuildHullColumns(b.hull, cog, b.appendage_volume_m3, b.BulbCentre());
-  r_keel_ = b.KeelCp() - cog;
-  r_rudder_ = b.rudder_cp_m - cog;
-  r_hull_ = b.HullCentre() - cog;
-  r_windage_ = b.windage_center_m - cog;
-  r_masthead_ = b.mast_m + Eigen::Vector3d(0, 0, b.sail_ce_height_m) - cog;
+  mass = ComputeMassProperties(b);
+  const Eigen::Vector3d cog = mass.cog_hull;
+  columns = BuildHullColumns(b.hull, cog, b.appendage_volume_m3, b.BulbCentre());
+  r_keel = b.KeelCp() - cog;
+  r_rudder = b.rudder_cp_m - cog;
+  r_hull = b.HullCentre() - cog;
+  r_windage = b.windage_center_m - cog;
+  r_masthead = b.mast_m + Eigen::Vector3d(0, 0, b.sail_ce_height_m) - cog;
 
   // float height upright in calm water: ρ·V(z) = m, V falls as z rises (bisection).
   double lo = -2.0 - b.hull.depth_m, hi = 2.0 + b.hull.depth_m;
   for (int i = 0; i < 200 && hi - lo > 1e-13; ++i) {
     const double mid = 0.5 * (lo + hi);
-    const double v = Hydrostatics(columns_, rho_w, g, mid, Eigen::Matrix3d::Identity()).volume_m3;
-    (rho_w * v > mass_.mass_kg ? lo : hi) = mid;
+    const double v = Hydrostatics(columns, rho_w, g, mid, Eigen::Matrix3d::Identity()).volume_m3;
+    (rho_w * v > mass.mass_kg ? lo : hi) = mid;
   }
-  z_equilibrium_ = 0.5 * (lo + hi);
+  z_equilibrium_m = 0.5 * (lo + hi);
 
+  outline_body = HullOutline(b.hull, cog);
+  for (const Eigen::Vector2d& q : outline_body) outline_reach_m = std::max(outline_reach_m, q.norm());
+  for (const ObstacleParams& o : scene.obstacles) footprints.emplace_back(o);
+}
+
+std::shared_ptr<const SceneModel> MakeSceneModel(const Scene& scene) {
+  return std::make_shared<const SceneModel>(scene);
+}
+
+Episode::Episode(const Scene& scene, uint64_t seed, std::unique_ptr<Guidance> guidance, double settle_s)
+    : Episode(MakeSceneModel(scene), seed, std::move(guidance), settle_s) {}
+
+Episode::Episode(std::shared_ptr<const SceneModel> model, uint64_t seed, std::unique_ptr<Guidance> guidance,
+                 double settle_s)
+    : model_(std::move(model)),
+      scene_(model_->scene),
+      settle_s_(settle_s),
+      guidance_(std::move(guidance)),
+      rng_(seed),
+      bullet_(std::make_unique<Bullet>()),
+      gust_speed_({scene_.wind.gusts.speed_sigma_mps, scene_.wind.gusts.speed_tau_s}, model_->gust_every * model_->dt_s),
+      gust_direction_({scene_.wind.gusts.direction_sigma_rad, scene_.wind.gusts.direction_tau_s},
+                      model_->gust_every * model_->dt_s),
+      blower_jitter_({scene_.wind.gusts.blower_jitter_frac, scene_.wind.gusts.blower_jitter_tau_s},
+                     model_->gust_every * model_->dt_s),
+      mocap_line_(scene_.sensors.mocap.latency_s),
+      pid_(scene_.control.pid, scene_.control.rudder.max_rad),
+      surge_(scene_.control.tack.speed_window_s),
+      helm_(scene_.control.tack, scene_.control.upwind_rad, scene_.control.no_go_rad),
+      command_line_(scene_.control.latency_s),
+      rudder_(scene_.control.rudder),
+      sheet_(scene_.control.sail) {
+  BuildWorld();
+
+  // start trimmed for the wind where the boat stands, rudder amidships, holding the start heading.
+  gusts_.blower_scale.assign(scene_.wind.blowers.size(), 1.0);
+  command_.heading_rad = scene_.start.heading_rad;
+  ReadState();
+  ComputeForces();
+  const double sheet0 = TrimSheet(scene_.control.trim, awa_rad_);
+  sheet_ = Servo(scene_.control.sail, sheet0);
+  sheet_.SetTarget(sheet0);
+  ComputeForces();
+  stats_.min_clearance_m =
+      Clearance(model_->footprints, model_->outline_body, state_.p_world.head<2>(), state_.yaw_rad);
+  Log();
+}
+
+void Episode::BuildWorld() {
+  const BoatParams& b = scene_.boat;
+  const double g = scene_.physics.gravity_mps2;
+  const Eigen::Vector3d cog = model_->mass.cog_hull;
+  const MassProperties& mass = model_->mass;
   btDiscreteDynamicsWorld& world = bullet_->world;
   world.setGravity(btVector3(0, 0, -g));
   world.setForceUpdateAllAabbs(false);
@@ -240,7 +254,7 @@ Episode::Episode(const Scene& scene, uint64_t seed, std::unique_ptr<Guidance> gu
   for (const ObstacleParams& o : scene_.obstacles) {
     const double hz = kUnderwaterDepth;
     btCollisionShape* shape =
-        o.shape == "cylinder"
+        o.cylinder()
             ? static_cast<btCollisionShape*>(new btCylinderShapeZ(btVector3(o.radius_m, o.radius_m, hz)))
             : static_cast<btCollisionShape*>(new btBoxShape(btVector3(0.5 * o.size_m.x(), 0.5 * o.size_m.y(), hz)));
     btTransform pose(btQuaternion(btVector3(0, 0, 1), o.yaw_rad), btVector3(o.center_m.x(), o.center_m.y(), 0.0));
@@ -262,8 +276,8 @@ Episode::Episode(const Scene& scene, uint64_t seed, std::unique_ptr<Guidance> gu
             b.BulbCentre());
   // Bullet takes a diagonal inertia; the parts all sit on the centreline, so only I_xz is
   // dropped (zero when the fin and hull share a station).
-  const btVector3 inertia(mass_.inertia_cog(0, 0), mass_.inertia_cog(1, 1), mass_.inertia_cog(2, 2));
-  btRigidBody::btRigidBodyConstructionInfo info(mass_.mass_kg, nullptr, compound.get(), inertia);
+  const btVector3 inertia(mass.inertia_cog(0, 0), mass.inertia_cog(1, 1), mass.inertia_cog(2, 2));
+  btRigidBody::btRigidBodyConstructionInfo info(mass.mass_kg, nullptr, compound.get(), inertia);
   info.m_linearDamping = 0.0;
   info.m_angularDamping = 0.0;
   bullet_->boat = std::make_unique<btRigidBody>(info);
@@ -272,27 +286,12 @@ Episode::Episode(const Scene& scene, uint64_t seed, std::unique_ptr<Guidance> gu
   const StartParams& st = scene_.start;
   const btQuaternion q_start = btQuaternion(btVector3(0, 0, 1), st.heading_rad) * btQuaternion(btVector3(1, 0, 0), st.heel_rad);
   body->setCenterOfMassTransform(
-      btTransform(q_start, btVector3(st.position_m.x(), st.position_m.y(), z_equilibrium_ + st.heave_m)));
+      btTransform(q_start, btVector3(st.position_m.x(), st.position_m.y(), model_->z_equilibrium_m + st.heave_m)));
   body->setLinearVelocity(btVector3(std::cos(st.heading_rad), std::sin(st.heading_rad), 0) * st.speed_mps);
   body->setActivationState(DISABLE_DEACTIVATION);
   body->setSleepingThresholds(0, 0);
   body->setUserIndex(kTagBoat);
   world.addRigidBody(body);
-  outline_body_ = HullOutline(hp, cog);
-  for (const Eigen::Vector2d& q : outline_body_) outline_reach_m_ = std::max(outline_reach_m_, q.norm());
-  for (const ObstacleParams& o : scene_.obstacles) footprints_.emplace_back(o);
-
-  // start trimmed for the wind where the boat stands, rudder amidships, holding the start heading.
-  gusts_.blower_scale.assign(scene_.wind.blowers.size(), 1.0);
-  command_.heading_rad = st.heading_rad;
-  ReadState();
-  ComputeForces();
-  const double sheet0 = TrimSheet(scene_.control.trim, awa_rad_);
-  sheet_ = Servo(scene_.control.sail, sheet0);
-  sheet_.SetTarget(sheet0);
-  ComputeForces();
-  stats_.min_clearance_m = Clearance(footprints_, outline_body_, state_.p_world.head<2>(), state_.yaw_rad);
-  Log();
 }
 
 Episode::~Episode() = default;
@@ -317,7 +316,7 @@ void Episode::ReadState() {
 void Episode::Sense() {
   // motion capture: sample the true pose at its rate, add noise, deliver it after its latency.
   const double t = time_s();
-  if (step_ % mocap_every_ == 0) {
+  if (step_ % model_->mocap_every == 0) {
     const MocapParams& m = scene_.sensors.mocap;
     SensedPose s;
     s.valid = true;
@@ -334,14 +333,14 @@ void Episode::Control() {
   // at the control rate: guidance sets a heading, the PID turns it into a rudder command, the
   // trim law turns the vane's apparent wind angle into a sheet command; both go over the link.
   const double t = time_s();
-  if (step_ % control_every_ == 0) {
+  if (step_ % model_->control_every == 0) {
     Commands c;
     if (sensed_.valid) {
       command_ = guidance_->Update(sensed_, t);
       order_ = helm_.Update(command_.heading_rad, sensed_.yaw_rad, surge_, t, command_.bear_away_max_rad);
       // the integral would carry the manoeuvre's large errors into the leg after it.
       if (order_.bearing_away || order_.rudder_sign < 0.0) pid_.ClearIntegral();
-      c.rudder_rad = order_.rudder_sign * pid_.Update(order_.heading_rad, sensed_.yaw_rad, control_every_ * dt_);
+      c.rudder_rad = order_.rudder_sign * pid_.Update(order_.heading_rad, sensed_.yaw_rad, model_->control_every * model_->dt_s);
     }
     c.sheet_rad = TrimSheet(scene_.control.trim, awa_rad_);
     if (order_.ease_sheet) c.sheet_rad = scene_.control.trim.sheet_max_rad;
@@ -358,14 +357,14 @@ void Episode::Control() {
     rudder_.SetTarget(rudder);
     sheet_.SetTarget(sheet);
   }
-  rudder_.Step(dt_);
-  sheet_.Step(dt_);
+  rudder_.Step(model_->dt_s);
+  sheet_.Step(model_->dt_s);
 }
 
 void Episode::StepGusts() {
   // Ornstein–Uhlenbeck gusts, exact update over 1/update_hz, held in between.
   const GustParams& g = scene_.wind.gusts;
-  if (!g.enabled || step_ % gust_every_ != 0) return;
+  if (!g.enabled || step_ % model_->gust_every != 0) return;
   gusts_.speed_mps = gust_speed_.Step(0.0, gusts_.speed_mps, rng_.Normal());
   gusts_.direction_rad = gust_direction_.Step(0.0, gusts_.direction_rad, rng_.Normal());
   for (double& s : gusts_.blower_scale) s = blower_jitter_.Step(1.0, s, rng_.Normal());
@@ -380,37 +379,37 @@ bool Episode::ComputeForces() {
   const auto point_velocity = [&](const Eigen::Vector3d& r) {
     return Eigen::Vector3d(state_.v_body + state_.w_body.cross(r));
   };
-  Wrench* w = forces_.by_source;
+  ForceBreakdown& w = forces_;
 
   // sail: the wind is sampled once, on the mast at the centre of effort's height (the jets vary
   // over metres, the boom swings the centre of effort by centimetres). The vane there sets the
   // boom; the flow past the centre of effort, which swings with the boom, makes the force.
-  wind_at_sail_ = wind_.Velocity(gusts_, p + R * r_masthead_);
+  wind_at_sail_ = model_->wind.Velocity(gusts_, p + R * model_->r_masthead);
   const Eigen::Vector3d wind_body = Rt * wind_at_sail_;
-  awa_rad_ = ApparentWindAngle(wind_body - point_velocity(r_masthead_));
+  awa_rad_ = ApparentWindAngle(wind_body - point_velocity(model_->r_masthead));
   boom_rad_ = BoomAngle(sheet_.angle(), awa_rad_);
   const Eigen::Vector2d chord_sail = ChordAft(boom_rad_);
-  const Eigen::Vector3d r_ce = r_masthead_ + b.sail_ce_aft_m * Eigen::Vector3d(chord_sail.x(), chord_sail.y(), 0);
+  const Eigen::Vector3d r_ce = model_->r_masthead + b.sail_ce_aft_m * Eigen::Vector3d(chord_sail.x(), chord_sail.y(), 0);
   const Eigen::Vector3d v_app_ce = wind_body - point_velocity(r_ce);
-  w[0] = ForceAt(FoilForce(b.sail, ph.air_density_kgm3, chord_sail, v_app_ce), r_ce);
+  w[kSail] = ForceAt(FoilForce(b.sail, ph.air_density_kgm3, chord_sail, v_app_ce), r_ce);
   // windage of mast, rigging and topsides, in the air's flow at its centre (same wind field).
-  const Eigen::Vector3d v_app_windage = wind_body - point_velocity(r_windage_);
-  w[1] = ForceAt(BluffDrag(b.windage_cda_m2, ph.air_density_kgm3, v_app_windage), r_windage_);
+  const Eigen::Vector3d v_app_windage = wind_body - point_velocity(model_->r_windage);
+  w[kWindage] = ForceAt(BluffDrag(b.windage_cda_m2, ph.air_density_kgm3, v_app_windage), model_->r_windage);
 
   // keel and rudder in the water's flow past them (current, minus the point's own motion).
   const Eigen::Vector3d current_body = Rt * CurrentVelocity(scene_.current, wind_at_sail_);
-  w[2] = ForceAt(FoilForce(b.keel, ph.water_density_kgm3, ChordAft(0.0), current_body - point_velocity(r_keel_)),
-                 r_keel_);
+  w[kKeel] = ForceAt(FoilForce(b.keel, ph.water_density_kgm3, ChordAft(0.0), current_body - point_velocity(model_->r_keel)),
+                 model_->r_keel);
   // positive rudder puts the trailing edge to port and turns the bow to port.
-  w[3] = ForceAt(FoilForce(b.rudder, ph.water_density_kgm3, ChordAft(-rudder_.angle()),
-                           current_body - point_velocity(r_rudder_)),
-                 r_rudder_);
-  w[4] = HullWrench(b.hull, ph.water_density_kgm3, ph.water_viscosity_m2ps, ph.gravity_mps2,
-                    point_velocity(r_hull_) - current_body, state_.w_body, r_hull_, Rt.col(2));
-  w[5] = Hydrostatics(columns_, ph.water_density_kgm3, ph.gravity_mps2, p.z(), R).wrench;
+  w[kRudder] = ForceAt(FoilForce(b.rudder, ph.water_density_kgm3, ChordAft(-rudder_.angle()),
+                           current_body - point_velocity(model_->r_rudder)),
+                 model_->r_rudder);
+  w[kHull] = HullWrench(b.hull, ph.water_density_kgm3, ph.water_viscosity_m2ps, ph.gravity_mps2,
+                    point_velocity(model_->r_hull) - current_body, state_.w_body, model_->r_hull, Rt.col(2));
+  w[kHydrostatics] = Hydrostatics(model_->columns, ph.water_density_kgm3, ph.gravity_mps2, p.z(), R).wrench;
 
   for (int i = 0; i < ForceBreakdown::kCount; ++i) {
-    if (!w[i].IsFinite()) {
+    if (!w.by_source[i].IsFinite()) {
       SetDiverged(std::string(ForceBreakdown::kNames[i]) + " wrench is NaN" + Fmt(" at t=%.2f s", time_s()));
       return false;
     }
@@ -437,7 +436,7 @@ void Episode::Step() {
   btRigidBody* body = bullet_->boat.get();
   body->applyCentralForce(ToBt(state_.R_world_body * total.force));
   body->applyTorque(ToBt(state_.R_world_body * total.torque));
-  bullet_->world.stepSimulation(dt_, 0, dt_);
+  bullet_->world.stepSimulation(model_->dt_s, 0, model_->dt_s);
   ++step_;
 
   const Eigen::Vector2d p_before = state_.p_world.head<2>();
@@ -453,9 +452,9 @@ void Episode::Step() {
     // the outline lies within its reach of the CoG: test it only when that could set a new minimum.
     const Eigen::Vector2d p_xy = state_.p_world.head<2>();
     double lower = kInf;
-    for (const Footprint& f : footprints_) lower = std::min(lower, f.Distance(p_xy) - outline_reach_m_);
+    for (const Footprint& f : model_->footprints) lower = std::min(lower, f.Distance(p_xy) - model_->outline_reach_m);
     if (lower < stats_.min_clearance_m)
-      stats_.min_clearance_m = std::min(stats_.min_clearance_m, Clearance(footprints_, outline_body_, p_xy, state_.yaw_rad));
+      stats_.min_clearance_m = std::min(stats_.min_clearance_m, Clearance(model_->footprints, model_->outline_body, p_xy, state_.yaw_rad));
     stats_.max_abs_roll_rad = std::max(stats_.max_abs_roll_rad, std::abs(state_.roll_rad));
     // tracking error of the set heading, outside the helm's tack manoeuvres (whose overshoot and
     // backing down depart from it on purpose).
@@ -466,7 +465,7 @@ void Episode::Step() {
     }
     CheckOutcome();
   }
-  if (logging_ && (step_ % log_every_ == 0 || done())) Log();
+  if (logging_ && (step_ % model_->log_every == 0 || done())) Log();
 }
 
 Outcome Episode::Run() {
@@ -508,7 +507,7 @@ void Episode::Log() {
   // copies and page faults.
   if (rows_.empty()) {
     const double steps = scene_.episode.timeout_s * scene_.physics.rate_hz;
-    rows_.reserve(static_cast<size_t>(std::max(0.0, steps) / log_every_) + 2);
+    rows_.reserve(static_cast<size_t>(std::max(0.0, steps) / model_->log_every) + 2);
   }
   const BoatState& s = state_;
   TrajectoryRow r;
@@ -530,7 +529,7 @@ void Episode::Log() {
   r.action = command_.action;
   r.cell_col = command_.cell_col;
   r.cell_row = command_.cell_row;
-  r.clearance = Clearance(footprints_, outline_body_, s.p_world.head<2>(), s.yaw_rad);
+  r.clearance = Clearance(model_->footprints, model_->outline_body, s.p_world.head<2>(), s.yaw_rad);
   r.wind_x = wind_at_sail_.x();
   r.wind_y = wind_at_sail_.y();
   r.awa = awa_rad_;

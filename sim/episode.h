@@ -12,7 +12,9 @@
 #include <Eigen/Geometry>
 
 #include "models/boat.h"
+#include "models/geometry.h"
 #include "models/hydrostatics.h"
+#include "models/wind.h"
 #include "models/wrench.h"
 #include "sim/control.h"
 #include "sim/rng.h"
@@ -31,14 +33,16 @@ struct BoatState {
   double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;  ///< Z-Y-X Euler angles
 };
 
-/// Roll, pitch, yaw (Z-Y-X: R = Rz(yaw)·Ry(pitch)·Rx(roll)) of a rotation.
-Eigen::Vector3d EulerZyx(const Eigen::Matrix3d& R);
+/// The sources of force on the boat, in the fixed order in which they are summed.
+enum ForceSource : int { kSail, kWindage, kKeel, kRudder, kHull, kHydrostatics, kForceSourceCount };
 
 /// The wrench of each source in the last step: body frame, about the centre of gravity.
 struct ForceBreakdown {
-  static constexpr int kCount = 6;
+  static constexpr int kCount = kForceSourceCount;
   static constexpr const char* kNames[kCount] = {"sail", "windage", "keel", "rudder", "hull", "hydrostatics"};
   Wrench by_source[kCount];
+  const Wrench& operator[](ForceSource s) const { return by_source[s]; }
+  Wrench& operator[](ForceSource s) { return by_source[s]; }
   Wrench Total() const;
 };
 
@@ -53,11 +57,20 @@ struct SensedPose {
 enum class Outcome { kRunning, kGoal, kGoalAdjacent, kCollision, kWall, kTimeout, kDiverged };
 const char* OutcomeName(Outcome o);
 
+/// Which layer of guidance is steering: a held heading, the coarse or the fine maze, or the
+/// approach to the goal point once the maze is over.
+enum class GuidanceMode { kHold, kCoarse, kFine, kGoal };
+const char* GuidanceModeName(GuidanceMode m);
+
+/// What guidance did at a tick: a maze move, or one of its own manoeuvres (none for a held heading).
+enum class GuidanceAction { kNone, kLeft, kRight, kUp, kApproach, kRecover, kHold };
+const char* GuidanceActionName(GuidanceAction a);  ///< "" for kNone
+
 /// What guidance asks of the PID at one control tick.
 struct GuidanceCommand {
   double heading_rad = 0.0;
-  std::string mode = "hold";
-  std::string action = "";
+  GuidanceMode mode = GuidanceMode::kHold;
+  GuidanceAction action = GuidanceAction::kNone;
   int cell_col = -1, cell_row = -1;  ///< the maze cell guidance sees the boat in (-1: none)
   Outcome end = Outcome::kRunning;   ///< guidance may end the run (goal_adjacent)
   double bear_away_max_rad = kInf;   ///< how far past `heading_rad` the helm may bear away
@@ -74,7 +87,11 @@ class Guidance {
 class HoldHeading : public Guidance {
  public:
   explicit HoldHeading(double heading_rad) : heading_rad_(heading_rad) {}
-  GuidanceCommand Update(const SensedPose&, double) override { return {heading_rad_, "hold", ""}; }
+  GuidanceCommand Update(const SensedPose&, double) override {
+    GuidanceCommand c;
+    c.heading_rad = heading_rad_;
+    return c;
+  }
 
  private:
   double heading_rad_;
@@ -84,7 +101,8 @@ class HoldHeading : public Guidance {
 struct TrajectoryRow {
   double t, x, y, z, roll, pitch, yaw, u, v, r;
   double rudder, sail, sheet, heading_set;
-  std::string mode, action;
+  GuidanceMode mode;
+  GuidanceAction action;
   int cell_col, cell_row;
   double clearance;
   double wind_x, wind_y, awa;
@@ -101,31 +119,37 @@ struct EpisodeStats {
   double HeadingRms() const { return heading_samples ? std::sqrt(heading_sq_sum / heading_samples) : 0.0; }
 };
 
-/// Points on the hull's waterline outline, body frame (x–y, from the CoG), m.
-std::vector<Eigen::Vector2d> HullOutline(const HullParams& h, const Eigen::Vector3d& cog_hull);
+/// What follows from a scene alone (MuJoCo's model beside its data): the scene itself, the
+/// boat's mass properties and floating height, its hull columns and force points, the obstacles'
+/// footprints, the wind field and the step counts of every rate. Computed once and shared,
+/// read-only, by every episode of the scene (a batch's threads included).
+struct SceneModel {
+  explicit SceneModel(Scene s);
 
-/// An obstacle's footprint on the water, prepared for distance queries.
-struct Footprint {
-  explicit Footprint(const ObstacleParams& o);
-  /// Signed distance (m, negative inside) from `p_world` to the footprint.
-  double Distance(const Eigen::Vector2d& p_world) const;
-
-  bool cylinder;
-  Eigen::Vector2d center, half_size;
-  double radius, cos_yaw, sin_yaw;
+  Scene scene;
+  double dt_s;
+  int control_every, mocap_every, log_every, gust_every;  ///< physics steps per tick of each
+  MassProperties mass;
+  HullColumns columns;
+  double z_equilibrium_m = 0.0;  ///< CoG height floating upright in calm water
+  Eigen::Vector3d r_keel, r_rudder, r_hull, r_masthead, r_windage;  ///< body frame, from the CoG
+  std::vector<Eigen::Vector2d> outline_body;
+  double outline_reach_m = 0.0;  ///< farthest outline point from the CoG
+  std::vector<Footprint> footprints;
+  WindField wind;
 };
 
-/// Shortest distance (m, negative inside) from the outline, placed at `p_world` with heading
-/// `yaw_rad`, to the nearest footprint; +inf without obstacles.
-double Clearance(const std::vector<Footprint>& obstacles,
-                 const std::vector<Eigen::Vector2d>& outline_body, const Eigen::Vector2d& p_world,
-                 double yaw_rad);
+/// The model of `scene`, to share between episodes.
+std::shared_ptr<const SceneModel> MakeSceneModel(const Scene& scene);
 
 class Episode {
  public:
   /// A fresh world for `scene`; all randomness from `seed`. Heading errors count toward the
   /// RMS from `settle_s` on.
   Episode(const Scene& scene, uint64_t seed, std::unique_ptr<Guidance> guidance,
+          double settle_s = 5.0);
+  /// The same on a model shared with other episodes.
+  Episode(std::shared_ptr<const SceneModel> model, uint64_t seed, std::unique_ptr<Guidance> guidance,
           double settle_s = 5.0);
   ~Episode();
   Episode(const Episode&) = delete;
@@ -146,16 +170,17 @@ class Episode {
   bool done() const { return outcome_ != Outcome::kRunning; }
   Outcome outcome() const { return outcome_; }
   const std::string& diverged_reason() const { return diverged_reason_; }
-  double time_s() const { return static_cast<double>(step_) * dt_; }
+  double time_s() const { return static_cast<double>(step_) * model_->dt_s; }
   long steps() const { return step_; }
   const BoatState& state() const { return state_; }
   const ForceBreakdown& forces() const { return forces_; }
   const std::vector<TrajectoryRow>& trajectory() const { return rows_; }
   const EpisodeStats& stats() const { return stats_; }
-  const MassProperties& mass() const { return mass_; }
-  const Scene& scene() const { return scene_; }
+  const MassProperties& mass() const { return model_->mass; }
+  const Scene& scene() const { return model_->scene; }
+  const SceneModel& model() const { return *model_; }
   /// Depth of the keel line below the water at the present pose (upright reading), m.
-  double Draft() const { return -(state_.p_world.z() - mass_.cog_hull.z()); }
+  double Draft() const { return -(state_.p_world.z() - model_->mass.cog_hull.z()); }
   double rudder_rad() const { return rudder_.angle(); }
   double boom_rad() const { return boom_rad_; }
   const GuidanceCommand& command() const { return command_; }
@@ -179,23 +204,14 @@ class Episode {
   void Log();
   void SetDiverged(const std::string& why);
 
-  Scene scene_;
-  double dt_;
-  int control_every_, mocap_every_, log_every_, gust_every_;
+  void BuildWorld();
+
+  std::shared_ptr<const SceneModel> model_;
+  const Scene& scene_;  // model_->scene
   double settle_s_;
   std::unique_ptr<Guidance> guidance_;
   Rng rng_;
   std::unique_ptr<Bullet> bullet_;
-
-  // what follows from the boat's parameters, once
-  MassProperties mass_;
-  HullColumns columns_;
-  double z_equilibrium_ = 0.0;
-  Eigen::Vector3d r_keel_, r_rudder_, r_hull_, r_masthead_, r_windage_;  // body frame, from the CoG
-  std::vector<Eigen::Vector2d> outline_body_;
-  double outline_reach_m_ = 0.0;  // farthest outline point from the CoG
-  std::vector<Footprint> footprints_;
-  WindField wind_;
   OuStepper gust_speed_, gust_direction_, blower_jitter_;
 
   // the state of the step

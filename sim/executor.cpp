@@ -5,6 +5,15 @@
 
 namespace tacksim {
 
+GuidanceAction GuidanceActionOf(Action a) {
+  switch (a) {
+    case Action::kLeft: return GuidanceAction::kLeft;
+    case Action::kRight: return GuidanceAction::kRight;
+    case Action::kUp: return GuidanceAction::kUp;
+  }
+  return GuidanceAction::kNone;
+}
+
 double NoGoProjection(double bearing_rad, double upwind_rad, double no_go_rad, int tack_side) {
   const double off = WrapAngle(bearing_rad - upwind_rad);
   if (std::abs(off) >= no_go_rad) return WrapAngle(bearing_rad);
@@ -166,7 +175,7 @@ GuidanceCommand PolicyExecutor::Update(const SensedPose& sensed, double t_s) {
   Track(p);
 
   GuidanceCommand cmd;
-  cmd.mode = state_.fine ? "fine" : "coarse";
+  cmd.mode = state_.fine ? GuidanceMode::kFine : GuidanceMode::kCoarse;
   cmd.cell_col = state_.cell.col;
   cmd.cell_row = state_.cell.row;
   const Cell coarse = state_.fine ? m.CoarseOfFine(state_.cell) : state_.cell;
@@ -174,8 +183,8 @@ GuidanceCommand PolicyExecutor::Update(const SensedPose& sensed, double t_s) {
   Vec2 target;
   if (info.kind == CellKind::kGoalRow) {
     // the maze is over: make for the goal point itself; near the goal, for a limited time.
-    cmd.mode = "goal";
-    cmd.action = "approach";
+    cmd.mode = GuidanceMode::kGoal;
+    cmd.action = GuidanceAction::kApproach;
     target = goal_m_;
     if (std::abs(coarse.col - m.goal.col) <= 1) {
       if (approach_start_s_ < 0.0) approach_start_s_ = t_s;
@@ -183,17 +192,17 @@ GuidanceCommand PolicyExecutor::Update(const SensedPose& sensed, double t_s) {
     }
   } else if (info.kind == CellKind::kBoundary) {
     // drifted into the restricted border: back toward the free columns.
-    cmd.action = "recover";
+    cmd.action = GuidanceAction::kRecover;
     const int inward = coarse.col < m.coarse.cols / 2 ? m.spec.maze.border_cols : m.coarse.cols - 1 - m.spec.maze.border_cols;
     target = m.coarse.Centre({inward, coarse.row});
   } else if (info.kind == CellKind::kObstacle) {
     // inside an obstacle cell without touching it: hold the heading until the boat is out.
-    cmd.action = "hold";
+    cmd.action = GuidanceAction::kHold;
     cmd.heading_rad = sensed.yaw_rad;
     return cmd;
   } else {
     const Action a = policy_->Greedy(state_);
-    cmd.action = ActionName(a);
+    cmd.action = GuidanceActionOf(a);
     target = LookAhead(p, a);
   }
   if (last_side_ == 0) last_side_ = SideOf(sensed.yaw_rad);

@@ -18,6 +18,9 @@ namespace tacksim {
 /// nearer the bearing.
 double NoGoProjection(double bearing_rad, double upwind_rad, double no_go_rad, int tack_side = 0);
 
+/// The guidance action of a maze move.
+GuidanceAction GuidanceActionOf(Action a);
+
 struct ExecutorStats {
   int tacks = 0;             ///< turns of the set heading through the wind
   int fine_entries = 0;      ///< coarse → fine hand-overs

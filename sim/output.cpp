@@ -1,25 +1,11 @@
 #include "sim/output.h"
 
-#include <unistd.h>
-
-#include <charconv>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 
+#include "base/format.h"
 #include "sim/scene_io.h"
 
 namespace tacksim {
-
-namespace fs = std::filesystem;
-
-std::string FormatDouble(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
 
 std::string TrajectoryCsv(const std::vector<TrajectoryRow>& rows) {
   std::string out =
@@ -29,7 +15,7 @@ std::string TrajectoryCsv(const std::vector<TrajectoryRow>& rows) {
   for (const TrajectoryRow& r : rows) {
     const double head[] = {r.t, r.x, r.y, r.z, r.roll, r.pitch, r.yaw, r.u, r.v, r.r, r.rudder, r.sail, r.heading_set};
     for (double d : head) out += FormatDouble(d) + ",";
-    out += r.mode + "," + r.action + "," + FormatDouble(r.clearance);
+    out += std::string(GuidanceModeName(r.mode)) + "," + GuidanceActionName(r.action) + "," + FormatDouble(r.clearance);
     const double tail[] = {r.sheet, r.wind_x, r.wind_y, r.awa, r.mocap_x, r.mocap_y, r.mocap_yaw};
     for (double d : tail) out += "," + FormatDouble(d);
     out += "," + std::to_string(r.cell_col) + "," + std::to_string(r.cell_row) + "\n";
@@ -60,48 +46,6 @@ nlohmann::ordered_json EpisodeSummary(const Episode& e, uint64_t seed, const std
   j["scene_name"] = e.scene().name;
   j["scene_sha256"] = SceneSha256(e.scene());
   return j;
-}
-
-void OutputSet::Commit() {
-  std::vector<fs::path> created_dirs, temps;
-  const auto cleanup = [&] {
-    std::error_code ec;
-    for (const fs::path& t : temps) fs::remove(t, ec);
-    for (auto it = created_dirs.rbegin(); it != created_dirs.rend(); ++it) fs::remove(*it, ec);
-  };
-  const std::string suffix = ".tmp" + std::to_string(::getpid());
-  for (const auto& [path, content] : files_) {
-    const fs::path target(path);
-    const fs::path dir = target.parent_path();
-    std::error_code ec;
-    if (!dir.empty() && !fs::exists(dir, ec)) {
-      // remember every level we make, so that a failure can take them away again.
-      std::vector<fs::path> missing;
-      for (fs::path d = dir; !d.empty() && !fs::exists(d, ec); d = d.parent_path()) missing.push_back(d);
-      if (!fs::create_directories(dir, ec) && ec) {
-        cleanup();
-        throw InputError(dir.string() + ": cannot create directory: " + ec.message());
-      }
-      created_dirs.insert(created_dirs.end(), missing.rbegin(), missing.rend());
-    }
-    const fs::path temp = target.string() + suffix;
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (out) temps.push_back(temp);
-    out << content;
-    out.close();
-    if (!out) {
-      cleanup();
-      throw InputError(target.string() + ": cannot write file");
-    }
-  }
-  for (const auto& [path, content] : files_) {
-    std::error_code ec;
-    fs::rename(path + suffix, path, ec);
-    if (ec) {
-      cleanup();
-      throw InputError(path + ": cannot write file: " + ec.message());
-    }
-  }
 }
 
 }  // namespace tacksim

@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "sim/episode.h"
-#include "sim/output.h"
+#include "base/format.h"
 
 namespace tacksim {
 

@@ -1,5 +1,8 @@
 #include "sim/policy_bridge.h"
 
+#include "base/files.h"
+#include "policy/table_file.h"
+
 namespace tacksim {
 
 MazeSpec MazeSpecFromScene(const Scene& s) {
@@ -9,7 +12,7 @@ MazeSpec MazeSpecFromScene(const Scene& s) {
   m.maze = s.policy.maze;
   for (const ObstacleParams& o : s.obstacles) {
     Footprint2 f;
-    f.circle = o.shape == "cylinder";
+    f.circle = o.cylinder();
     f.center = {o.center_m.x(), o.center_m.y()};
     f.half_x_m = 0.5 * o.size_m.x();
     f.half_y_m = 0.5 * o.size_m.y();
@@ -20,8 +23,27 @@ MazeSpec MazeSpecFromScene(const Scene& s) {
   m.half_beam_m = 0.5 * s.boat.hull.beam_m;
   m.start_m = {s.start.position_m.x(), s.start.position_m.y()};
   m.goal_m = {s.goal.position_m.x(), s.goal.position_m.y()};
-  m.coarse_to_fine = s.policy.mode == "c2f" && !s.obstacles.empty();
+  m.coarse_to_fine = s.policy.mode == PolicyMode::kCoarseToFine && !s.obstacles.empty();
   return m;
+}
+
+std::string PolicyLabel(const Scene& s, const std::string& file) {
+  if (!file.empty()) return file;
+  return "trained on the fly (" + std::to_string(s.policy.episodes) + " episodes, seed " +
+         std::to_string(s.policy.seed) + ")";
+}
+
+ScenePolicy LoadOrTrainPolicy(const Scene& s, const std::string& file) {
+  const Maze maze = BuildMaze(MazeSpecFromScene(s));
+  ScenePolicy p;
+  if (!file.empty()) {
+    p.policy = std::make_shared<const Policy>(PolicyFromYaml(ReadTextFile(file), file, maze));
+  } else {
+    p.policy = std::make_shared<const Policy>(Train(maze, s.policy));
+    p.trained = true;
+  }
+  p.label = PolicyLabel(s, file);
+  return p;
 }
 
 }  // namespace tacksim

@@ -33,7 +33,7 @@ std::pair<std::string, std::string> Scene::Validate() const {
     const ObstacleParams& o = obstacles[i];
     const std::string key = "obstacles[" + std::to_string(i) + "]";
     if (!inside(o.center_m)) return {key + ".center_m", "must lie inside the pool"};
-    if (o.shape == "box" && (!(o.size_m.x() > 0.0) || !(o.size_m.y() > 0.0)))
+    if (!o.cylinder() && (!(o.size_m.x() > 0.0) || !(o.size_m.y() > 0.0)))
       return {key + ".size_m", "must be > 0"};
   }
   for (size_t i = 0; i < wind.blowers.size(); ++i) {

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "models/boat.h"
+#include "models/geometry.h"
 #include "models/param.h"
 #include "models/wind.h"
 #include "policy/params.h"
@@ -30,24 +31,6 @@ struct PoolParams {
     a.Bool("walls", walls);
     a.Scalar("wall_height_m", wall_height_m, kPositive);
     a.Scalar("wall_thickness_m", wall_thickness_m, kPositive);
-  }
-};
-
-/// A static obstacle standing in the water: a box or an upright cylinder.
-struct ObstacleParams {
-  std::string shape = "box";                ///< "box" or "cylinder"
-  Eigen::Vector2d center_m{4.0, 5.0};       ///< pool frame
-  Eigen::Vector2d size_m{0.4, 0.4};         ///< box sides along its own x and y, m
-  double radius_m = 0.2;                    ///< cylinder radius, m
-  double yaw_rad = 0.0;                     ///< box rotation about z
-
-  template <class A>
-  void Serialize(A& a) {
-    a.Choice("shape", shape, {"box", "cylinder"});
-    a.Vector("center_m", center_m);
-    a.Vector("size_m", size_m);
-    a.Scalar("radius_m", radius_m, kPositive);
-    a.Angle("yaw_deg", yaw_rad, kAnyValue);
   }
 };
 
@@ -268,7 +251,7 @@ struct PolicySection {
   PolicyParams& p;
   template <class A>
   void Serialize(A& a) {
-    a.Choice("mode", p.mode, {"coarse", "c2f"});
+    a.Enum("mode", p.mode, {{PolicyMode::kCoarse, "coarse"}, {PolicyMode::kCoarseToFine, "c2f"}});
     a.Scalar("alpha", p.alpha, Range{0.0, 1.0, true, false});
     a.Scalar("gamma", p.gamma, Between(0.0, 1.0));
     a.Scalar("greedy", p.greedy, Between(0.0, 1.0));

@@ -1,5 +1,7 @@
 #include "sim/scene_io.h"
 
+#include "base/files.h"
+
 #include <openssl/evp.h>
 #include <yaml-cpp/yaml.h>
 
@@ -18,11 +20,11 @@ namespace fs = std::filesystem;
 // where a value came from, for messages: "scenes/x.yaml:12:3"; a --set flag has no lines.
 std::string Where(const std::string& file, const YAML::Mark& m) {
   if (m.is_null() || file.rfind("--set ", 0) == 0) return file;
-  return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+  return tacksim::Where(file, m.line + 1, m.column + 1);
 }
 
 [[noreturn]] void Fail(const std::string& where, const std::string& key, const std::string& what) {
-  throw InputError(where + ": " + (key.empty() ? "" : key + ": ") + what);
+  ThrowInputError(where, key, what);
 }
 
 YAML::Node ParseYaml(const std::string& text, const std::string& file) {
@@ -31,14 +33,6 @@ YAML::Node ParseYaml(const std::string& text, const std::string& file) {
   } catch (const YAML::ParserException& e) {
     Fail(Where(file, e.mark), "", "syntax error: " + e.msg);
   }
-}
-
-std::string ReadFile(const std::string& path, const std::string& referrer) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(referrer.empty() ? path : referrer, "", "cannot read file '" + path + "'");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // the context of one loading: which file each key path was last set from, and the files being
@@ -138,6 +132,22 @@ class YamlReader {
     }
     Fail(Where(file_, Child(name).Mark()), Key(name), "must be one of " + list);
   }
+  template <class E>
+  void Enum(const char* name, E& v, std::initializer_list<std::pair<E, const char*>> options) {
+    const YAML::Node n = Child(name);
+    if (!n) return;
+    std::string s;
+    String(name, s);
+    std::string list;
+    for (const auto& [value, text] : options) {
+      if (s == text) {
+        v = value;
+        return;
+      }
+      list += (list.empty() ? "" : ", ") + std::string(text);
+    }
+    Fail(Where(file_, n.Mark()), Key(name), "must be one of " + list);
+  }
   template <int N>
   void Vector(const char* name, Eigen::Matrix<double, N, 1>& v) {
     const YAML::Node n = Child(name);
@@ -217,7 +227,7 @@ class YamlReader {
       if (kv.first.as<std::string>() == "file") {
         if (!kv.second.IsScalar()) Fail(Where(file_, kv.second.Mark()), Key("boat.file"), "must be a path");
         const std::string path = (fs::path(dir_) / kv.second.Scalar()).lexically_normal().string();
-        const std::string text = ReadFile(path, Where(file_, kv.second.Mark()) + ": " + Key(name) + ".file");
+        const std::string text = ReadTextFile(path, Where(file_, kv.second.Mark()) + ": " + Key(name) + ".file");
         YAML::Node bn = ParseYaml(text, path);
         BoatParams b;
         YamlReader(bn, path, fs::path(path).parent_path().string(), Key(name), ctx_, false).Read(b);
@@ -267,7 +277,7 @@ void ApplySceneText(const std::string& text, const std::string& file, const std:
     for (const std::string& f : ctx->stack) {
       if (f == base) Fail(Where(file, kv.second.Mark()), "extends", "cycle through '" + base + "'");
     }
-    const std::string base_text = ReadFile(base, Where(file, kv.second.Mark()) + ": extends");
+    const std::string base_text = ReadTextFile(base, Where(file, kv.second.Mark()) + ": extends");
     ctx->stack.push_back(base);
     ApplySceneText(base_text, base, fs::path(base).parent_path().string(), ctx, scene);
     ctx->stack.pop_back();
@@ -334,8 +344,6 @@ Scene Finish(Scene scene, LoadContext* ctx, const std::string& file,
 
 }  // namespace
 
-std::string ReadTextFile(const std::string& path) { return ReadFile(path, ""); }
-
 SceneOverride ParseOverride(const std::string& text) {
   const size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -344,7 +352,7 @@ SceneOverride ParseOverride(const std::string& text) {
 }
 
 Scene LoadScene(const std::string& path, const std::vector<SceneOverride>& overrides) {
-  const std::string text = ReadFile(path, "");
+  const std::string text = ReadTextFile(path, "");
   LoadContext ctx;
   ctx.stack.push_back(fs::path(path).lexically_normal().string());
   Scene scene;
@@ -362,7 +370,7 @@ Scene LoadSceneFromString(const std::string& yaml, const std::string& name,
 }
 
 CaptureParams LoadCaptureFile(const std::string& path) {
-  YAML::Node root = ParseYaml(ReadFile(path, ""), path);
+  YAML::Node root = ParseYaml(ReadTextFile(path, ""), path);
   if (!root.IsMap()) Fail(Where(path, root.Mark()), "", "expected a mapping (up, pool_x, pool_y, forward, body, scale, rotation_deg, offset_m)");
   LoadContext ctx;
   CaptureParams c;
@@ -388,6 +396,11 @@ class JsonWriter {
   void String(const char* name, std::string& v) { (*out_)[name] = v; }
   void Choice(const char* name, std::string& v, std::initializer_list<const char*>) {
     (*out_)[name] = v;
+  }
+  template <class E>
+  void Enum(const char* name, E& v, std::initializer_list<std::pair<E, const char*>> options) {
+    for (const auto& [value, text] : options)
+      if (value == v) (*out_)[name] = text;
   }
   template <int N>
   void Vector(const char* name, Eigen::Matrix<double, N, 1>& v) {

@@ -1,29 +1,19 @@
 #pragma once
 // loading scenes strictly, writing them back resolved, and hashing them for provenance.
 
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "sim/scene.h"
 
 namespace tacksim {
-
-/// Bad input (file, flag, value). `what()` is one line: `file:line:col: key.path: what is wrong`.
-/// The CLI prints it and exits with status 2.
-class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 /// One `--set key.path=value` override, e.g. `wind.blowers[1].speed_mps=3.5`.
 struct SceneOverride {
   std::string key;
   std::string value;
 };
-
-/// The bytes of a text file; InputError "PATH: cannot read file" when it cannot be read.
-std::string ReadTextFile(const std::string& path);
 
 /// Parses "key.path=value"; throws InputError when there is no '=' or no key.
 SceneOverride ParseOverride(const std::string& text);

@@ -1,32 +1,39 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# one test program per source folder, mirroring the layout.
-function(tacksim_test_program name)
+# one test program per source folder, mirroring the layout; each links only the library it tests
+# (DESIGN.md §1), and the cli's tests run the built command.
+function(tacksim_test_program name library)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE tacksim_sim tacksim_models GTest::gtest_main GTest::gmock)
+  target_link_libraries(${name} PRIVATE ${library} GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     TACKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TACKSIM_BINARY="$<TARGET_FILE:tacksim>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-tacksim_test_program(models_tests
+tacksim_test_program(base_tests tacksim_base base/base_test.cpp)
+tacksim_test_program(models_tests tacksim_models
   models/foil_test.cpp models/hull_test.cpp models/hydrostatics_test.cpp models/wind_test.cpp
-  models/boat_test.cpp)
-tacksim_test_program(sim_tests
+  models/boat_test.cpp models/geometry_test.cpp)
+tacksim_test_program(policy_tests tacksim_policy policy/maze_test.cpp policy/qlearning_test.cpp)
+tacksim_test_program(sim_tests tacksim_sim
   sim/control_test.cpp sim/scene_test.cpp sim/episode_test.cpp sim/polar_test.cpp sim/precision_test.cpp
-  sim/scenario_test.cpp sim/executor_test.cpp sim/batch_test.cpp sim/compare_test.cpp sim/mocap_log_test.cpp)
+  sim/scenario_test.cpp sim/executor_test.cpp sim/determinism_test.cpp)
 # the precision check reaches into Bullet itself.
 target_link_libraries(sim_tests PRIVATE PkgConfig::BULLET)
-tacksim_test_program(cli_tests cli/cli_test.cpp)
+tacksim_test_program(batch_tests tacksim_batch batch/batch_test.cpp)
+tacksim_test_program(sim2real_tests tacksim_sim2real
+  sim2real/metrics_test.cpp sim2real/mocap_log_test.cpp sim2real/replay_test.cpp)
+tacksim_test_program(render_tests tacksim_render render/render_test.cpp)
+target_link_libraries(render_tests PRIVATE opencv_imgproc)
+tacksim_test_program(cli_tests nlohmann_json::nlohmann_json cli/cli_test.cpp cli/sim2real_cli_test.cpp)
 add_dependencies(cli_tests tacksim)
 if(TACKSIM_WITH_MPI)
   target_compile_definitions(cli_tests PRIVATE TACKSIM_WITH_MPI)
 endif()
-tacksim_test_program(policy_tests policy/maze_test.cpp policy/qlearning_test.cpp)
-target_link_libraries(policy_tests PRIVATE tacksim_policy)
-tacksim_test_program(render_tests render/render_test.cpp)
-target_link_libraries(render_tests PRIVATE tacksim_render opencv_imgproc)
 # the CLI's video tests read the files back.
 target_link_libraries(cli_tests PRIVATE opencv_core opencv_videoio)
+# the layout itself: every #include of every source file against DESIGN.md §1's table.
+tacksim_test_program(layout_tests GTest::gtest layout/include_rule_test.cpp)

@@ -186,14 +186,14 @@ TEST(PolicyFileTest, ATableForAnotherSceneOrVersionIsRefused) {
   try {
     PolicyFromYaml(y, "p.yaml", BuildMaze(moved));
     FAIL() << "a stale table was accepted";
-  } catch (const PolicyFileError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("p.yaml:4:12: trained for another scene"), std::string::npos) << e.what();
   }
   std::string v2 = y;
   v2.replace(v2.find("version: 1"), 10, "version: 7");
-  EXPECT_THROW(PolicyFromYaml(v2, "p.yaml", m), PolicyFileError);
-  EXPECT_THROW(PolicyFromYaml("format: something-else\n", "p.yaml", m), PolicyFileError);
-  EXPECT_THROW(PolicyFromYaml("a: [1, 2\n", "p.yaml", m), PolicyFileError);
+  EXPECT_THROW(PolicyFromYaml(v2, "p.yaml", m), InputError);
+  EXPECT_THROW(PolicyFromYaml("format: something-else\n", "p.yaml", m), InputError);
+  EXPECT_THROW(PolicyFromYaml("a: [1, 2\n", "p.yaml", m), InputError);
 }
 
 TEST(PolicyFileTest, CsvListsEveryAllowedAction) {

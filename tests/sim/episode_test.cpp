@@ -63,8 +63,8 @@ TEST(EpisodeTest, FloatsAtTheDraftArchimedesGivesAndRightsItself) {
   // the horizontal drift left by the heel decays only quadratically (cross-flow drag).
   EXPECT_LT(e.state().v_world.norm(), 0.02);
   // and at rest the buoyancy carries the weight.
-  const Wrench& hydro = e.forces().by_source[5];
-  EXPECT_STREQ(ForceBreakdown::kNames[5], "hydrostatics");
+  const Wrench& hydro = e.forces()[kHydrostatics];
+  EXPECT_STREQ(ForceBreakdown::kNames[kHydrostatics], "hydrostatics");
   EXPECT_NEAR((e.state().R_world_body * hydro.force).z(), e.mass().mass_kg * s.physics.gravity_mps2, 1e-2);
 }
 
@@ -117,7 +117,9 @@ TEST(EpisodeTest, HoldsFortyFiveDegreesOffTheWindInTheTestbed) {
 class TackAtTen : public Guidance {
  public:
   GuidanceCommand Update(const SensedPose&, double t_s) override {
-    return {(t_s < 10.0 ? 45.0 : 135.0) * kDegToRad, "hold", ""};
+    GuidanceCommand c;
+    c.heading_rad = (t_s < 10.0 ? 45.0 : 135.0) * kDegToRad;
+    return c;
   }
 };
 
@@ -182,7 +184,7 @@ TEST(EpisodeTest, WindOnTheBeamDrivesTheBoatAheadAndHeelsItToLeeward) {
   e.Run();
   EXPECT_GT(e.state().v_body.x(), 0.5);
   EXPECT_GT(e.state().roll_rad, 2.0 * kDegToRad);  // roll about +x: port side up
-  const Wrench& sail = e.forces().by_source[0];
+  const Wrench& sail = e.forces()[kSail];
   EXPECT_GT(sail.force.x(), 0.0);
   EXPECT_LT(sail.force.y(), 0.0);  // pushed to starboard
 }

@@ -51,11 +51,11 @@ TEST(ExecutorTest, TakesTheTablesGreedyActionForAPoseInAKnownCell) {
   const SensedPose start = At(1.8, 0.8);
   const GuidanceCommand c = ex.Update(start, 0.0);
   EXPECT_EQ(ex.state(), (State{false, {2, 0}, 0}));
-  EXPECT_EQ(c.mode, "coarse");
+  EXPECT_EQ(c.mode, GuidanceMode::kCoarse);
   EXPECT_EQ(c.cell_col, 2);
   EXPECT_EQ(c.cell_row, 0);
   const Action a = policy->Greedy(ex.state());
-  EXPECT_EQ(c.action, ActionName(a));
+  EXPECT_EQ(c.action, GuidanceActionOf(a));
   // the set heading is the no-go projection of the bearing to the next cell's centre.
   const Vec2 target = StateCentre(maze, Step(maze, ex.state(), a).next);
   const double bearing = std::atan2(target.y - 0.8, target.x - 1.8);
@@ -169,7 +169,7 @@ TEST(ExecutorTest, HandsOverCoarseToFineToCoarseAtTheBlocksEdgesCountingLikeTrai
   EXPECT_EQ(ex.stats().fine_entries, 1);
   const GuidanceCommand f = ex.Update(centre(true, 0, 0), 0.3);  // a fine tack step
   EXPECT_EQ(ex.state(), (State{true, {0, 0}, 1}));
-  EXPECT_EQ(f.mode, "fine");
+  EXPECT_EQ(f.mode, GuidanceMode::kFine);
   // out of the block's left side: coarse again, the counter carried on.
   ex.Update(centre(false, 3, 4), 0.4);
   EXPECT_EQ(ex.state(), (State{false, {3, 4}, 2}));
@@ -182,7 +182,7 @@ TEST(ExecutorTest, InTheGoalRowNearTheGoalItMakesForTheGoalThenEndsGoalAdjacent)
   PolicyExecutor ex(std::make_shared<Policy>(MakePolicy(maze, s.policy)), s);
   const Vec2 c = maze.coarse.Centre({6, 10});
   GuidanceCommand g = ex.Update(At(c.x, c.y), 10.0);
-  EXPECT_EQ(g.mode, "goal");
+  EXPECT_EQ(g.mode, GuidanceMode::kGoal);
   EXPECT_EQ(g.end, Outcome::kRunning);
   g = ex.Update(At(c.x, c.y), 10.0 + s.episode.goal_approach_s);
   EXPECT_EQ(g.end, Outcome::kGoalAdjacent);

@@ -1,7 +1,7 @@
 #pragma once
 // sim-to-real metrics between two planar tracks sampled at one fixed rate: the time shift that
 // aligns them, position and heading RMSE after alignment, discrete Fréchet and DTW distances,
-// final-position error. Pure functions; the importers are in sim/mocap_log.h.
+// final-position error. Pure functions; the importers are in sim2real/mocap_log.h.
 
 #include <vector>
 

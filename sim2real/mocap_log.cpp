@@ -1,4 +1,4 @@
-#include "sim/mocap_log.h"
+#include "sim2real/mocap_log.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,10 +7,10 @@
 
 #include <Eigen/Geometry>
 
+#include "base/csv.h"
+#include "base/error.h"
 #include "models/param.h"
-#include "sim/compare.h"
-#include "sim/csv.h"
-#include "sim/scene_io.h"
+#include "sim2real/metrics.h"
 
 namespace tacksim {
 namespace {

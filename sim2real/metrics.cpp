@@ -1,4 +1,4 @@
-#include "sim/compare.h"
+#include "sim2real/metrics.h"
 
 #include <algorithm>
 #include <cmath>

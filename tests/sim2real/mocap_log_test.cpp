@@ -1,4 +1,4 @@
-#include "sim/mocap_log.h"
+#include "sim2real/mocap_log.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-#include "sim/compare.h"
+#include "sim2real/metrics.h"
 #include "sim/episode.h"
 #include "sim/scene_io.h"
 

@@ -1,4 +1,4 @@
-#include "sim/csv.h"
+#include "base/csv.h"
 
 namespace tacksim {
 

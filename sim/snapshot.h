@@ -1,6 +1,7 @@
 #pragma once
-// what render/ draws: plain values of the pool and of one instant of a run. No Bullet, no sim:
-// the command fills these from a scene and an episode, or from a recorded trajectory.
+// what render/ draws: plain values of the pool and of one instant of a run, filled from a scene and
+// an episode or from a recorded trajectory (sim/pool_view.h). Std and Eigen only: render/ may
+// include this header of sim/ and no other (DESIGN.md §1).
 
 #include <cmath>
 #include <limits>

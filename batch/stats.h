@@ -1,48 +1,15 @@
 #pragma once
-// batch science: many closed-loop episodes of one scene over consecutive seeds, one record each,
-// rates with Wilson intervals, and the runs.csv / summary.json formats that single processes,
-// MPI ranks and merged shards all write identically.
+// a batch's figures: rates with Wilson intervals, spreads with percentiles, and summary.json.
 
 #include <cstdint>
-#include <functional>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
-#include "policy/qlearning.h"
-#include "sim/episode.h"
-#include "sim/scene.h"
+#include "batch/runs.h"
 
 namespace tacksim {
-
-/// What one closed-loop episode gave.
-struct RunRecord {
-  uint64_t seed = 0;
-  Outcome outcome = Outcome::kRunning;
-  double time_s = 0.0;
-  double min_clearance_m = kInf;  ///< +inf without obstacles
-  double path_length_m = 0.0;
-  double heading_rms_deg = 0.0;
-  double max_heel_deg = 0.0;
-  int tacks = 0;
-  int fine_entries = 0;
-  double fine_time_s = 0.0;
-  std::string diverged_reason;  ///< empty unless diverged
-};
-
-/// One episode of `scene` sailed by `policy` with `seed`; no trajectory is kept.
-RunRecord RunPolicyEpisode(const Scene& scene, const std::shared_ptr<const Policy>& policy, uint64_t seed);
-
-/// runs.csv: a header line, then one line per episode in seed order.
-std::string RunsCsvHeader();
-std::string RunsCsvRow(const RunRecord& r);
-/// Parses a row written by RunsCsvRow; throws InputError naming `where` (file:line) otherwise.
-RunRecord ParseRunsCsvRow(const std::string& line, const std::string& where);
-/// The records of a runs.csv text. A last line without its newline (a killed writer) is dropped;
-/// anything else malformed throws InputError naming `file` and the line.
-std::vector<RunRecord> ParseRunsCsv(const std::string& text, const std::string& file);
 
 /// Wilson score interval of a binomial proportion k/n at normal quantile z (95%: 1.96).
 struct Proportion {
@@ -97,12 +64,5 @@ nlohmann::ordered_json BatchSummaryJson(const BatchIdentity& id, const BatchStat
 
 /// A few lines for the terminal: each rate with its interval, clearance and time to goal.
 std::string BatchTable(const BatchStats& s);
-
-/// Runs the episodes of seeds `first + i` for every `i` in `indices` on `jobs` threads. `on_done`
-/// is called on the calling thread, in the order of `indices`, as soon as each record and all
-/// before it are done (so a runs.csv can be streamed in seed order whatever `jobs` is); at most
-/// about `jobs` finished records wait for an earlier one.
-void RunSeeds(const Scene& scene, const std::shared_ptr<const Policy>& policy, uint64_t first,
-              const std::vector<int>& indices, int jobs, const std::function<void(const RunRecord&)>& on_done);
 
 }  // namespace tacksim

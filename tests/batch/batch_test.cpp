@@ -1,4 +1,5 @@
-#include "sim/batch.h"
+#include "batch/runs.h"
+#include "batch/stats.h"
 
 #include <gtest/gtest.h>
 

@@ -1,0 +1,4 @@
+# std-only foundations (DESIGN.md §1): the bad-input error and its location, files written
+# all-or-nothing, CSV reading, number formatting, angles, the progress line.
+add_library(tacksim_base STATIC error.cpp files.cpp csv.cpp format.cpp progress.cpp)
+target_include_directories(tacksim_base PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,100 @@
+#include "base/files.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "base/error.h"
+
+namespace tacksim {
+
+namespace fs = std::filesystem;
+
+namespace {
+std::string TempSuffix() { return ".tmp" + std::to_string(::getpid()); }
+}  // namespace
+
+std::string ReadTextFile(const std::string& path, const std::string& referrer) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError((referrer.empty() ? path : referrer) + ": cannot read file '" + path + "'");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void OutputSet::Commit() {
+  std::vector<fs::path> created_dirs, temps;
+  const auto cleanup = [&] {
+    std::error_code ec;
+    for (const fs::path& t : temps) fs::remove(t, ec);
+    for (auto it = created_dirs.rbegin(); it != created_dirs.rend(); ++it) fs::remove(*it, ec);
+  };
+  const std::string suffix = TempSuffix();
+  for (const auto& [path, content] : files_) {
+    const fs::path target(path);
+    const fs::path dir = target.parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !fs::exists(dir, ec)) {
+      // remember every level we make, so that a failure can take them away again.
+      std::vector<fs::path> missing;
+      for (fs::path d = dir; !d.empty() && !fs::exists(d, ec); d = d.parent_path()) missing.push_back(d);
+      if (!fs::create_directories(dir, ec) && ec) {
+        cleanup();
+        throw InputError(dir.string() + ": cannot create directory: " + ec.message());
+      }
+      created_dirs.insert(created_dirs.end(), missing.rbegin(), missing.rend());
+    }
+    const fs::path temp = target.string() + suffix;
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (out) temps.push_back(temp);
+    out << content;
+    out.close();
+    if (!out) {
+      cleanup();
+      throw InputError(target.string() + ": cannot write file");
+    }
+  }
+  for (const auto& [path, content] : files_) {
+    std::error_code ec;
+    fs::rename(path + suffix, path, ec);
+    if (ec) {
+      cleanup();
+      throw InputError(path + ": cannot write file: " + ec.message());
+    }
+  }
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& content) {
+  OutputSet o;
+  o.Add(path, content);
+  o.Commit();
+}
+
+StagedDir::StagedDir(std::string target, const std::string& exists_hint) : target_(std::move(target)) {
+  std::error_code ec;
+  if (fs::exists(target_, ec)) throw InputError(target_ + ": exists; " + exists_hint);
+  const fs::path p(target_);
+  temp_ = (p.parent_path() / ("." + p.filename().string() + TempSuffix())).string();
+  fs::remove_all(temp_, ec);
+  if (!fs::create_directories(temp_, ec) || ec) {
+    temp_.clear();
+    throw InputError(target_ + ": cannot create directory: " + ec.message());
+  }
+}
+
+StagedDir::~StagedDir() {
+  std::error_code ec;
+  if (!temp_.empty()) fs::remove_all(temp_, ec);
+}
+
+void StagedDir::Commit() {
+  std::error_code ec;
+  fs::rename(temp_, target_, ec);
+  if (ec) throw std::runtime_error(target_ + ": cannot write directory: " + ec.message());
+  temp_.clear();
+}
+
+}  // namespace tacksim

@@ -1,0 +1,49 @@
+#pragma once
+// files in and out. Every output is written all-or-nothing: to a temporary name first, renamed
+// into place only when everything is written, so that a failure never leaves a partial file.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace tacksim {
+
+/// The bytes of a text file. InputError "PATH: cannot read file 'PATH'" when it cannot be read;
+/// with a `referrer` (where the path was named, e.g. "x.yaml:3:10: extends"), that stands first.
+std::string ReadTextFile(const std::string& path, const std::string& referrer = "");
+
+/// Files written all-or-nothing: each goes to a temporary name first, and only when all are
+/// written are they renamed into place. On failure, whatever was created (temporary files,
+/// directories) is removed and InputError names the path.
+class OutputSet {
+ public:
+  void Add(std::string path, std::string content) { files_.emplace_back(std::move(path), std::move(content)); }
+  void Commit();
+
+ private:
+  std::vector<std::pair<std::string, std::string>> files_;
+};
+
+/// One file, all-or-nothing (an OutputSet of one).
+void WriteFileAtomically(const std::string& path, const std::string& content);
+
+/// A new directory built under a temporary name beside its target (`.NAME.tmpPID`) and renamed
+/// onto it by Commit(); destroyed uncommitted, the temporary tree is removed. A target that
+/// exists is refused: InputError "TARGET: exists; " + `exists_hint`.
+class StagedDir {
+ public:
+  StagedDir(std::string target, const std::string& exists_hint);
+  ~StagedDir();
+  StagedDir(const StagedDir&) = delete;
+  StagedDir& operator=(const StagedDir&) = delete;
+
+  /// Where to write until Commit().
+  const std::string& path() const { return temp_; }
+  const std::string& target() const { return target_; }
+  void Commit();
+
+ private:
+  std::string target_, temp_;
+};
+
+}  // namespace tacksim

@@ -1,0 +1,61 @@
+#include "cli/flags.h"
+
+#include <cmath>
+
+#include "base/error.h"
+#include "sim/scene_io.h"
+
+namespace tacksim {
+
+void RequireFinite(const char* flag, double v, bool positive) {
+  if (!std::isfinite(v) || (positive && !(v > 0.0)))
+    throw InputError(std::string(flag) + ": must be " + (positive ? "a finite number > 0" : "finite"));
+}
+
+void AddSetOption(CLI::App* c, std::vector<std::string>* sets) {
+  c->add_option("--set", *sets, "override a scene value, KEY.PATH=VALUE (repeatable)");
+}
+
+Scene LoadSceneWithSets(const std::string& path, const std::vector<std::string>& sets) {
+  return LoadScene(path, ParseOverrides(sets));
+}
+
+void AddPictureOptions(CLI::App* c, render::PictureOptions& p, bool with_outputs) {
+  if (with_outputs) {
+    c->add_option("--video", p.video, "also write the run as a video (H.264 .mp4; MPEG-4 when H.264 is missing)");
+    c->add_option("--frames", p.frames, "also write the run as PNG frames into this new directory");
+  }
+  c->add_option("--fps", p.fps, "frames per second of sim time (must divide physics.rate_hz)")->capture_default_str();
+  c->add_option("--size", p.size, "image size WIDTHxHEIGHT")->capture_default_str();
+  c->add_option("--camera", p.camera, "top (orthographic, like the motion capture) or oblique (perspective)")
+      ->capture_default_str();
+  c->add_option("--aa", p.aa, "anti-aliasing: draw at this many times the size and average down (1-4)")
+      ->capture_default_str();
+  c->add_flag("--no-grid", p.no_grid, "leave out the maze's cells");
+}
+
+CompareOptions CaptureFlags::Options(const Scene* scene) const {
+  CompareOptions o;
+  o.reading.format = format;
+  o.reading.capture = ResolveCapture(scene, transform, body);
+  o.reading.cleaning.max_gap_s = max_gap_s;
+  o.reading.cleaning.max_speed_mps = max_speed_mps;
+  o.reading.cleaning.rate_hz = rate_hz;
+  CheckCleaning(o.reading.cleaning);
+  o.max_shift_s = max_shift_s;
+  return o;
+}
+
+void AddCaptureOptions(CLI::App* app, CaptureFlags* c) {
+  app->add_option("--format", c->format, "auto, motive, vicon or plain")->capture_default_str();
+  app->add_option("--transform", c->transform,
+                  "capture-to-pool YAML (the keys of a scene's capture: section; default: the scene's)");
+  app->add_option("--body", c->body, "the Motive rigid body or Vicon object to read, by name (default: the first)");
+  app->add_option("--max-gap-s", c->max_gap_s, "fill occlusion gaps up to this by interpolation; longer ones split")
+      ->capture_default_str();
+  app->add_option("--max-speed-mps", c->max_speed_mps, "faster apparent motion is a tracking jump")->capture_default_str();
+  app->add_option("--rate-hz", c->rate_hz, "the fixed rate both are resampled at")->capture_default_str();
+  app->add_option("--max-shift-s", c->max_shift_s, "the time shift is searched within this")->capture_default_str();
+}
+
+}  // namespace tacksim

@@ -1,0 +1,35 @@
+#pragma once
+// flags that several subcommands share, and their checks.
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "render/recorder.h"
+#include "sim/scene.h"
+#include "sim2real/compare.h"
+
+namespace tacksim {
+
+/// InputError "FLAG: must be ..." unless `v` is finite (and > 0 when `positive`).
+void RequireFinite(const char* flag, double v, bool positive);
+
+/// --set KEY.PATH=VALUE (repeatable).
+void AddSetOption(CLI::App* c, std::vector<std::string>* sets);
+/// The scene file with its --set overrides applied, validated.
+Scene LoadSceneWithSets(const std::string& path, const std::vector<std::string>& sets);
+
+/// --fps, --size, --camera, --aa, --no-grid, and with `with_outputs` --video and --frames.
+void AddPictureOptions(CLI::App* c, render::PictureOptions& p, bool with_outputs);
+
+/// How compare and replay read a log: format, transform, body and cleaning flags.
+struct CaptureFlags {
+  std::string format = "auto", transform, body;
+  double max_gap_s = 0.1, max_speed_mps = 3.0, rate_hz = 40.0, max_shift_s = 5.0;
+  /// The comparison's options, the capture resolved against `scene` (may be null).
+  CompareOptions Options(const Scene* scene) const;
+};
+void AddCaptureOptions(CLI::App* app, CaptureFlags* c);
+
+}  // namespace tacksim

@@ -1,0 +1,21 @@
+#pragma once
+// pictures drawn by the plotting script (tools/tacksim_plot.py, matplotlib).
+
+#include <string>
+#include <vector>
+
+#include "sim/scene.h"
+
+namespace tacksim {
+
+/// The plotting script on `args`; throws when it fails.
+void RunPlot(const std::vector<std::string>& args);
+/// RunPlot with the pool of `scene` passed as --scene-json, writing `out_png`.
+void RunPlotOnPool(const Scene& scene, std::vector<std::string> args, const std::string& out_png);
+/// A comparison's pictures: error.png from `dir`/error.csv; with a scene, overlay.png of
+/// `sim_trajectory` and `dir`/real_aligned.csv on its pool.
+void DrawComparison(const std::string& dir, const std::string& sim_trajectory, const Scene* scene);
+/// `tacksim plot KIND DATA` into the PNG beside DATA (its extension replaced); prints its path.
+void PlotBeside(const char* kind, const std::string& data);
+
+}  // namespace tacksim

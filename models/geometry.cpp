@@ -1,0 +1,57 @@
+#include "models/geometry.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tacksim {
+
+Eigen::Vector3d EulerZyx(const Eigen::Matrix3d& R) {
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  return Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0)));
+}
+
+std::vector<Eigen::Vector2d> HullOutline(const HullParams& h, const Eigen::Vector3d& cog_hull) {
+  std::vector<Eigen::Vector2d> pts;
+  constexpr int kStations = 9;
+  for (int i = 0; i < kStations; ++i) {
+    const double x = -0.5 * h.length_m + h.length_m * i / (kStations - 1);
+    const double b = h.HalfBreadth(x);
+    pts.emplace_back(x - cog_hull.x(), b);
+    if (b > 0.0) pts.emplace_back(x - cog_hull.x(), -b);
+  }
+  return pts;
+}
+
+const char* ObstacleShapeName(ObstacleShape s) { return s == ObstacleShape::kCylinder ? "cylinder" : "box"; }
+
+Footprint::Footprint(const ObstacleParams& o)
+    : cylinder(o.cylinder()),
+      center(o.center_m),
+      half_size(0.5 * o.size_m),
+      radius(o.radius_m),
+      cos_yaw(std::cos(o.yaw_rad)),
+      sin_yaw(std::sin(o.yaw_rad)) {}
+
+double Footprint::Distance(const Eigen::Vector2d& p) const {
+  const Eigen::Vector2d d = p - center;
+  if (cylinder) return d.norm() - radius;
+  const Eigen::Vector2d local(cos_yaw * d.x() + sin_yaw * d.y(), -sin_yaw * d.x() + cos_yaw * d.y());
+  const Eigen::Vector2d q = local.cwiseAbs() - half_size;
+  return q.cwiseMax(0.0).norm() + std::min(std::max(q.x(), q.y()), 0.0);
+}
+
+double Clearance(const std::vector<Footprint>& obstacles,
+                 const std::vector<Eigen::Vector2d>& outline_body, const Eigen::Vector2d& p_world,
+                 double yaw_rad) {
+  const double c = std::cos(yaw_rad), sn = std::sin(yaw_rad);
+  double best = kInf;
+  for (const Footprint& o : obstacles) {
+    for (const Eigen::Vector2d& b : outline_body) {
+      const Eigen::Vector2d q = p_world + Eigen::Vector2d(c * b.x() - sn * b.y(), sn * b.x() + c * b.y());
+      best = std::min(best, o.Distance(q));
+    }
+  }
+  return best;
+}
+
+}  // namespace tacksim

@@ -1,0 +1,122 @@
+#include "render/recorder.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "base/error.h"
+#include "base/files.h"
+#include "base/format.h"
+
+namespace tacksim::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Size {
+  int w = 0, h = 0;
+};
+
+Size ParseSize(const std::string& s) {
+  int w = 0, h = 0;
+  char x = 0, tail = 0;
+  if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &tail) != 3 || (x != 'x' && x != 'X'))
+    throw InputError("--size " + s + ": expected WIDTHxHEIGHT, for example 1280x720");
+  if (w < 16 || h < 16 || w > 8192 || h > 8192 || w % 2 || h % 2)
+    throw InputError("--size " + s + ": width and height must be even and between 16 and 8192");
+  return {w, h};
+}
+
+std::string FramePath(const std::string& dir, long i) {
+  char b[32];
+  std::snprintf(b, sizeof b, "/frame_%06ld.png", i);
+  return dir + b;
+}
+
+}  // namespace
+
+RenderOptions RenderOptionsOf(const PictureOptions& a) {
+  RenderOptions o;
+  const Size sz = ParseSize(a.size);
+  o.width = sz.w;
+  o.height = sz.h;
+  try {
+    o.camera = ParseCamera(a.camera);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--camera: ") + e.what());
+  }
+  if (a.aa < 1 || a.aa > 4) throw InputError("--aa " + std::to_string(a.aa) + ": expected 1 (off) to 4");
+  o.supersample = a.aa;
+  o.grid = !a.no_grid;
+  return o;
+}
+
+struct FrameSink::Impl {
+  double fps;
+  int width, height;
+  std::string video_path;
+  std::unique_ptr<StagedDir> frames;
+  std::unique_ptr<Video> video;
+  long count = 0;
+};
+
+FrameSink::FrameSink(const PictureOptions& a, const RenderOptions& o) : impl_(std::make_unique<Impl>()) {
+  impl_->fps = a.fps;
+  impl_->width = o.width;
+  impl_->height = o.height;
+  if (!a.frames.empty()) impl_->frames = std::make_unique<StagedDir>(a.frames, "--frames needs a new directory");
+  if (!a.video.empty()) {
+    std::error_code ec;
+    const fs::path dir = fs::path(a.video).parent_path();
+    if (!dir.empty() && !fs::is_directory(dir, ec)) throw InputError(a.video + ": no such directory " + dir.string());
+    impl_->video_path = a.video;
+    impl_->video = LoadModule().video(a.video, a.fps, o.width, o.height);
+  }
+}
+
+FrameSink::~FrameSink() = default;
+
+void FrameSink::Write(const Image& img) {
+  if (impl_->video) impl_->video->Write(img);
+  if (impl_->frames) LoadModule().write_png(FramePath(impl_->frames->path(), impl_->count), img);
+  ++impl_->count;
+}
+
+std::string FrameSink::Finish() {
+  std::string msg;
+  const std::string dims = std::to_string(impl_->width) + "x" + std::to_string(impl_->height);
+  if (impl_->video) {
+    impl_->video->Close();
+    msg += "video " + impl_->video_path + ": " + std::to_string(impl_->count) + " frames " + dims + " at " +
+           FormatDouble(impl_->fps) + " fps (" + impl_->video->codec() + ")\n";
+  }
+  if (impl_->frames) {
+    impl_->frames->Commit();
+    msg += "frames " + impl_->frames->target() + "/: " + std::to_string(impl_->count) + " PNGs " + dims + "\n";
+  }
+  return msg;
+}
+
+Recorder::Recorder(const PoolView& pool, const PictureOptions& a, double physics_rate_hz) {
+  if (!(a.fps > 0.0) || !std::isfinite(a.fps)) throw InputError("--fps: must be > 0");
+  const double k = physics_rate_hz / a.fps;
+  if (std::abs(k - std::round(k)) > 1e-9 || std::round(k) < 1)
+    throw InputError("--fps " + FormatDouble(a.fps) + ": must divide physics.rate_hz (" +
+                     FormatDouble(physics_rate_hz) + "), so that frames fall on physics steps");
+  every_ = std::lround(k);
+  const RenderOptions o = RenderOptionsOf(a);
+  drawing_ = LoadModule().drawing(pool, o);
+  sink_ = std::make_unique<FrameSink>(a, o);
+}
+
+Recorder::~Recorder() = default;
+
+void Recorder::Add(const BoatFrame& f) {
+  trail_.emplace_back(f.p_world.x(), f.p_world.y());
+  sink_->Write(drawing_->Draw(f, trail_));
+}
+
+std::string Recorder::Finish() { return sink_->Finish(); }
+
+}  // namespace tacksim::render

@@ -1,0 +1,68 @@
+#pragma once
+// pictures of runs through the loaded render module (render/module.h): the picture options that
+// run and render share, and the recorder that turns a stream of snapshots into a video and/or a
+// directory of PNG frames, all under temporary names until Finish().
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/module.h"
+#include "sim/snapshot.h"
+
+namespace tacksim::render {
+
+/// --video, --frames, --fps, --size, --camera, --aa, --no-grid.
+struct PictureOptions {
+  std::string video, frames;
+  double fps = 30.0;
+  std::string size = "1280x720";
+  std::string camera = "top";
+  int aa = 1;
+  bool no_grid = false;
+  bool any() const { return !video.empty() || !frames.empty(); }
+};
+
+/// The renderer options of the flags; throws InputError naming the flag.
+RenderOptions RenderOptionsOf(const PictureOptions& a);
+
+/// Where frames go: a video and/or a new directory of PNGs, both under temporary names until
+/// Finish(); dropped unfinished, nothing is left behind.
+class FrameSink {
+ public:
+  FrameSink(const PictureOptions& a, const RenderOptions& o);
+  ~FrameSink();
+  FrameSink(const FrameSink&) = delete;
+  FrameSink& operator=(const FrameSink&) = delete;
+
+  void Write(const Image& img);
+  /// Commits the files; returns a line for each.
+  std::string Finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Frames of a live run at a fixed rate in sim time: every `every`-th physics step from the first
+/// (frames fall on physics steps), with the trail of the frames before.
+class Recorder {
+ public:
+  /// `physics_rate_hz` must be a whole multiple of the frame rate: InputError naming --fps otherwise.
+  Recorder(const PoolView& pool, const PictureOptions& a, double physics_rate_hz);
+  ~Recorder();
+  /// Whether the step `step` is drawn.
+  bool Due(long step) const { return step % every_ == 0; }
+  /// Draws and writes one frame.
+  void Add(const BoatFrame& f);
+  /// Commits the files; returns a line for stderr.
+  std::string Finish();
+
+ private:
+  long every_ = 1;
+  std::unique_ptr<Drawing> drawing_;
+  std::unique_ptr<FrameSink> sink_;
+  std::vector<Eigen::Vector2d> trail_;
+};
+
+}  // namespace tacksim::render

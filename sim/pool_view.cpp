@@ -1,0 +1,168 @@
+#include "sim/pool_view.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "base/csv.h"
+#include "base/error.h"
+#include "base/files.h"
+#include "models/wind.h"
+
+namespace tacksim {
+
+render::PoolView MakePoolView(const Scene& s, const Maze* maze) {
+  render::PoolView v;
+  v.name = s.name;
+  v.width_m = s.pool.width_m;
+  v.length_m = s.pool.length_m;
+  v.walls = s.pool.walls;
+  v.wall_height_m = s.pool.wall_height_m;
+  v.wall_thickness_m = s.pool.wall_thickness_m;
+  for (const BlowerParams& b : s.wind.blowers) v.blowers.push_back({b.p_world, b.direction_rad, b.diameter_m});
+  for (const ObstacleParams& o : s.obstacles) {
+    render::ObstacleView ov;
+    ov.box = !o.cylinder();
+    ov.center_m = o.center_m;
+    ov.size_m = ov.box ? o.size_m : Eigen::Vector2d(2 * o.radius_m, 2 * o.radius_m);
+    ov.yaw_rad = o.yaw_rad;
+    v.obstacles.push_back(ov);
+  }
+  v.goal_m = s.goal.position_m;
+  v.goal_radius_m = s.goal.radius_m;
+  // the arrows sample the physics' own wind field at the sail's height, gusts calm.
+  const WindField field(s.wind);
+  const GustState calm;
+  for (double y = 0.5; y < s.pool.length_m; y += 1.0)
+    for (double x = 0.5; x < s.pool.width_m; x += 1.0) {
+      const Eigen::Vector3d w = field.Velocity(calm, {x, y, 0.3});
+      v.wind.push_back({{x, y}, w.head<2>()});
+    }
+  if (maze) {
+    render::GridView& g = v.grid;
+    g.present = true;
+    g.cols = maze->coarse.cols;
+    g.rows = maze->coarse.rows;
+    g.border_cols = maze->spec.maze.border_cols;
+    g.has_block = maze->has_block;
+    g.block_col = maze->block_origin.col;
+    g.block_row = maze->block_origin.row;
+    g.block_cols = maze->block_cols;
+    g.block_rows = maze->block_rows;
+    g.fine_cols = maze->fine.cols;
+    g.fine_rows = maze->fine.rows;
+  }
+  // the boat, from the CoG: hull outline, deck and keel line, a triangular sail of the rig's
+  // span (√(AR·A)) with its foot three times the centre of effort's distance aft, the rudder.
+  const BoatParams& b = s.boat;
+  const Eigen::Vector3d cog = ComputeMassProperties(b).cog_hull;
+  render::BoatShape& bs = v.boat;
+  bs.outline = HullOutline(b.hull, cog);
+  bs.deck_z_m = b.hull.depth_m - cog.z();
+  bs.keel_z_m = -cog.z();
+  bs.mast_foot = b.mast_m - cog;
+  bs.mast_height_m = std::sqrt(b.sail.aspect_ratio * b.sail.area_m2);
+  bs.boom_length_m = 3.0 * b.sail_ce_aft_m;
+  bs.rudder_pivot = b.rudder_cp_m - cog;
+  bs.rudder_chord_m = std::sqrt(b.rudder.area_m2 / b.rudder.aspect_ratio);
+  bs.rudder_span_m = b.rudder.aspect_ratio * bs.rudder_chord_m;
+  return v;
+}
+
+render::BoatFrame FrameOf(const Episode& e) {
+  render::BoatFrame f;
+  const BoatState& st = e.state();
+  f.t_s = e.time_s();
+  f.p_world = st.p_world;
+  f.roll_rad = st.roll_rad;
+  f.pitch_rad = st.pitch_rad;
+  f.yaw_rad = st.yaw_rad;
+  f.rudder_rad = e.rudder_rad();
+  f.boom_rad = e.boom_rad();
+  f.speed_mps = st.v_body.head<2>().norm();
+  f.heading_set_rad = e.command().heading_rad;
+  f.mode = GuidanceModeName(e.command().mode);
+  f.action = GuidanceActionName(e.command().action);
+  f.fine = e.command().mode == GuidanceMode::kFine;
+  if (e.done()) f.outcome = OutcomeName(e.outcome());
+  return f;
+}
+
+RecordedTrack ReadRecordedTrack(const std::string& path) {
+  const std::vector<std::string> lines = CsvLines(ReadTextFile(path));
+  RecordedTrack t;
+  int line_no = 0;
+  for (const std::string& line : lines) {
+    ++line_no;
+    if (line.empty()) continue;
+    std::vector<std::string> f = CsvCells(line);
+    if (t.names.empty()) {
+      t.names = f;
+      for (size_t i = 0; i < f.size(); ++i) t.col[f[i]] = static_cast<int>(i);
+      for (const char* need : {"t", "x", "y", "yaw"})
+        if (!t.Has(need)) throw InputError(path + ":1: no column '" + need + "' (need at least t,x,y,yaw)");
+      continue;
+    }
+    if (f.size() < t.names.size()) f.resize(t.names.size());
+    for (const char* need : {"t", "x", "y", "yaw"}) {
+      const std::string& v = f[static_cast<size_t>(t.col[need])];
+      char* end = nullptr;
+      std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0')
+        throw InputError(path + ":" + std::to_string(line_no) + ": " + need + ": not a number: '" + v + "'");
+    }
+    t.rows.push_back(std::move(f));
+  }
+  if (t.rows.size() < 1) throw InputError(path + ": no rows");
+  return t;
+}
+
+double RecordedTrack::Num(size_t row, const char* name) const {
+  const auto it = col.find(name);
+  if (it == col.end()) return render::kUnknown;
+  const std::string& v = rows[row][static_cast<size_t>(it->second)];
+  if (v.empty()) return render::kUnknown;
+  char* end = nullptr;
+  const double d = std::strtod(v.c_str(), &end);
+  return *end == '\0' ? d : render::kUnknown;
+}
+
+std::string RecordedTrack::Str(size_t row, const char* name) const {
+  const auto it = col.find(name);
+  return it == col.end() ? std::string() : rows[row][static_cast<size_t>(it->second)];
+}
+
+render::BoatFrame FrameAt(const RecordedTrack& t, double time, double z_default) {
+  size_t i = 0;
+  while (i + 1 < t.rows.size() && t.Num(i + 1, "t") <= time) ++i;
+  const size_t j = std::min(i + 1, t.rows.size() - 1);
+  const double t0 = t.Num(i, "t"), t1 = t.Num(j, "t");
+  const double a = (j == i || t1 <= t0) ? 0.0 : std::clamp((time - t0) / (t1 - t0), 0.0, 1.0);
+  const auto lerp = [&](const char* n) {
+    const double u = t.Num(i, n), v = t.Num(j, n);
+    return std::isfinite(v) ? u + a * (v - u) : u;
+  };
+  const auto angle = [&](const char* n) {
+    const double u = t.Num(i, n), v = t.Num(j, n);
+    return std::isfinite(v) ? u + a * WrapAngle(v - u) : u;
+  };
+  render::BoatFrame f;
+  f.t_s = time;
+  const double z = lerp("z");
+  f.p_world = {lerp("x"), lerp("y"), std::isfinite(z) ? z : z_default};
+  const double roll = angle("roll"), pitch = angle("pitch");
+  f.roll_rad = std::isfinite(roll) ? roll : 0.0;
+  f.pitch_rad = std::isfinite(pitch) ? pitch : 0.0;
+  f.yaw_rad = angle("yaw");
+  f.rudder_rad = angle("rudder");
+  f.boom_rad = angle("sail");
+  f.heading_set_rad = angle("heading_set");
+  const double u = lerp("u"), v = lerp("v");
+  if (std::isfinite(u)) f.speed_mps = std::hypot(u, std::isfinite(v) ? v : 0.0);
+  f.mode = t.Str(i, "mode");
+  f.action = t.Str(i, "action");
+  f.fine = f.mode == "fine";
+  return f;
+}
+
+}  // namespace tacksim

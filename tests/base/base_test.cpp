@@ -1,0 +1,134 @@
+// the foundations: where an error is, files written all-or-nothing, numbers as text, CSV cells.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "base/angles.h"
+#include "base/csv.h"
+#include "base/error.h"
+#include "base/files.h"
+#include "base/format.h"
+
+namespace tacksim {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+class FilesTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("tacksim_base_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+TEST(ErrorTest, WhereNamesFileLineAndColumnAndTheErrorPutsTheKeyAfter) {
+  EXPECT_EQ(Where("x.yaml", 12, 3), "x.yaml:12:3");
+  EXPECT_EQ(Where("x.csv", 7), "x.csv:7");
+  EXPECT_EQ(Where("--set a=1"), "--set a=1");
+  try {
+    ThrowInputError(Where("x.yaml", 12, 3), "wind.blowers[1].speed_mps", "must be > 0");
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "x.yaml:12:3: wind.blowers[1].speed_mps: must be > 0");
+  }
+}
+
+TEST_F(FilesTest, AnOutputSetWritesEveryFileAndCreatesTheDirectories) {
+  OutputSet o;
+  o.Add(Path("a/b/one.txt"), "1");
+  o.Add(Path("a/two.txt"), "22");
+  o.Commit();
+  EXPECT_EQ(ReadTextFile(Path("a/b/one.txt")), "1");
+  EXPECT_EQ(ReadTextFile(Path("a/two.txt")), "22");
+  // no temporary file stays beside them.
+  long files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir_)) files += e.is_regular_file();
+  EXPECT_EQ(files, 2);
+}
+
+TEST_F(FilesTest, AFailedOutputSetLeavesNothingBehind) {
+  // the second file cannot be written (its parent is a file), so the first must not appear either.
+  std::ofstream(Path("blocker")) << "x";
+  OutputSet o;
+  o.Add(Path("new/one.txt"), "1");
+  o.Add(Path("blocker/two.txt"), "2");
+  EXPECT_THROW(o.Commit(), InputError);
+  EXPECT_FALSE(fs::exists(Path("new")));
+  long entries = 0;
+  for (const auto& e : fs::directory_iterator(dir_)) entries += e.path().filename() != "blocker";
+  EXPECT_EQ(entries, 0);
+}
+
+TEST_F(FilesTest, AStagedDirAppearsOnlyOnCommitAndIsGoneWhenDropped) {
+  {
+    StagedDir d(Path("out"), "choose another");
+    std::ofstream(d.path() + "/f.txt") << "x";
+    EXPECT_FALSE(fs::exists(Path("out")));
+  }
+  EXPECT_FALSE(fs::exists(Path("out")));
+  EXPECT_TRUE(fs::is_empty(dir_));
+  StagedDir d(Path("out"), "choose another");
+  std::ofstream(d.path() + "/f.txt") << "x";
+  d.Commit();
+  EXPECT_EQ(ReadTextFile(Path("out/f.txt")), "x");
+  try {
+    StagedDir again(Path("out"), "choose another");
+    FAIL() << "an existing directory was taken";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("out: exists; choose another"));
+  }
+}
+
+TEST_F(FilesTest, AnUnreadableFileIsNamedWithItsReferrer) {
+  try {
+    ReadTextFile(Path("nope.yaml"), "x.yaml:3:10: extends");
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "x.yaml:3:10: extends: cannot read file '" + Path("nope.yaml") + "'");
+  }
+}
+
+TEST(FormatTest, ShortestTextReadsBackToTheSameDouble) {
+  for (const double v : {0.1, 1.0 / 3.0, 2.5e-300, -1234.5678, 9.81, kPi}) {
+    const std::string s = FormatDouble(v);
+    EXPECT_EQ(std::strtod(s.c_str(), nullptr), v) << s;
+  }
+  EXPECT_EQ(FormatDouble(0.1), "0.1");
+  EXPECT_EQ(FormatDouble(kInf), "inf");
+  EXPECT_EQ(FormatDouble(-kInf), "-inf");
+  EXPECT_EQ(FormatDouble(std::numeric_limits<double>::quiet_NaN()), "nan");
+  EXPECT_EQ(FormatFixed(0.12345, 3), "0.123");
+  EXPECT_EQ(FormatFixed(kInf, 3), "");
+}
+
+TEST(AngleTest, WrapAngleLandsInTheHalfOpenCircle) {
+  constexpr double kTol = 1e-12;  // a few ulps of 2π
+  EXPECT_NEAR(WrapAngle(3.0 * kPi), kPi, kTol);
+  EXPECT_NEAR(WrapAngle(-kPi), kPi, kTol);
+  EXPECT_NEAR(WrapAngle(0.5 + 4.0 * kPi), 0.5, kTol);
+}
+
+TEST(CsvTest, LinesDropTheByteOrderMarkAndLineEndsAndCellsTheirSpaces) {
+  const std::vector<std::string> lines = CsvLines("\xEF\xBB\xBFt,x\r\n1, 2\n\n");
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0], "t,x");
+  const std::vector<std::string> cells = CsvCells(lines[1]);
+  ASSERT_EQ(cells.size(), 2u);
+  EXPECT_EQ(cells[1], "2");
+}
+
+}  // namespace
+}  // namespace tacksim

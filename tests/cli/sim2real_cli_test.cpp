@@ -1,0 +1,190 @@
+// compare, replay and validate end to end, on logs made from sim runs.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <random>
+
+#include "tests/cli/cli_fixture.h"
+
+namespace {
+
+using namespace tacksim_cli_test;
+using ::testing::HasSubstr;
+using ::testing::Not;
+namespace fs = std::filesystem;
+
+TEST_F(CliTest, CompareRecoversTheShiftAndNoiseOfARotatedScaledCopyOfASimRun) {
+  ASSERT_EQ(Tacksim("run " + kScenes + "/scenario3_c2f.yaml --set episode.timeout_s=20 --out " + (dir_ / "run").string()).status, 0);
+  // the "real" log: the run 0.35 s late (14 samples at 40 Hz), 5 mm of noise a side, in a capture
+  // frame turned −30° about z, shifted by (1, 2) m and in millimetres.
+  std::vector<std::array<double, 3>> rows;
+  for (const auto& f : DataRows(dir_ / "run/trajectory.csv")) rows.push_back({std::stod(f[1]), std::stod(f[2]), std::stod(f[6])});
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n(0.0, 0.005);
+  {
+    std::ofstream real(dir_ / "real.csv");
+    real << "t,x,y,yaw\n";
+    const double c = std::cos(-M_PI / 6), s = std::sin(-M_PI / 6);
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const auto& q = rows[i >= 14 ? i - 14 : 0];
+      const double x = q[0] + n(rng) - 1.0, y = q[1] + n(rng) - 2.0;
+      real << 0.025 * i << "," << 1000 * (c * x - s * y) << "," << 1000 * (s * x + c * y) << "," << q[2] - M_PI / 6 << "\n";
+    }
+    std::ofstream(dir_ / "tf.yaml") << "scale: 0.001\nrotation_deg: 30\noffset_m: [1.0, 2.0]\n";
+  }
+  const Result r = Tacksim("compare --real " + (dir_ / "real.csv").string() + " --sim " + (dir_ / "run/trajectory.csv").string() +
+                           " --transform " + (dir_ / "tf.yaml").string() + " --no-plot --out " + (dir_ / "cmp").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json m = nlohmann::json::parse(Slurp(dir_ / "cmp/report.json"))["metrics"];
+  EXPECT_NEAR(m["time_shift_s"].get<double>(), 0.35, 0.025 + 1e-9);
+  const double injected = 0.005 * std::sqrt(2.0);
+  EXPECT_NEAR(m["position_rmse_m"].get<double>(), injected, 0.1 * injected);
+  EXPECT_LT(m["heading_rmse_deg"].get<double>(), 0.01);
+  EXPECT_TRUE(fs::exists(dir_ / "cmp/error.csv"));
+  // a transform file with a misspelt key is named with its line.
+  std::ofstream(dir_ / "bad.yaml") << "scale: 0.001\nrotaton_deg: 30\n";
+  ExpectBadInput(Tacksim("compare --real " + (dir_ / "real.csv").string() + " --sim " + (dir_ / "run/trajectory.csv").string() +
+                         " --transform " + (dir_ / "bad.yaml").string() + " --out " + (dir_ / "bad").string()),
+                 "bad.yaml:2:1: rotaton_deg: unknown key", dir_ / "bad");
+}
+
+TEST_F(CliTest, ValidateRunsACampaignWithATableAggregatesAndPictures) {
+  // two "real" logs: the sim's own runs, written as plain logs with a known lag.
+  std::string manifest = "defaults: {scene: " + kScenes + "/scenario3_c2f.yaml}\nruns:\n";
+  for (int k = 0; k < 2; ++k) {
+    const std::string run = (dir_ / ("sim" + std::to_string(k))).string();
+    ASSERT_EQ(Tacksim("run " + kScenes + "/scenario3_c2f.yaml --seed " + std::to_string(k) +
+                      " --set episode.timeout_s=10 --out " + run).status, 0);
+    std::ofstream real(dir_ / ("real" + std::to_string(k) + ".csv"));
+    real << "t,x,y,yaw\n";
+    const auto rows = DataRows(run + "/trajectory.csv");
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const auto& f = rows[i >= 4 ? i - 4 : 0];
+      real << 0.025 * i << "," << f[1] << "," << f[2] << "," << f[6] << "\n";
+    }
+    manifest += "  - {name: take" + std::to_string(k) + ", real: real" + std::to_string(k) + ".csv, sim: sim" +
+                std::to_string(k) + "/trajectory.csv}\n";
+  }
+  // a run without a sim trajectory is replayed in the scene from the log's own commands, or from a
+  // servo log beside a pose-only log (on a clock 50 s behind).
+  manifest += "  - {name: replayed, real: sim1/trajectory.csv, seed: 1}\n";
+  {
+    std::ofstream pose(dir_ / "pose1.csv"), servo(dir_ / "servo1.csv");
+    pose << "t,x,y,yaw\n";
+    servo.precision(10);
+    servo << "t,rudder,sail\n";
+    for (const auto& f : DataRows(dir_ / "sim1/trajectory.csv")) {
+      pose << f[0] << "," << f[1] << "," << f[2] << "," << f[6] << "\n";
+      servo << std::stod(f[0]) - 50.0 << "," << f[10] << "," << f[16] << "\n";
+    }
+  }
+  manifest += "  - {name: servo, real: pose1.csv, commands: servo1.csv, commands_offset_s: 50, seed: 1}\n";
+  std::ofstream(dir_ / "manifest.yaml") << manifest;
+  const Result r = Tacksim("validate " + (dir_ / "manifest.yaml").string() + " --out " + (dir_ / "v").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string table = Slurp(dir_ / "v/validation.csv");
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 5);
+  EXPECT_THAT(table, HasSubstr("take1,"));
+  const nlohmann::json j = nlohmann::json::parse(Slurp(dir_ / "v/summary.json"));
+  EXPECT_EQ(j["runs"], 4);
+  // the two compared logs are 4 samples (0.1 s) late, the replayed ones on time.
+  EXPECT_NEAR(j["metrics"]["time_shift_s"]["mean"].get<double>(), 0.2 / 4, 1e-9);
+  EXPECT_LT(j["metrics"]["position_rmse_m"]["worst"].get<double>(), 0.02);  // the replays' few mm
+  EXPECT_EQ(nlohmann::json::parse(Slurp(dir_ / "v/runs/servo/report.json"))["commands"]["file"],
+            (dir_ / "servo1.csv").lexically_normal().string());
+  EXPECT_TRUE(fs::exists(dir_ / "v/runs/replayed/sim/trajectory.csv"));
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0) {
+    for (const char* f : {"v/campaign.png", "v/runs/take0/overlay.png", "v/runs/take0/error.png"})
+      EXPECT_EQ(Slurp(dir_ / f).substr(1, 3), "PNG") << f;
+  }
+  // a misspelt key in the manifest is named; nothing is written.
+  std::ofstream(dir_ / "bad.yaml") << "runs:\n  - {name: a, real: real0.csv, simm: x.csv}\n";
+  ExpectBadInput(Tacksim("validate " + (dir_ / "bad.yaml").string() + " --out " + (dir_ / "bad").string()),
+                 "bad.yaml:2:", dir_ / "bad");
+}
+
+TEST_F(CliTest, ReplayOfTheSimsOwnLogFromItsOwnCommandsReproducesIt) {
+  const std::string scene = kScenes + "/scenario3_c2f.yaml";
+  ASSERT_EQ(Tacksim("run " + scene + " --seed 3 --set episode.timeout_s=15 --out " + (dir_ / "src").string()).status, 0);
+  const Result r = Tacksim("replay " + (dir_ / "src/trajectory.csv").string() + " --scene " + scene +
+                           " --seed 3 --no-plot --out " + (dir_ / "rp").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("open loop"));
+  const nlohmann::json m = nlohmann::json::parse(Slurp(dir_ / "rp/report.json"))["metrics"];
+  EXPECT_LT(m["position_rmse_m"].get<double>(), 0.02);  // 15 s of sailing, the same gusts
+  EXPECT_NEAR(m["time_shift_s"].get<double>(), 0.0, 0.025 + 1e-9);
+  EXPECT_TRUE(fs::exists(dir_ / "rp/sim/trajectory.csv"));
+  // without rudder and sheet columns it sails the scene's policy from the log's start instead.
+  {
+    std::ofstream pose(dir_ / "pose.csv");
+    pose << "t,x,y,yaw\n";
+    for (const auto& f : DataRows(dir_ / "src/trajectory.csv")) {
+      pose << f[0] << "," << f[1] << "," << f[2] << "," << f[6] << "\n";
+    }
+  }
+  const Result c = Tacksim("replay " + (dir_ / "pose.csv").string() + " --scene " + scene + " --no-plot --out " +
+                           (dir_ / "cl").string());
+  ASSERT_EQ(c.status, 0) << c.out;
+  EXPECT_THAT(c.out, HasSubstr("closed loop"));
+}
+
+TEST_F(CliTest, AMotiveTakeIsReadThroughTheScenesCaptureSectionAndReplayedFromASideCommandsFile) {
+  const std::string scene = kScenes + "/scenario3_c2f.yaml";
+  ASSERT_EQ(Tacksim("run " + scene + " --seed 3 --set episode.timeout_s=15 --out " + (dir_ / "src").string()).status, 0);
+  // the take as Motive exports it: a calibration wand first, then the boat; Y up, millimetres. The
+  // boat's servo log, on its own clock (100 s behind the capture's), is a separate file.
+  std::ofstream take(dir_ / "take.csv"), cmds(dir_ / "servo.csv");
+  take << "Format Version,1.23,Export Frame Rate,40,Rotation Type,Quaternion,Length Units,Millimeters\n\n"
+       << ",Type";
+  for (int k = 0; k < 14; ++k) take << ",Rigid Body";
+  take << "\n,Name";
+  for (int k = 0; k < 14; ++k) take << (k < 7 ? ",wand" : ",boat");
+  take << "\n,ID";
+  for (int k = 0; k < 14; ++k) take << (k < 7 ? ",1" : ",2");
+  take << "\n,";
+  for (int k = 0; k < 14; ++k) take << (k % 7 < 4 ? ",Rotation" : ",Position");
+  take << "\nFrame,Time (Seconds),X,Y,Z,W,X,Y,Z,X,Y,Z,W,X,Y,Z\n";
+  take.precision(10);
+  cmds.precision(10);
+  cmds << "t,rudder,sheet\n";
+  int i = 0;
+  for (const auto& f : DataRows(dir_ / "src/trajectory.csv")) {
+    const double t = std::stod(f[0]), x = std::stod(f[1]), y = std::stod(f[2]), yaw = std::stod(f[6]);
+    take << i++ << "," << t << ",0,0,0,1,500,100,-500," << 0.0 << "," << std::sin(yaw / 2) << ",0," << std::cos(yaw / 2) << ","
+         << 1000 * x << ",100," << -1000 * y << "\n";
+    cmds << t - 100.0 << "," << f[10] << "," << f[16] << "\n";
+  }
+  take.close();
+  cmds.close();
+  std::ofstream(dir_ / "pool.yaml") << "extends: " << scene << "\ncapture: {up: y, body: boat}\n";
+  const std::string pool = (dir_ / "pool.yaml").string();
+  // compare takes the transform from the scene: the boat, not the wand, comes back as the sim run.
+  const Result c = Tacksim("compare --real " + (dir_ / "take.csv").string() + " --sim " +
+                           (dir_ / "src/trajectory.csv").string() + " --scene " + pool + " --no-plot --out " +
+                           (dir_ / "cmp").string());
+  ASSERT_EQ(c.status, 0) << c.out;
+  const nlohmann::json cr = nlohmann::json::parse(Slurp(dir_ / "cmp/report.json"));
+  EXPECT_EQ(cr["real"]["cleaning"]["body"], "boat");
+  EXPECT_LT(cr["metrics"]["position_rmse_m"].get<double>(), 1e-4);
+  // replay: the pose from the take, the rudder and sheet from the servo log put on the take's clock.
+  const Result r = Tacksim("replay " + (dir_ / "take.csv").string() + " --scene " + pool + " --seed 3 --commands " +
+                           (dir_ / "servo.csv").string() + " --commands-offset-s 100 --no-plot --out " +
+                           (dir_ / "rp").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("open loop"));
+  const nlohmann::json rr = nlohmann::json::parse(Slurp(dir_ / "rp/report.json"));
+  EXPECT_LT(rr["metrics"]["position_rmse_m"].get<double>(), 0.02);
+  EXPECT_EQ(rr["commands"]["skipped_empty"], 0);
+  EXPECT_GT(rr["commands"]["used"].get<int>(), 500);
+  // a servo log with a cell that is not a number is named with its line; nothing is written.
+  std::ofstream(dir_ / "bad.csv") << "t,rudder,sheet\n0,0.1,0.5\n0.1,left,0.5\n";
+  ExpectBadInput(Tacksim("replay " + (dir_ / "take.csv").string() + " --scene " + pool + " --commands " +
+                         (dir_ / "bad.csv").string() + " --out " + (dir_ / "bad").string()),
+                 "bad.csv:3: rudder: not a number: 'left'", dir_ / "bad");
+}
+
+}  // namespace

@@ -1,0 +1,139 @@
+// the dependency rule of DESIGN.md §1 (table in docs/design-notes.md): every #include of every
+// source file is checked against what its folder may include. A folder may include its own
+// headers, those of the folders it depends on and, through them, of theirs (sim's interfaces
+// carry models' and policy's types); an outside library only where the table names it.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::map<std::string, std::set<std::string>> kDependsOn = {
+    {"base", {}},
+    {"models", {"base"}},
+    {"policy", {"base"}},
+    {"sim", {"base", "models", "policy"}},
+    {"batch", {"base", "sim"}},
+    {"sim2real", {"base", "models", "sim", "batch"}},
+    {"render", {"base"}},  // and sim/snapshot.h alone, below
+    {"python", {"sim", "batch", "sim2real", "render"}},
+    {"cli", {"base", "models", "policy", "sim", "batch", "sim2real", "render"}},
+};
+
+// outside libraries, by the include's first path part or name.
+const std::map<std::string, std::set<std::string>> kLibraries = {
+    {"base", {}},
+    {"models", {"eigen"}},
+    {"policy", {"yaml-cpp"}},
+    {"sim", {"bullet", "eigen", "yaml-cpp", "json", "openssl"}},
+    {"batch", {"eigen", "json", "mpi"}},
+    {"sim2real", {"eigen", "json", "yaml-cpp"}},
+    {"render", {"eigen", "osmesa", "opencv"}},
+    {"python", {"eigen", "json", "pybind11"}},
+    {"cli", {"eigen", "json", "cli11", "mpi", "generated"}},
+};
+
+// the outside library an angle-bracket include belongs to; empty for the standard library and
+// the system's C headers.
+std::string LibraryOf(const std::string& header) {
+  static const std::vector<std::pair<std::string, std::string>> kPrefixes = {
+      {"Eigen/", "eigen"},      {"yaml-cpp/", "yaml-cpp"}, {"nlohmann/", "json"},   {"btBullet", "bullet"},
+      {"BulletCollision/", "bullet"}, {"BulletDynamics/", "bullet"}, {"LinearMath/", "bullet"},
+      {"GL/", "osmesa"},        {"opencv2/", "opencv"},    {"CLI/", "cli11"},       {"mpi.h", "mpi"},
+      {"openssl/", "openssl"},  {"pybind11/", "pybind11"}};
+  for (const auto& [prefix, lib] : kPrefixes)
+    if (header.rfind(prefix, 0) == 0) return lib;
+  return "";
+}
+
+// the folders `folder` may include: itself, what it depends on, and theirs in turn.
+std::set<std::string> Reachable(const std::string& folder) {
+  std::set<std::string> out{folder};
+  std::vector<std::string> todo{folder};
+  while (!todo.empty()) {
+    const std::string f = todo.back();
+    todo.pop_back();
+    const auto it = kDependsOn.find(f);
+    if (it == kDependsOn.end()) continue;
+    for (const std::string& d : it->second)
+      if (out.insert(d).second) todo.push_back(d);
+  }
+  return out;
+}
+
+// what the file `path` (in `folder`) includes that the table forbids, one line each.
+std::vector<std::string> Violations(const std::string& folder, const std::string& path, const std::string& text) {
+  static const std::regex kInclude(R"(^\s*#\s*include\s*([<"])([^>"]+)[>"])");
+  std::vector<std::string> out;
+  const std::set<std::string> reach = Reachable(folder);
+  const std::set<std::string>& libs = kLibraries.at(folder);
+  std::istringstream in(text);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    std::smatch m;
+    if (!std::regex_search(line, m, kInclude)) continue;
+    const std::string header = m[2];
+    const std::string where = path + ":" + std::to_string(n) + ": " + header;
+    if (m[1] == "<") {
+      const std::string lib = LibraryOf(header);
+      if (!lib.empty() && !libs.count(lib)) out.push_back(where + " (" + lib + " is not for " + folder + "/)");
+      continue;
+    }
+    const size_t slash = header.find('/');
+    if (slash == std::string::npos) {  // the generated version header
+      if (!libs.count("generated")) out.push_back(where + " (a generated header outside cli/)");
+      continue;
+    }
+    const std::string to = header.substr(0, slash);
+    if (folder == "render" && header == "sim/snapshot.h") continue;
+    if (!reach.count(to)) out.push_back(where + " (" + folder + "/ may not include " + to + "/)");
+  }
+  return out;
+}
+
+TEST(IncludeRuleTest, EverySourceFileIncludesOnlyWhatItsFolderMay) {
+  const fs::path root(TACKSIM_SOURCE_DIR);
+  long files = 0;
+  std::vector<std::string> bad;
+  for (const auto& [folder, deps] : kDependsOn) {
+    if (!fs::exists(root / folder)) continue;
+    for (const auto& e : fs::recursive_directory_iterator(root / folder)) {
+      const std::string ext = e.path().extension().string();
+      if (ext != ".h" && ext != ".cpp" && ext != ".in") continue;
+      std::ifstream in(e.path());
+      std::ostringstream s;
+      s << in.rdbuf();
+      for (const std::string& v : Violations(folder, fs::relative(e.path(), root).string(), s.str())) bad.push_back(v);
+      ++files;
+    }
+  }
+  EXPECT_GT(files, 60);  // the whole tree was read
+  std::string all;
+  for (const std::string& v : bad) all += "  " + v + "\n";
+  EXPECT_TRUE(bad.empty()) << "forbidden includes:\n" << all;
+}
+
+TEST(IncludeRuleTest, TheRuleCatchesAPlantedForbiddenInclude) {
+  // the check itself: each of these must be refused.
+  EXPECT_EQ(Violations("render", "render/x.cpp", "#include \"sim/episode.h\"\n").size(), 1u);
+  EXPECT_EQ(Violations("policy", "policy/x.cpp", "#include \"sim/scene.h\"\n").size(), 1u);
+  EXPECT_EQ(Violations("batch", "batch/x.cpp", "#include <btBulletDynamicsCommon.h>\n").size(), 1u);
+  EXPECT_EQ(Violations("sim", "sim/x.h", "  #  include \"batch/runs.h\"\n").size(), 1u);
+  EXPECT_EQ(Violations("base", "base/x.h", "#include <Eigen/Core>\n").size(), 1u);
+  EXPECT_EQ(Violations("models", "models/x.h", "#include \"cli/flags.h\"\n").size(), 1u);
+  // and these allowed: own folder, a dependency's dependency, the standard library, the snapshot.
+  EXPECT_TRUE(Violations("batch", "batch/x.cpp", "#include \"policy/qlearning.h\"\n#include <vector>\n").empty());
+  EXPECT_TRUE(Violations("render", "render/x.h", "#include \"sim/snapshot.h\"\n#include <GL/osmesa.h>\n").empty());
+}
+
+}  // namespace

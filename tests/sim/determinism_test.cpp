@@ -1,0 +1,75 @@
+// determinism pinned as Box2D pins it: a golden hash of the final state of scenario 3, seed 0,
+// and the same bits from a model shared between episodes as from each episode's own.
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+
+#include "sim/episode.h"
+#include "sim/executor.h"
+#include "sim/policy_bridge.h"
+#include "sim/scene_io.h"
+
+namespace tacksim {
+namespace {
+
+// FNV-1a over the bits of the final pose, velocities and attitude, and the step count.
+uint64_t FinalStateHash(const Episode& e) {
+  uint64_t h = 1469598103934665603ULL;
+  const auto mix = [&](const void* p, size_t n) {
+    const unsigned char* b = static_cast<const unsigned char*>(p);
+    for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ULL;
+  };
+  const BoatState& s = e.state();
+  mix(s.p_world.data(), 3 * sizeof(double));
+  mix(s.v_world.data(), 3 * sizeof(double));
+  mix(s.w_world.data(), 3 * sizeof(double));
+  mix(s.R_world_body.data(), 9 * sizeof(double));
+  const long steps = e.steps();
+  mix(&steps, sizeof steps);
+  return h;
+}
+
+std::string Hex(uint64_t h) {
+  char b[32];
+  std::snprintf(b, sizeof b, "0x%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
+Scene Scenario3() { return LoadScene(std::string(TACKSIM_SOURCE_DIR) + "/scenes/scenario3_c2f.yaml"); }
+
+uint64_t RunScenario3(const std::shared_ptr<const SceneModel>& model, const std::shared_ptr<const Policy>& policy,
+                      uint64_t seed) {
+  Episode e(model, seed, std::make_unique<PolicyExecutor>(policy, model->scene));
+  e.set_logging(false);
+  e.Run();
+  return FinalStateHash(e);
+}
+
+// the pinned figure: a change to any physics, control, policy or training code that moves a bit
+// of scenario 3's seed-0 run changes it. When such a change is meant, the new value is printed.
+constexpr uint64_t kScenario3Seed0Hash = 0x778b4369896daba1ULL;
+
+TEST(DeterminismTest, Scenario3Seed0EndsInThePinnedState) {
+  const Scene s = Scenario3();
+  const auto policy = LoadOrTrainPolicy(s, "").policy;
+  const uint64_t h = RunScenario3(MakeSceneModel(s), policy, 0);
+  EXPECT_EQ(h, kScenario3Seed0Hash) << "final state hash " << Hex(h) << ", pinned " << Hex(kScenario3Seed0Hash);
+}
+
+TEST(DeterminismTest, ASharedModelGivesTheBitsOfAnEpisodesOwn) {
+  const Scene s = Scenario3();
+  const auto policy = LoadOrTrainPolicy(s, "").policy;
+  const auto shared = MakeSceneModel(s);
+  for (const uint64_t seed : {1u, 2u}) {
+    const uint64_t own = RunScenario3(MakeSceneModel(s), policy, seed);
+    EXPECT_EQ(RunScenario3(shared, policy, seed), own) << "seed " << seed;
+    EXPECT_EQ(RunScenario3(shared, policy, seed), own) << "seed " << seed << ", the model used again";
+  }
+}
+
+}  // namespace
+}  // namespace tacksim
