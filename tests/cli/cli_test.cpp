@@ -206,9 +206,14 @@ TEST_F(CliTest, ProgressIsDrawnOnATerminalOnly) {
 TEST_F(CliTest, AKilledBatchResumedEqualsAnUninterruptedOne) {
   const std::string batch = "batch " + kScenes + "/scenario3_c2f.yaml --seeds 60 --jobs 1";
   ASSERT_EQ(Tacksim(batch + " --out " + (dir_ / "whole").string()).status, 0);
-  // SIGKILL part-way: whole rows (and maybe a torn one) in runs.csv, no summary.json.
+  // SIGKILL part-way: whole rows (and maybe a torn one) in runs.csv, no summary.json. Killed once
+  // ten rows are there (a fixed time would depend on the machine's speed).
   const fs::path cut = dir_ / "cut";
-  std::system(("timeout -s KILL 1.0 " + kBin + " " + batch + " --out " + cut.string() + " >/dev/null 2>&1").c_str());
+  const std::string runs = (cut / "runs.csv").string();
+  std::system(("(" + kBin + " " + batch + " --out " + cut.string() + " >/dev/null 2>&1 & p=$!; " +
+               "while kill -0 $p 2>/dev/null && [ \"$(cat " + runs + " 2>/dev/null | wc -l)\" -lt 11 ]; do sleep 0.005; done; " +
+               "kill -KILL $p 2>/dev/null; wait $p) >/dev/null 2>&1")
+                  .c_str());
   ASSERT_TRUE(fs::exists(cut / "runs.csv"));
   EXPECT_FALSE(fs::exists(cut / "summary.json"));
   const std::string partial = Slurp(cut / "runs.csv");
