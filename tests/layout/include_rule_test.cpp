@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -71,20 +70,35 @@ std::set<std::string> Reachable(const std::string& folder) {
   return out;
 }
 
+// the header an #include line names and its bracket ('<' or '"'); false for any other line.
+// (Parsed by hand: std::regex trips g++ 12's -Wmaybe-uninitialized under the sanitizers.)
+bool ParseInclude(const std::string& line, char* bracket, std::string* header) {
+  size_t i = line.find_first_not_of(" \t");
+  if (i == std::string::npos || line[i] != '#') return false;
+  i = line.find_first_not_of(" \t", i + 1);
+  if (i == std::string::npos || line.compare(i, 7, "include") != 0) return false;
+  i = line.find_first_not_of(" \t", i + 7);
+  if (i == std::string::npos || (line[i] != '<' && line[i] != '"')) return false;
+  const size_t end = line.find(line[i] == '<' ? '>' : '"', i + 1);
+  if (end == std::string::npos) return false;
+  *bracket = line[i];
+  *header = line.substr(i + 1, end - i - 1);
+  return true;
+}
+
 // what the file `path` (in `folder`) includes that the table forbids, one line each.
 std::vector<std::string> Violations(const std::string& folder, const std::string& path, const std::string& text) {
-  static const std::regex kInclude(R"(^\s*#\s*include\s*([<"])([^>"]+)[>"])");
   std::vector<std::string> out;
   const std::set<std::string> reach = Reachable(folder);
   const std::set<std::string>& libs = kLibraries.at(folder);
   std::istringstream in(text);
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
-    std::smatch m;
-    if (!std::regex_search(line, m, kInclude)) continue;
-    const std::string header = m[2];
+    char bracket = 0;
+    std::string header;
+    if (!ParseInclude(line, &bracket, &header)) continue;
     const std::string where = path + ":" + std::to_string(n) + ": " + header;
-    if (m[1] == "<") {
+    if (bracket == '<') {
       const std::string lib = LibraryOf(header);
       if (!lib.empty() && !libs.count(lib)) out.push_back(where + " (" + lib + " is not for " + folder + "/)");
       continue;
