@@ -9,18 +9,16 @@ namespace tacksim {
 
 class Progress {
  public:
-  /// `unit` names what is counted per second ("ep/s").
-  Progress(long total, std::string label, std::string unit = "ep/s");
-  /// Redraws (at most every 0.1 s, and at the end) with `done` of the total finished.
+  Progress(long total, std::string label);
+  /// Redraws (at most every 0.1 s, and at the end) with `done` of the total finished. What was
+  /// done before the first tick (a resumed batch's runs) is left out of the rate.
   void Tick(long done);
-  /// `done` were finished before this run began (a resumed batch): the rate leaves them out.
-  void SetStart(long done) { done0_ = done; }
 
  private:
   long total_;
-  std::string label_, unit_;
+  std::string label_;
   bool tty_;
-  long done0_ = 0;
+  long done0_ = -1;  // done before the first tick
   std::chrono::steady_clock::time_point start_, last_;
 };
 

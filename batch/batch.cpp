@@ -102,16 +102,16 @@ std::unique_ptr<RunsWriter> OpenRuns(const BatchOptions& o, const std::string& i
 constexpr int kTagRecord = 1;
 
 /// Rank 0 under MPI: its own share on a thread, the other ranks' rows from MPI, delivered to
-/// `deliver` in seed order until `total` rows are written.
-void CollectOverMpi(const Scene& scene, const ScenePolicy& policy, const BatchOptions& o,
-                    const std::vector<int>& mine, uint64_t next_seed, long written, long total,
+/// `deliver` in seed order from `next_seed` up to `end_seed`.
+void CollectOverMpi(const Scene& scene, const std::shared_ptr<const Policy>& policy, const BatchOptions& o,
+                    const std::vector<int>& mine, uint64_t next_seed, uint64_t end_seed,
                     const std::function<void(const RunRecord&)>& deliver) {
   std::mutex mu;
   std::queue<RunRecord> local;
   std::exception_ptr local_error;
   std::thread own([&] {
     try {
-      RunSeeds(scene, policy.policy, o.first_seed, mine, o.jobs, [&](const RunRecord& r) {
+      RunSeeds(scene, policy, o.first_seed, mine, o.jobs, [&](const RunRecord& r) {
         std::lock_guard<std::mutex> lock(mu);
         local.push(r);
       });
@@ -121,7 +121,7 @@ void CollectOverMpi(const Scene& scene, const ScenePolicy& policy, const BatchOp
     }
   });
   std::map<uint64_t, RunRecord> pending;
-  while (written < total) {
+  while (next_seed < end_seed) {
     bool progressed = false;
     int flag = 0;
     MPI_Status st;
@@ -141,7 +141,7 @@ void CollectOverMpi(const Scene& scene, const ScenePolicy& policy, const BatchOp
       if (local_error) break;
       for (; !local.empty(); local.pop(), progressed = true) pending.emplace(local.front().seed, local.front());
     }
-    for (; !pending.empty() && pending.begin()->first == next_seed; ++next_seed, ++written) {
+    for (; !pending.empty() && pending.begin()->first == next_seed; ++next_seed) {
       deliver(pending.begin()->second);
       pending.erase(pending.begin());
     }
@@ -153,24 +153,24 @@ void CollectOverMpi(const Scene& scene, const ScenePolicy& policy, const BatchOp
 #endif
 
 /// Runs this process's seeds: on threads alone, or as one rank of an MPI job.
-void RunShare(const Scene& scene, const ScenePolicy& policy, const BatchOptions& o, const MpiContext& mpi,
-              const std::vector<int>& mine, uint64_t next_seed, long written, long total,
+void RunShare(const Scene& scene, const std::shared_ptr<const Policy>& policy, const BatchOptions& o,
+              const MpiContext& mpi, const std::vector<int>& mine, uint64_t next_seed, uint64_t end_seed,
               const std::function<void(const RunRecord&)>& deliver) {
   if (mpi.size == 1) {
-    RunSeeds(scene, policy.policy, o.first_seed, mine, o.jobs, deliver);
+    RunSeeds(scene, policy, o.first_seed, mine, o.jobs, deliver);
     return;
   }
 #ifdef TACKSIM_WITH_MPI
   if (mpi.rank != 0) {
-    RunSeeds(scene, policy.policy, o.first_seed, mine, o.jobs, [&](const RunRecord& r) {
+    RunSeeds(scene, policy, o.first_seed, mine, o.jobs, [&](const RunRecord& r) {
       const std::string row = RunsCsvRow(r);
       MPI_Send(row.data(), static_cast<int>(row.size()), MPI_CHAR, 0, kTagRecord, MPI_COMM_WORLD);
     });
   } else {
-    CollectOverMpi(scene, policy, o, mine, next_seed, written, total, deliver);
+    CollectOverMpi(scene, policy, o, mine, next_seed, end_seed, deliver);
   }
 #else
-  (void)next_seed, (void)written, (void)total;
+  (void)next_seed, (void)end_seed;
   throw std::logic_error("an MPI job without MPI support");
 #endif
 }
@@ -223,7 +223,7 @@ BatchResult RunBatch(const Scene& scene, const BatchOptions& o, const MpiContext
   std::string runs_text;
   if (mpi.rank == 0) CheckOutput(o, identity, res.begin, res.end, &done, &runs_text);
   if (o.policy_file.empty() && mpi.rank == 0 && hooks.training) hooks.training(scene);
-  const ScenePolicy policy = LoadOrTrainPolicy(scene, o.policy_file);
+  const std::shared_ptr<const Policy> policy = LoadOrTrainPolicy(scene, o.policy_file);
   BatchAccumulator acc;
   for (const RunRecord& r : done) acc.Add(r);
   std::unique_ptr<RunsWriter> writer;
@@ -241,8 +241,8 @@ BatchResult RunBatch(const Scene& scene, const BatchOptions& o, const MpiContext
   }
   long written = done_before;
   const auto t0 = std::chrono::steady_clock::now();
-  RunShare(scene, policy, o, mpi, mine, o.first_seed + static_cast<uint64_t>(res.begin + done_before), written, total,
-           [&](const RunRecord& r) {
+  RunShare(scene, policy, o, mpi, mine, o.first_seed + static_cast<uint64_t>(res.begin + done_before),
+           o.first_seed + static_cast<uint64_t>(res.end), [&](const RunRecord& r) {
              writer->Write(RunsCsvRow(r));
              acc.Add(r);
              ++written;

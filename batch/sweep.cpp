@@ -70,9 +70,8 @@ std::string RunSweep(const std::vector<SweepAxis>& axes, const std::vector<std::
   std::vector<int> indices(static_cast<size_t>(o.seeds));
   for (int i = 0; i < o.seeds; ++i) indices[static_cast<size_t>(i)] = i;
   for (size_t c = 0; c < combos.size(); ++c) {
-    const ScenePolicy policy = LoadOrTrainPolicy(scenes[c], o.policy_file);
     BatchAccumulator acc;
-    RunSeeds(scenes[c], policy.policy, o.first_seed, indices, o.jobs, [&](const RunRecord& r) {
+    RunSeeds(scenes[c], LoadOrTrainPolicy(scenes[c], o.policy_file), o.first_seed, indices, o.jobs, [&](const RunRecord& r) {
       acc.Add(r);
       if (progress) progress(++done, total);
     });

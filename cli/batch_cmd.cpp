@@ -30,9 +30,8 @@ struct BatchArgs {
 };
 
 void SayBatch(const Scene& scene, const BatchOptions& o, const BatchResult& r, const MpiContext& mpi) {
-  const long ran = r.ran;
-  std::fprintf(stderr, "batch: %ld episodes in %.2f s (%.0f episodes/s, %d thread%s%s)%s\n", ran, r.wall_s,
-               r.wall_s > 0 ? ran / r.wall_s : 0.0, o.jobs, o.jobs == 1 ? "" : "s",
+  std::fprintf(stderr, "batch: %ld episodes in %.2f s (%.0f episodes/s, %d thread%s%s)%s\n", r.ran, r.wall_s,
+               r.wall_s > 0 ? r.ran / r.wall_s : 0.0, o.jobs, o.jobs == 1 ? "" : "s",
                mpi.size > 1 ? (" per rank, " + std::to_string(mpi.size) + " ranks").c_str() : "",
                r.resumed ? (", " + std::to_string(r.resumed) + " resumed").c_str() : "");
   std::printf("%s: %d episodes, seeds %llu-%llu\n%s%s\n%s\n", scene.name.c_str(), r.stats.n,
@@ -42,7 +41,6 @@ void SayBatch(const Scene& scene, const BatchOptions& o, const BatchResult& r, c
 }
 
 int RunBatchCmd(const BatchArgs& a, const MpiContext& mpi) {
-  if (a.seeds < 1) throw InputError("--seeds: must be >= 1");
   BatchOptions o;
   o.out = a.out;
   o.seeds = a.seeds;
@@ -60,11 +58,7 @@ int RunBatchCmd(const BatchArgs& a, const MpiContext& mpi) {
     std::fprintf(stderr, "no --policy: training the scene's policy (%d episodes, seed %d)\n", s.policy.episodes,
                  s.policy.seed);
   };
-  bool started = false;
-  hooks.progress = [&](long done, long) {
-    if (!started) progress.SetStart(done - 1), started = true;
-    progress.Tick(done);
-  };
+  hooks.progress = [&](long done, long) { progress.Tick(done); };
   const BatchResult r = RunBatch(scene, o, mpi, hooks);
   if (mpi.rank == 0) SayBatch(scene, o, r, mpi);
   return 0;
@@ -88,7 +82,6 @@ std::vector<std::string> SweptKeys(const std::vector<SweepAxis>& axes) {
 }
 
 int RunSweepCmd(const SweepArgs& a) {
-  if (a.seeds < 1) throw InputError("--seeds: must be >= 1");
   if (a.sets.empty()) throw InputError("--set: at least one KEY=V1,V2,... to sweep");
   SweepOptions o{a.seeds, a.first_seed, ResolveJobs(a.jobs), a.policy};
   std::vector<SweepAxis> axes;

@@ -41,7 +41,6 @@ CompareOptions CaptureFlags::Options(const Scene* scene) const {
   o.reading.cleaning.max_gap_s = max_gap_s;
   o.reading.cleaning.max_speed_mps = max_speed_mps;
   o.reading.cleaning.rate_hz = rate_hz;
-  CheckCleaning(o.reading.cleaning);
   o.max_shift_s = max_shift_s;
   return o;
 }

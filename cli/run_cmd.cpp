@@ -42,8 +42,7 @@ int RunRun(const RunArgs& a) {
   if (a.policy.empty())
     std::fprintf(stderr, "no --policy: training the scene's policy (%d episodes, seed %d)\n", scene.policy.episodes,
                  scene.policy.seed);
-  const ScenePolicy policy = LoadOrTrainPolicy(scene, a.policy);
-  auto executor = std::make_unique<PolicyExecutor>(policy.policy, scene);
+  auto executor = std::make_unique<PolicyExecutor>(LoadOrTrainPolicy(scene, a.policy), scene);
   const PolicyExecutor* exec = executor.get();
   Episode e(scene, a.seed, std::move(executor));
   while (!e.done()) {

@@ -16,8 +16,8 @@ constexpr int kPolicyFormatVersion = 1;
 std::string PolicyToYaml(const Policy& p);
 
 /// Reads a table for maze `m` (built from the present scene) from `text`; `name` stands for the
-/// file in messages. Throws InputError (one line naming the file and line) when the format, version or maze hash differ or the
-/// tables do not fit.
+/// file in messages. Throws InputError (one line naming the file and line) when the format,
+/// version or maze hash differ or the tables do not fit.
 Policy PolicyFromYaml(const std::string& text, const std::string& name, const Maze& m);
 
 /// `stage,col,row,counter,action,q` for every allowed action of every state.

@@ -373,6 +373,7 @@ void Episode::StepGusts() {
 bool Episode::ComputeForces() {
   const PhysicsParams& ph = scene_.physics;
   const BoatParams& b = scene_.boat;
+  const SceneModel& m = *model_;
   const Eigen::Matrix3d& R = state_.R_world_body;
   const Eigen::Matrix3d Rt = R.transpose();
   const Eigen::Vector3d& p = state_.p_world;
@@ -384,33 +385,39 @@ bool Episode::ComputeForces() {
   // sail: the wind is sampled once, on the mast at the centre of effort's height (the jets vary
   // over metres, the boom swings the centre of effort by centimetres). The vane there sets the
   // boom; the flow past the centre of effort, which swings with the boom, makes the force.
-  wind_at_sail_ = model_->wind.Velocity(gusts_, p + R * model_->r_masthead);
+  wind_at_sail_ = m.wind.Velocity(gusts_, p + R * m.r_masthead);
   const Eigen::Vector3d wind_body = Rt * wind_at_sail_;
-  awa_rad_ = ApparentWindAngle(wind_body - point_velocity(model_->r_masthead));
+  awa_rad_ = ApparentWindAngle(wind_body - point_velocity(m.r_masthead));
   boom_rad_ = BoomAngle(sheet_.angle(), awa_rad_);
   const Eigen::Vector2d chord_sail = ChordAft(boom_rad_);
-  const Eigen::Vector3d r_ce = model_->r_masthead + b.sail_ce_aft_m * Eigen::Vector3d(chord_sail.x(), chord_sail.y(), 0);
+  const Eigen::Vector3d r_ce =
+      m.r_masthead + b.sail_ce_aft_m * Eigen::Vector3d(chord_sail.x(), chord_sail.y(), 0);
   const Eigen::Vector3d v_app_ce = wind_body - point_velocity(r_ce);
   w[kSail] = ForceAt(FoilForce(b.sail, ph.air_density_kgm3, chord_sail, v_app_ce), r_ce);
   // windage of mast, rigging and topsides, in the air's flow at its centre (same wind field).
-  const Eigen::Vector3d v_app_windage = wind_body - point_velocity(model_->r_windage);
-  w[kWindage] = ForceAt(BluffDrag(b.windage_cda_m2, ph.air_density_kgm3, v_app_windage), model_->r_windage);
+  const Eigen::Vector3d v_app_windage = wind_body - point_velocity(m.r_windage);
+  w[kWindage] =
+      ForceAt(BluffDrag(b.windage_cda_m2, ph.air_density_kgm3, v_app_windage), m.r_windage);
 
   // keel and rudder in the water's flow past them (current, minus the point's own motion).
   const Eigen::Vector3d current_body = Rt * CurrentVelocity(scene_.current, wind_at_sail_);
-  w[kKeel] = ForceAt(FoilForce(b.keel, ph.water_density_kgm3, ChordAft(0.0), current_body - point_velocity(model_->r_keel)),
-                 model_->r_keel);
+  w[kKeel] = ForceAt(FoilForce(b.keel, ph.water_density_kgm3, ChordAft(0.0),
+                               current_body - point_velocity(m.r_keel)),
+                     m.r_keel);
   // positive rudder puts the trailing edge to port and turns the bow to port.
   w[kRudder] = ForceAt(FoilForce(b.rudder, ph.water_density_kgm3, ChordAft(-rudder_.angle()),
-                           current_body - point_velocity(model_->r_rudder)),
-                 model_->r_rudder);
-  w[kHull] = HullWrench(b.hull, ph.water_density_kgm3, ph.water_viscosity_m2ps, ph.gravity_mps2,
-                    point_velocity(model_->r_hull) - current_body, state_.w_body, model_->r_hull, Rt.col(2));
-  w[kHydrostatics] = Hydrostatics(model_->columns, ph.water_density_kgm3, ph.gravity_mps2, p.z(), R).wrench;
+                                 current_body - point_velocity(m.r_rudder)),
+                       m.r_rudder);
+  w[kHull] =
+      HullWrench(b.hull, ph.water_density_kgm3, ph.water_viscosity_m2ps, ph.gravity_mps2,
+                 point_velocity(m.r_hull) - current_body, state_.w_body, m.r_hull, Rt.col(2));
+  w[kHydrostatics] =
+      Hydrostatics(m.columns, ph.water_density_kgm3, ph.gravity_mps2, p.z(), R).wrench;
 
   for (int i = 0; i < ForceBreakdown::kCount; ++i) {
     if (!w.by_source[i].IsFinite()) {
-      SetDiverged(std::string(ForceBreakdown::kNames[i]) + " wrench is NaN" + Fmt(" at t=%.2f s", time_s()));
+      SetDiverged(std::string(ForceBreakdown::kNames[i]) + " wrench is NaN" +
+                  Fmt(" at t=%.2f s", time_s()));
       return false;
     }
   }

@@ -178,7 +178,6 @@ class Episode {
   const EpisodeStats& stats() const { return stats_; }
   const MassProperties& mass() const { return model_->mass; }
   const Scene& scene() const { return model_->scene; }
-  const SceneModel& model() const { return *model_; }
   /// Depth of the keel line below the water at the present pose (upright reading), m.
   double Draft() const { return -(state_.p_world.z() - model_->mass.cog_hull.z()); }
   double rudder_rad() const { return rudder_.angle(); }

@@ -33,17 +33,10 @@ std::string PolicyLabel(const Scene& s, const std::string& file) {
          std::to_string(s.policy.seed) + ")";
 }
 
-ScenePolicy LoadOrTrainPolicy(const Scene& s, const std::string& file) {
+std::shared_ptr<const Policy> LoadOrTrainPolicy(const Scene& s, const std::string& file) {
   const Maze maze = BuildMaze(MazeSpecFromScene(s));
-  ScenePolicy p;
-  if (!file.empty()) {
-    p.policy = std::make_shared<const Policy>(PolicyFromYaml(ReadTextFile(file), file, maze));
-  } else {
-    p.policy = std::make_shared<const Policy>(Train(maze, s.policy));
-    p.trained = true;
-  }
-  p.label = PolicyLabel(s, file);
-  return p;
+  if (!file.empty()) return std::make_shared<const Policy>(PolicyFromYaml(ReadTextFile(file), file, maze));
+  return std::make_shared<const Policy>(Train(maze, s.policy));
 }
 
 }  // namespace tacksim

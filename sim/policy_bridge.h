@@ -15,18 +15,11 @@ namespace tacksim {
 /// obstacle (no obstacle is scenario 1 whatever the mode).
 MazeSpec MazeSpecFromScene(const Scene& s);
 
-/// A scene's policy and where it came from.
-struct ScenePolicy {
-  std::shared_ptr<const Policy> policy;
-  bool trained = false;  ///< trained now, not read from a file
-  std::string label;     ///< the file, or "trained on the fly (N episodes, seed S)"
-};
-
 /// How `s` gets its policy: `file`, or "trained on the fly (N episodes, seed S)" when it is empty.
 std::string PolicyLabel(const Scene& s, const std::string& file);
 
 /// The policy that sails `s`: the Q-table in `file` (which must fit the scene's maze: InputError
 /// otherwise) or, when `file` is empty, the scene's policy trained now.
-ScenePolicy LoadOrTrainPolicy(const Scene& s, const std::string& file);
+std::shared_ptr<const Policy> LoadOrTrainPolicy(const Scene& s, const std::string& file);
 
 }  // namespace tacksim

@@ -139,7 +139,7 @@ ReplayResult ReplayToDir(const std::string& real_path, const Scene& scene, const
   } else {
     if (o.policy.empty())
       std::fprintf(stderr, "no rudder and sheet columns: closed loop with the scene's policy (trained now)\n");
-    guidance = std::make_unique<PolicyExecutor>(LoadOrTrainPolicy(s, o.policy).policy, s);
+    guidance = std::make_unique<PolicyExecutor>(LoadOrTrainPolicy(s, o.policy), s);
   }
   Episode e(s, o.seed, std::move(guidance));
   if (open_loop) e.set_actuator_source(Playback(cmd, seg.samples[0].t_s));

@@ -55,14 +55,14 @@ constexpr uint64_t kScenario3Seed0Hash = 0x778b4369896daba1ULL;
 
 TEST(DeterminismTest, Scenario3Seed0EndsInThePinnedState) {
   const Scene s = Scenario3();
-  const auto policy = LoadOrTrainPolicy(s, "").policy;
+  const auto policy = LoadOrTrainPolicy(s, "");
   const uint64_t h = RunScenario3(MakeSceneModel(s), policy, 0);
   EXPECT_EQ(h, kScenario3Seed0Hash) << "final state hash " << Hex(h) << ", pinned " << Hex(kScenario3Seed0Hash);
 }
 
 TEST(DeterminismTest, ASharedModelGivesTheBitsOfAnEpisodesOwn) {
   const Scene s = Scenario3();
-  const auto policy = LoadOrTrainPolicy(s, "").policy;
+  const auto policy = LoadOrTrainPolicy(s, "");
   const auto shared = MakeSceneModel(s);
   for (const uint64_t seed : {1u, 2u}) {
     const uint64_t own = RunScenario3(MakeSceneModel(s), policy, seed);
