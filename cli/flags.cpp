@@ -40,7 +40,6 @@ CompareOptions CaptureFlags::Options(const Scene* scene) const {
   o.reading.capture = ResolveCapture(scene, transform, body);
   o.reading.cleaning.max_gap_s = max_gap_s;
   o.reading.cleaning.max_speed_mps = max_speed_mps;
-  o.reading.cleaning.rate_hz = rate_hz;
   o.max_shift_s = max_shift_s;
   return o;
 }
@@ -50,11 +49,14 @@ void AddCaptureOptions(CLI::App* app, CaptureFlags* c) {
   app->add_option("--transform", c->transform,
                   "capture-to-pool YAML (the keys of a scene's capture: section; default: the scene's)");
   app->add_option("--body", c->body, "the Motive rigid body or Vicon object to read, by name (default: the first)");
-  app->add_option("--max-gap-s", c->max_gap_s, "fill occlusion gaps up to this by interpolation; longer ones split")
+  app->add_option("--max-gap-s", c->max_gap_s,
+                  "a longer gap in the log splits it (0: max(0.5 s, 5 median sample intervals))")
       ->capture_default_str();
-  app->add_option("--max-speed-mps", c->max_speed_mps, "faster apparent motion is a tracking jump")->capture_default_str();
-  app->add_option("--rate-hz", c->rate_hz, "the fixed rate both are resampled at")->capture_default_str();
-  app->add_option("--max-shift-s", c->max_shift_s, "the time shift is searched within this")->capture_default_str();
+  app->add_option("--max-speed-mps", c->max_speed_mps,
+                  "samples implying faster motion than this disagree; one disagreeing with most of its neighbours "
+                  "is a tracking jump")
+      ->capture_default_str();
+  app->add_option("--max-shift-s", c->max_shift_s, "a time shift is searched within this (0: none)")->capture_default_str();
 }
 
 }  // namespace tacksim

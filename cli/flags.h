@@ -26,7 +26,7 @@ void AddPictureOptions(CLI::App* c, render::PictureOptions& p, bool with_outputs
 /// How compare and replay read a log: format, transform, body and cleaning flags.
 struct CaptureFlags {
   std::string format = "auto", transform, body;
-  double max_gap_s = 0.1, max_speed_mps = 3.0, rate_hz = 40.0, max_shift_s = 5.0;
+  double max_gap_s = 0.0, max_speed_mps = 3.0, max_shift_s = 5.0;
   /// The comparison's options, the capture resolved against `scene` (may be null); the library
   /// checks the cleaning values.
   CompareOptions Options(const Scene* scene) const;

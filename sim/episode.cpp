@@ -3,6 +3,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
+#include <tuple>
 #include <cmath>
 #include <cstdio>
 
@@ -287,7 +288,9 @@ void Episode::BuildWorld() {
   const btQuaternion q_start = btQuaternion(btVector3(0, 0, 1), st.heading_rad) * btQuaternion(btVector3(1, 0, 0), st.heel_rad);
   body->setCenterOfMassTransform(
       btTransform(q_start, btVector3(st.position_m.x(), st.position_m.y(), model_->z_equilibrium_m + st.heave_m)));
-  body->setLinearVelocity(btVector3(std::cos(st.heading_rad), std::sin(st.heading_rad), 0) * st.speed_mps);
+  const double c = std::cos(st.heading_rad), sn = std::sin(st.heading_rad);
+  body->setLinearVelocity(btVector3(c * st.speed_mps - sn * st.sway_mps, sn * st.speed_mps + c * st.sway_mps, 0));
+  body->setAngularVelocity(btVector3(0, 0, st.yaw_rate_rps));
   body->setActivationState(DISABLE_DEACTIVATION);
   body->setSleepingThresholds(0, 0);
   body->setUserIndex(kTagBoat);
@@ -494,6 +497,16 @@ void Episode::CheckOutcome() {
       obstacle |= other == kTagObstacle;
       wall |= other == kTagWall;
     }
+  }
+  if (run_to_timeout_) {
+    // a contact is recorded where it begins; the run goes on.
+    for (const auto& [now, was, kind] : {std::tuple<bool, bool*, Outcome>{obstacle, &in_obstacle_, Outcome::kCollision},
+                                         {wall, &in_wall_, Outcome::kWall}}) {
+      if (now && !*was) contacts_.push_back({time_s(), kind});
+      *was = now;
+    }
+    if (time_s() >= scene_.episode.timeout_s - 1e-9) outcome_ = Outcome::kTimeout;
+    return;
   }
   const double to_goal = (state_.p_world.head<2>() - scene_.goal.position_m).norm();
   if (obstacle) {

@@ -167,6 +167,14 @@ class Episode {
   using ActuatorSource = std::function<bool(double t_s, double* rudder_rad, double* sheet_rad)>;
   void set_actuator_source(ActuatorSource s) { actuator_source_ = std::move(s); }
 
+  /// For replays of real logs: contacts with the walls and obstacles (and reaching the goal) are
+  /// recorded in contacts() instead of ending the run, which then ends at the timeout (or on diverging).
+  void set_run_to_timeout(bool on) { run_to_timeout_ = on; }
+  struct Contact {
+    double t_s;    ///< when it began
+    Outcome kind;  ///< kWall or kCollision (an obstacle)
+  };
+  const std::vector<Contact>& contacts() const { return contacts_; }
   bool done() const { return outcome_ != Outcome::kRunning; }
   Outcome outcome() const { return outcome_; }
   const std::string& diverged_reason() const { return diverged_reason_; }
@@ -232,6 +240,8 @@ class Episode {
   Helm helm_;
   bool logging_ = true;
   ActuatorSource actuator_source_;
+  bool run_to_timeout_ = false, in_wall_ = false, in_obstacle_ = false;
+  std::vector<Contact> contacts_;
   Helm::Order order_;  // the helm's last order (its manoeuvres)
   GuidanceCommand command_;
   DelayLine<Commands> command_line_;

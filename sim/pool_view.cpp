@@ -89,13 +89,9 @@ render::BoatFrame FrameOf(const Episode& e) {
 }
 
 RecordedTrack ReadRecordedTrack(const std::string& path) {
-  const std::vector<std::string> lines = CsvLines(ReadTextFile(path));
   RecordedTrack t;
-  int line_no = 0;
-  for (const std::string& line : lines) {
-    ++line_no;
-    if (line.empty()) continue;
-    std::vector<std::string> f = CsvCells(line);
+  for (CsvRow& row : ReadCsv(ReadTextFile(path), path)) {
+    std::vector<std::string>& f = row.cells;
     if (t.names.empty()) {
       t.names = f;
       for (size_t i = 0; i < f.size(); ++i) t.col[f[i]] = static_cast<int>(i);
@@ -109,7 +105,7 @@ RecordedTrack ReadRecordedTrack(const std::string& path) {
       char* end = nullptr;
       std::strtod(v.c_str(), &end);
       if (v.empty() || *end != '\0')
-        throw InputError(path + ":" + std::to_string(line_no) + ": " + need + ": not a number: '" + v + "'");
+        throw InputError(Where(path, row.line) + ": " + need + ": not a number: '" + v + "'");
     }
     t.rows.push_back(std::move(f));
   }

@@ -54,6 +54,12 @@ std::pair<std::string, std::string> Scene::Validate() const {
 }
 
 std::pair<std::string, std::string> CaptureParams::Validate() const {
+  for (const auto& [name, ch] : {std::pair<const char*, const ChannelMap*>{"yaw", &yaw}, {"rudder", &rudder}, {"sheet", &sheet}}) {
+    if (ch->sign != 1.0 && ch->sign != -1.0) return {std::string(name) + ".sign", "must be 1 or -1"};
+    if (ch->column.empty()) return {std::string(name) + ".column", "must name a column"};
+  }
+  for (const std::string* c : {&columns.t, &columns.x, &columns.y})
+    if (c->empty()) return {"columns", "t, x and y must each name a column"};
   if ((pool_x == "auto") != (pool_y == "auto")) return {"pool_x", "pool_x and pool_y are given together, or both auto"};
   if (pool_x == "auto") return {};
   const char ax = pool_x.back(), ay = pool_y.back();

@@ -37,7 +37,9 @@ struct PoolParams {
 struct StartParams {
   Eigen::Vector2d position_m{1.8, 0.8};
   double heading_rad = 0.5 * kPi;  ///< yaw, CCW from +x
-  double speed_mps = 0.0;          ///< initial surge speed, >= 0
+  double speed_mps = 0.0;          ///< initial surge speed (negative: sternway)
+  double sway_mps = 0.0;           ///< initial sway speed, toward port positive
+  double yaw_rate_rps = 0.0;       ///< initial yaw rate, CCW positive
   double heel_rad = 0.0;           ///< initial heel (roll), for experiments
   double heave_m = 0.0;            ///< initial height above the floating equilibrium, m
 
@@ -45,7 +47,9 @@ struct StartParams {
   void Serialize(A& a) {
     a.Vector("position_m", position_m);
     a.Angle("heading_deg", heading_rad, kAnyValue);
-    a.Scalar("speed_mps", speed_mps, Between(0.0, 5.0));
+    a.Scalar("speed_mps", speed_mps, Between(-1.0, 5.0));
+    a.Scalar("sway_mps", sway_mps, Between(-2.0, 2.0));
+    a.Angle("yaw_rate_dps", yaw_rate_rps, Between(-360.0, 360.0));
     a.Angle("heel_deg", heel_rad, Between(-80.0, 80.0));
     a.Scalar("heave_m", heave_m, Between(-0.05, 0.05));
   }
@@ -192,9 +196,39 @@ struct PhysicsParams {
   }
 };
 
+/// One recorded channel of a plain log (docs/sim-to-real.md): tacksim's value, in radians, is
+/// sign · scale · the cell + offset.
+struct ChannelMap {
+  std::string column;
+  double sign = 1.0;        ///< +1, or −1 for a log whose positive turns the other way
+  double scale = 1.0;       ///< radians per file unit (0.0174533 for degrees), > 0
+  double offset_rad = 0.0;  ///< added after the scale
+
+  double Map(double cell) const { return sign * scale * cell + offset_rad; }
+  template <class A>
+  void Serialize(A& a) {
+    a.String("column", column);
+    a.Scalar("sign", sign, Between(-1.0, 1.0));
+    a.Scalar("scale", scale, kPositive);
+    a.Angle("offset_deg", offset_rad, Between(-360.0, 360.0));
+  }
+};
+
+/// The columns of a plain log that hold its clock and position.
+struct PlainColumns {
+  std::string t = "t", x = "x", y = "y";
+  template <class A>
+  void Serialize(A& a) {
+    a.String("t", t);
+    a.String("x", x);
+    a.String("y", y);
+  }
+};
+
 /// How a motion-capture system's frame maps onto the pool, for reading real logs
 /// (docs/sim-to-real.md). Pool position = rotation · (scale · ground) + offset, where ground is
-/// the capture position along the capture axes named by pool_x and pool_y.
+/// the capture position along the capture axes named by pool_x and pool_y. A plain log's columns,
+/// clock unit, heading and recorded commands are mapped here too.
 struct CaptureParams {
   std::string up = "auto";      ///< y, z, or auto (Motive y; Vicon, plain z); names the pool axes when they are auto
   std::string pool_x = "auto";  ///< the capture axis that becomes pool x: x, -x, y, -y, z, -z, or auto (from up)
@@ -204,6 +238,12 @@ struct CaptureParams {
   double scale = 0.0;           ///< metres per file unit; 0: from the file (Motive, Vicon units; plain 1)
   double rotation_rad = 0.0;    ///< the capture's ground axes turned by this about up, onto the pool's
   Eigen::Vector2d offset_m = Eigen::Vector2d::Zero();  ///< the pool position of the capture origin
+  PlainColumns columns;         ///< a plain log's t, x and y columns
+  double time_scale = 1.0;      ///< seconds per unit of a plain log's (and a commands file's) t, > 0
+  std::string heading = "pose";  ///< pose: the yaw column or the body's bow; course: over ground, from the track
+  ChannelMap yaw{"yaw"};        ///< a plain log's heading, CCW from the capture's x (before the rotation)
+  ChannelMap rudder{"rudder"};  ///< recorded rudder command (tacksim's sign: positive turns CCW)
+  ChannelMap sheet{"sheet"};    ///< recorded sheet command (the boom's limit from the centreline)
 
   template <class A>
   void Serialize(A& a) {
@@ -215,6 +255,12 @@ struct CaptureParams {
     a.Scalar("scale", scale, kNonNegative);
     a.Angle("rotation_deg", rotation_rad, kAnyValue);
     a.Vector("offset_m", offset_m);
+    a.Struct("columns", columns);
+    a.Scalar("time_scale", time_scale, kPositive);
+    a.Choice("heading", heading, {"pose", "course"});
+    a.Struct("yaw", yaw);
+    a.Struct("rudder", rudder);
+    a.Struct("sheet", sheet);
   }
   /// (key, what is wrong) of the first inconsistency, or an empty key.
   std::pair<std::string, std::string> Validate() const;

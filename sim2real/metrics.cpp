@@ -8,51 +8,70 @@
 
 namespace tacksim {
 
-Track2 Resample(const std::vector<double>& t, const std::vector<Eigen::Vector2d>& p, const std::vector<double>& yaw,
-                double dt) {
-  Track2 out;
-  out.dt_s = dt;
-  if (t.empty()) return out;
-  out.t0_s = t.front();
-  const bool has_yaw = yaw.size() == t.size();
-  size_t j = 0;
-  for (long i = 0;; ++i) {
-    const double ti = t.front() + i * dt;
-    if (ti > t.back() + 1e-9) break;
-    while (j + 1 < t.size() && t[j + 1] <= ti) ++j;
-    const size_t k = std::min(j + 1, t.size() - 1);
-    const double a = k == j || t[k] <= t[j] ? 0.0 : (ti - t[j]) / (t[k] - t[j]);
-    out.p_m.push_back(p[j] + a * (p[k] - p[j]));
-    if (has_yaw) out.yaw_rad.push_back(WrapAngle(yaw[j] + a * WrapAngle(yaw[k] - yaw[j])));
+Sampled SampleAt(const Track& tr, const std::vector<double>& t, bool with_yaw) {
+  Sampled out;
+  const bool yaw = with_yaw && tr.has_yaw();
+  out.p_m.assign(t.size(), Eigen::Vector2d::Zero());
+  out.inside.assign(t.size(), 0);
+  if (yaw) out.yaw_rad.assign(t.size(), 0.0);
+  if (tr.t_s.empty()) return out;
+  size_t k = 0;
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < tr.t_s.front() || t[i] > tr.t_s.back()) continue;
+    while (k + 1 < tr.t_s.size() && tr.t_s[k + 1] <= t[i]) ++k;
+    const size_t m = std::min(k + 1, tr.t_s.size() - 1);
+    const double a = m == k ? 0.0 : (t[i] - tr.t_s[k]) / (tr.t_s[m] - tr.t_s[k]);
+    out.p_m[i] = tr.p_m[k] + a * (tr.p_m[m] - tr.p_m[k]);
+    if (yaw) out.yaw_rad[i] = WrapAngle(tr.yaw_rad[k] + a * WrapAngle(tr.yaw_rad[m] - tr.yaw_rad[k]));
+    out.inside[i] = 1;
   }
   return out;
 }
 
-double ShiftedRmse(const Track2& a, const Track2& b, int shift) {
-  double sum = 0.0;
-  long n = 0;
-  for (long i = std::max(0, -shift); i < static_cast<long>(a.p_m.size()); ++i) {
-    const long j = i + shift;
-    if (j >= static_cast<long>(b.p_m.size())) break;
-    sum += (a.p_m[static_cast<size_t>(i)] - b.p_m[static_cast<size_t>(j)]).squaredNorm();
-    ++n;
-  }
-  return n ? std::sqrt(sum / n) : kInf;
+namespace {
+
+std::vector<double> Shifted(const std::vector<double>& t, double shift) {
+  std::vector<double> s(t);
+  for (double& x : s) x -= shift;
+  return s;
 }
 
-int BestShift(const Track2& a, const Track2& b, int max_shift) {
-  int best = 0;
-  double best_rmse = ShiftedRmse(a, b, 0);
-  for (int d = 1; d <= max_shift; ++d) {
-    for (const int s : {-d, d}) {
-      const double r = ShiftedRmse(a, b, s);
-      if (r < best_rmse - 1e-15) {
-        best_rmse = r;
-        best = s;
-      }
+}  // namespace
+
+double ShiftedRmse(const Track& sim, const Track& real, double shift_s, long* n) {
+  const Sampled at = SampleAt(sim, Shifted(real.t_s, shift_s), false);
+  double sum = 0.0;
+  long count = 0;
+  for (size_t i = 0; i < at.p_m.size(); ++i) {
+    if (!at.inside[i]) continue;
+    sum += (at.p_m[i] - real.p_m[i]).squaredNorm();
+    ++count;
+  }
+  if (n) *n = count;
+  return count ? std::sqrt(sum / count) : kInf;
+}
+
+double BestShift(const Track& sim, const Track& real, double max_shift_s, double step_s) {
+  if (!(max_shift_s > 0.0) || !(step_s > 0.0)) return 0.0;
+  const long steps = static_cast<long>(std::floor(max_shift_s / step_s + 1e-9));
+  double best = 0.0, best_rmse = ShiftedRmse(sim, real, 0.0);
+  for (long d = 1; d <= steps; ++d) {
+    for (const double s : {-d * step_s, d * step_s}) {
+      const double r = ShiftedRmse(sim, real, s);
+      if (r < best_rmse - 1e-15) best_rmse = r, best = s;
     }
   }
-  return best;
+  // golden-section search within a step either side (the grid's best bounds the minimum there).
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double lo = std::max(-max_shift_s, best - step_s), hi = std::min(max_shift_s, best + step_s);
+  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+  double f1 = ShiftedRmse(sim, real, x1), f2 = ShiftedRmse(sim, real, x2);
+  for (int it = 0; it < 30; ++it) {
+    if (f1 < f2) hi = x2, x2 = x1, f2 = f1, x1 = hi - g * (hi - lo), f1 = ShiftedRmse(sim, real, x1);
+    else lo = x1, x1 = x2, f1 = f2, x2 = lo + g * (hi - lo), f2 = ShiftedRmse(sim, real, x2);
+  }
+  const double x = 0.5 * (lo + hi);
+  return ShiftedRmse(sim, real, x) < best_rmse ? x : best;
 }
 
 namespace {
@@ -132,31 +151,39 @@ double DtwMeanDistance(const std::vector<Eigen::Vector2d>& a, const std::vector<
   return pc.back() / static_cast<double>(pl.back());
 }
 
-TrackComparison Compare(const Track2& a, const Track2& b, double max_shift_s) {
+TrackComparison Compare(const Track& sim, const Track& real, double max_shift_s) {
   TrackComparison c;
-  c.shift_samples = BestShift(a, b, static_cast<int>(std::lround(max_shift_s / a.dt_s)));
-  c.shift_s = c.shift_samples * a.dt_s;
-  c.position_rmse_m = ShiftedRmse(a, b, c.shift_samples);
-  double sum = 0.0;
-  long n = 0, overlap = 0;
-  const bool yaw = a.yaw_rad.size() == a.p_m.size() && b.yaw_rad.size() == b.p_m.size();
-  for (long i = std::max(0, -c.shift_samples); i < static_cast<long>(a.p_m.size()); ++i) {
-    const long j = i + c.shift_samples;
-    if (j >= static_cast<long>(b.p_m.size())) break;
-    ++overlap;
-    if (yaw) {
-      const double e = WrapAngle(a.yaw_rad[static_cast<size_t>(i)] - b.yaw_rad[static_cast<size_t>(j)]);
-      sum += e * e;
-      ++n;
-    }
+  std::vector<double> dts;
+  for (size_t i = 1; i < sim.t_s.size(); ++i) dts.push_back(sim.t_s[i] - sim.t_s[i - 1]);
+  std::nth_element(dts.begin(), dts.begin() + static_cast<long>(dts.size() / 2), dts.end());
+  const double step = dts.empty() ? 0.0 : dts[dts.size() / 2];
+  c.shift_s = BestShift(sim, real, max_shift_s, step);
+  const Sampled at = SampleAt(sim, Shifted(real.t_s, c.shift_s));
+  const bool yaw = sim.has_yaw() && real.has_yaw();
+  std::vector<Eigen::Vector2d> a, b;  // the sim and the real samples compared
+  double sum = 0.0, yaw_sum = 0.0;
+  std::vector<double> real_dts;
+  for (size_t i = 0; i < at.p_m.size(); ++i) {
+    if (!at.inside[i]) continue;
+    if (!a.empty()) real_dts.push_back(real.t_s[i] - c.last_s);
+    if (a.empty()) c.first_s = real.t_s[i];
+    c.last_s = real.t_s[i];
+    a.push_back(at.p_m[i]);
+    b.push_back(real.p_m[i]);
+    sum += (a.back() - b.back()).squaredNorm();
+    if (yaw) yaw_sum += std::pow(WrapAngle(at.yaw_rad[i] - real.yaw_rad[i]), 2);
   }
-  c.overlap = static_cast<int>(overlap);
-  c.heading_rmse_rad = n ? std::sqrt(sum / n) : std::numeric_limits<double>::quiet_NaN();
-  // both within the shift search's band around the aligned diagonal: O(n·band), not O(n·m).
-  const int band = static_cast<int>(std::lround(max_shift_s / a.dt_s));
-  c.frechet_m = DiscreteFrechet(a.p_m, b.p_m, band, c.shift_samples);
-  c.dtw_mean_m = DtwMeanDistance(a.p_m, b.p_m, band, c.shift_samples);
-  c.final_position_error_m = a.p_m.empty() || b.p_m.empty() ? kInf : (a.p_m.back() - b.p_m.back()).norm();
+  c.compared = static_cast<long>(a.size());
+  const double n = static_cast<double>(std::max(1L, c.compared));
+  c.position_rmse_m = c.compared ? std::sqrt(sum / n) : kInf;
+  c.heading_rmse_rad = yaw && c.compared ? std::sqrt(yaw_sum / n) : std::numeric_limits<double>::quiet_NaN();
+  // both within a band around the aligned diagonal: O(n·band), not O(n²).
+  std::nth_element(real_dts.begin(), real_dts.begin() + static_cast<long>(real_dts.size() / 2), real_dts.end());
+  const double real_dt = real_dts.empty() ? 1.0 : real_dts[real_dts.size() / 2];
+  const int band = static_cast<int>(std::lround(std::max(max_shift_s, 2.0) / real_dt));
+  c.frechet_m = DiscreteFrechet(a, b, band, 0);
+  c.dtw_mean_m = DtwMeanDistance(a, b, band, 0);
+  c.final_position_error_m = a.empty() ? kInf : (a.back() - b.back()).norm();
   return c;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// sim-to-real metrics between two planar tracks sampled at one fixed rate: the time shift that
-// aligns them, position and heading RMSE after alignment, discrete Fréchet and DTW distances,
+// sim-to-real metrics between a simulated and a real planar track: the time shift that aligns
+// them, position and heading RMSE at the real samples, discrete Fréchet and DTW distances,
 // final-position error. Pure functions; the importers are in sim2real/mocap_log.h.
 
 #include <vector>
@@ -9,23 +9,31 @@
 
 namespace tacksim {
 
-/// A track at a fixed rate: sample i is at t0 + i·dt.
-struct Track2 {
-  double t0_s = 0.0, dt_s = 0.025;
+/// A planar track: samples at increasing times.
+struct Track {
+  std::vector<double> t_s;
   std::vector<Eigen::Vector2d> p_m;
   std::vector<double> yaw_rad;  ///< empty when unknown
+  bool has_yaw() const { return !yaw_rad.empty(); }
 };
 
-/// Linear resampling of (t, p, yaw) rows (t increasing) at `dt_s` from the first row.
-Track2 Resample(const std::vector<double>& t_s, const std::vector<Eigen::Vector2d>& p_m,
-                const std::vector<double>& yaw_rad, double dt_s);
+/// `track` at the times `t_s` (increasing) by linear interpolation, the heading (unless
+/// `with_yaw` is false) the short way.
+struct Sampled {
+  std::vector<Eigen::Vector2d> p_m;
+  std::vector<double> yaw_rad;  ///< empty when the track has none
+  std::vector<char> inside;     ///< false where a time lies outside the track's span (p and yaw then 0)
+};
+Sampled SampleAt(const Track& track, const std::vector<double>& t_s, bool with_yaw = true);
 
-/// RMS of the distances between samples i of `a` and i + shift of `b` over their overlap, m.
-double ShiftedRmse(const Track2& a, const Track2& b, int shift);
+/// RMS distance between each sample of `real` at t and `sim` at t − shift_s, over the real samples
+/// inside the sim's span (their number in `n`), m; infinite when there are none.
+double ShiftedRmse(const Track& sim, const Track& real, double shift_s, long* n = nullptr);
 
-/// The shift of `b` against `a` (in samples, within ±max_shift) that minimises ShiftedRmse;
-/// ties go to the smallest |shift|.
-int BestShift(const Track2& a, const Track2& b, int max_shift);
+/// The shift within ±max_shift_s that minimises ShiftedRmse: a grid at `step_s` (ties to the
+/// smallest |shift|), then golden-section refinement within a step of the best. 0 when
+/// max_shift_s is 0.
+double BestShift(const Track& sim, const Track& real, double max_shift_s, double step_s);
 
 /// Discrete Fréchet distance (Eiter & Mannila 1994) between two polylines, m. With `band` >= 0
 /// only couplings (i, j) with |j − i − offset| <= band are allowed (a Sakoe–Chiba band, widened to
@@ -40,18 +48,19 @@ double DtwMeanDistance(const std::vector<Eigen::Vector2d>& a, const std::vector<
                        int offset = 0);
 
 struct TrackComparison {
-  int shift_samples = 0;
-  double shift_s = 0.0;             ///< b's samples are this much later than a's matching ones
-  int overlap = 0;                  ///< samples compared after the shift
+  double shift_s = 0.0;             ///< the real clock minus the sim's at matching samples
+  long compared = 0;                ///< real samples compared (inside the sim's span after the shift)
+  double first_s = 0.0, last_s = 0.0;  ///< the first and last of them, on the real clock
   double position_rmse_m = 0.0;
   double heading_rmse_rad = 0.0;    ///< NaN when either track has no yaw
-  double frechet_m = 0.0;
+  double frechet_m = 0.0;           ///< the real samples against the sim at their times
   double dtw_mean_m = 0.0;
-  double final_position_error_m = 0.0;
+  double final_position_error_m = 0.0;  ///< at the last real sample compared
 };
 
-/// All metrics of `b` against `a` (same dt), the shift searched within ±max_shift_s; Fréchet
-/// and DTW within that band around the best shift.
-TrackComparison Compare(const Track2& a, const Track2& b, double max_shift_s);
+/// All metrics of `real` against `sim`, measured at the real samples (the sim, finer and
+/// smooth, is interpolated there), the shift searched within ±max_shift_s on a grid of the sim's
+/// median interval; Fréchet and DTW within a band of max(max_shift_s, 2 s) of real samples.
+TrackComparison Compare(const Track& sim, const Track& real, double max_shift_s);
 
 }  // namespace tacksim

@@ -10,7 +10,6 @@
 #include "base/csv.h"
 #include "base/error.h"
 #include "models/param.h"
-#include "sim2real/metrics.h"
 
 namespace tacksim {
 namespace {
@@ -30,7 +29,7 @@ std::string Lower(std::string s) {
 // one row as read, before cleaning: pool-frame pose, or occluded.
 struct Raw {
   double t = 0.0;
-  bool occluded = false, zero = false;
+  bool occluded = false, zero = false, bad_yaw = false;
   Eigen::Vector2d p = Eigen::Vector2d::Zero();
   double yaw = 0.0;
   std::vector<double> values;  // the row's pose numbers, for spotting exact repeats
@@ -96,10 +95,11 @@ Eigen::Matrix3d Euler(const std::string& order, const Eigen::Vector3d& deg_xyz) 
   return R;
 }
 
-std::vector<Raw> ReadMotive(const std::vector<std::string>& lines, const std::string& path, const CaptureParams& cf,
+std::vector<Raw> ReadMotive(const std::vector<CsvRow>& rows, const std::string& path, const CaptureParams& cf,
                             CleaningReport* rep) {
+  const auto at = [&](size_t i) { return Where(path, rows[i].line); };
   std::map<std::string, std::string> meta;
-  const std::vector<std::string> m = CsvCells(lines[0]);
+  const std::vector<std::string>& m = rows[0].cells;
   for (size_t i = 0; i + 1 < m.size(); i += 2) meta[m[i]] = m[i + 1];
   const std::string rot_type = meta.count("Rotation Type") ? meta["Rotation Type"] : "Quaternion";
   const std::string units = Lower(meta.count("Length Units") ? meta["Length Units"] : "Meters");
@@ -108,7 +108,7 @@ std::vector<Raw> ReadMotive(const std::vector<std::string>& lines, const std::st
     if (units.rfind("millimet", 0) == 0) scale = 0.001;
     else if (units.rfind("centimet", 0) == 0) scale = 0.01;
     else if (units.rfind("met", 0) == 0) scale = 1.0;
-    else throw InputError(path + ":1: Length Units '" + units + "': expected Meters, Centimeters or Millimeters");
+    else throw InputError(at(0) + ": Length Units '" + units + "': expected Meters, Centimeters or Millimeters");
   }
   double rate = 0.0;
   if (meta.count("Export Frame Rate")) Number(meta["Export Frame Rate"], &rate);
@@ -116,28 +116,32 @@ std::vector<Raw> ReadMotive(const std::vector<std::string>& lines, const std::st
   const GroundMap g = MapOf(cf, true);
   const bool quat = Lower(rot_type) == "quaternion";
   if (!quat && (rot_type.size() != 3 || rot_type.find_first_not_of("XYZ") != std::string::npos))
-    throw InputError(path + ":1: Rotation Type '" + rot_type + "': expected Quaternion or an Euler order such as XYZ");
+    throw InputError(at(0) + ": Rotation Type '" + rot_type + "': expected Quaternion or an Euler order such as XYZ");
   // the column header: "Frame,Time (Seconds),X,Y,..."; above it the Type, Name and ID rows and the
   // row that says Rotation or Position.
+  const auto is_header = [](const std::vector<std::string>& c) {
+    return c.size() > 1 && Lower(c[0]) == "frame" && Lower(c[1]).rfind("time", 0) == 0;
+  };
   size_t h = 0;
-  while (h < lines.size() && Lower(lines[h]).rfind("frame,time", 0) != 0) ++h;
-  if (h == lines.size() || h == 0) throw InputError(path + ": no 'Frame,Time (Seconds),...' header row");
-  const std::vector<std::string> kinds = CsvCells(lines[h - 1]), axes = CsvCells(lines[h]);
+  while (h < rows.size() && !is_header(rows[h].cells)) ++h;
+  if (h == rows.size() || h == 0) throw InputError(path + ": no 'Frame,Time (Seconds),...' header row");
+  const std::vector<std::string>&kinds = rows[h - 1].cells, &axes = rows[h].cells;
   std::vector<std::string> types, names;
   for (size_t k = 1; k + 1 < h; ++k) {
-    const std::vector<std::string> c = CsvCells(lines[k]);
+    const std::vector<std::string>& c = rows[k].cells;
     if (c.size() > 1 && c[1] == "Type") types = c;
     if (c.size() > 1 && c[1] == "Name") names = c;
   }
-  if (types.empty() && h >= 5) types = CsvCells(lines[h - 4]);  // rows without their labels
-  if (names.empty() && h >= 4) names = CsvCells(lines[h - 3]);
+  if (types.empty() && h >= 4) types = rows[h - 4].cells;  // rows without their labels
+  if (names.empty() && h >= 3) names = rows[h - 3].cells;
+  const std::string name_row = at(h >= 3 ? h - 3 : 0);
   const auto rigid = [&](size_t k) { return k < types.size() && k < names.size() && types[k] == "Rigid Body"; };
   for (size_t k = 2; k < axes.size(); ++k)
     if (rigid(k) && std::find(rep->bodies.begin(), rep->bodies.end(), names[k]) == rep->bodies.end())
       rep->bodies.push_back(names[k]);
   if (rep->bodies.empty() && !cf.body.empty())
-    throw InputError(path + ":" + std::to_string(h - 2) + ": body '" + cf.body + "': the file names no rigid body");
-  rep->body = Choose(rep->bodies, cf.body, path + ":" + std::to_string(h - 2));
+    throw InputError(name_row + ": body '" + cf.body + "': the file names no rigid body");
+  rep->body = Choose(rep->bodies, cf.body, name_row);
   std::vector<int> rot, pos;
   for (size_t k = 2; k < axes.size() && k < kinds.size(); ++k) {
     if (!rep->bodies.empty() && !(rigid(k) && names[k] == rep->body)) continue;
@@ -145,15 +149,17 @@ std::vector<Raw> ReadMotive(const std::vector<std::string>& lines, const std::st
     if (kinds[k] == "Position" && pos.size() < 3u) pos.push_back(static_cast<int>(k));
   }
   if (rot.size() != (quat ? 4u : 3u) || pos.size() != 3u)
-    throw InputError(path + ":" + std::to_string(h) + ": no rigid body's Rotation and Position columns");
+    throw InputError(at(h) + ": no rigid body's Rotation and Position columns");
   std::vector<Raw> out;
-  for (size_t li = h + 1; li < lines.size(); ++li) {
-    const std::vector<std::string> c = CsvCells(lines[li]);
-    if (c.size() == 1 && c[0].empty()) continue;
+  for (size_t li = h + 1; li < rows.size(); ++li) {
+    const std::vector<std::string>& c = rows[li].cells;
+    if (is_header(c)) {
+      ++rep->headers;
+      continue;
+    }
     ++rep->rows;
     Raw r;
-    if (c.size() < 2 || !Number(c[1], &r.t))
-      throw InputError(path + ":" + std::to_string(li + 1) + ": Time (Seconds): not a number");
+    if (c.size() < 2 || !Number(c[1], &r.t)) throw InputError(at(li) + ": Time (Seconds): not a number");
     double v[7];
     bool all = true;
     const size_t nr = rot.size();
@@ -161,7 +167,7 @@ std::vector<Raw> ReadMotive(const std::vector<std::string>& lines, const std::st
       const int col = k < nr ? rot[k] : pos[k - nr];
       const bool ok = static_cast<size_t>(col) < c.size() && Number(c[static_cast<size_t>(col)], &v[k]);
       if (!ok && static_cast<size_t>(col) < c.size() && !c[static_cast<size_t>(col)].empty())
-        throw InputError(path + ":" + std::to_string(li + 1) + ": column " + std::to_string(col + 1) + ": not a number: '" +
+        throw InputError(at(li) + ": column " + std::to_string(col + 1) + ": not a number: '" +
                          c[static_cast<size_t>(col)] + "'");
       all &= ok;
     }
@@ -182,28 +188,32 @@ std::vector<Raw> ReadMotive(const std::vector<std::string>& lines, const std::st
 // Vicon Nexus CSV export: "Objects" (or "Segments"), the rate, the object's name row, the column
 // header Frame,Sub Frame,RX,RY,RZ,TX,TY,TZ and the units row (deg or rad; mm, cm or m). Z up;
 // RX, RY, RZ are read as XYZ Euler angles.
-std::vector<Raw> ReadVicon(const std::vector<std::string>& lines, const std::string& path, const CaptureParams& cf,
+std::vector<Raw> ReadVicon(const std::vector<CsvRow>& rows, const std::string& path, const CaptureParams& cf,
                            CleaningReport* rep) {
-  if (lines.size() < 5) throw InputError(path + ": too short for a Vicon export (Objects, rate, name, header, units)");
+  const auto at = [&](size_t i) { return Where(path, rows[i].line); };
+  if (rows.size() < 5) throw InputError(path + ": too short for a Vicon export (Objects, rate, name, header, units)");
   double rate = 0.0;
-  if (!Number(CsvCells(lines[1])[0], &rate) || !(rate > 0.0)) throw InputError(path + ":2: expected the frame rate");
+  if (!Number(rows[1].cells[0], &rate) || !(rate > 0.0)) throw InputError(at(1) + ": expected the frame rate");
   rep->source_rate_hz = rate;
+  const auto is_header = [](const std::vector<std::string>& c) {
+    return c.size() > 1 && c[0] == "Frame" && c[1] == "Sub Frame";
+  };
   size_t h = 2;
-  while (h < lines.size() && lines[h].rfind("Frame,Sub Frame", 0) != 0) ++h;
-  if (h + 1 >= lines.size()) throw InputError(path + ": no 'Frame,Sub Frame,RX,...' header row");
-  const std::vector<std::string> head = CsvCells(lines[h]), units = CsvCells(lines[h + 1]);
+  while (h < rows.size() && !is_header(rows[h].cells)) ++h;
+  if (h + 1 >= rows.size()) throw InputError(path + ": no 'Frame,Sub Frame,RX,...' header row");
+  const std::vector<std::string>&head = rows[h].cells, &units = rows[h + 1].cells;
   // the name row: each object's name stands above (or just before) its first column; its
   // channels are the first RX..TZ from there.
   std::vector<size_t> starts;
   if (h >= 3) {
-    const std::vector<std::string> name_row = CsvCells(lines[h - 1]);
+    const std::vector<std::string>& name_row = rows[h - 1].cells;
     for (size_t i = 0; i < name_row.size(); ++i)
       if (!name_row[i].empty()) {
         starts.push_back(i);
         rep->bodies.push_back(name_row[i]);
       }
   }
-  rep->body = Choose(rep->bodies, cf.body, path + ":" + std::to_string(h));
+  rep->body = Choose(rep->bodies, cf.body, at(h - 1));
   size_t first = 0;
   for (size_t b = 0; b < starts.size(); ++b)
     if (rep->bodies[b] == rep->body) first = starts[b];
@@ -212,7 +222,7 @@ std::vector<Raw> ReadVicon(const std::vector<std::string>& lines, const std::str
     if (!col.count(head[i])) col[head[i]] = static_cast<int>(i);
   for (const char* need : {"RX", "RY", "RZ", "TX", "TY", "TZ"})
     if (!col.count(need))
-      throw InputError(path + ":" + std::to_string(h + 1) + ": no column '" + need + "'" +
+      throw InputError(at(h) + ": no column '" + need + "'" +
                        (rep->body.empty() ? "" : " for " + rep->body));
   const auto unit = [&](const char* c) {
     const size_t i = static_cast<size_t>(col[c]);
@@ -220,21 +230,24 @@ std::vector<Raw> ReadVicon(const std::vector<std::string>& lines, const std::str
   };
   const std::string au = unit("RX"), lu = unit("TX");
   const double ang = au == "rad" ? 1.0 : au == "deg" || au.empty() ? kDegToRad : 0.0;
-  if (ang == 0.0) throw InputError(path + ":" + std::to_string(h + 2) + ": angle unit '" + au + "': expected deg or rad");
+  if (ang == 0.0) throw InputError(at(h + 1) + ": angle unit '" + au + "': expected deg or rad");
   double scale = cf.scale;
   if (scale <= 0.0) {
     scale = lu == "mm" || lu.empty() ? 0.001 : lu == "cm" ? 0.01 : lu == "m" ? 1.0 : 0.0;
-    if (scale == 0.0) throw InputError(path + ":" + std::to_string(h + 2) + ": length unit '" + lu + "': expected mm, cm or m");
+    if (scale == 0.0) throw InputError(at(h + 1) + ": length unit '" + lu + "': expected mm, cm or m");
   }
   const GroundMap g = MapOf(cf, false);
   std::vector<Raw> out;
-  for (size_t li = h + 2; li < lines.size(); ++li) {
-    const std::vector<std::string> c = CsvCells(lines[li]);
-    if (c.size() == 1 && c[0].empty()) continue;
+  for (size_t li = h + 2; li < rows.size(); ++li) {
+    const std::vector<std::string>& c = rows[li].cells;
+    if (is_header(c)) {
+      ++rep->headers;
+      continue;
+    }
     ++rep->rows;
     Raw r;
     double frame = 0.0, sub = 0.0;
-    if (!Number(c[0], &frame)) throw InputError(path + ":" + std::to_string(li + 1) + ": Frame: not a number");
+    if (!Number(c[0], &frame)) throw InputError(at(li) + ": Frame: not a number");
     if (c.size() > 1) Number(c[1], &sub);
     r.t = (frame - 1.0 + sub) / rate;
     double v[6];
@@ -244,7 +257,7 @@ std::vector<Raw> ReadVicon(const std::vector<std::string>& lines, const std::str
       const size_t i = static_cast<size_t>(col[name]);
       const bool ok = i < c.size() && Number(c[i], &v[k]);
       if (!ok && i < c.size() && !c[i].empty())
-        throw InputError(path + ":" + std::to_string(li + 1) + ": " + name + ": not a number: '" + c[i] + "'");
+        throw InputError(at(li) + ": " + name + ": not a number: '" + c[i] + "'");
       all &= ok;
       ++k;
     }
@@ -260,13 +273,57 @@ std::vector<Raw> ReadVicon(const std::vector<std::string>& lines, const std::str
   return out;
 }
 
-std::vector<Raw> ReadPlain(const std::vector<std::string>& lines, const std::string& path, const CaptureParams& cf,
+std::map<std::string, size_t> ColumnsOf(const std::vector<std::string>& head) {
+  std::map<std::string, size_t> col;
+  for (size_t i = 0; i < head.size(); ++i) col.emplace(head[i], i);
+  return col;
+}
+
+// the cell of column `name` as a number: false when it is empty or missing, InputError when it is
+// something else.
+bool Cell(const std::vector<std::string>& c, size_t i, const std::string& name, const std::string& where, double* v) {
+  if (i >= c.size() || c[i].empty()) return false;
+  if (!Number(c[i], v)) throw InputError(where + ": " + name + ": not a number: '" + c[i] + "'");
+  return true;
+}
+
+bool CommandsOf(const std::vector<CsvRow>& rows, const std::string& path, const CaptureParams& cf, double offset_s,
+                LogCommands* out) {
+  if (rows.empty()) return false;
+  const std::map<std::string, size_t> col = ColumnsOf(rows[0].cells);
+  for (const std::string* need : {&cf.columns.t, &cf.rudder.column, &cf.sheet.column})
+    if (!col.count(*need)) return false;
+  const size_t ti = col.at(cf.columns.t), ri = col.at(cf.rudder.column), si = col.at(cf.sheet.column);
+  out->file = path;
+  for (size_t li = 1; li < rows.size(); ++li) {
+    const std::vector<std::string>& c = rows[li].cells;
+    if (ti < c.size() && c[ti] == cf.columns.t) continue;  // a repeated header
+    ++out->rows;
+    const std::string where = Where(path, rows[li].line);
+    double t = 0.0, r = 0.0, sh = 0.0;
+    const bool full = Cell(c, ti, cf.columns.t, where, &t) & Cell(c, ri, cf.rudder.column, where, &r) &
+                      Cell(c, si, cf.sheet.column, where, &sh);
+    t = t * cf.time_scale + offset_s;
+    if (!full || (!out->t_s.empty() && t <= out->t_s.back())) {
+      ++out->skipped;
+      continue;
+    }
+    out->t_s.push_back(t);
+    out->rudder_rad.push_back(cf.rudder.Map(r));
+    out->sheet_rad.push_back(cf.sheet.Map(sh));
+  }
+  return true;
+}
+
+std::vector<Raw> ReadPlain(const std::vector<CsvRow>& rows, const std::string& path, const CaptureParams& cf,
                            CleaningReport* rep) {
-  const std::vector<std::string> head = CsvCells(lines[0]);
-  std::map<std::string, int> col;
-  for (size_t i = 0; i < head.size(); ++i) col[head[i]] = static_cast<int>(i);
-  for (const char* need : {"t", "x", "y", "yaw"})
-    if (!col.count(need)) throw InputError(path + ":1: no column '" + need + "' (a plain log needs t,x,y,yaw)");
+  const std::map<std::string, size_t> col = ColumnsOf(rows[0].cells);
+  const bool pose_yaw = cf.heading == "pose";
+  std::vector<std::string> need = {cf.columns.t, cf.columns.x, cf.columns.y};
+  if (pose_yaw) need.push_back(cf.yaw.column);
+  for (const std::string& n : need)
+    if (!col.count(n))
+      throw InputError(Where(path, rows[0].line) + ": no column '" + n + "' (capture.columns and capture.yaw name them)");
   const double scale = cf.scale > 0.0 ? cf.scale : 1.0;
   const Eigen::Rotation2Dd turn(cf.rotation_rad);
   // a plain log's x and y are the capture's ground axes (its z is up); its yaw is the heading.
@@ -275,132 +332,168 @@ std::vector<Raw> ReadPlain(const std::vector<std::string>& lines, const std::str
   if (cf.forward != "x") throw InputError(path + ": capture.forward: a plain log's yaw is the heading already");
   if (!cf.body.empty()) throw InputError(path + ": capture.body: a plain log holds one body");
   const Eigen::Matrix2d M = g.M.leftCols<2>();
+  const size_t ti = col.at(cf.columns.t), xi = col.at(cf.columns.x), yi = col.at(cf.columns.y);
+  const size_t wi = pose_yaw ? col.at(cf.yaw.column) : 0;
   std::vector<Raw> out;
-  for (size_t li = 1; li < lines.size(); ++li) {
-    const std::vector<std::string> c = CsvCells(lines[li]);
-    if (c.size() == 1 && c[0].empty()) continue;
-    ++rep->rows;
-    Raw r;
-    double v[4];
-    bool all = true;
-    int k = 0;
-    for (const char* name : {"t", "x", "y", "yaw"}) {
-      const size_t i = static_cast<size_t>(col[name]);
-      const bool ok = i < c.size() && Number(c[i], &v[k]);
-      if (!ok && i < c.size() && !c[i].empty())
-        throw InputError(path + ":" + std::to_string(li + 1) + ": " + name + ": not a number: '" + c[i] + "'");
-      if (!ok && k == 0) throw InputError(path + ":" + std::to_string(li + 1) + ": t: missing");
-      all &= ok;
-      ++k;
+  for (size_t li = 1; li < rows.size(); ++li) {
+    const std::vector<std::string>& c = rows[li].cells;
+    if (ti < c.size() && c[ti] == cf.columns.t) {
+      ++rep->headers;
+      continue;
     }
-    r.t = v[0];
+    ++rep->rows;
+    const std::string where = Where(path, rows[li].line);
+    Raw r;
+    double t = 0.0, x = 0.0, y = 0.0, yaw = 0.0;
+    if (!Cell(c, ti, cf.columns.t, where, &t)) throw InputError(where + ": " + cf.columns.t + ": missing");
+    r.t = t * cf.time_scale;
+    const bool all = Cell(c, xi, cf.columns.x, where, &x) & Cell(c, yi, cf.columns.y, where, &y) &
+                     (!pose_yaw || Cell(c, wi, cf.yaw.column, where, &yaw));
     if (!all) {
       r.occluded = true;
       out.push_back(r);
       continue;
     }
-    r.values = {v[1], v[2], v[3]};
-    r.zero = v[1] == 0.0 && v[2] == 0.0 && v[3] == 0.0;
-    const Eigen::Vector2d f = M * Eigen::Vector2d(std::cos(v[3]), std::sin(v[3]));
-    r.p = turn * (scale * (M * Eigen::Vector2d(v[1], v[2]))) + cf.offset_m;
+    r.values = {x, y, yaw};
+    r.zero = x == 0.0 && y == 0.0 && yaw == 0.0;
+    const double heading = cf.yaw.Map(yaw);
+    r.bad_yaw = std::abs(heading) > 2.0 * kPi;
+    const Eigen::Vector2d f = M * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+    r.p = turn * (scale * (M * Eigen::Vector2d(x, y))) + cf.offset_m;
     r.yaw = WrapAngle(std::atan2(f.y(), f.x()) + cf.rotation_rad);
     out.push_back(r);
   }
   return out;
 }
 
+bool Agree(const Raw& a, const Raw& b, const CleaningOptions& o, bool yaw) {
+  const double dt = std::abs(a.t - b.t);
+  if ((a.p - b.p).norm() > o.max_speed_mps * dt + o.jitter_m) return false;
+  return !yaw || std::abs(WrapAngle(a.yaw - b.yaw)) <= (o.max_yaw_rate_dps * dt + o.jitter_deg) * kDegToRad;
+}
+
+// the rows that may be samples (tracked, an angle for a heading, later than the last and not
+// its exact copy), each removed one counted under its reason.
+std::vector<Raw> Candidates(const std::vector<Raw>& raw, CleaningReport* rep) {
+  std::vector<Raw> out;
+  for (const Raw& r : raw) {
+    if (r.occluded) ++rep->occluded;
+    else if (r.zero) ++rep->zero;
+    else if (r.bad_yaw) ++rep->out_of_range;
+    else if (!out.empty() && (r.t <= out.back().t || r.values == out.back().values)) ++rep->repeated;
+    else out.push_back(r);
+  }
+  return out;
+}
+
+// a sample is kept when it agrees with at least half of the candidates around it (up to
+// `neighbours` on each side): a tracking jump of fewer than that many samples is outvoted
+// wherever it falls, the first sample included.
+std::vector<Raw> Consensus(const std::vector<Raw>& c, const CleaningOptions& o, bool yaw, CleaningReport* rep) {
+  std::vector<Raw> kept;
+  const long n = static_cast<long>(c.size()), k = o.neighbours;
+  for (long i = 0; i < n; ++i) {
+    int asked = 0, agree = 0;
+    for (long j = std::max(0L, i - k); j <= std::min(n - 1, i + k); ++j) {
+      if (j == i) continue;
+      ++asked;
+      agree += Agree(c[static_cast<size_t>(i)], c[static_cast<size_t>(j)], o, yaw);
+    }
+    if (2 * agree >= asked) kept.push_back(c[static_cast<size_t>(i)]);
+    else ++rep->jumps;
+  }
+  return kept;
+}
+
+// capture.heading: course — the direction of travel over the second around each sample.
+void HeadingFromCourse(std::vector<Raw>* kept) {
+  std::vector<Raw>& k = *kept;
+  size_t a = 0, b = 0;
+  double last = 0.0;
+  for (size_t i = 0; i < k.size(); ++i) {
+    while (k[a].t < k[i].t - 0.5) ++a;
+    while (b + 1 < k.size() && k[b + 1].t <= k[i].t + 0.5) ++b;
+    const Eigen::Vector2d d = k[b].p - k[a].p;
+    if (d.norm() > 0.02) last = std::atan2(d.y(), d.x());
+    k[i].yaw = last;
+  }
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
 }  // namespace
 
-std::string DetectFormat(const std::string& text, const std::string& path) {
-  const std::vector<std::string> lines = CsvLines(text);
-  if (lines.empty()) throw InputError(path + ": empty file");
-  if (lines[0].rfind("Format Version,", 0) == 0) return "motive";
-  const std::string first = CsvCells(lines[0])[0];
-  if (first == "Objects" || first == "Segments") return "vicon";
-  const std::vector<std::string> head = CsvCells(lines[0]);
-  const auto has = [&](const char* n) { return std::find(head.begin(), head.end(), n) != head.end(); };
-  if (has("t") && has("x") && has("y") && has("yaw")) return "plain";
-  throw InputError(path + ":1: not a log this reads (Motive or Vicon CSV export, or plain CSV with t,x,y,yaw)");
+double CleaningOptions::GapLimit(double median_s) const {
+  return max_gap_s > 0.0 ? max_gap_s : std::max(0.5, 5.0 * median_s);
+}
+
+std::vector<LogSample> RealLog::Samples() const {
+  std::vector<LogSample> all;
+  for (const LogSegment& s : segments) all.insert(all.end(), s.samples.begin(), s.samples.end());
+  return all;
+}
+
+std::string DetectFormat(const std::string& text, const std::string& path, const CaptureParams& cf) {
+  const std::vector<CsvRow> rows = ReadCsv(text, path);
+  if (rows.empty()) throw InputError(path + ": empty file");
+  const std::vector<std::string>& head = rows[0].cells;
+  if (head[0] == "Format Version") return "motive";
+  if (head[0] == "Objects" || head[0] == "Segments") return "vicon";
+  const auto has = [&](const std::string& n) { return std::find(head.begin(), head.end(), n) != head.end(); };
+  if (has(cf.columns.t) && has(cf.columns.x) && has(cf.columns.y)) return "plain";
+  throw InputError(Where(path, rows[0].line) + ": not a log this reads (Motive or Vicon CSV export, or plain CSV with " +
+                   cf.columns.t + "," + cf.columns.x + "," + cf.columns.y + " columns)");
+}
+
+bool ReadCommands(const std::string& text, const std::string& path, const CaptureParams& cf, double offset_s,
+                  LogCommands* out) {
+  return CommandsOf(ReadCsv(text, path), path, cf, offset_s, out);
 }
 
 RealLog ImportLog(const std::string& text, const std::string& path, const std::string& format, const CaptureParams& cf,
                   const CleaningOptions& o) {
   RealLog log;
   CleaningReport& rep = log.report;
-  rep.format = format == "auto" ? DetectFormat(text, path) : format;
-  const std::vector<std::string> lines = CsvLines(text);
-  if (lines.empty()) throw InputError(path + ": empty file");
+  rep.format = format == "auto" ? DetectFormat(text, path, cf) : format;
+  rep.heading = cf.heading;
+  const std::vector<CsvRow> rows = ReadCsv(text, path);
+  if (rows.empty()) throw InputError(path + ": empty file");
   std::vector<Raw> raw;
-  if (rep.format == "motive") raw = ReadMotive(lines, path, cf, &rep);
-  else if (rep.format == "vicon") raw = ReadVicon(lines, path, cf, &rep);
-  else if (rep.format == "plain") raw = ReadPlain(lines, path, cf, &rep);
+  if (rep.format == "motive") raw = ReadMotive(rows, path, cf, &rep);
+  else if (rep.format == "vicon") raw = ReadVicon(rows, path, cf, &rep);
+  else if (rep.format == "plain") raw = ReadPlain(rows, path, cf, &rep);
   else throw InputError("--format " + format + ": expected auto, motive, vicon or plain");
+  if (rep.format == "plain") CommandsOf(rows, path, cf, 0.0, &log.commands);
 
-  // clean: every row removed is counted under its reason.
-  std::vector<Raw> kept;
-  std::vector<double> intervals;
-  for (const Raw& r : raw) {
-    if (r.occluded) {
-      ++rep.occluded;
-      continue;
-    }
-    if (r.zero) {
-      ++rep.zero;
-      continue;
-    }
-    if (!kept.empty() && (r.t <= kept.back().t || r.values == kept.back().values)) {
-      ++rep.repeated;
-      continue;
-    }
-    if (!kept.empty()) {
-      const double dt = r.t - kept.back().t;
-      if ((r.p - kept.back().p).norm() / dt > o.max_speed_mps) {
-        ++rep.jumps;
-        continue;
-      }
-      intervals.push_back(dt);
-    }
-    kept.push_back(r);
-  }
+  const bool course = cf.heading == "course";
+  std::vector<Raw> kept = Consensus(Candidates(raw, &rep), o, !course, &rep);
   rep.kept = static_cast<long>(kept.size());
   if (kept.empty()) throw InputError(path + ": no usable rows (" + std::to_string(rep.rows) + " read)");
-  double nominal = 1.0 / o.rate_hz;
-  if (!intervals.empty()) {
-    std::vector<double> s = intervals;
-    std::nth_element(s.begin(), s.begin() + static_cast<long>(s.size() / 2), s.end());
-    nominal = s[s.size() / 2];
-  }
-  if (rep.source_rate_hz <= 0.0) rep.source_rate_hz = 1.0 / nominal;
-  // segments at gaps longer than max_gap_s; each resampled at the fixed rate.
-  size_t begin = 0;
-  const auto close = [&](size_t end) {
-    std::vector<double> t;
-    std::vector<Eigen::Vector2d> p;
-    std::vector<double> yaw;
-    for (size_t i = begin; i < end; ++i) {
-      t.push_back(kept[i].t);
-      p.push_back(kept[i].p);
-      yaw.push_back(kept[i].yaw);
-    }
-    const Track2 tr = Resample(t, p, yaw, 1.0 / o.rate_hz);
-    LogSegment seg;
-    seg.t0_s = t.front();
-    seg.t1_s = t.back();
-    for (size_t i = 0; i < tr.p_m.size(); ++i) seg.samples.push_back({tr.t0_s + i * tr.dt_s, tr.p_m[i], tr.yaw_rad[i]});
-    log.segments.push_back(std::move(seg));
-  };
-  for (size_t i = 1; i < kept.size(); ++i) {
-    const double gap = kept[i].t - kept[i - 1].t;
-    if (gap > o.max_gap_s) {
+  if (course) HeadingFromCourse(&kept);
+  std::vector<double> intervals;
+  for (size_t i = 1; i < kept.size(); ++i) intervals.push_back(kept[i].t - kept[i - 1].t);
+  rep.median_interval_s = Median(intervals);
+  if (rep.source_rate_hz <= 0.0 && rep.median_interval_s > 0.0) rep.source_rate_hz = 1.0 / rep.median_interval_s;
+  rep.max_gap_s = o.GapLimit(rep.median_interval_s);
+  log.segments.emplace_back();
+  for (size_t i = 0; i < kept.size(); ++i) {
+    const double gap = i ? kept[i].t - kept[i - 1].t : 0.0;
+    if (gap > rep.max_gap_s) {
       ++rep.gaps_split;
-      close(i);
-      begin = i;
-    } else if (gap > 1.5 * nominal) {
-      ++rep.gaps_filled;
-      rep.filled_s += gap - nominal;
+      log.segments.emplace_back();
+    } else if (gap > 1.5 * rep.median_interval_s) {
+      ++rep.gaps_bridged;
+      rep.bridged_s += gap;
     }
+    LogSegment& seg = log.segments.back();
+    if (seg.samples.empty()) seg.t0_s = kept[i].t;
+    seg.t1_s = kept[i].t;
+    seg.samples.push_back({kept[i].t, kept[i].p, kept[i].yaw});
   }
-  close(kept.size());
   return log;
 }
 
@@ -408,16 +501,31 @@ nlohmann::ordered_json CleaningReport::ToJson(const std::vector<LogSegment>& seg
   nlohmann::ordered_json segs = nlohmann::ordered_json::array();
   for (const LogSegment& s : segments) segs.push_back({{"t0_s", s.t0_s}, {"t1_s", s.t1_s}, {"samples", s.samples.size()}});
   return {{"format", format},
+          {"heading", heading},
           {"rows", rows},
-          {"removed", {{"occluded", occluded}, {"all_zero", zero}, {"repeated", repeated}, {"jumps", jumps}}},
+          {"removed",
+           {{"occluded", occluded},
+            {"all_zero", zero},
+            {"heading_out_of_range", out_of_range},
+            {"repeated", repeated},
+            {"jumps", jumps},
+            {"repeated_headers", headers}}},
           {"kept", kept},
-          {"gaps_filled", gaps_filled},
-          {"filled_s", filled_s},
+          {"median_interval_s", median_interval_s},
+          {"gaps_bridged", gaps_bridged},
+          {"bridged_s", bridged_s},
           {"gaps_split", gaps_split},
           {"source_rate_hz", source_rate_hz},
           {"body", body},
           {"bodies", bodies},
-          {"options", {{"max_gap_s", o.max_gap_s}, {"max_speed_mps", o.max_speed_mps}, {"rate_hz", o.rate_hz}}},
+          {"options",
+           {{"max_gap_s", max_gap_s},
+            {"max_gap_rule", o.max_gap_s > 0.0 ? "--max-gap-s" : "max(0.5 s, 5 median intervals)"},
+            {"max_speed_mps", o.max_speed_mps},
+            {"max_yaw_rate_dps", o.max_yaw_rate_dps},
+            {"jitter_m", o.jitter_m},
+            {"jitter_deg", o.jitter_deg},
+            {"neighbours", o.neighbours}}},
           {"segments", segs}};
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// real motion-capture logs in: OptiTrack Motive and Vicon CSV exports and plain t,x,y,yaw CSV, brought into
-// the pool frame and cleaned, with a report of everything removed or filled and why. Nothing is
-// dropped or patched silently.
+// real motion-capture logs in: OptiTrack Motive and Vicon CSV exports and plain CSV (t, x, y,
+// yaw and any recorded commands, its columns named by the capture section), brought into the pool
+// frame and cleaned, with a report of everything removed and why. Nothing is dropped or patched
+// silently, and nothing is resampled: the kept samples are the log's own, at its own times.
 
 #include <string>
 #include <vector>
@@ -13,10 +14,17 @@
 
 namespace tacksim {
 
+/// The cleaning rules (docs/sim-to-real.md, "Cleaning").
 struct CleaningOptions {
-  double max_gap_s = 0.1;       ///< gaps up to this are filled by interpolation; longer ones split
-  double max_speed_mps = 3.0;   ///< faster apparent motion between samples is a tracking jump
-  double rate_hz = 40.0;        ///< the cleaned log's fixed rate
+  double max_gap_s = 0.0;           ///< a longer gap splits the log; 0: the rule, max(0.5 s, 5 median intervals)
+  double max_speed_mps = 3.0;       ///< two samples farther apart than this speed allows (plus jitter) disagree
+  double max_yaw_rate_dps = 360.0;  ///< two headings farther apart than this rate allows (plus jitter) disagree
+  double jitter_m = 0.05;           ///< position noise allowed between any two samples
+  double jitter_deg = 15.0;         ///< heading noise allowed between any two samples
+  int neighbours = 5;               ///< a sample is kept when it agrees with at least half of this many on each side
+
+  /// The gap limit for a log whose median sample interval is `median_s`.
+  double GapLimit(double median_s) const;
 };
 
 struct LogSample {
@@ -25,23 +33,38 @@ struct LogSample {
   double yaw_rad = 0.0;
 };
 
+/// Samples without a gap longer than the limit.
 struct LogSegment {
   double t0_s = 0.0, t1_s = 0.0;
-  std::vector<LogSample> samples;  ///< at the fixed rate, from t0
+  std::vector<LogSample> samples;
+};
+
+/// Recorded actuator commands in tacksim's conventions (radians, positive rudder turns CCW), on
+/// the log's clock.
+struct LogCommands {
+  std::string file;
+  std::vector<double> t_s, rudder_rad, sheet_rad;
+  long rows = 0;     ///< data rows read
+  long skipped = 0;  ///< rows left out: an empty command cell, or a time not after the previous row's
 };
 
 struct CleaningReport {
   std::string format;            ///< motive, vicon or plain
+  std::string heading;           ///< pose or course (capture.heading)
   long rows = 0;                 ///< data rows read
+  long headers = 0;              ///< the header row repeated inside the data (files joined), skipped
   long occluded = 0;             ///< rows with empty pose cells (marker occlusion)
   long zero = 0;                 ///< all-zero poses (a tracker's lost frame)
+  long out_of_range = 0;         ///< a heading more than a turn from zero: not an angle
   long repeated = 0;             ///< time not after the previous row, or the same pose repeated exactly
-  long jumps = 0;                ///< faster than max_speed_mps from the previous kept sample
+  long jumps = 0;                ///< disagreeing with most of their neighbours: tracking jumps and glitches
   long kept = 0;
-  long gaps_filled = 0;          ///< gaps longer than 1.5 samples but within max_gap_s
-  double filled_s = 0.0;
-  long gaps_split = 0;           ///< gaps longer than max_gap_s: a new segment starts
-  double source_rate_hz = 0.0;   ///< from the file's metadata, or the median row interval
+  double median_interval_s = 0.0;  ///< of the kept samples
+  double max_gap_s = 0.0;        ///< the gap limit applied (the rule's, or --max-gap-s)
+  long gaps_bridged = 0;         ///< gaps over 1.5 median intervals but within the limit (no samples there)
+  double bridged_s = 0.0;        ///< their total length
+  long gaps_split = 0;           ///< gaps over the limit: a new segment starts
+  double source_rate_hz = 0.0;   ///< from the file's metadata, or the median interval
   std::string body;              ///< the rigid body (Motive) or object (Vicon) read
   std::vector<std::string> bodies;  ///< every one the file holds
   nlohmann::ordered_json ToJson(const std::vector<LogSegment>& segments, const CleaningOptions& o) const;
@@ -50,16 +73,28 @@ struct CleaningReport {
 struct RealLog {
   std::vector<LogSegment> segments;
   CleaningReport report;
+  LogCommands commands;  ///< a plain log's own recorded commands (capture.rudder, capture.sheet); empty otherwise
+
+  /// Every kept sample in time order.
+  std::vector<LogSample> Samples() const;
+  double t0_s() const { return segments.front().t0_s; }
+  double t1_s() const { return segments.back().t1_s; }
 };
 
-/// "motive" when the text starts with Motive's "Format Version," metadata row, "vicon" when it
-/// starts with Vicon's "Objects" (or "Segments") block, "plain" when its header has t, x, y and
-/// yaw; throws InputError naming `path` otherwise.
-std::string DetectFormat(const std::string& text, const std::string& path);
+/// "motive" when the file starts with Motive's "Format Version" metadata row, "vicon" when it
+/// starts with Vicon's "Objects" (or "Segments") block, "plain" when its header has the capture's
+/// t, x and y columns; throws InputError naming `path` otherwise.
+std::string DetectFormat(const std::string& text, const std::string& path, const CaptureParams& capture);
 
 /// Reads, transforms and cleans a log. `format`: auto, motive, vicon or plain. Malformed files throw
-/// InputError naming `path`:line. A byte-order mark and CRLF line ends are accepted.
+/// InputError naming `path`:line; a log with no usable sample too.
 RealLog ImportLog(const std::string& text, const std::string& path, const std::string& format,
-                  const CaptureParams& frame, const CleaningOptions& options);
+                  const CaptureParams& capture, const CleaningOptions& options);
+
+/// The t, rudder and sheet columns that `capture` names, mapped by it, `offset_s` added to the
+/// times. False when the header lacks one of them; a cell that is not a number throws naming the
+/// file and line.
+bool ReadCommands(const std::string& text, const std::string& path, const CaptureParams& capture, double offset_s,
+                  LogCommands* out);
 
 }  // namespace tacksim

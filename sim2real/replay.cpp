@@ -3,14 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <map>
 #include <memory>
 #include <vector>
 
-#include "base/csv.h"
+#include <Eigen/QR>
+
 #include "base/error.h"
 #include "base/files.h"
+#include "base/format.h"
+#include "base/parallel.h"
 #include "sim/episode.h"
 #include "sim/executor.h"
 #include "sim/output.h"
@@ -19,152 +20,336 @@
 namespace tacksim {
 namespace {
 
-// recorded actuator positions: t and rudder, and sheet (or sail), radians, on the log's clock.
-struct Commands {
-  std::string file;
-  std::vector<double> t, rudder, sheet;
-  long rows = 0, skipped = 0;  ///< data rows, and rows left out for an empty command cell
-};
-
-// reads the t, rudder and sheet (or sail) columns of a CSV, `offset_s` added to its times; false
-// when the header lacks them. A cell that is not a number throws naming the file and line.
-bool ReadCommands(const std::string& text, const std::string& path, double offset_s, Commands* c) {
-  const std::vector<std::string> lines = CsvLines(text);
-  if (lines.empty()) return false;
-  std::map<std::string, int> col;
-  const std::vector<std::string> head = CsvCells(lines[0]);
-  for (size_t i = 0; i < head.size(); ++i) col[head[i]] = static_cast<int>(i);
-  const char* sheet = col.count("sheet") ? "sheet" : "sail";
-  if (!col.count("t") || !col.count("rudder") || !col.count(sheet)) return false;
-  c->file = path;
-  for (size_t li = 1; li < lines.size(); ++li) {
-    const std::vector<std::string> f = CsvCells(lines[li]);
-    if (f.size() == 1 && f[0].empty()) continue;
-    ++c->rows;
-    bool empty = false;
-    const auto at = [&](const char* n) {
-      const size_t i = static_cast<size_t>(col[n]);
-      if (i >= f.size() || f[i].empty()) {
-        empty = true;
-        return 0.0;
-      }
-      char* end = nullptr;
-      const double v = std::strtod(f[i].c_str(), &end);
-      if (*end != '\0' || !std::isfinite(v))
-        throw InputError(path + ":" + std::to_string(li + 1) + ": " + n + ": not a number: '" + f[i] + "'");
-      return v;
-    };
-    const double t = at("t"), r = at("rudder"), sh = at(sheet);
-    if (empty) {
-      ++c->skipped;
-      continue;
-    }
-    if (!c->t.empty() && t + offset_s <= c->t.back())
-      throw InputError(path + ":" + std::to_string(li + 1) + ": t: not after the previous row");
-    c->t.push_back(t + offset_s);
-    c->rudder.push_back(r);
-    c->sheet.push_back(sh);
-  }
-  return true;
-}
-
-// the replay's scene: the real boat's start (pose, and surge from the first two samples) and
-// the log's length.
-Scene StartLikeTheLog(const Scene& base, const LogSegment& seg) {
-  Scene s = base;
-  const LogSample& p0 = seg.samples[0];
-  const LogSample& p1 = seg.samples[1];
-  const Eigen::Vector2d v = (p1.p_m - p0.p_m) / (p1.t_s - p0.t_s);
-  s.start.position_m = p0.p_m;
-  s.start.heading_rad = p0.yaw_rad;
-  s.start.speed_mps = std::clamp(v.dot(Eigen::Vector2d(std::cos(p0.yaw_rad), std::sin(p0.yaw_rad))), 0.0, 2.0);
-  s.episode.timeout_s = seg.samples.back().t_s - p0.t_s;
-  return s;
-}
-
-// the recorded commands: a side file (ReplayOptions::commands), else a plain log's own columns.
-// False when there are none (closed loop).
-bool FindCommands(const ReplayOptions& o, const std::string& real_path, const std::string& text,
-                  const RealLog& real, const LogSegment& seg, Commands* cmd) {
-  bool open_loop = false;
-  if (!o.commands.empty()) {
-    if (!ReadCommands(ReadTextFile(o.commands), o.commands, o.commands_offset_s, cmd))
-      throw InputError(o.commands + ":1: expected columns t, rudder and sheet (or sail)");
-    open_loop = true;
-  } else if (real.report.format == "plain") {
-    open_loop = ReadCommands(text, real_path, o.commands_offset_s, cmd);
-  }
-  if (!open_loop) return false;
-  if (cmd->t.size() < 2)
-    throw InputError(cmd->file + ": fewer than two rows with rudder and sheet (" + std::to_string(cmd->skipped) +
-                     " with empty cells)");
-  const double t0 = seg.samples.front().t_s, t1 = seg.samples.back().t_s;
-  if (cmd->t.front() > t0 + 0.5 || cmd->t.back() < t1 - 0.5)
-    std::fprintf(stderr, "warning: %s: the commands cover %.2f-%.2f s of the log's %.2f-%.2f s; the ends are held\n",
-                 cmd->file.c_str(), cmd->t.front(), cmd->t.back(), t0, t1);
-  return true;
-}
-
 // the recorded commands interpolated on the sim's clock (`t0_s` on the log's).
-Episode::ActuatorSource Playback(const Commands& cmd, double t0_s) {
+Episode::ActuatorSource Playback(const LogCommands& cmd, double t0_s) {
   size_t k = 0;
   return [&cmd, t0_s, k](double t, double* rudder, double* sheet) mutable {
     const double tt = t + t0_s;
-    while (k + 1 < cmd.t.size() && cmd.t[k + 1] <= tt) ++k;
-    const size_t j = std::min(k + 1, cmd.t.size() - 1);
-    const double f =
-        j == k || cmd.t[j] <= cmd.t[k] ? 0.0 : std::clamp((tt - cmd.t[k]) / (cmd.t[j] - cmd.t[k]), 0.0, 1.0);
-    *rudder = cmd.rudder[k] + f * (cmd.rudder[j] - cmd.rudder[k]);
-    *sheet = cmd.sheet[k] + f * (cmd.sheet[j] - cmd.sheet[k]);
+    while (k + 1 < cmd.t_s.size() && cmd.t_s[k + 1] <= tt) ++k;
+    const size_t j = std::min(k + 1, cmd.t_s.size() - 1);
+    const double f = j == k ? 0.0 : std::clamp((tt - cmd.t_s[k]) / (cmd.t_s[j] - cmd.t_s[k]), 0.0, 1.0);
+    *rudder = cmd.rudder_rad[k] + f * (cmd.rudder_rad[j] - cmd.rudder_rad[k]);
+    *sheet = cmd.sheet_rad[k] + f * (cmd.sheet_rad[j] - cmd.sheet_rad[k]);
     return true;
   };
 }
 
+// the replay's scene: the boat started in the fitted state, for `duration_s`.
+Scene StartScene(const Scene& base, const FittedStart& f, double duration_s) {
+  Scene s = base;
+  s.start.position_m = f.p_m;
+  s.start.heading_rad = f.heading_rad;
+  // within the ranges a scene file allows (a glitch in the fit must not launch the boat).
+  s.start.speed_mps = std::clamp(f.surge_mps, -1.0, 5.0);
+  s.start.sway_mps = std::clamp(f.sway_mps, -2.0, 2.0);
+  s.start.yaw_rate_rps = std::clamp(f.yaw_rate_rps, -2.0 * kPi, 2.0 * kPi);
+  s.episode.timeout_s = duration_s;
+  return s;
+}
+
+nlohmann::ordered_json StartJson(const FittedStart& f) {
+  return {{"samples", f.samples},
+          {"x_m", f.p_m.x()},
+          {"y_m", f.p_m.y()},
+          {"heading_deg", f.heading_rad * kRadToDeg},
+          {"surge_mps", f.surge_mps},
+          {"sway_mps", f.sway_mps},
+          {"yaw_rate_dps", f.yaw_rate_rps * kRadToDeg}};
+}
+
+nlohmann::ordered_json ContactsJson(const Episode& e, double t0_s) {
+  nlohmann::ordered_json c = nlohmann::ordered_json::array();
+  for (const Episode::Contact& k : e.contacts())
+    c.push_back({{"t_s", k.t_s + t0_s}, {"with", k.kind == Outcome::kWall ? "wall" : "obstacle"}});
+  return c;
+}
+
+Track TrackOfRows(const std::vector<TrajectoryRow>& rows, double t0_s) {
+  Track t;
+  for (const TrajectoryRow& r : rows) {
+    t.t_s.push_back(r.t + t0_s);
+    t.p_m.emplace_back(r.x, r.y);
+    t.yaw_rad.push_back(r.yaw);
+  }
+  return t;
+}
+
+// the percentiles of one column of the windows that ran.
+nlohmann::ordered_json Distribution(std::vector<double> v) {
+  if (v.empty()) return nullptr;
+  std::sort(v.begin(), v.end());
+  const auto q = [&](double p) {
+    const double x = p * static_cast<double>(v.size() - 1);
+    const size_t i = static_cast<size_t>(x);
+    return i + 1 < v.size() ? v[i] + (x - static_cast<double>(i)) * (v[i + 1] - v[i]) : v.back();
+  };
+  double mean = 0.0;
+  for (double x : v) mean += x / static_cast<double>(v.size());
+  return {{"median", q(0.5)}, {"p10", q(0.1)}, {"p25", q(0.25)}, {"p75", q(0.75)}, {"p90", q(0.9)}, {"mean", mean}};
+}
+
+double FitSpan(const LoadedLog& log, const ReplayOptions& o) {
+  return o.fit_span_s > 0.0 ? o.fit_span_s : 10.0 * log.log.report.median_interval_s;
+}
+
+WindowResult RunWindow(const LoadedLog& log, const Scene& scene, const ReplayOptions& o, int index) {
+  WindowResult w;
+  w.index = index;
+  w.t0_s = log.log.t0_s() + index * o.window_s;
+  w.t1_s = w.t0_s + o.window_s;
+  std::vector<double> t;
+  std::vector<size_t> at;
+  for (size_t i = 0; i < log.samples.size(); ++i)
+    if (log.samples[i].t_s >= w.t0_s && log.samples[i].t_s <= w.t1_s + 1e-9) at.push_back(i), t.push_back(log.samples[i].t_s);
+  w.start = FitStart(log.samples, w.t0_s, FitSpan(log, o));
+  if (!w.start.ok) {
+    w.status = "skipped: " + w.start.why;
+    return w;
+  }
+  if (t.empty() || t.back() < w.t1_s - 0.5) {
+    w.status = "skipped: no sample within 0.5 s of its end";
+    return w;
+  }
+  Episode e(StartScene(scene, w.start, o.window_s), o.seed, std::make_unique<HoldHeading>(w.start.heading_rad));
+  e.set_run_to_timeout(true);
+  e.set_actuator_source(Playback(log.commands, w.t0_s));
+  e.Run();
+  w.contacts = static_cast<int>(e.contacts().size());
+  const Sampled sim = SampleAt(TrackOfRows(e.trajectory(), w.t0_s), t);
+  double sp = 0.0, sy = 0.0;
+  for (size_t k = 0; k < t.size(); ++k) {
+    if (!sim.inside[k]) continue;
+    const LogSample& r = log.samples[at[k]];
+    const double dp = (sim.p_m[k] - r.p_m).norm(), dy = WrapAngle(sim.yaw_rad[k] - r.yaw_rad);
+    sp += dp * dp;
+    sy += dy * dy;
+    ++w.samples;
+    w.end_position_error_m = dp;
+    w.end_heading_error_rad = std::abs(dy);
+  }
+  const double n = static_cast<double>(std::max(1L, w.samples));
+  w.position_rmse_m = std::sqrt(sp / n);
+  w.heading_rmse_rad = std::sqrt(sy / n);
+  if (o.window_trajectories) w.trajectory = e.trajectory();
+  return w;
+}
+
+std::string WindowsCsv(const std::vector<WindowResult>& ws) {
+  std::string s =
+      "window,t0_s,t1_s,status,samples,end_position_error_m,end_heading_error_deg,position_rmse_m,heading_rmse_deg,"
+      "contacts,start_x_m,start_y_m,start_heading_deg,start_surge_mps,start_sway_mps,start_yaw_rate_dps\n";
+  for (const WindowResult& w : ws) {
+    const bool ok = w.status == "ok";
+    const auto num = [&](double v) { return ok ? FormatDouble(v) : std::string(); };
+    std::string status = w.status;
+    std::replace(status.begin(), status.end(), ',', ';');
+    s += std::to_string(w.index) + "," + FormatDouble(w.t0_s) + "," + FormatDouble(w.t1_s) + "," + status + "," +
+         std::to_string(w.samples) + "," + num(w.end_position_error_m) + "," + num(w.end_heading_error_rad * kRadToDeg) +
+         "," + num(w.position_rmse_m) + "," + num(w.heading_rmse_rad * kRadToDeg) + "," + std::to_string(w.contacts) +
+         "," + num(w.start.p_m.x()) + "," + num(w.start.p_m.y()) + "," + num(w.start.heading_rad * kRadToDeg) + "," +
+         num(w.start.surge_mps) + "," + num(w.start.sway_mps) + "," + num(w.start.yaw_rate_rps * kRadToDeg) + "\n";
+  }
+  return s;
+}
+
+void WarnCoverage(const LogCommands& cmd, double t0, double t1) {
+  if (cmd.t_s.front() > t0 + 0.5 || cmd.t_s.back() < t1 - 0.5)
+    std::fprintf(stderr, "warning: %s: the commands cover %.2f-%.2f s of the log's %.2f-%.2f s; the ends are held\n",
+                 cmd.file.c_str(), cmd.t_s.front(), cmd.t_s.back(), t0, t1);
+}
+
+ReplayResult Windowed(const LoadedLog& log, const Scene& scene, const ReplayOptions& o, const std::string& out) {
+  if (log.commands.t_s.empty())
+    throw InputError(log.path + ": a windowed replay needs recorded rudder and sheet commands (capture.rudder, "
+                     "capture.sheet or --commands)");
+  const std::vector<WindowResult> ws = ReplayWindows(log, scene, o);
+  if (ws.empty())
+    throw InputError(log.path + ": the log's " + FormatFixed(log.log.t1_s() - log.log.t0_s(), 1) +
+                     " s hold no window of " + FormatDouble(o.window_s) + " s");
+  std::vector<double> ep, eh, rp, rh;
+  long ok = 0, contacts = 0;
+  for (const WindowResult& w : ws) {
+    if (w.status != "ok") continue;
+    ++ok;
+    contacts += w.contacts;
+    ep.push_back(w.end_position_error_m);
+    eh.push_back(w.end_heading_error_rad * kRadToDeg);
+    rp.push_back(w.position_rmse_m);
+    rh.push_back(w.heading_rmse_rad * kRadToDeg);
+  }
+  nlohmann::ordered_json rep;
+  rep["replay"] = "windowed, open loop: recorded rudder and sheet, each window from the log's state at its start";
+  rep["real"] = {{"file", log.path}, {"cleaning", log.log.report.ToJson(log.log.segments, o.compare.reading.cleaning)}};
+  rep["commands"] = {{"file", log.commands.file}, {"rows", log.commands.rows}, {"used", log.commands.t_s.size()},
+                     {"skipped", log.commands.skipped}, {"offset_s", o.commands_offset_s}};
+  rep["windows"] = {{"window_s", o.window_s},     {"fit_span_s", FitSpan(log, o)},
+                    {"seed", o.seed},             {"count", ws.size()},
+                    {"ok", ok},                   {"skipped", static_cast<long>(ws.size()) - ok},
+                    {"contacts", contacts},       {"end_position_error_m", Distribution(ep)},
+                    {"end_heading_error_deg", Distribution(eh)}, {"position_rmse_m", Distribution(rp)},
+                    {"heading_rmse_deg", Distribution(rh)}};
+  OutputSet files;
+  files.Add(out + "/report.json", rep.dump(2) + "\n");
+  files.Add(out + "/windows.csv", WindowsCsv(ws));
+  if (o.window_trajectories)
+    for (const WindowResult& w : ws)
+      if (w.status == "ok") {
+        char name[32];
+        std::snprintf(name, sizeof name, "/windows/%04d.csv", w.index);
+        files.Add(out + name, TrajectoryCsv(w.trajectory));
+      }
+  files.Commit();
+  ReplayResult res;
+  res.report = rep;
+  char b[256];
+  std::snprintf(b, sizeof b,
+                "replay in %zu windows of %.3g s (%ld run): at their ends, position error median %.3f m, heading error "
+                "median %.1f deg",
+                ws.size(), o.window_s, ok, ep.empty() ? 0.0 : rep["windows"]["end_position_error_m"]["median"].get<double>(),
+                eh.empty() ? 0.0 : rep["windows"]["end_heading_error_deg"]["median"].get<double>());
+  res.line = b;
+  return res;
+}
+
 }  // namespace
+
+FittedStart FitStart(const std::vector<LogSample>& samples, double t_s, double span_s) {
+  FittedStart f;
+  std::vector<const LogSample*> near;
+  for (const LogSample& s : samples)
+    if (std::abs(s.t_s - t_s) <= 0.5 * span_s + 1e-9) near.push_back(&s);
+  f.samples = static_cast<int>(near.size());
+  if (near.size() < 4) {
+    f.why = "fewer than 4 samples within " + FormatDouble(0.5 * span_s) + " s of its start";
+    return f;
+  }
+  // least squares: value(t) = a + b·τ + c·τ² with τ = (t − t_s)/span, the heading unwrapped from
+  // the first sample. A parabola, not a line: at a log's start the samples all lie after t_s,
+  // where a line's slope would be the velocity half a span later.
+  const long n = static_cast<long>(near.size());
+  Eigen::MatrixXd A(n, 3), B(n, 3);
+  double yaw = near[0]->yaw_rad;
+  for (long i = 0; i < n; ++i) {
+    const LogSample& s = *near[static_cast<size_t>(i)];
+    yaw += WrapAngle(s.yaw_rad - yaw);
+    const double tau = (s.t_s - t_s) / span_s;
+    A.row(i) << 1.0, tau, tau * tau;
+    B.row(i) << s.p_m.x(), s.p_m.y(), yaw;
+  }
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+  if (qr.rank() < 3) {
+    f.why = "its start samples span too little time";
+    return f;
+  }
+  const Eigen::Matrix3d c = qr.solve(B);  // rows: value, slope·span, curvature·span²
+  const Eigen::Vector3d value = c.row(0).transpose(), slope = c.row(1).transpose() / span_s;
+  f.ok = true;
+  f.p_m = value.head<2>();
+  f.heading_rad = WrapAngle(value.z());
+  const Eigen::Vector2d fwd(std::cos(f.heading_rad), std::sin(f.heading_rad)), port(-fwd.y(), fwd.x());
+  f.surge_mps = slope.head<2>().dot(fwd);
+  f.sway_mps = slope.head<2>().dot(port);
+  f.yaw_rate_rps = slope.z();
+  return f;
+}
+
+LoadedLog LoadLog(const std::string& real_path, const ReplayOptions& o) {
+  CheckCleaning(o.compare.reading.cleaning);
+  LoadedLog l;
+  l.path = real_path;
+  l.log = ImportLog(ReadTextFile(real_path), real_path, o.compare.reading.format, o.compare.reading.capture,
+                    o.compare.reading.cleaning);
+  l.samples = l.log.Samples();
+  if (static_cast<long>(l.samples.size()) < o.compare.min_samples)
+    throw InputError(real_path + ": only " + std::to_string(l.samples.size()) + " usable samples of " +
+                     std::to_string(l.log.report.rows) + " rows; a replay needs at least " +
+                     std::to_string(o.compare.min_samples));
+  if (!o.commands.empty()) {
+    if (!ReadCommands(ReadTextFile(o.commands), o.commands, o.compare.reading.capture, o.commands_offset_s, &l.commands))
+      throw InputError(o.commands + ":1: expected the columns capture.columns.t, capture.rudder.column and "
+                       "capture.sheet.column name (" + o.compare.reading.capture.columns.t + ", " +
+                       o.compare.reading.capture.rudder.column + ", " + o.compare.reading.capture.sheet.column + ")");
+  } else {
+    l.commands = l.log.commands;
+    for (double& t : l.commands.t_s) t += o.commands_offset_s;
+  }
+  if (!l.commands.file.empty() && l.commands.t_s.size() < 2)
+    throw InputError(l.commands.file + ": fewer than two rows with rudder and sheet (" +
+                     std::to_string(l.commands.skipped) + " left out)");
+  if (l.commands.t_s.size() >= 2) WarnCoverage(l.commands, l.log.t0_s(), l.log.t1_s());
+  return l;
+}
+
+std::vector<WindowResult> ReplayWindows(const LoadedLog& log, const Scene& scene, const ReplayOptions& o) {
+  if (!(o.window_s > 0.0)) throw InputError("--window-s: must be > 0");
+  const int n = static_cast<int>(std::floor((log.log.t1_s() - log.log.t0_s()) / o.window_s + 1e-9));
+  std::vector<WindowResult> ws(static_cast<size_t>(std::max(0, n)));
+  ParallelFor(ws.size(), o.jobs, [&](size_t i) { ws[i] = RunWindow(log, scene, o, static_cast<int>(i)); });
+  return ws;
+}
 
 ReplayResult ReplayToDir(const std::string& real_path, const Scene& scene, const ReplayOptions& o,
                          const std::string& out) {
-  CheckCleaning(o.compare.reading.cleaning);
-  const std::string text = ReadTextFile(real_path);
-  const RealLog real = ImportLog(text, real_path, o.compare.reading.format, o.compare.reading.capture,
-                                 o.compare.reading.cleaning);
-  const LogSegment& seg = LongestSegment(real);
-  if (seg.samples.size() < 2) throw InputError(real_path + ": too short to replay (fewer than two samples)");
-  const Scene s = StartLikeTheLog(scene, seg);
-  Commands cmd;
-  const bool open_loop = FindCommands(o, real_path, text, real, seg, &cmd);
+  const LoadedLog log = LoadLog(real_path, o);
+  if (o.window_s > 0.0) return Windowed(log, scene, o, out);
+  const double t0 = log.log.t0_s(), t1 = log.log.t1_s();
+  const FittedStart start = FitStart(log.samples, t0, 2.0 * FitSpan(log, o));  // one-sided at the log's start
+  if (!start.ok) throw InputError(real_path + ": cannot fit the start state: " + start.why);
+  const Scene s = StartScene(scene, start, t1 - t0);
+  const bool open_loop = !log.commands.t_s.empty();
   std::unique_ptr<Guidance> guidance;
   if (open_loop) {
-    guidance = std::make_unique<HoldHeading>(seg.samples[0].yaw_rad);  // steers nothing: the actuators are replayed
+    guidance = std::make_unique<HoldHeading>(start.heading_rad);  // steers nothing: the actuators are replayed
   } else {
     if (o.policy.empty())
       std::fprintf(stderr, "no rudder and sheet columns: closed loop with the scene's policy (trained now)\n");
     guidance = std::make_unique<PolicyExecutor>(LoadOrTrainPolicy(s, o.policy), s);
   }
   Episode e(s, o.seed, std::move(guidance));
-  if (open_loop) e.set_actuator_source(Playback(cmd, seg.samples[0].t_s));
+  e.set_run_to_timeout(!o.stop_at_contact);
+  if (open_loop) e.set_actuator_source(Playback(log.commands, t0));
   e.Run();
   nlohmann::ordered_json summary = EpisodeSummary(e, o.seed, o.version);
   summary["replay_of"] = real_path;
   summary["replay"] = open_loop ? "open loop: recorded rudder and sheet" : "closed loop: the scene's policy";
+  summary["start"] = StartJson(start);
+  summary["start"]["fit_span_s"] = FitSpan(log, o);
+  summary["contacts"] = ContactsJson(e, t0);
   if (open_loop)
-    summary["commands"] = {{"file", cmd.file},         {"rows", cmd.rows},
-                           {"used", cmd.t.size()},     {"skipped_empty", cmd.skipped},
+    summary["commands"] = {{"file", log.commands.file}, {"rows", log.commands.rows},
+                           {"used", log.commands.t_s.size()}, {"skipped", log.commands.skipped},
                            {"offset_s", o.commands_offset_s}};
   ReplayResult res;
+  nlohmann::ordered_json what = {{"replay", summary["replay"]},
+                                 {"start", summary["start"]},
+                                 {"sim_covers_s", e.time_s()},
+                                 {"sim_covers_fraction", t1 > t0 ? e.time_s() / (t1 - t0) : 1.0},
+                                 {"contacts", summary["contacts"]},
+                                 {"at_contact", o.stop_at_contact ? "stop" : "go on"}};
+  if (open_loop) what["commands"] = summary["commands"];
+  CompareOptions co = o.compare;
+  co.sim_clock_offset_s = t0;
+  // the sim's files and the comparison's are written together: a refused comparison leaves nothing.
+  const std::string trajectory = TrajectoryCsv(e.trajectory());
   res.sim_trajectory = out + "/sim/trajectory.csv";
   OutputSet files;
-  files.Add(res.sim_trajectory, TrajectoryCsv(e.trajectory()));
+  files.Add(res.sim_trajectory, trajectory);
   files.Add(out + "/sim/summary.json", summary.dump(2) + "\n");
+  const RealLog sim = ImportLog(trajectory, res.sim_trajectory, "plain", CaptureParams{}, o.compare.reading.cleaning);
+  res.report = CompareLogs(log.log, real_path, sim, res.sim_trajectory, &scene, co, out, what, &files);
   files.Commit();
-  nlohmann::ordered_json what = {{"replay", summary["replay"]}};
-  if (open_loop) what["commands"] = summary["commands"];
-  res.report = CompareToDir(real_path, res.sim_trajectory, &scene, o.compare, out, what);
+  if (!e.contacts().empty())
+    std::fprintf(stderr, "warning: %s: the sim touched %s %zu times (first at %.2f s)%s\n", real_path.c_str(),
+                 "the walls or an obstacle", e.contacts().size(), e.contacts()[0].t_s + t0,
+                 o.stop_at_contact ? " and stopped there (--stop-at-contact)" : "; it went on");
   const auto& m = res.report["metrics"];
-  char b[256];
-  std::snprintf(b, sizeof b, "replay (%s): %s after %.1f s; against the log: RMSE %.4f m, Frechet %.4f m, shift %.3f s",
-                open_loop ? "open loop" : "closed loop", OutcomeName(e.outcome()), e.time_s(),
-                m["position_rmse_m"].get<double>(), m["frechet_m"].get<double>(), m["time_shift_s"].get<double>());
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "replay (%s): %s after %.1f s of the log's %.1f s; against the log: RMSE %.4f m, heading RMSE %.1f deg, "
+                "Frechet %.4f m, shift %.3f s",
+                open_loop ? "open loop" : "closed loop", OutcomeName(e.outcome()), e.time_s(), t1 - t0,
+                m["position_rmse_m"].get<double>(), m["heading_rmse_deg"].is_number() ? m["heading_rmse_deg"].get<double>() : 0.0,
+                m["frechet_m"].get<double>(), m["time_shift_s"].get<double>() - t0);
   res.line = b;
   return res;
 }

@@ -1,36 +1,83 @@
 #pragma once
 // a real log replayed: the sim started where and as the real boat started, driven by the log's
 // recorded rudder and sheet (open loop) or, when it has none, by the scene's policy (closed loop),
-// then compared with the log.
+// then compared with the log — whole, or in consecutive windows each started afresh from the log
+// (multiple shooting), which is what a calibration minimises.
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "sim/episode.h"
 #include "sim/scene.h"
 #include "sim2real/compare.h"
 
 namespace tacksim {
 
+/// The boat's state at a time, from a least-squares parabola through the log's samples around it.
+struct FittedStart {
+  bool ok = false;
+  std::string why;  ///< when not ok
+  int samples = 0;  ///< used by the fit
+  Eigen::Vector2d p_m = Eigen::Vector2d::Zero();
+  double heading_rad = 0.0, surge_mps = 0.0, sway_mps = 0.0, yaw_rate_rps = 0.0;
+};
+
+/// Fits x, y and the unwrapped heading as parabolas in time through the samples within ±span_s/2
+/// of `t_s` (at least 4): the position and heading are their values at t_s, the surge and sway
+/// their velocity there in the boat's frame, the yaw rate the heading's slope.
+FittedStart FitStart(const std::vector<LogSample>& samples, double t_s, double span_s);
+
 struct ReplayOptions {
   CompareOptions compare;          ///< how the log is read and compared
-  std::string commands;            ///< a CSV of t, rudder, sheet (or sail) for a log that has none
+  std::string commands;            ///< a CSV of t, rudder, sheet for a log that has none (capture's columns)
   double commands_offset_s = 0.0;  ///< added to the commands' times to put them on the log's clock
   std::string policy;              ///< a Q-table for the closed loop (empty: trained now)
-  uint64_t seed = 0;               ///< of the sim's gusts and sensor noise
+  uint64_t seed = 0;               ///< of the sim's gusts and sensor noise (every window the same)
   std::string version;             ///< tacksim's, for sim/summary.json
+  bool stop_at_contact = false;    ///< end at the first wall or obstacle contact (else record it and go on)
+  double fit_span_s = 0.0;         ///< the start state's fit spans this (0: 10 median sample intervals)
+  double window_s = 0.0;           ///< > 0: replay in consecutive windows of this length
+  int jobs = 0;                    ///< threads for the windows (0: one per core)
+  bool window_trajectories = false;  ///< write each window's sim track (windows/NNNN.csv)
 };
+
+/// One window of a windowed replay.
+struct WindowResult {
+  int index = 0;
+  double t0_s = 0.0, t1_s = 0.0;  ///< on the log's clock
+  std::string status = "ok";     ///< ok, or why it was skipped
+  FittedStart start;
+  long samples = 0;              ///< real samples compared
+  double end_position_error_m = 0.0, end_heading_error_rad = 0.0;  ///< at the last real sample
+  double position_rmse_m = 0.0, heading_rmse_rad = 0.0;
+  int contacts = 0;              ///< wall and obstacle contacts begun in the window
+  std::vector<TrajectoryRow> trajectory;  ///< the sim's, when asked for
+};
+
+/// A log with its recorded commands, ready to replay (read once; windows share it).
+struct LoadedLog {
+  std::string path;
+  RealLog log;
+  std::vector<LogSample> samples;
+  LogCommands commands;  ///< empty: none
+};
+LoadedLog LoadLog(const std::string& real_path, const ReplayOptions& o);
+
+/// Replays every window of `log` in `scene` on `o.jobs` threads; the same result for any number.
+std::vector<WindowResult> ReplayWindows(const LoadedLog& log, const Scene& scene, const ReplayOptions& o);
 
 struct ReplayResult {
   nlohmann::ordered_json report;  ///< the comparison (report.json)
   std::string line;               ///< a one-line summary for the terminal
-  std::string sim_trajectory;     ///< the replayed trajectory.csv
+  std::string sim_trajectory;     ///< the replayed trajectory.csv (empty for windows)
 };
 
 /// Replays `real_path` in `scene` (fully resolved: the same scene serves the replay and the
-/// comparison's goal and clearance) into `out` (sim/trajectory.csv, sim/summary.json, then the
-/// comparison's files).
+/// comparison's goal and clearance) into `out`: sim/trajectory.csv, sim/summary.json, then the
+/// comparison's files; with `o.window_s`, windows.csv and report.json instead.
 ReplayResult ReplayToDir(const std::string& real_path, const Scene& scene, const ReplayOptions& o,
                          const std::string& out);
 

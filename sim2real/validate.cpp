@@ -32,6 +32,7 @@ std::string Resolve(const fs::path& base, const std::string& p) {
 struct RunKeys {
   std::string name, real, sim, scene, transform, body, commands;
   ReplayOptions replay;
+  bool shift_given = false;  // a replay searches no shift unless the manifest asks
 };
 
 void ApplyKeys(const std::string& manifest, const fs::path& base, const YAML::Node& m, bool run, RunKeys* k) {
@@ -50,10 +51,9 @@ void ApplyKeys(const std::string& manifest, const fs::path& base, const YAML::No
       else if (run && key == "commands") k->replay.commands = Resolve(base, v.as<std::string>());
       else if (key == "commands_offset_s") k->replay.commands_offset_s = v.as<double>();
       else if (key == "format") k->replay.compare.reading.format = v.as<std::string>();
-      else if (key == "rate_hz") cl.rate_hz = v.as<double>();
       else if (key == "max_gap_s") cl.max_gap_s = v.as<double>();
       else if (key == "max_speed_mps") cl.max_speed_mps = v.as<double>();
-      else if (key == "max_shift_s") k->replay.compare.max_shift_s = v.as<double>();
+      else if (key == "max_shift_s") k->replay.compare.max_shift_s = v.as<double>(), k->shift_given = true;
       else throw InputError(Where(manifest, kv.first) + ": " + key + ": unknown key");
     } catch (const YAML::BadConversion&) {
       throw InputError(Where(manifest, v) + ": " + key + ": wrong type");
@@ -79,6 +79,7 @@ CampaignRun Resolved(const std::string& manifest, const YAML::Node& r, RunKeys k
     run.scene = s;
   }
   run.replay = k.replay;
+  if (run.sim.empty() && !k.shift_given) run.replay.compare.max_shift_s = 0.0;
   run.replay.compare.reading.capture = ResolveCapture(run.scene.get(), k.transform, k.body);
   return run;
 }
@@ -119,8 +120,8 @@ std::string Cell(double v) { return std::isfinite(v) ? FormatDouble(v) : std::st
 std::string TableRow(const CampaignRun& run, const nlohmann::ordered_json& rep, std::map<std::string, Stat>* stats) {
   const auto& m = rep["metrics"];
   const auto& cl = rep["real"]["cleaning"];
-  const double removed = Get(cl, {"removed", "occluded"}) + Get(cl, {"removed", "all_zero"}) +
-                         Get(cl, {"removed", "repeated"}) + Get(cl, {"removed", "jumps"});
+  double removed = 0.0;
+  for (const auto& kv : cl["removed"].items()) removed += kv.value().get<double>();
   std::string row = run.name + "," + run.real;
   for (const char* k : {"time_shift_s", "overlap_s", "position_rmse_m", "heading_rmse_deg", "frechet_m", "dtw_mean_m",
                         "final_position_error_m"})

@@ -25,7 +25,7 @@ struct Campaign {
   std::vector<CampaignRun> runs;
 };
 
-/// Reads a manifest: `defaults: {scene, format, transform, body, rate_hz, max_gap_s,
+/// Reads a manifest: `defaults: {scene, format, transform, body, max_gap_s,
 /// max_speed_mps, max_shift_s, seed, commands_offset_s}` and `runs: [{name, real, sim, commands, ...}]`.
 /// InputError naming the file, line and key of anything wrong.
 Campaign LoadCampaign(const std::string& manifest_path, const std::string& version);

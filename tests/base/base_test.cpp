@@ -121,13 +121,37 @@ TEST(AngleTest, WrapAngleLandsInTheHalfOpenCircle) {
   EXPECT_NEAR(WrapAngle(0.5 + 4.0 * kPi), 0.5, kTol);
 }
 
-TEST(CsvTest, LinesDropTheByteOrderMarkAndLineEndsAndCellsTheirSpaces) {
-  const std::vector<std::string> lines = CsvLines("\xEF\xBB\xBFt,x\r\n1, 2\n\n");
-  ASSERT_EQ(lines.size(), 2u);
-  EXPECT_EQ(lines[0], "t,x");
-  const std::vector<std::string> cells = CsvCells(lines[1]);
-  ASSERT_EQ(cells.size(), 2u);
-  EXPECT_EQ(cells[1], "2");
+TEST(CsvTest, RecordsDropTheByteOrderMarkLineEndsEmptyLinesAndUnquotedSpaces) {
+  const std::vector<CsvRow> rows = ReadCsv("\xEF\xBB\xBFt,x\r\n1, 2 \n\n3,4", "a.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].cells, (std::vector<std::string>{"t", "x"}));
+  EXPECT_EQ(rows[1].cells, (std::vector<std::string>{"1", "2"}));
+  EXPECT_EQ(rows[2].line, 4);  // the empty line 3 is skipped, not renumbered
+  EXPECT_EQ(rows[2].cells, (std::vector<std::string>{"3", "4"}));
+}
+
+TEST(CsvTest, QuotedFieldsKeepCommasQuotesSpacesAndLineBreaks) {
+  // a Motive take's notes, as Motive and spreadsheets write them.
+  const std::string text =
+      "Format Version,1.23,Take Notes,\"pool test, blowers at 2.5 m/s\",Units,Meters\n"
+      "a,\"say \"\"hi\"\"\", \" padded \" ,\"two\nlines\",\"\"\n"
+      "after,it\n";
+  const std::vector<CsvRow> rows = ReadCsv(text, "take.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].cells, (std::vector<std::string>{"Format Version", "1.23", "Take Notes",
+                                                     "pool test, blowers at 2.5 m/s", "Units", "Meters"}));
+  EXPECT_EQ(rows[1].cells, (std::vector<std::string>{"a", "say \"hi\"", " padded ", "two\nlines", ""}));
+  EXPECT_EQ(rows[2].line, 4);  // the quoted line break counts
+  EXPECT_EQ(CsvCells("1,\"x,y\",3"), (std::vector<std::string>{"1", "x,y", "3"}));
+}
+
+TEST(CsvTest, AnUnterminatedQuoteIsNamedWithTheLineItOpensOn) {
+  try {
+    ReadCsv("t,x\n1,2\n3,\"open\n4,5\n", "bad.csv");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "bad.csv:3: a quoted field is never closed");
+  }
 }
 
 }  // namespace

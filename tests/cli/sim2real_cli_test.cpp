@@ -76,7 +76,7 @@ TEST_F(CliTest, ValidateRunsACampaignWithATableAggregatesAndPictures) {
     std::ofstream pose(dir_ / "pose1.csv"), servo(dir_ / "servo1.csv");
     pose << "t,x,y,yaw\n";
     servo.precision(10);
-    servo << "t,rudder,sail\n";
+    servo << "t,rudder,sheet\n";
     for (const auto& f : DataRows(dir_ / "sim1/trajectory.csv")) {
       pose << f[0] << "," << f[1] << "," << f[2] << "," << f[6] << "\n";
       servo << std::stod(f[0]) - 50.0 << "," << f[10] << "," << f[16] << "\n";
@@ -178,7 +178,7 @@ TEST_F(CliTest, AMotiveTakeIsReadThroughTheScenesCaptureSectionAndReplayedFromAS
   EXPECT_THAT(r.out, HasSubstr("open loop"));
   const nlohmann::json rr = nlohmann::json::parse(Slurp(dir_ / "rp/report.json"));
   EXPECT_LT(rr["metrics"]["position_rmse_m"].get<double>(), 0.02);
-  EXPECT_EQ(rr["commands"]["skipped_empty"], 0);
+  EXPECT_EQ(rr["commands"]["skipped"], 0);
   EXPECT_GT(rr["commands"]["used"].get<int>(), 500);
   // a servo log with a cell that is not a number is named with its line; nothing is written.
   std::ofstream(dir_ / "bad.csv") << "t,rudder,sheet\n0,0.1,0.5\n0.1,left,0.5\n";

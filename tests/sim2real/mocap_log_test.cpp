@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 
+#include "sim2real/compare.h"
 #include "sim2real/metrics.h"
 #include "sim/episode.h"
 #include "sim/scene_io.h"
@@ -89,19 +90,17 @@ TEST(MocapLogTest, ASimRunWrittenAsMotiveComesBackWithItsShiftAndNoise) {
     EXPECT_EQ(log.report.format, "motive");
     ASSERT_EQ(log.segments.size(), 1u);
     EXPECT_EQ(log.report.kept, static_cast<long>(rt.size()));  // nothing to remove in a clean log
-    Track2 sim = Resample(st, sp, syaw, 0.025), real;
-    real.dt_s = 0.025;
-    for (const LogSample& q : log.segments[0].samples) {
-      real.p_m.push_back(q.p_m);
-      real.yaw_rad.push_back(q.yaw_rad);
-    }
-    const TrackComparison c = Compare(sim, real, 2.0);
-    EXPECT_LE(std::abs(c.shift_samples - lag), 1) << rot << ": shift " << c.shift_samples;
+    Track sim;
+    sim.t_s = st;
+    sim.p_m = sp;
+    sim.yaw_rad = syaw;
+    const TrackComparison c = Compare(sim, TrackOf(log.Samples()), 2.0);
+    EXPECT_NEAR(c.shift_s, 0.025 * lag, 0.025) << rot;
     const double expect = sigma * std::sqrt(2.0);  // per-axis σ on both axes
-    std::printf("round trip (%s): shift %d samples (injected %d), RMSE %.5f m (injected %.5f m)\n", rot.c_str(),
-                c.shift_samples, lag, c.position_rmse_m, expect);
+    std::printf("round trip (%s): shift %.4f s (injected %.3f s), RMSE %.5f m (injected %.5f m)\n", rot.c_str(),
+                c.shift_s, 0.025 * lag, c.position_rmse_m, expect);
     EXPECT_NEAR(c.position_rmse_m, expect, 0.1 * expect) << rot;
-    EXPECT_LT(c.heading_rmse_rad, 1e-6) << rot;
+    EXPECT_LT(c.heading_rmse_rad, 1e-3) << rot;  // the shift is found to a fraction of a sample
   }
 }
 
@@ -128,13 +127,15 @@ TEST(MocapLogTest, OcclusionGapsFillOrSplitJumpsAndZerosAreRemovedAndCounted) {
   EXPECT_EQ(r.occluded, 42);
   EXPECT_EQ(r.jumps, 1);
   EXPECT_EQ(r.repeated, 1);
-  EXPECT_EQ(r.gaps_filled, 2);  // the 75 ms occlusion and the jump's hole
-  EXPECT_EQ(r.gaps_split, 1);
+  EXPECT_EQ(r.gaps_bridged, 2);  // the 75 ms occlusion and the jump's hole
+  EXPECT_EQ(r.gaps_split, 1);    // the 1 s occlusion, over the rule's 0.5 s
+  EXPECT_NEAR(r.max_gap_s, 0.5, 1e-12);
   ASSERT_EQ(log.segments.size(), 2u);
   EXPECT_NEAR(log.segments[0].t1_s, 0.025 * 199, 1e-9);
   EXPECT_NEAR(log.segments[1].t0_s, 0.025 * 240, 1e-9);
-  // inside a filled gap the position is interpolated, not held.
-  EXPECT_NEAR(log.segments[0].samples[101].p_m.x(), 1.0 + 0.01 * 101, 1e-9);
+  // nothing is made up inside a gap: the samples are the log's own, at its own times.
+  EXPECT_NEAR(log.segments[0].samples[100].t_s, 0.025 * 102, 1e-9);
+  EXPECT_NEAR(log.segments[0].samples[100].p_m.x(), 1.0 + 0.01 * 102, 1e-9);
 }
 
 TEST(MocapLogTest, ViconExportsReadInMillimetresZUpWithOcclusions) {
@@ -177,7 +178,7 @@ TEST(MocapLogTest, PlainCsvWithBomAndCrlfAndMalformedFilesNamedByLine) {
     return std::string("no error");
   };
   EXPECT_EQ(err("t,x,y,yaw\n0,1,2,0.1\n0.1,abc,2,0.1\n", "auto"), "bad.csv:3: x: not a number: 'abc'");
-  EXPECT_EQ(err("time,x,y\n", "plain"), "bad.csv:1: no column 't' (a plain log needs t,x,y,yaw)");
+  EXPECT_EQ(err("time,x,y\n", "plain"), "bad.csv:1: no column 't' (capture.columns and capture.yaw name them)");
   EXPECT_EQ(err("hello\n", "auto").rfind("bad.csv:1: not a log", 0), 0u);
   EXPECT_EQ(err("Format Version,1.23,Rotation Type,Quaternion,Length Units,Meters\n\nno header\n", "auto"),
             "bad.csv: no 'Frame,Time (Seconds),...' header row");
@@ -241,7 +242,7 @@ TEST(MocapLogTest, EveryImporterCleansTheSameMessyTrackTheSameWay) {
   EXPECT_EQ(ref.report.occluded, 32);
   EXPECT_EQ(ref.report.zero, 1);
   EXPECT_EQ(ref.report.jumps, 1);
-  EXPECT_EQ(ref.report.gaps_filled, 3);  // the 75 ms occlusion, and the holes the jump and the zero row leave
+  EXPECT_EQ(ref.report.gaps_bridged, 3);  // the 75 ms occlusion, and the holes the jump and the zero row leave
   EXPECT_EQ(ref.report.gaps_split, 1);   // the 0.775 s occlusion
   ASSERT_EQ(ref.segments.size(), 2u);
   for (const char* f : {"motive_quaternion", "motive_euler", "vicon"}) {
@@ -254,7 +255,7 @@ TEST(MocapLogTest, EveryImporterCleansTheSameMessyTrackTheSameWay) {
     EXPECT_EQ(log.report.zero, ref.report.zero) << f;
     EXPECT_EQ(log.report.jumps, ref.report.jumps) << f;
     EXPECT_EQ(log.report.repeated, 0) << f;
-    EXPECT_EQ(log.report.gaps_filled, ref.report.gaps_filled) << f;
+    EXPECT_EQ(log.report.gaps_bridged, ref.report.gaps_bridged) << f;
     EXPECT_EQ(log.report.gaps_split, ref.report.gaps_split) << f;
     ASSERT_EQ(log.segments.size(), ref.segments.size()) << f;
     for (size_t k = 0; k < ref.segments.size(); ++k) {
@@ -301,7 +302,7 @@ TEST(MocapLogTest, AMotiveRigidBodyIsReadByNameAndTheFirstByDefault) {
   EXPECT_EQ(boat.report.body, "boat");
   EXPECT_NEAR(boat.segments[0].samples[0].p_m.x(), 1.0, 1e-9);
   EXPECT_NEAR(boat.segments[0].samples[0].p_m.y(), 3.0, 1e-9);
-  const LogSample& last = boat.segments[0].samples.back();  // resampled at 40 Hz: 0.5 m/s along x
+  const LogSample& last = boat.segments[0].samples.back();  // 0.5 m/s along x
   EXPECT_NEAR(last.p_m.x(), 1.0 + 0.5 * last.t_s, 1e-9);
   c.body = "ghost";
   try {
@@ -344,8 +345,8 @@ TEST(MocapLogTest, AnAxisMappingAndABowAxisPlaceAQuarterTurnedCapture) {
   c.pool_y = "x";
   c.forward = "y";
   CleaningOptions o;
-  o.max_speed_mps = 1000.0;
-  o.rate_hz = 100.0;
+  o.max_speed_mps = 1000.0;  // three far-apart poses: no jumps here
+  o.max_yaw_rate_dps = 1e6;
   const RealLog log = ImportLog(text, "v.csv", "vicon", c, o);
   ASSERT_EQ(log.segments[0].samples.size(), pool.size());
   for (size_t i = 0; i < pool.size(); ++i) {
