@@ -499,11 +499,13 @@ void Episode::CheckOutcome() {
     }
   }
   if (run_to_timeout_) {
-    // a contact is recorded where it begins; the run goes on.
-    for (const auto& [now, was, kind] : {std::tuple<bool, bool*, Outcome>{obstacle, &in_obstacle_, Outcome::kCollision},
-                                         {wall, &in_wall_, Outcome::kWall}}) {
-      if (now && !*was) contacts_.push_back({time_s(), kind});
-      *was = now;
+    // a contact is recorded where it begins (touches within half a second of the last are the
+    // same contact, rubbing along); the run goes on.
+    for (const auto& [now, last, kind] : {std::tuple<bool, double*, Outcome>{obstacle, &obstacle_last_s_, Outcome::kCollision},
+                                          {wall, &wall_last_s_, Outcome::kWall}}) {
+      if (!now) continue;
+      if (time_s() - *last > 0.5) contacts_.push_back({time_s(), kind});
+      *last = time_s();
     }
     if (time_s() >= scene_.episode.timeout_s - 1e-9) outcome_ = Outcome::kTimeout;
     return;

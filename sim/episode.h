@@ -168,7 +168,8 @@ class Episode {
   void set_actuator_source(ActuatorSource s) { actuator_source_ = std::move(s); }
 
   /// For replays of real logs: contacts with the walls and obstacles (and reaching the goal) are
-  /// recorded in contacts() instead of ending the run, which then ends at the timeout (or on diverging).
+  /// recorded in contacts() instead of ending the run, which then ends at the timeout (or on
+  /// diverging). Touches within 0.5 s of the last are one contact.
   void set_run_to_timeout(bool on) { run_to_timeout_ = on; }
   struct Contact {
     double t_s;    ///< when it began
@@ -240,7 +241,8 @@ class Episode {
   Helm helm_;
   bool logging_ = true;
   ActuatorSource actuator_source_;
-  bool run_to_timeout_ = false, in_wall_ = false, in_obstacle_ = false;
+  bool run_to_timeout_ = false;
+  double wall_last_s_ = -kInf, obstacle_last_s_ = -kInf;  // the last step in contact
   std::vector<Contact> contacts_;
   Helm::Order order_;  // the helm's last order (its manoeuvres)
   GuidanceCommand command_;

@@ -366,43 +366,83 @@ std::vector<Raw> ReadPlain(const std::vector<CsvRow>& rows, const std::string& p
   return out;
 }
 
-bool Agree(const Raw& a, const Raw& b, const CleaningOptions& o, bool yaw) {
-  const double dt = std::abs(a.t - b.t);
-  if ((a.p - b.p).norm() > o.max_speed_mps * dt + o.jitter_m) return false;
-  return !yaw || std::abs(WrapAngle(a.yaw - b.yaw)) <= (o.max_yaw_rate_dps * dt + o.jitter_deg) * kDegToRad;
-}
-
-// the rows that may be samples (tracked, an angle for a heading, later than the last and not
-// its exact copy), each removed one counted under its reason.
+// the rows that may be samples (tracked, an angle for a heading, later than the last, and not at
+// exactly its position: a frozen tracker repeats its last position to the last digit, while a
+// separate compass may go on turning), each removed one counted under its reason.
 std::vector<Raw> Candidates(const std::vector<Raw>& raw, CleaningReport* rep) {
   std::vector<Raw> out;
   for (const Raw& r : raw) {
     if (r.occluded) ++rep->occluded;
     else if (r.zero) ++rep->zero;
     else if (r.bad_yaw) ++rep->out_of_range;
-    else if (!out.empty() && (r.t <= out.back().t || r.values == out.back().values)) ++rep->repeated;
+    else if (!out.empty() && (r.t <= out.back().t || r.p == out.back().p)) ++rep->repeated;
     else out.push_back(r);
   }
   return out;
 }
 
-// a sample is kept when it agrees with at least half of the candidates around it (up to
-// `neighbours` on each side): a tracking jump of fewer than that many samples is outvoted
-// wherever it falls, the first sample included.
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// a sample is kept when it lies near the median of the candidates around it (up to `neighbours`
+// on each side; a Hampel test): within jitter_m (and jitter_deg), plus what max speed (and yaw
+// rate) allow for the time between it and their median time, which is not zero only at the log's
+// ends. A run of tracking jumps shorter than `neighbours` cannot move the median, wherever it
+// falls, the first sample included.
 std::vector<Raw> Consensus(const std::vector<Raw>& c, const CleaningOptions& o, bool yaw, CleaningReport* rep) {
   std::vector<Raw> kept;
   const long n = static_cast<long>(c.size()), k = o.neighbours;
+  std::vector<double> xs, ys, ts, ds;
   for (long i = 0; i < n; ++i) {
-    int asked = 0, agree = 0;
+    const Raw& r = c[static_cast<size_t>(i)];
+    xs.clear(), ys.clear(), ts.clear(), ds.clear();
     for (long j = std::max(0L, i - k); j <= std::min(n - 1, i + k); ++j) {
       if (j == i) continue;
-      ++asked;
-      agree += Agree(c[static_cast<size_t>(i)], c[static_cast<size_t>(j)], o, yaw);
+      const Raw& q = c[static_cast<size_t>(j)];
+      xs.push_back(q.p.x());
+      ys.push_back(q.p.y());
+      ts.push_back(q.t);
+      ds.push_back(WrapAngle(q.yaw - r.yaw));
     }
-    if (2 * agree >= asked) kept.push_back(c[static_cast<size_t>(i)]);
+    bool ok = true;
+    if (!xs.empty()) {
+      const double dt = std::abs(Median(ts) - r.t);
+      ok = (Eigen::Vector2d(Median(xs), Median(ys)) - r.p).norm() <= o.jitter_m + o.max_speed_mps * dt &&
+           (!yaw || std::abs(Median(ds)) <= (o.jitter_deg + o.max_yaw_rate_dps * dt) * kDegToRad);
+    }
+    if (ok) kept.push_back(r);
     else ++rep->jumps;
   }
   return kept;
+}
+
+// the kept samples cut into runs at steps no body could make (farther than max speed and jitter
+// allow); a run shorter than min_run_s with such a step at both ends is the tracker following
+// something else for a while, and goes (its samples counted in `jump_runs`).
+std::vector<Raw> DropShortRuns(const std::vector<Raw>& k, const CleaningOptions& o, CleaningReport* rep) {
+  const auto impossible = [&](size_t i) {  // the step from sample i − 1 to i
+    return (k[i].p - k[i - 1].p).norm() > o.jitter_m + o.max_speed_mps * (k[i].t - k[i - 1].t);
+  };
+  std::vector<size_t> cuts = {0};
+  for (size_t i = 1; i < k.size(); ++i)
+    if (impossible(i)) cuts.push_back(i);
+  cuts.push_back(k.size());
+  std::vector<Raw> out;
+  for (size_t r = 0; r + 1 < cuts.size(); ++r) {
+    const size_t a = cuts[r], b = cuts[r + 1];
+    const bool bounded = a > 0 && b < k.size();
+    if (bounded && k[b - 1].t - k[a].t < o.min_run_s) {
+      rep->jump_runs += static_cast<long>(b - a);
+      continue;
+    }
+    out.insert(out.end(), k.begin() + static_cast<long>(a), k.begin() + static_cast<long>(b));
+  }
+  for (size_t i = 1; i < out.size(); ++i)
+    if ((out[i].p - out[i - 1].p).norm() > o.jitter_m + o.max_speed_mps * (out[i].t - out[i - 1].t)) ++rep->steps;
+  return out;
 }
 
 // capture.heading: course — the direction of travel over the second around each sample.
@@ -417,12 +457,6 @@ void HeadingFromCourse(std::vector<Raw>* kept) {
     if (d.norm() > 0.02) last = std::atan2(d.y(), d.x());
     k[i].yaw = last;
   }
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return v[v.size() / 2];
 }
 
 }  // namespace
@@ -470,7 +504,7 @@ RealLog ImportLog(const std::string& text, const std::string& path, const std::s
   if (rep.format == "plain") CommandsOf(rows, path, cf, 0.0, &log.commands);
 
   const bool course = cf.heading == "course";
-  std::vector<Raw> kept = Consensus(Candidates(raw, &rep), o, !course, &rep);
+  std::vector<Raw> kept = DropShortRuns(Consensus(Candidates(raw, &rep), o, !course, &rep), o, &rep);
   rep.kept = static_cast<long>(kept.size());
   if (kept.empty()) throw InputError(path + ": no usable rows (" + std::to_string(rep.rows) + " read)");
   if (course) HeadingFromCourse(&kept);
@@ -509,8 +543,10 @@ nlohmann::ordered_json CleaningReport::ToJson(const std::vector<LogSegment>& seg
             {"heading_out_of_range", out_of_range},
             {"repeated", repeated},
             {"jumps", jumps},
+            {"jump_runs", jump_runs},
             {"repeated_headers", headers}}},
           {"kept", kept},
+          {"impossible_steps_kept", steps},
           {"median_interval_s", median_interval_s},
           {"gaps_bridged", gaps_bridged},
           {"bridged_s", bridged_s},
@@ -525,7 +561,8 @@ nlohmann::ordered_json CleaningReport::ToJson(const std::vector<LogSegment>& seg
             {"max_yaw_rate_dps", o.max_yaw_rate_dps},
             {"jitter_m", o.jitter_m},
             {"jitter_deg", o.jitter_deg},
-            {"neighbours", o.neighbours}}},
+            {"neighbours", o.neighbours},
+            {"min_run_s", o.min_run_s}}},
           {"segments", segs}};
 }
 

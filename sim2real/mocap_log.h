@@ -17,11 +17,12 @@ namespace tacksim {
 /// The cleaning rules (docs/sim-to-real.md, "Cleaning").
 struct CleaningOptions {
   double max_gap_s = 0.0;           ///< a longer gap splits the log; 0: the rule, max(0.5 s, 5 median intervals)
-  double max_speed_mps = 3.0;       ///< two samples farther apart than this speed allows (plus jitter) disagree
-  double max_yaw_rate_dps = 360.0;  ///< two headings farther apart than this rate allows (plus jitter) disagree
-  double jitter_m = 0.05;           ///< position noise allowed between any two samples
-  double jitter_deg = 15.0;         ///< heading noise allowed between any two samples
-  int neighbours = 5;               ///< a sample is kept when it agrees with at least half of this many on each side
+  double max_speed_mps = 3.0;       ///< the fastest the tracked body may move
+  double max_yaw_rate_dps = 360.0;  ///< the fastest it may turn
+  double jitter_m = 0.1;            ///< how far a sample may lie from the median of its neighbours
+  double jitter_deg = 15.0;         ///< how far its heading may lie from theirs
+  int neighbours = 5;               ///< the neighbours on each side whose median a sample is held to
+  double min_run_s = 2.0;           ///< shorter runs between two impossible steps are dropped
 
   /// The gap limit for a log whose median sample interval is `median_s`.
   double GapLimit(double median_s) const;
@@ -56,9 +57,11 @@ struct CleaningReport {
   long occluded = 0;             ///< rows with empty pose cells (marker occlusion)
   long zero = 0;                 ///< all-zero poses (a tracker's lost frame)
   long out_of_range = 0;         ///< a heading more than a turn from zero: not an angle
-  long repeated = 0;             ///< time not after the previous row, or the same pose repeated exactly
-  long jumps = 0;                ///< disagreeing with most of their neighbours: tracking jumps and glitches
+  long repeated = 0;             ///< time not after the previous row, or its position repeated exactly (stale)
+  long jumps = 0;                ///< far from the median of their neighbours: tracking jumps and glitches
+  long jump_runs = 0;            ///< in runs shorter than min_run_s between two steps no boat could make
   long kept = 0;
+  long steps = 0;                ///< steps no boat could make left between kept samples (both sides long)
   double median_interval_s = 0.0;  ///< of the kept samples
   double max_gap_s = 0.0;        ///< the gap limit applied (the rule's, or --max-gap-s)
   long gaps_bridged = 0;         ///< gaps over 1.5 median intervals but within the limit (no samples there)

@@ -220,7 +220,7 @@ FittedStart FitStart(const std::vector<LogSample>& samples, double t_s, double s
     if (std::abs(s.t_s - t_s) <= 0.5 * span_s + 1e-9) near.push_back(&s);
   f.samples = static_cast<int>(near.size());
   if (near.size() < 4) {
-    f.why = "fewer than 4 samples within " + FormatDouble(0.5 * span_s) + " s of its start";
+    f.why = "fewer than 4 samples within " + FormatFixed(0.5 * span_s, 2) + " s of its start";
     return f;
   }
   // least squares: value(t) = a + b·τ + c·τ² with τ = (t − t_s)/span, the heading unwrapped from
@@ -292,9 +292,19 @@ ReplayResult ReplayToDir(const std::string& real_path, const Scene& scene, const
                          const std::string& out) {
   const LoadedLog log = LoadLog(real_path, o);
   if (o.window_s > 0.0) return Windowed(log, scene, o, out);
-  const double t0 = log.log.t0_s(), t1 = log.log.t1_s();
-  const FittedStart start = FitStart(log.samples, t0, 2.0 * FitSpan(log, o));  // one-sided at the log's start
-  if (!start.ok) throw InputError(real_path + ": cannot fit the start state: " + start.why);
+  // the replay starts at the first sample with enough samples after it for the fit (one-sided).
+  const double t1 = log.log.t1_s();
+  double t0 = log.log.t0_s();
+  FittedStart start;
+  for (const LogSample& q : log.samples) {
+    if (q.t_s > t1 - 0.05 * (t1 - log.log.t0_s())) break;  // not within the last 5% of the log
+    t0 = q.t_s;
+    if ((start = FitStart(log.samples, t0, 2.0 * FitSpan(log, o))).ok) break;
+  }
+  if (!start.ok) throw InputError(real_path + ": cannot fit the start state anywhere in the log: " + start.why);
+  if (t0 > log.log.t0_s())
+    std::fprintf(stderr, "warning: %s: the replay starts at %.2f s, the first sample with enough after it for the fit\n",
+                 real_path.c_str(), t0);
   const Scene s = StartScene(scene, start, t1 - t0);
   const bool open_loop = !log.commands.t_s.empty();
   std::unique_ptr<Guidance> guidance;
@@ -314,6 +324,7 @@ ReplayResult ReplayToDir(const std::string& real_path, const Scene& scene, const
   summary["replay"] = open_loop ? "open loop: recorded rudder and sheet" : "closed loop: the scene's policy";
   summary["start"] = StartJson(start);
   summary["start"]["fit_span_s"] = FitSpan(log, o);
+  summary["start"]["t_s"] = t0;
   summary["contacts"] = ContactsJson(e, t0);
   if (open_loop)
     summary["commands"] = {{"file", log.commands.file}, {"rows", log.commands.rows},
@@ -323,7 +334,7 @@ ReplayResult ReplayToDir(const std::string& real_path, const Scene& scene, const
   nlohmann::ordered_json what = {{"replay", summary["replay"]},
                                  {"start", summary["start"]},
                                  {"sim_covers_s", e.time_s()},
-                                 {"sim_covers_fraction", t1 > t0 ? e.time_s() / (t1 - t0) : 1.0},
+                                 {"sim_covers_fraction", e.time_s() / std::max(1e-9, t1 - log.log.t0_s())},
                                  {"contacts", summary["contacts"]},
                                  {"at_contact", o.stop_at_contact ? "stop" : "go on"}};
   if (open_loop) what["commands"] = summary["commands"];
@@ -339,15 +350,15 @@ ReplayResult ReplayToDir(const std::string& real_path, const Scene& scene, const
   res.report = CompareLogs(log.log, real_path, sim, res.sim_trajectory, &scene, co, out, what, &files);
   files.Commit();
   if (!e.contacts().empty())
-    std::fprintf(stderr, "warning: %s: the sim touched %s %zu times (first at %.2f s)%s\n", real_path.c_str(),
-                 "the walls or an obstacle", e.contacts().size(), e.contacts()[0].t_s + t0,
+    std::fprintf(stderr, "warning: %s: the sim made %zu contact%s with the walls or an obstacle (the first at %.2f s)%s\n",
+                 real_path.c_str(), e.contacts().size(), e.contacts().size() == 1 ? "" : "s", e.contacts()[0].t_s + t0,
                  o.stop_at_contact ? " and stopped there (--stop-at-contact)" : "; it went on");
   const auto& m = res.report["metrics"];
   char b[320];
   std::snprintf(b, sizeof b,
                 "replay (%s): %s after %.1f s of the log's %.1f s; against the log: RMSE %.4f m, heading RMSE %.1f deg, "
                 "Frechet %.4f m, shift %.3f s",
-                open_loop ? "open loop" : "closed loop", OutcomeName(e.outcome()), e.time_s(), t1 - t0,
+                open_loop ? "open loop" : "closed loop", OutcomeName(e.outcome()), e.time_s(), t1 - log.log.t0_s(),
                 m["position_rmse_m"].get<double>(), m["heading_rmse_deg"].is_number() ? m["heading_rmse_deg"].get<double>() : 0.0,
                 m["frechet_m"].get<double>(), m["time_shift_s"].get<double>() - t0);
   res.line = b;
