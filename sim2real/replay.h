@@ -31,6 +31,7 @@ struct FittedStart {
 FittedStart FitStart(const std::vector<LogSample>& samples, double t_s, double span_s);
 
 struct ReplayOptions {
+  ReplayOptions() { compare.max_shift_s = 0.0; }  // on the log's own clock unless a search is asked for
   CompareOptions compare;          ///< how the log is read and compared
   std::string commands;            ///< a CSV of t, rudder, sheet for a log that has none (capture's columns)
   double commands_offset_s = 0.0;  ///< added to the commands' times to put them on the log's clock

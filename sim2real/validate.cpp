@@ -79,7 +79,8 @@ CampaignRun Resolved(const std::string& manifest, const YAML::Node& r, RunKeys k
     run.scene = s;
   }
   run.replay = k.replay;
-  if (run.sim.empty() && !k.shift_given) run.replay.compare.max_shift_s = 0.0;
+  // a compared run searches the shift, a replayed one runs on the log's clock, unless the manifest says.
+  if (!k.shift_given) run.replay.compare.max_shift_s = run.sim.empty() ? 0.0 : CompareOptions{}.max_shift_s;
   run.replay.compare.reading.capture = ResolveCapture(run.scene.get(), k.transform, k.body);
   return run;
 }

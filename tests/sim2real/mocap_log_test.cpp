@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 
+#include "base/csv.h"
 #include "sim2real/compare.h"
 #include "sim2real/metrics.h"
 #include "sim/episode.h"
@@ -377,6 +378,125 @@ TEST(MocapLogTest, AnInconsistentCaptureSectionIsNamedWithItsLine) {
             "s.yaml:3:7: capture.up: the capture's up axis is z when pool_x is x and pool_y y");
   EXPECT_EQ(err("  pool_x: w\n").rfind("s.yaml:3:11: capture.pool_x: must be one of", 0), 0u);
   EXPECT_EQ(err("  up: z\n  pool_x: -y\n  pool_y: x\n  forward: y\n  body: boat\n"), "no error");
+}
+
+}  // namespace
+}  // namespace tacksim
+
+namespace tacksim {
+namespace {
+
+// a plain 10 Hz log of a boat at 0.4 m/s along x, its clock as the lab's logs write it: rounded to
+// 0.1 s, so that intervals read 0.0999999 and 0.1000001, with one sample lost here and there.
+std::string TenHz(int n, double rate_hz = 10.0) {
+  std::string s = "t,x,y,yaw\n";
+  char b[128];
+  for (int i = 0; i < n; ++i) {
+    if (i % 37 == 20) continue;  // a lost sample: a 0.2 s interval
+    const double t = 1.0 + i / rate_hz + (i % 3 - 1) * 1e-7;
+    std::snprintf(b, sizeof b, "%.7f,%.6f,%.6f,0.0\n", t, 1.0 + 0.4 * i / rate_hz, 3.0);
+    s += b;
+  }
+  return s;
+}
+
+TEST(RealLogTest, TenHertzStampsThatExceedATenthOfASecondDoNotSplitTheLog) {
+  const RealLog log = ImportLog(TenHz(1000), "lab.csv", "auto", CaptureParams{}, CleaningOptions{});
+  EXPECT_EQ(log.report.gaps_split, 0);
+  EXPECT_EQ(log.segments.size(), 1u);
+  EXPECT_NEAR(log.report.median_interval_s, 0.1, 1e-6);
+  EXPECT_NEAR(log.report.max_gap_s, 0.5, 1e-6);  // the rule: max(0.5 s, 5 median intervals)
+  EXPECT_GT(log.report.gaps_bridged, 20);        // the lost samples, within the limit
+  EXPECT_EQ(log.report.kept, log.report.rows);
+}
+
+TEST(RealLogTest, SlowLogsKeepTheirSamplesInOneSegment) {
+  // at 5 Hz and 1 Hz the rule's limit is 5 median intervals: 1 s and 5 s.
+  for (const double rate : {5.0, 1.0}) {
+    const RealLog log = ImportLog(TenHz(300, rate), "slow.csv", "auto", CaptureParams{}, CleaningOptions{});
+    EXPECT_EQ(log.segments.size(), 1u) << rate;
+    EXPECT_NEAR(log.report.max_gap_s, std::max(0.5, 5.0 / rate), 1e-6) << rate;
+    EXPECT_EQ(log.report.kept, log.report.rows) << rate;
+  }
+}
+
+TEST(RealLogTest, ANearZeroPoseBeforeTrackingStartsAndAJumpRunAreOutvoted) {
+  std::string text = TenHz(200);
+  // the lab's first row: a pose of order 1e-5 m before tracking starts, then a 1 s detour of the
+  // tracker to another place, bounded by jumps no boat could make.
+  text.insert(text.find('\n') + 1, "0.9,1.4e-05,-3.2e-05,0.0\n0.95,0.00077,-0.00133,0.08\n");
+  std::string out;
+  int row = 0;
+  for (const CsvRow& r : ReadCsv(text, "x")) {
+    std::string line;
+    for (size_t i = 0; i < r.cells.size(); ++i) line += (i ? "," : "") + r.cells[i];
+    if (row >= 100 && row < 110) line = r.cells[0] + "," + std::to_string(2.0 + 0.01 * row) + ",8.0,0.0";  // ten elsewhere
+    out += line + "\n";
+    ++row;
+  }
+  const RealLog log = ImportLog(out, "lab.csv", "auto", CaptureParams{}, CleaningOptions{});
+  // the 12 bad rows go, and of the good ones at most two at each end of the detour (the run is
+  // longer than the neighbours that vote, so good samples next to it see a split vote).
+  EXPECT_GE(log.report.jumps + log.report.jump_runs, 12);
+  EXPECT_LE(log.report.jumps + log.report.jump_runs, 16);
+  EXPECT_EQ(log.report.repeated, 0);
+  const std::vector<LogSample> s = log.Samples();
+  EXPECT_NEAR(s.front().p_m.x(), 1.0, 1e-9);  // the first real pose, not the pool's corner
+  for (const LogSample& q : s) EXPECT_LT(q.p_m.y(), 7.0) << q.t_s;
+  EXPECT_EQ(log.report.steps, 0);
+}
+
+TEST(RealLogTest, AMotiveTakeWithAQuotedCommaInItsNotesIsReadWhole) {
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> p;
+  for (int i = 0; i < 400; ++i) {
+    t.push_back(0.025 * i);
+    p.emplace_back(1.0 + 0.01 * i, 2.0, 0.5);
+  }
+  std::string text = Motive(t, p, "Quaternion", "Meters", 1.0);
+  text.insert(text.find('\n'), ",Take Notes,\"pool test, blowers at 2.5 m/s\"");
+  const RealLog log = ImportLog(text, "take.csv", "auto", CaptureParams{}, CleaningOptions{});
+  EXPECT_EQ(log.report.kept, 400);
+  EXPECT_EQ(log.report.jumps, 0);
+  EXPECT_NEAR(log.Samples().back().p_m.x(), 4.99, 1e-9);
+}
+
+TEST(RealLogTest, TheCaptureSectionMapsAPlainLogsColumnsClockAndCommands) {
+  // the lab's layout under other names: time in milliseconds, a rudder whose positive turns
+  // clockwise, the sheet in a column called sail, and a heading offset by 90°.
+  const std::string text =
+      "ms,px,py,hdg,rud,sail\n"
+      "1000,1.0,2.0,0.0,0.3,1.2\n"
+      "1100,1.04,2.0,0.0,-0.2,1.0\n"
+      "1200,1.08,2.0,0.0,,1.0\n";
+  CaptureParams c;
+  c.columns = {"ms", "px", "py"};
+  c.time_scale = 0.001;
+  c.yaw = {"hdg", 1.0, 1.0, 0.5 * kPi};
+  c.rudder = {"rud", -1.0, 1.0, 0.0};
+  c.sheet = {"sail", 1.0, 1.0, 0.0};
+  CleaningOptions o;
+  const RealLog log = ImportLog(text, "m.csv", "auto", c, o);
+  EXPECT_EQ(log.report.format, "plain");
+  const std::vector<LogSample> s = log.Samples();
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_NEAR(s[1].t_s, 1.1, 1e-12);
+  EXPECT_NEAR(s[1].yaw_rad, 0.5 * kPi, 1e-12);
+  EXPECT_EQ(log.commands.t_s, (std::vector<double>{1.0, 1.1}));
+  EXPECT_EQ(log.commands.rudder_rad, (std::vector<double>{-0.3, 0.2}));
+  EXPECT_EQ(log.commands.sheet_rad, (std::vector<double>{1.2, 1.0}));
+  EXPECT_EQ(log.commands.skipped, 1);  // the row with an empty rudder cell
+  // and the capture section says so in a scene, checked like every key.
+  const Scene sc = LoadSceneFromString("name: s\ncapture: {rudder: {column: rud, sign: -1}, sheet: {column: sail}}\n",
+                                       "s.yaml", ".");
+  EXPECT_EQ(sc.capture.rudder.sign, -1.0);
+  EXPECT_EQ(sc.capture.sheet.column, "sail");
+  try {
+    LoadSceneFromString("name: s\ncapture:\n  rudder: {sign: 0.5}\n", "s.yaml", ".");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("capture.rudder.sign: must be 1 or -1"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

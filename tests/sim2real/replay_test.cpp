@@ -7,7 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <tuple>
 
+#include "base/angles.h"
+#include "base/error.h"
 #include "base/files.h"
 #include "sim/episode.h"
 #include "sim/output.h"
@@ -39,6 +42,7 @@ class ReplayTest : public ::testing::Test {
 
   ReplayResult Replay(const Scene& scene, const std::string& name) {
     ReplayOptions o;
+    o.seed = 3;  // the log's own gusts
     o.compare.reading.capture = scene.capture;
     return ReplayToDir(log_, scene, o, (dir_ / name).string());
   }
@@ -64,6 +68,118 @@ TEST_F(ReplayTest, TheComparisonMeasuresClearanceAgainstTheObstacleWhereTheOverr
   EXPECT_LE(report_moved, summary_moved + reach_m);
   // and the obstacle left where it was would give another figure altogether.
   EXPECT_GT(std::abs(report_moved - report_here), 0.3) << report_here << " and " << report_moved;
+}
+
+TEST_F(ReplayTest, AWholeReplayRunsOnTheLogsClockWithNoShiftSearch) {
+  const Scene scene = LoadScene(kScenes + "/scenario3_c2f.yaml");
+  const ReplayResult r = Replay(scene, "whole");
+  EXPECT_EQ(r.report["metrics"]["time_shift_s"].get<double>(), 0.0);  // no search unless asked
+  EXPECT_LT(r.report["metrics"]["position_rmse_m"].get<double>(), 0.03);
+  EXPECT_NEAR(r.report["sim_covers_fraction"].get<double>(), 1.0, 1e-6);
+  EXPECT_TRUE(r.report["warnings"].empty());
+}
+
+TEST_F(ReplayTest, ACompareOfTooLittleOfTheLogIsRefusedAndWritesNothing) {
+  const Scene scene = LoadScene(kScenes + "/scenario3_c2f.yaml");
+  ReplayOptions o;
+  o.compare.min_overlap = 0.5;
+  // the sim's track covers only the log's first 5 s of 20: 25%.
+  std::string text = ReadTextFile(log_), head = text.substr(0, text.find('\n') + 1), cut = head;
+  size_t pos = head.size();
+  for (int i = 0; i < 200; ++i) {
+    const size_t nl = text.find('\n', pos);
+    cut += text.substr(pos, nl + 1 - pos);
+    pos = nl + 1;
+  }
+  const std::string sim = (dir_ / "short.csv").string();
+  WriteFileAtomically(sim, cut);
+  const std::string out = (dir_ / "refused").string();
+  try {
+    CompareToDir(log_, sim, &scene, o.compare, out);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("a comparison needs at least 20 samples over 50% of the log"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out));
+  // and a log of fewer than 20 samples cannot be replayed at all.
+  const std::string tiny = (dir_ / "tiny.csv").string();
+  WriteFileAtomically(tiny, cut.substr(0, cut.find('\n', cut.find('\n', cut.find('\n') + 1) * 1) + 1));
+  o.compare.reading.capture = scene.capture;
+  EXPECT_THROW(ReplayToDir(tiny, scene, o, (dir_ / "tiny").string()), InputError);
+  EXPECT_FALSE(fs::exists(dir_ / "tiny"));
+}
+
+TEST(FitStartTest, AParabolaThroughTheSamplesRecoversTheStateOfATurningBoat) {
+  // a boat on a circle of 1 m radius at 0.5 m/s (0.5 rad/s), sampled at 40 Hz.
+  std::vector<LogSample> s;
+  const double w = 0.5, r = 1.0;
+  for (int i = 0; i <= 40; ++i) {
+    const double t = 0.025 * i, a = w * t;
+    s.push_back({t, Eigen::Vector2d(r * std::cos(a), r * std::sin(a)), WrapAngle(a + 0.5 * kPi)});
+  }
+  // in the middle (samples on both sides, 0.25 rad of turn) and at the start (samples after it
+  // only, 0.5 rad of turn, where a parabola misses the circle's cubic term: looser).
+  for (const auto& [t, span, tol] : {std::tuple<double, double, double>{0.5, 1.0, 4.0}, {0.0, 2.0, 10.0}}) {
+    const FittedStart f = FitStart(s, t, span);
+    ASSERT_TRUE(f.ok) << f.why;
+    const double a = w * t;
+    EXPECT_NEAR(f.p_m.x(), r * std::cos(a), 1e-4 * tol) << t;
+    EXPECT_NEAR(f.p_m.y(), r * std::sin(a), 1e-4 * tol) << t;
+    EXPECT_NEAR(WrapAngle(f.heading_rad - (a + 0.5 * kPi)), 0.0, 1e-9) << t;
+    EXPECT_NEAR(f.surge_mps, w * r, 1.5e-3 * tol) << t;
+    EXPECT_NEAR(f.sway_mps, 0.0, 1.5e-3 * tol) << t;
+    EXPECT_NEAR(f.yaw_rate_rps, w, 1e-9) << t;
+  }
+  EXPECT_FALSE(FitStart(s, 5.0, 1.0).ok);  // no samples there
+}
+
+TEST_F(ReplayTest, WindowsStartFromTheLogAndGiveTheSameResultOnAnyNumberOfThreads) {
+  // a log without gusts: every window's sim meets the same wind the log's boat met.
+  Scene scene = LoadScene(kScenes + "/scenario3_c2f.yaml");
+  scene.wind.gusts.enabled = false;
+  Scene src = scene;
+  src.episode.timeout_s = 20.0;
+  src.start.heading_rad = 60.0 * kDegToRad;
+  Episode e(src, 3, std::make_unique<HoldHeading>(src.start.heading_rad));
+  e.Run();
+  const std::string calm = (dir_ / "calm.csv").string();
+  WriteFileAtomically(calm, TrajectoryCsv(e.trajectory()));
+  ReplayOptions o;
+  o.compare.reading.capture = scene.capture;
+  o.window_s = 4.0;
+  const LoadedLog log = LoadLog(calm, o);
+  o.jobs = 1;
+  const std::vector<WindowResult> one = ReplayWindows(log, scene, o);
+  o.jobs = 2;
+  const std::vector<WindowResult> two = ReplayWindows(log, scene, o);
+  ASSERT_EQ(one.size(), 5u);  // 20 s in windows of 4 s
+  for (size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(one[i].status, "ok");
+    EXPECT_EQ(one[i].end_position_error_m, two[i].end_position_error_m) << i;
+    EXPECT_EQ(one[i].heading_rmse_rad, two[i].heading_rmse_rad) << i;
+    // the sim's own log, replayed in the same gusts from its own state: close at every window's end.
+    EXPECT_LT(one[i].end_position_error_m, 0.05) << i;
+    EXPECT_NEAR(one[i].t0_s, 4.0 * static_cast<double>(i), 1e-9);
+  }
+}
+
+TEST(RunToTimeoutTest, AReplayedBoatThatHitsTheWallGoesOnAndTheContactIsRecorded) {
+  Scene s = LoadScene(kScenes + "/scenario1_open.yaml");
+  s.start.position_m = {0.6, 5.0};
+  s.start.heading_rad = kPi;  // straight at the wall behind it, with way on
+  s.start.speed_mps = 0.5;
+  s.episode.timeout_s = 10.0;
+  Episode stops(s, 0, std::make_unique<HoldHeading>(kPi));
+  EXPECT_EQ(stops.Run(), Outcome::kWall);
+  const double hit = stops.time_s();
+  Episode goes_on(s, 0, std::make_unique<HoldHeading>(kPi));
+  goes_on.set_run_to_timeout(true);
+  EXPECT_EQ(goes_on.Run(), Outcome::kTimeout);
+  EXPECT_NEAR(goes_on.time_s(), 10.0, 1e-9);
+  ASSERT_FALSE(goes_on.contacts().empty());
+  EXPECT_EQ(goes_on.contacts()[0].kind, Outcome::kWall);
+  EXPECT_NEAR(goes_on.contacts()[0].t_s, hit, 1e-9);
 }
 
 }  // namespace
