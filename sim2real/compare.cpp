@@ -70,7 +70,7 @@ void CheckCleaning(const CleaningOptions& o) {
   if (!(o.max_speed_mps > 0.0)) throw InputError("--max-speed-mps: must be > 0");
   if (!(o.max_yaw_rate_dps > 0.0)) throw InputError("max_yaw_rate_dps: must be > 0");
   if (!(o.jitter_m >= 0.0) || !(o.jitter_deg >= 0.0)) throw InputError("jitter_m, jitter_deg: must be >= 0");
-  if (o.neighbours < 1) throw InputError("neighbours: must be >= 1");
+  if (o.neighbours < 1 || !(o.neighbour_s > 0.0)) throw InputError("neighbours, neighbour_s: must be > 0");
   if (!(o.min_run_s >= 0.0)) throw InputError("min_run_s: must be >= 0");
 }
 

@@ -388,7 +388,7 @@ double Median(std::vector<double> v) {
 }
 
 // a sample is kept when it lies near the median of the candidates around it (up to `neighbours`
-// on each side; a Hampel test): within jitter_m (and jitter_deg), plus what max speed (and yaw
+// on each side, within neighbour_s; a Hampel test): within jitter_m (and jitter_deg), plus what max speed (and yaw
 // rate) allow for the time between it and their median time, which is not zero only at the log's
 // ends. A run of tracking jumps shorter than `neighbours` cannot move the median, wherever it
 // falls, the first sample included.
@@ -402,6 +402,7 @@ std::vector<Raw> Consensus(const std::vector<Raw>& c, const CleaningOptions& o, 
     for (long j = std::max(0L, i - k); j <= std::min(n - 1, i + k); ++j) {
       if (j == i) continue;
       const Raw& q = c[static_cast<size_t>(j)];
+      if (std::abs(q.t - r.t) > o.neighbour_s) continue;
       xs.push_back(q.p.x());
       ys.push_back(q.p.y());
       ts.push_back(q.t);
@@ -562,6 +563,7 @@ nlohmann::ordered_json CleaningReport::ToJson(const std::vector<LogSegment>& seg
             {"jitter_m", o.jitter_m},
             {"jitter_deg", o.jitter_deg},
             {"neighbours", o.neighbours},
+            {"neighbour_s", o.neighbour_s},
             {"min_run_s", o.min_run_s}}},
           {"segments", segs}};
 }

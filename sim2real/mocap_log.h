@@ -22,6 +22,7 @@ struct CleaningOptions {
   double jitter_m = 0.1;            ///< how far a sample may lie from the median of its neighbours
   double jitter_deg = 15.0;         ///< how far its heading may lie from theirs
   int neighbours = 5;               ///< the neighbours on each side whose median a sample is held to
+  double neighbour_s = 1.0;         ///< ... when within this of it (a slow log's far samples lie off a turn)
   double min_run_s = 2.0;           ///< shorter runs between two impossible steps are dropped
 
   /// The gap limit for a log whose median sample interval is `median_s`.

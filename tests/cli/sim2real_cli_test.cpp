@@ -52,6 +52,50 @@ TEST_F(CliTest, CompareRecoversTheShiftAndNoiseOfARotatedScaledCopyOfASimRun) {
                  "bad.yaml:2:1: rotaton_deg: unknown key", dir_ / "bad");
 }
 
+TEST_F(CliTest, PlainCopiesOfARunAtRealRatesComeBackWithTheirDelayAndNoiseWithDefaultOptions) {
+  // the issue's acceptance: scenario 3, seed 0, logged by a "tracker" at 10, 5 and 120 Hz, 0.5 s
+  // late, σ = 2 cm per axis, its clock rounded as the lab's is; compared with no option at all.
+  ASSERT_EQ(Tacksim("run " + kScenes + "/scenario3_c2f.yaml --seed 0 --out " + (dir_ / "run").string()).status, 0);
+  std::vector<std::array<double, 4>> sim;  // t, x, y, yaw at 40 Hz
+  for (const auto& f : DataRows(dir_ / "run/trajectory.csv"))
+    sim.push_back({std::stod(f[0]), std::stod(f[1]), std::stod(f[2]), std::stod(f[6])});
+  for (const double rate : {10.0, 5.0, 120.0}) {
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> n(0.0, 0.02);
+    const fs::path real = dir_ / ("real" + std::to_string(static_cast<int>(rate)) + ".csv");
+    {
+      std::ofstream f(real);
+      f << "t,x,y,yaw\n";
+      char b[160];
+      size_t j = 0;
+      for (long k = 0; k / rate <= sim.back()[0]; ++k) {
+        const double t = k / rate;
+        while (j + 2 < sim.size() && sim[j + 1][0] <= t) ++j;
+        const double a = std::clamp((t - sim[j][0]) / (sim[j + 1][0] - sim[j][0]), 0.0, 1.0);
+        const double x = sim[j][1] + a * (sim[j + 1][1] - sim[j][1]), y = sim[j][2] + a * (sim[j + 1][2] - sim[j][2]);
+        const double yaw = sim[j][3] + a * std::remainder(sim[j + 1][3] - sim[j][3], 2 * M_PI);
+        std::snprintf(b, sizeof b, "%.7f,%.6f,%.6f,%.6f\n", t + 0.5 + (k % 3 - 1) * 1e-7, x + n(rng), y + n(rng), yaw);
+        f << b;
+      }
+    }
+    const fs::path out = dir_ / ("cmp" + std::to_string(static_cast<int>(rate)));
+    const Result r = Tacksim("compare --real " + real.string() + " --sim " + (dir_ / "run/trajectory.csv").string() +
+                             " --no-plot --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    const nlohmann::json rep = nlohmann::json::parse(Slurp(out / "report.json"));
+    const nlohmann::json& m = rep["metrics"];
+    const double injected = 0.02 * std::sqrt(2.0);
+    std::printf("%g Hz: shift %.4f s, RMSE %.5f m (injected 0.5 s, %.5f m), %ld jumps\n", rate,
+                m["time_shift_s"].get<double>(), m["position_rmse_m"].get<double>(), injected,
+                rep["real"]["cleaning"]["removed"]["jumps"].get<long>());
+    EXPECT_NEAR(m["time_shift_s"].get<double>(), 0.5, 0.05) << rate;
+    EXPECT_NEAR(m["position_rmse_m"].get<double>(), injected, 0.1 * injected) << rate;
+    EXPECT_EQ(rep["real"]["cleaning"]["gaps_split"], 0) << rate;
+    EXPECT_TRUE(rep["warnings"].empty()) << rate;
+    EXPECT_GT(rep["compared"]["fraction_of_log"].get<double>(), 0.95) << rate;
+  }
+}
+
 TEST_F(CliTest, ValidateRunsACampaignWithATableAggregatesAndPictures) {
   // two "real" logs: the sim's own runs, written as plain logs with a known lag.
   std::string manifest = "defaults: {scene: " + kScenes + "/scenario3_c2f.yaml}\nruns:\n";
@@ -185,6 +229,63 @@ TEST_F(CliTest, AMotiveTakeIsReadThroughTheScenesCaptureSectionAndReplayedFromAS
   ExpectBadInput(Tacksim("replay " + (dir_ / "take.csv").string() + " --scene " + pool + " --commands " +
                          (dir_ / "bad.csv").string() + " --out " + (dir_ / "bad").string()),
                  "bad.csv:3: rudder: not a number: 'left'", dir_ / "bad");
+}
+
+}  // namespace
+
+namespace {
+
+using namespace tacksim_cli_test;
+namespace fs = std::filesystem;
+
+// the testbed's own 10 Hz logs (../shared/real-logs, read in place, never copied in).
+const fs::path kRealLogs = fs::path(TACKSIM_SOURCE_DIR) / ".." / "shared" / "real-logs";
+
+TEST_F(CliTest, EveryRealLogReplaysWholeInTheLabsSceneWithNoOtherFlagAndInWindows) {
+  if (!fs::is_directory(kRealLogs)) GTEST_SKIP() << kRealLogs << " is not here (a bare clone)";
+  std::vector<fs::path> logs;
+  for (const auto& e : fs::directory_iterator(kRealLogs))
+    if (e.path().extension() == ".csv") logs.push_back(e.path());
+  std::sort(logs.begin(), logs.end());
+  ASSERT_GE(logs.size(), 7u);
+  const std::string scene = kScenes + "/lab2019.yaml";
+  for (size_t i = 0; i < logs.size(); ++i) {
+    const std::string name = logs[i].stem().string();
+    // the first exactly as the issue says (pictures and all); the rest without the pictures' time.
+    const fs::path out = dir_ / name;
+    const Result r = Tacksim("replay " + logs[i].string() + " --scene " + scene + (i ? " --no-plot" : "") +
+                             " --out " + out.string());
+    ASSERT_EQ(r.status, 0) << name << "\n" << r.out;
+    const nlohmann::json rep = nlohmann::json::parse(Slurp(out / "report.json"));
+    EXPECT_GE(rep["sim_covers_fraction"].get<double>(), 0.95) << name;
+    EXPECT_GE(rep["compared"]["fraction_of_log"].get<double>(), 0.95) << name;
+    const nlohmann::json& cl = rep["real"]["cleaning"];
+    long removed = 0;
+    for (const auto& kv : cl["removed"].items()) removed += kv.value().get<long>();
+    EXPECT_EQ(removed + cl["kept"].get<long>(), cl["rows"].get<long>()) << name;  // every row accounted for
+    EXPECT_EQ(rep["commands"]["used"].get<long>() + rep["commands"]["skipped"].get<long>(),
+              rep["commands"]["rows"].get<long>()) << name;
+    if (i == 0 && std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0) {
+      EXPECT_EQ(Slurp(out / "overlay.png").substr(1, 3), "PNG");
+    }
+    // in windows of 5 s: a row for every window, errors for every window that has samples.
+    const fs::path win = dir_ / (name + "_w");
+    const Result w = Tacksim("replay " + logs[i].string() + " --scene " + scene + " --window-s 5 --out " + win.string());
+    ASSERT_EQ(w.status, 0) << name << "\n" << w.out;
+    const nlohmann::json wr = nlohmann::json::parse(Slurp(win / "report.json"))["windows"];
+    const auto rows = DataRows(win / "windows.csv");
+    const double span = cl["segments"].back()["t1_s"].get<double>() - cl["segments"][0]["t0_s"].get<double>();
+    EXPECT_EQ(rows.size(), static_cast<size_t>(std::floor(span / 5.0 + 1e-9))) << name;
+    long ok = 0;
+    for (const auto& f : rows) {
+      if (f[3] != "ok") continue;
+      ++ok;
+      EXPECT_FALSE(f[5].empty()) << name << " window " << f[0];
+      EXPECT_GE(std::stod(f[5]), 0.0);
+    }
+    EXPECT_EQ(ok, wr["ok"].get<long>()) << name;
+    EXPECT_GT(ok, static_cast<long>(rows.size()) * 3 / 4) << name;
+  }
 }
 
 }  // namespace
