@@ -53,14 +53,24 @@ double ShiftedRmse(const Track& sim, const Track& real, double shift_s, long* n)
 
 double BestShift(const Track& sim, const Track& real, double max_shift_s, double step_s) {
   if (!(max_shift_s > 0.0) || !(step_s > 0.0)) return 0.0;
+  // the grid on at most 2,000 of the real samples (evenly taken), at most 100 steps a side: it only
+  // has to find the basin the golden section then refines on all of them.
+  step_s = std::max(step_s, max_shift_s / 100.0);
   const long steps = static_cast<long>(std::floor(max_shift_s / step_s + 1e-9));
-  double best = 0.0, best_rmse = ShiftedRmse(sim, real, 0.0);
+  const size_t every = std::max<size_t>(1, real.t_s.size() / 2000);
+  Track few;
+  for (size_t i = 0; i < real.t_s.size(); i += every) {
+    few.t_s.push_back(real.t_s[i]);
+    few.p_m.push_back(real.p_m[i]);
+  }
+  double best = 0.0, best_rmse = ShiftedRmse(sim, few, 0.0);
   for (long d = 1; d <= steps; ++d) {
     for (const double s : {-d * step_s, d * step_s}) {
-      const double r = ShiftedRmse(sim, real, s);
+      const double r = ShiftedRmse(sim, few, s);
       if (r < best_rmse - 1e-15) best_rmse = r, best = s;
     }
   }
+  best_rmse = ShiftedRmse(sim, real, best);
   // golden-section search within a step either side (the grid's best bounds the minimum there).
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   double lo = std::max(-max_shift_s, best - step_s), hi = std::min(max_shift_s, best + step_s);
@@ -180,9 +190,13 @@ TrackComparison Compare(const Track& sim, const Track& real, double max_shift_s)
   // both within a band around the aligned diagonal: O(n·band), not O(n²).
   std::nth_element(real_dts.begin(), real_dts.begin() + static_cast<long>(real_dts.size() / 2), real_dts.end());
   const double real_dt = real_dts.empty() ? 1.0 : real_dts[real_dts.size() / 2];
-  const int band = static_cast<int>(std::lround(std::max(max_shift_s, 2.0) / real_dt));
-  c.frechet_m = DiscreteFrechet(a, b, band, 0);
-  c.dtw_mean_m = DtwMeanDistance(a, b, band, 0);
+  // a real log finer than the sim's track is thinned to the sim's rate for these two (O(n·band)).
+  const size_t every = std::max<long>(1, std::lround(step / real_dt));
+  std::vector<Eigen::Vector2d> a2, b2;
+  for (size_t i = 0; i < a.size(); i += every) a2.push_back(a[i]), b2.push_back(b[i]);
+  const int band = static_cast<int>(std::lround(std::max(max_shift_s, 2.0) / (real_dt * every)));
+  c.frechet_m = DiscreteFrechet(a2, b2, band, 0);
+  c.dtw_mean_m = DtwMeanDistance(a2, b2, band, 0);
   c.final_position_error_m = a.empty() ? kInf : (a.back() - b.back()).norm();
   return c;
 }

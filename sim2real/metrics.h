@@ -30,9 +30,9 @@ Sampled SampleAt(const Track& track, const std::vector<double>& t_s, bool with_y
 /// inside the sim's span (their number in `n`), m; infinite when there are none.
 double ShiftedRmse(const Track& sim, const Track& real, double shift_s, long* n = nullptr);
 
-/// The shift within ±max_shift_s that minimises ShiftedRmse: a grid at `step_s` (ties to the
-/// smallest |shift|), then golden-section refinement within a step of the best. 0 when
-/// max_shift_s is 0.
+/// The shift within ±max_shift_s that minimises ShiftedRmse: a grid at `step_s` (at least
+/// max_shift_s/100; on at most 2,000 of the real samples; ties to the smallest |shift|), then
+/// golden-section refinement on all of them within a step of the best. 0 when max_shift_s is 0.
 double BestShift(const Track& sim, const Track& real, double max_shift_s, double step_s);
 
 /// Discrete Fréchet distance (Eiter & Mannila 1994) between two polylines, m. With `band` >= 0
@@ -60,7 +60,8 @@ struct TrackComparison {
 
 /// All metrics of `real` against `sim`, measured at the real samples (the sim, finer and
 /// smooth, is interpolated there), the shift searched within ±max_shift_s on a grid of the sim's
-/// median interval; Fréchet and DTW within a band of max(max_shift_s, 2 s) of real samples.
+/// median interval; Fréchet and DTW within a band of max(max_shift_s, 2 s), on the compared
+/// samples thinned to the sim's rate when the log is finer.
 TrackComparison Compare(const Track& sim, const Track& real, double max_shift_s);
 
 }  // namespace tacksim
