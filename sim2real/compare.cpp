@@ -107,7 +107,6 @@ nlohmann::ordered_json CompareLogs(const RealLog& real, const std::string& real_
                      " samples (" + FormatFixed(span, 2) + " s of " + FormatFixed(log_span, 2) +
                      " s) overlap the sim's track; a comparison needs at least " + std::to_string(o.min_samples) +
                      " samples over " + FormatFixed(100.0 * o.min_overlap, 0) + "% of the log");
-  c.shift_s += o.sim_clock_offset_s;  // the real clock minus the sim's
 
   nlohmann::ordered_json rep = extra;
   nlohmann::ordered_json warnings = nlohmann::ordered_json::array();
@@ -130,13 +129,14 @@ nlohmann::ordered_json CompareLogs(const RealLog& real, const std::string& real_
                      {"log_span_s", log_span},
                      {"fraction_of_log", log_span > 0.0 ? span / log_span : 1.0}};
   rep["metrics"] = Metrics(c, ts, tr, scene);
+  if (o.sim_clock_offset_s != 0.0) rep["metrics"]["sim_clock_offset_s"] = o.sim_clock_offset_s;
   // the real track on the sim's clock, and the error at each compared sample, for the pictures.
   std::string clean = "t,x,y,yaw\n", err = "t,error_m\n";
   std::vector<double> t_aligned = tr.t_s;  // ts is on the real clock but for the searched shift
-  for (double& x : t_aligned) x -= c.shift_s - o.sim_clock_offset_s;
+  for (double& x : t_aligned) x -= c.shift_s;
   const Sampled aligned = SampleAt(ts, t_aligned);
   for (size_t i = 0; i < tr.t_s.size(); ++i) {
-    const double t_sim = tr.t_s[i] - c.shift_s;
+    const double t_sim = tr.t_s[i] - c.shift_s - o.sim_clock_offset_s;
     clean += FormatDouble(t_sim) + "," + FormatDouble(tr.p_m[i].x()) + "," + FormatDouble(tr.p_m[i].y()) + "," +
              FormatDouble(tr.yaw_rad[i]) + "\n";
     if (aligned.inside[i]) err += FormatDouble(t_sim) + "," + FormatDouble((aligned.p_m[i] - tr.p_m[i]).norm()) + "\n";

@@ -23,8 +23,8 @@ struct LogReading {
 /// How a log and a sim track are compared (docs/sim-to-real.md, "What is compared").
 struct CompareOptions {
   LogReading reading;
-  double sim_clock_offset_s = 0.0;  ///< the real clock at the sim's t = 0, before any search
-  double max_shift_s = 5.0;         ///< a further shift is searched within ± this (0: none)
+  double sim_clock_offset_s = 0.0;  ///< the real clock at the sim's t = 0 (a replay's start)
+  double max_shift_s = 5.0;         ///< a further shift (metrics.time_shift_s) is searched within ± this (0: none)
   long min_samples = 20;            ///< fewer real samples compared is an error
   double min_overlap = 0.5;         ///< comparing less of the log's span than this fraction is an error
 };

@@ -360,7 +360,7 @@ ReplayResult ReplayToDir(const std::string& real_path, const Scene& scene, const
                 "Frechet %.4f m, shift %.3f s",
                 open_loop ? "open loop" : "closed loop", OutcomeName(e.outcome()), e.time_s(), t1 - log.log.t0_s(),
                 m["position_rmse_m"].get<double>(), m["heading_rmse_deg"].is_number() ? m["heading_rmse_deg"].get<double>() : 0.0,
-                m["frechet_m"].get<double>(), m["time_shift_s"].get<double>() - t0);
+                m["frechet_m"].get<double>(), m["time_shift_s"].get<double>());
   res.line = b;
   return res;
 }
