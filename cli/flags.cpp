@@ -53,8 +53,8 @@ void AddCaptureOptions(CLI::App* app, CaptureFlags* c) {
                   "a longer gap in the log splits it (0: max(0.5 s, 5 median sample intervals))")
       ->capture_default_str();
   app->add_option("--max-speed-mps", c->max_speed_mps,
-                  "samples implying faster motion than this disagree; one disagreeing with most of its neighbours "
-                  "is a tracking jump")
+                  "the fastest the tracked body may move: a sample farther from its neighbours' median (or a run "
+                  "between steps) than this allows is a tracking jump")
       ->capture_default_str();
   app->add_option("--max-shift-s", c->max_shift_s, "a time shift is searched within this (0: none)")->capture_default_str();
 }

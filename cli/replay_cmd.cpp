@@ -60,13 +60,14 @@ Command AddReplayCommand(CLI::App& app) {
   auto a = std::make_shared<ReplayArgs>();
   CLI::App* rp =
       app.add_subcommand("replay", "the sim from a real log's start, driven by its recorded commands, then compared");
-  rp->add_option("real", a->real, "the real log; a plain CSV may carry its own rudder and sheet (or sail) columns")
+  rp->add_option("real", a->real, "the real log; a plain CSV may carry its own rudder and sheet columns (capture.rudder, capture.sheet)")
       ->required();
   rp->add_option("--scene", a->scene, "scene YAML: the pool, wind and boat to replay in")->required();
   rp->add_option("--policy", a->policy, "Q-table for the closed loop when the log has no commands");
   rp->add_option("--seed", a->seed, "seed of the sim's gusts and sensor noise")->capture_default_str();
   rp->add_option("--commands", a->commands,
-                 "CSV of t, rudder, sheet (or sail) in radians on the log's clock, for a Motive or Vicon log");
+                 "CSV of the commands (columns and mapping: the capture section; t, rudder, sheet by default) on the "
+                 "log's clock, for a Motive or Vicon log");
   rp->add_option("--commands-offset-s", a->commands_offset_s, "added to the commands' times")->capture_default_str();
   rp->add_flag("--stop-at-contact", a->stop_at_contact,
                "end the replay at the first wall or obstacle contact (default: record it and go on)");

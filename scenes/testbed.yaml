@@ -82,4 +82,9 @@ policy:
   maze: {cols: 11, rows: 11, border_cols: 2, goal_rewards: [0.1, 0.2, 0.5, 1.0, 0.5, 0.2, 0.1], max_tacks: 4, max_tacks_fine: 2}
 # how the pool's motion capture maps onto the pool, for real logs (docs/sim-to-real.md); these are
 # the defaults: each format's own up axis, the units its file names, the first rigid body.
-capture: {up: auto, pool_x: auto, pool_y: auto, forward: x, body: "", scale: 0, rotation_deg: 0, offset_m: [0, 0]}
+capture:
+  {up: auto, pool_x: auto, pool_y: auto, forward: x, body: "", scale: 0, rotation_deg: 0, offset_m: [0, 0],
+   columns: {t: t, x: x, y: y}, time_scale: 1, heading: pose,
+   yaw: {column: yaw, sign: 1, scale: 1, offset_deg: 0},
+   rudder: {column: rudder, sign: 1, scale: 1, offset_deg: 0},
+   sheet: {column: sheet, sign: 1, scale: 1, offset_deg: 0}}
