@@ -499,5 +499,20 @@ TEST(RealLogTest, TheCaptureSectionMapsAPlainLogsColumnsClockAndCommands) {
   }
 }
 
+TEST(RealLogTest, AHeadingFromTheCourseIsTheDirectionOfTravel) {
+  // no yaw column: the heading is taken from the track, here a boat going 0.4 m/s at 30°.
+  std::string text = "t,x,y\n";
+  for (int i = 0; i < 100; ++i)
+    text += std::to_string(0.1 * i) + "," + std::to_string(1.0 + 0.04 * i * std::cos(kPi / 6)) + "," +
+            std::to_string(2.0 + 0.04 * i * std::sin(kPi / 6)) + "\n";
+  CaptureParams c;
+  c.heading = "course";
+  const RealLog log = ImportLog(text, "c.csv", "auto", c, CleaningOptions{});
+  EXPECT_EQ(log.report.heading, "course");
+  for (const LogSample& q : log.Samples()) EXPECT_NEAR(q.yaw_rad, kPi / 6, 1e-4) << q.t_s;
+  // with heading: pose the yaw column is required, and named.
+  EXPECT_THROW(ImportLog(text, "c.csv", "auto", CaptureParams{}, CleaningOptions{}), InputError);
+}
+
 }  // namespace
 }  // namespace tacksim
