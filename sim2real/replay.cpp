@@ -211,6 +211,57 @@ ReplayResult Windowed(const LoadedLog& log, const Scene& scene, const ReplayOpti
   return res;
 }
 
+// a whole replay starts at the first sample with enough samples after it for the fit (one-sided).
+FittedStart FirstStart(const LoadedLog& log, const ReplayOptions& o, double* t0) {
+  const double first = log.log.t0_s(), last = log.log.t1_s();
+  FittedStart start;
+  for (const LogSample& q : log.samples) {
+    if (q.t_s > last - 0.05 * (last - first)) break;  // not within the last 5% of the log
+    *t0 = q.t_s;
+    if ((start = FitStart(log.samples, *t0, 2.0 * FitSpan(log, o))).ok) break;
+  }
+  if (!start.ok) throw InputError(log.path + ": cannot fit the start state anywhere in the log: " + start.why);
+  if (*t0 > first)
+    std::fprintf(stderr, "warning: %s: the replay starts at %.2f s, the first sample with enough after it for the fit\n",
+                 log.path.c_str(), *t0);
+  return start;
+}
+
+// sim/summary.json of a whole replay.
+nlohmann::ordered_json ReplaySummary(const Episode& e, const LoadedLog& log, const ReplayOptions& o,
+                                     const FittedStart& start, double t0) {
+  nlohmann::ordered_json summary = EpisodeSummary(e, o.seed, o.version);
+  summary["replay_of"] = log.path;
+  summary["replay"] = log.commands.t_s.empty() ? "closed loop: the scene's policy" : "open loop: recorded rudder and sheet";
+  summary["start"] = StartJson(start);
+  summary["start"]["fit_span_s"] = FitSpan(log, o);
+  summary["start"]["t_s"] = t0;
+  summary["contacts"] = ContactsJson(e, t0);
+  if (!log.commands.t_s.empty())
+    summary["commands"] = {{"file", log.commands.file}, {"rows", log.commands.rows},
+                           {"used", log.commands.t_s.size()}, {"skipped", log.commands.skipped},
+                           {"offset_s", o.commands_offset_s}};
+  return summary;
+}
+
+// the contacts' warning on stderr, and the terminal's one line.
+std::string ReplayLine(const Episode& e, const LoadedLog& log, const ReplayOptions& o, double t0,
+                       const nlohmann::ordered_json& m) {
+  if (!e.contacts().empty())
+    std::fprintf(stderr, "warning: %s: the sim made %zu contact%s with the walls or an obstacle (the first at %.2f s)%s\n",
+                 log.path.c_str(), e.contacts().size(), e.contacts().size() == 1 ? "" : "s", e.contacts()[0].t_s + t0,
+                 o.stop_at_contact ? " and stopped there (--stop-at-contact)" : "; it went on");
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "replay (%s): %s after %.1f s of the log's %.1f s; against the log: RMSE %.4f m, heading RMSE %.1f deg, "
+                "Frechet %.4f m, shift %.3f s",
+                log.commands.t_s.empty() ? "closed loop" : "open loop", OutcomeName(e.outcome()), e.time_s(),
+                log.log.t1_s() - log.log.t0_s(), m["position_rmse_m"].get<double>(),
+                m["heading_rmse_deg"].is_number() ? m["heading_rmse_deg"].get<double>() : 0.0,
+                m["frechet_m"].get<double>(), m["time_shift_s"].get<double>());
+  return b;
+}
+
 }  // namespace
 
 FittedStart FitStart(const std::vector<LogSample>& samples, double t_s, double span_s) {
@@ -292,20 +343,9 @@ ReplayResult ReplayToDir(const std::string& real_path, const Scene& scene, const
                          const std::string& out) {
   const LoadedLog log = LoadLog(real_path, o);
   if (o.window_s > 0.0) return Windowed(log, scene, o, out);
-  // the replay starts at the first sample with enough samples after it for the fit (one-sided).
-  const double t1 = log.log.t1_s();
-  double t0 = log.log.t0_s();
-  FittedStart start;
-  for (const LogSample& q : log.samples) {
-    if (q.t_s > t1 - 0.05 * (t1 - log.log.t0_s())) break;  // not within the last 5% of the log
-    t0 = q.t_s;
-    if ((start = FitStart(log.samples, t0, 2.0 * FitSpan(log, o))).ok) break;
-  }
-  if (!start.ok) throw InputError(real_path + ": cannot fit the start state anywhere in the log: " + start.why);
-  if (t0 > log.log.t0_s())
-    std::fprintf(stderr, "warning: %s: the replay starts at %.2f s, the first sample with enough after it for the fit\n",
-                 real_path.c_str(), t0);
-  const Scene s = StartScene(scene, start, t1 - t0);
+  double t0 = 0.0;
+  const FittedStart start = FirstStart(log, o, &t0);
+  const Scene s = StartScene(scene, start, log.log.t1_s() - t0);
   const bool open_loop = !log.commands.t_s.empty();
   std::unique_ptr<Guidance> guidance;
   if (open_loop) {
@@ -319,28 +359,19 @@ ReplayResult ReplayToDir(const std::string& real_path, const Scene& scene, const
   e.set_run_to_timeout(!o.stop_at_contact);
   if (open_loop) e.set_actuator_source(Playback(log.commands, t0));
   e.Run();
-  nlohmann::ordered_json summary = EpisodeSummary(e, o.seed, o.version);
-  summary["replay_of"] = real_path;
-  summary["replay"] = open_loop ? "open loop: recorded rudder and sheet" : "closed loop: the scene's policy";
-  summary["start"] = StartJson(start);
-  summary["start"]["fit_span_s"] = FitSpan(log, o);
-  summary["start"]["t_s"] = t0;
-  summary["contacts"] = ContactsJson(e, t0);
-  if (open_loop)
-    summary["commands"] = {{"file", log.commands.file}, {"rows", log.commands.rows},
-                           {"used", log.commands.t_s.size()}, {"skipped", log.commands.skipped},
-                           {"offset_s", o.commands_offset_s}};
-  ReplayResult res;
-  nlohmann::ordered_json what = {{"replay", summary["replay"]},
-                                 {"start", summary["start"]},
-                                 {"sim_covers_s", e.time_s()},
-                                 {"sim_covers_fraction", e.time_s() / std::max(1e-9, t1 - log.log.t0_s())},
-                                 {"contacts", summary["contacts"]},
-                                 {"at_contact", o.stop_at_contact ? "stop" : "go on"}};
+  const nlohmann::ordered_json summary = ReplaySummary(e, log, o, start, t0);
+  nlohmann::ordered_json what = {
+      {"replay", summary["replay"]},
+      {"start", summary["start"]},
+      {"sim_covers_s", e.time_s()},
+      {"sim_covers_fraction", e.time_s() / std::max(1e-9, log.log.t1_s() - log.log.t0_s())},
+      {"contacts", summary["contacts"]},
+      {"at_contact", o.stop_at_contact ? "stop" : "go on"}};
   if (open_loop) what["commands"] = summary["commands"];
   CompareOptions co = o.compare;
   co.sim_clock_offset_s = t0;
   // the sim's files and the comparison's are written together: a refused comparison leaves nothing.
+  ReplayResult res;
   const std::string trajectory = TrajectoryCsv(e.trajectory());
   res.sim_trajectory = out + "/sim/trajectory.csv";
   OutputSet files;
@@ -349,19 +380,7 @@ ReplayResult ReplayToDir(const std::string& real_path, const Scene& scene, const
   const RealLog sim = ImportLog(trajectory, res.sim_trajectory, "plain", CaptureParams{}, o.compare.reading.cleaning);
   res.report = CompareLogs(log.log, real_path, sim, res.sim_trajectory, &scene, co, out, what, &files);
   files.Commit();
-  if (!e.contacts().empty())
-    std::fprintf(stderr, "warning: %s: the sim made %zu contact%s with the walls or an obstacle (the first at %.2f s)%s\n",
-                 real_path.c_str(), e.contacts().size(), e.contacts().size() == 1 ? "" : "s", e.contacts()[0].t_s + t0,
-                 o.stop_at_contact ? " and stopped there (--stop-at-contact)" : "; it went on");
-  const auto& m = res.report["metrics"];
-  char b[320];
-  std::snprintf(b, sizeof b,
-                "replay (%s): %s after %.1f s of the log's %.1f s; against the log: RMSE %.4f m, heading RMSE %.1f deg, "
-                "Frechet %.4f m, shift %.3f s",
-                open_loop ? "open loop" : "closed loop", OutcomeName(e.outcome()), e.time_s(), t1 - log.log.t0_s(),
-                m["position_rmse_m"].get<double>(), m["heading_rmse_deg"].is_number() ? m["heading_rmse_deg"].get<double>() : 0.0,
-                m["frechet_m"].get<double>(), m["time_shift_s"].get<double>());
-  res.line = b;
+  res.line = ReplayLine(e, log, o, t0, res.report["metrics"]);
   return res;
 }
 
