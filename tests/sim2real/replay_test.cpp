@@ -26,7 +26,9 @@ const std::string kScenes = std::string(TACKSIM_SOURCE_DIR) + "/scenes";
 class ReplayTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / "tacksim_replay_test";
+    // one folder per test: ctest runs the tests of one program in parallel.
+    dir_ = fs::temp_directory_path() /
+           ("tacksim_replay_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     // a log of the sim's own: 20 s holding 60°, with its rudder and sheet columns.
