@@ -43,6 +43,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Threads REQUIRED)
+find_package(NLopt REQUIRED)  # sim2real/fit: derivative-free optimisation
 # rendering: software OpenGL without a display (OSMesa), PNG and video (OpenCV's FFmpeg backend).
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # Debian's modular OpenCV packages (libopencv-{core,imgproc,imgcodecs,videoio}-dev) ship no

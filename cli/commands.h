@@ -34,5 +34,6 @@ Command AddPlotCommand(CLI::App& app);
 Command AddCompareCommand(CLI::App& app);
 Command AddReplayCommand(CLI::App& app);
 Command AddValidateCommand(CLI::App& app);
+Command AddFitCommand(CLI::App& app);
 
 }  // namespace tacksim

@@ -45,7 +45,8 @@ int Main(int argc, char** argv, const MpiContext& mpi) {
   const std::vector<Command> commands = {
       AddHoldCommand(app),  AddTrainCommand(app), AddRunCommand(app),   AddRenderCommand(app),
       AddPolarCommand(app), AddBatchCommand(app), AddSweepCommand(app), AddMergeCommand(app),
-      AddPlotCommand(app),  AddCompareCommand(app), AddReplayCommand(app), AddValidateCommand(app)};
+      AddPlotCommand(app),  AddCompareCommand(app), AddReplayCommand(app), AddValidateCommand(app),
+      AddFitCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -11,6 +11,7 @@ packages=(
   nlohmann-json3-dev                     # summary.json and the resolved-scene hash input
   libcli11-dev                           # command-line parsing
   libssl-dev                             # SHA-256 of the resolved scene (libcrypto)
+  libnlopt-cxx-dev                       # tacksim fit: derivative-free optimisation (NLopt, nlopt.hpp)
   libgtest-dev libgmock-dev              # the test suite
   libbenchmark-dev                       # benchmarks/
   libopenmpi-dev openmpi-bin             # tacksim batch under mpirun (Open MPI), and its test

@@ -288,4 +288,27 @@ TEST_F(CliTest, EveryRealLogReplaysWholeInTheLabsSceneWithNoOtherFlagAndInWindow
   }
 }
 
+TEST_F(CliTest, FitFitsAParameterOfTheSimsOwnLogAndRefusesBadParameters) {
+  const std::string scene = kScenes + "/scenario3_c2f.yaml";
+  std::string blowers;  // all eight at 3 m/s (the scene has 2.5)
+  for (int i = 0; i < 8; ++i) blowers += " --set 'wind.blowers[" + std::to_string(i) + "].speed_mps=3'";
+  ASSERT_EQ(Tacksim("run " + scene + " --seed 2 --set episode.timeout_s=12 --set wind.gusts.enabled=false" + blowers +
+                    " --out " + (dir_ / "src").string())
+                .status,
+            0);
+  const std::string log = (dir_ / "src/trajectory.csv").string();
+  const Result r = Tacksim("fit " + log + " --scene " + scene + " --param 'wind.blowers[*].speed_mps=1.5:4' "
+                           "--window-s 4 --max-evals 30 --profile-points 2 --out " + (dir_ / "fit").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json fit = nlohmann::json::parse(Slurp(dir_ / "fit/fit.json"));
+  EXPECT_NEAR(fit["parameters"][0]["fitted"].get<double>(), 3.0, 0.15);
+  EXPECT_TRUE(fit["cross_validation"].empty());  // one log: no folds
+  EXPECT_THAT(Slurp(dir_ / "fit/fitted.yaml"), HasSubstr("extends: "));
+  ExpectBadInput(Tacksim("fit " + log + " --scene " + scene + " --param wind.nothing=1:2 --out " + (dir_ / "b1").string()),
+                 "--param wind.nothing: not a numeric key of the scene", dir_ / "b1");
+  ExpectBadInput(Tacksim("fit " + log + " --scene " + scene + " --param 'wind.blowers[*].speed_mps=4:1' --out " +
+                         (dir_ / "b2").string()),
+                 "needs finite LOW < HIGH", dir_ / "b2");
+}
+
 }  // namespace

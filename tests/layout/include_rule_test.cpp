@@ -36,7 +36,7 @@ const std::map<std::string, std::set<std::string>> kLibraries = {
     {"policy", {"yaml-cpp"}},
     {"sim", {"bullet", "eigen", "yaml-cpp", "json", "openssl"}},
     {"batch", {"eigen", "json", "mpi"}},
-    {"sim2real", {"eigen", "json", "yaml-cpp"}},
+    {"sim2real", {"eigen", "json", "yaml-cpp", "nlopt"}},
     {"render", {"eigen", "osmesa", "opencv"}},
     {"python", {"eigen", "json", "pybind11"}},
     {"cli", {"eigen", "json", "cli11", "mpi", "generated"}},
@@ -49,7 +49,7 @@ std::string LibraryOf(const std::string& header) {
       {"Eigen/", "eigen"},      {"yaml-cpp/", "yaml-cpp"}, {"nlohmann/", "json"},   {"btBullet", "bullet"},
       {"BulletCollision/", "bullet"}, {"BulletDynamics/", "bullet"}, {"LinearMath/", "bullet"},
       {"GL/", "osmesa"},        {"opencv2/", "opencv"},    {"CLI/", "cli11"},       {"mpi.h", "mpi"},
-      {"openssl/", "openssl"},  {"pybind11/", "pybind11"}};
+      {"openssl/", "openssl"},  {"pybind11/", "pybind11"}, {"nlopt", "nlopt"}};
   for (const auto& [prefix, lib] : kPrefixes)
     if (header.rfind(prefix, 0) == 0) return lib;
   return "";

@@ -1,0 +1,88 @@
+// tacksim fit: scene and boat parameters fitted to real logs (sim2real/fit.h).
+
+#include <cstdio>
+#include <memory>
+
+#include "base/error.h"
+#include "base/files.h"
+#include "base/progress.h"
+#include "cli/commands.h"
+#include "cli/flags.h"
+#include "sim2real/fit.h"
+
+namespace tacksim {
+namespace {
+
+struct FitArgs {
+  std::vector<std::string> logs, params, sets;
+  std::string scene, out;
+  double window_s = 5.0, budget_s = 300.0;
+  int max_evals = 200, jobs = 0, profile_points = 5;
+  uint64_t seed = 0;
+  bool gusts = false, no_cv = false;
+};
+
+int RunFitCmd(const FitArgs& a) {
+  FitOptions o;
+  o.logs = a.logs;
+  o.scene = a.scene;
+  o.sets = ParseOverrides(a.sets);
+  for (const std::string& p : a.params) o.params.push_back(ParseFitParameter(p));
+  RequireFinite("--window-s", a.window_s, true);
+  RequireFinite("--budget-s", a.budget_s, true);
+  if (a.max_evals < 1) throw InputError("--max-evals: must be >= 1");
+  if (a.jobs < 0) throw InputError("--jobs: must be >= 0 (0: one per core)");
+  o.replay.window_s = a.window_s;
+  o.replay.jobs = a.jobs;
+  o.replay.seed = a.seed;
+  o.gusts = a.gusts;
+  o.budget_s = a.budget_s;
+  o.max_evals = a.max_evals;
+  o.cross_validate = !a.no_cv;
+  o.profile_points = a.profile_points;
+  StagedDir dir(a.out, "choose a new --out");  // refused before the fit's minutes, not after
+  const long total = static_cast<long>(a.max_evals) * (o.cross_validate ? 1 + static_cast<long>(a.logs.size()) : 1);
+  Progress progress(total, "fit");
+  const nlohmann::ordered_json fit = Fit(o, [&](int n, const std::string&, double) { progress.Tick(n); });
+  OutputSet files;
+  files.Add(dir.path() + "/fit.json", fit.dump(2) + "\n");
+  files.Add(dir.path() + "/fitted.yaml", FittedYaml(o, fit, a.out));
+  files.Commit();
+  dir.Commit();
+  std::fprintf(stderr, "fit: objective %.4f -> %.4f in %d evaluations, %.1f s (%s)\n",
+               fit["before"]["objective"].get<double>(), fit["after"]["objective"].get<double>(),
+               fit["evaluations"].get<int>(), fit["wall_s"].get<double>(), fit["stop"].get<std::string>().c_str());
+  for (const auto& p : fit["parameters"])
+    std::fprintf(stderr, "  %s = %.4g (start %.4g, bounds %.4g..%.4g)\n", p["key"].get<std::string>().c_str(),
+                 p["fitted"].get<double>(), p["start"].get<double>(), p["low"].get<double>(), p["high"].get<double>());
+  std::printf("%s/fitted.yaml\n%s/fit.json\n", a.out.c_str(), a.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command AddFitCommand(CLI::App& app) {
+  auto a = std::make_shared<FitArgs>();
+  CLI::App* f = app.add_subcommand("fit", "fit scene and boat parameters to real logs (windowed replay error, NLopt)");
+  f->add_option("logs", a->logs, "real logs with recorded rudder and sheet (read through the scene's capture section)")
+      ->required();
+  f->add_option("--scene", a->scene, "the base scene; fitted.yaml extends it")->required();
+  f->add_option("--param", a->params,
+                "KEY=LOW:HIGH, a scene key as --set names it ([*]: every element of a list), e.g. "
+                "wind.blowers[*].speed_mps=1.5:4 (repeatable)")
+      ->required();
+  AddSetOption(f, &a->sets);
+  f->add_option("--window-s", a->window_s, "replay windows of this length")->capture_default_str();
+  f->add_option("--budget-s", a->budget_s, "wall time of the whole fit, cross-validation included")
+      ->capture_default_str();
+  f->add_option("--max-evals", a->max_evals, "objective evaluations per optimisation")->capture_default_str();
+  f->add_option("--jobs", a->jobs, "threads for the windows (0: one per core)")->capture_default_str();
+  f->add_option("--seed", a->seed, "of every window's sim (common random numbers)")->capture_default_str();
+  f->add_option("--profile-points", a->profile_points, "objective profile points per parameter")->capture_default_str();
+  f->add_flag("--gusts", a->gusts, "keep the scene's gusts (default: off, so that evaluations differ only by the parameters)");
+  f->add_flag("--no-cv", a->no_cv, "skip the leave-one-log-out folds");
+  f->add_option("--out", a->out, "output directory (new): fitted.yaml, fit.json")->required();
+  return {f, [a](const MpiContext&) { return RunFitCmd(*a); }};
+}
+
+}  // namespace tacksim

@@ -1,0 +1,374 @@
+#include "sim2real/fit.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <filesystem>
+
+#include <nlopt.hpp>
+
+#include "base/error.h"
+#include "base/format.h"
+
+namespace tacksim {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+// "a.b[3].c" → {"a", "b", "[3]", "c"}.
+std::vector<std::string> PathOf(const std::string& key) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : key) {
+    if (c == '.' || c == '[') {
+      if (!cur.empty()) parts.push_back(cur);
+      cur = c == '[' ? "[" : "";
+    } else if (c == ']') {
+      parts.push_back(cur + "]");
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) parts.push_back(cur);
+  return parts;
+}
+
+// the element of the resolved scene's JSON at a path; null when there is none.
+const Json* At(const Json& j, const std::vector<std::string>& path, size_t upto) {
+  const Json* p = &j;
+  for (size_t i = 0; i < upto && p; ++i) {
+    const std::string& k = path[i];
+    if (k.front() == '[') {
+      const size_t n = std::stoul(k.substr(1, k.size() - 2));
+      p = p->is_array() && n < p->size() ? &(*p)[n] : nullptr;
+    } else {
+      p = p->is_object() && p->contains(k) ? &(*p)[k] : nullptr;
+    }
+  }
+  return p;
+}
+
+// the keys a parameter sets: its `[*]` expanded to every element of the list in `scene`.
+std::vector<std::string> Expand(const FitParameter& p, const Json& scene) {
+  const size_t star = p.key.find("[*]");
+  if (star == std::string::npos) {
+    const std::vector<std::string> path = PathOf(p.key);
+    const Json* v = At(scene, path, path.size());
+    if (!v || !v->is_number()) throw InputError("--param " + p.key + ": not a numeric key of the scene");
+    return {p.key};
+  }
+  const std::vector<std::string> list_path = PathOf(p.key.substr(0, star));
+  const Json* list = At(scene, list_path, list_path.size());
+  if (!list || !list->is_array() || list->empty())
+    throw InputError("--param " + p.key + ": " + p.key.substr(0, star) + " is no list of the scene, or empty");
+  std::vector<std::string> keys;
+  for (size_t i = 0; i < list->size(); ++i) {
+    std::string k = p.key;
+    k.replace(star, 3, "[" + std::to_string(i) + "]");
+    const std::vector<std::string> path = PathOf(k);
+    const Json* v = At(scene, path, path.size());
+    if (!v || !v->is_number()) throw InputError("--param " + p.key + ": not a numeric key of the scene's list");
+    keys.push_back(k);
+  }
+  return keys;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+class Problem {
+ public:
+  explicit Problem(const FitOptions& o) : o_(o) {
+    if (o.logs.empty()) throw InputError("fit: no logs");
+    if (o.params.empty()) throw InputError("fit: no --param to fit");
+    if (!(o.replay.window_s > 0.0)) throw InputError("--window-s: must be > 0");
+    base_ = nlohmann::ordered_json::parse(SceneToJson(LoadScene(o.scene, Sets({}))));
+    for (const FitParameter& p : o.params) {
+      keys_.push_back(Expand(p, base_));
+      double mean = 0.0;
+      for (const std::string& k : keys_.back()) {
+        const std::vector<std::string> path = PathOf(k);
+        mean += At(base_, path, path.size())->get<double>() / static_cast<double>(keys_.back().size());
+      }
+      start_.push_back(std::clamp(mean, p.low, p.high));
+    }
+    ReplayOptions r = o.replay;
+    r.compare.reading.capture = LoadScene(o.scene, Sets({})).capture;
+    for (const std::string& path : o.logs) {
+      logs_.push_back(LoadLog(path, r));
+      if (logs_.back().commands.t_s.empty())
+        throw InputError(path + ": no recorded rudder and sheet commands to replay (capture.rudder, capture.sheet)");
+    }
+  }
+
+  const std::vector<double>& start() const { return start_; }
+  size_t logs() const { return logs_.size(); }
+  const std::vector<std::vector<std::string>>& keys() const { return keys_; }
+
+  // the scene's --set, gusts off unless asked, then the parameters.
+  std::vector<SceneOverride> Sets(const std::vector<double>& x) const {
+    std::vector<SceneOverride> s = o_.sets;
+    if (!o_.gusts) s.push_back({"wind.gusts.enabled", "false"});
+    for (size_t i = 0; i < x.size(); ++i)
+      for (const std::string& k : keys_[i]) s.push_back({k, FormatDouble(x[i])});
+    return s;
+  }
+
+  FitEvaluation Evaluate(const std::vector<double>& x, const std::vector<size_t>& which) const {
+    const Scene scene = LoadScene(o_.scene, Sets(x));
+    FitEvaluation ev;
+    double total = 0.0;
+    for (size_t li : which) {
+      const std::vector<WindowResult> ws = ReplayWindows(logs_[li], scene, o_.replay);
+      double sum = 0.0;
+      long n = 0;
+      std::vector<double> ep, eh;
+      for (const WindowResult& w : ws) {
+        if (w.status != "ok") continue;
+        const double cost = w.end_position_error_m / o_.position_scale_m + w.end_heading_error_rad / o_.heading_scale_rad;
+        sum += cost;
+        ++n;
+        ep.push_back(w.end_position_error_m);
+        eh.push_back(w.end_heading_error_rad);
+      }
+      ev.per_log.push_back(n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN());
+      ev.end_position_m.push_back(Median(ep));
+      ev.end_heading_rad.push_back(Median(eh));
+      total += sum;
+      ev.windows += n;
+    }
+    if (ev.windows == 0) throw InputError("fit: no window of the logs could be replayed");
+    ev.objective = total / static_cast<double>(ev.windows);
+    return ev;
+  }
+
+ private:
+  const FitOptions& o_;
+  Json base_;
+  std::vector<std::vector<std::string>> keys_;
+  std::vector<double> start_;
+  std::vector<LoadedLog> logs_;
+};
+
+struct Run {
+  std::vector<double> x;
+  double objective = 0.0;
+  int evaluations = 0;
+  std::string stop;  // NLopt's reason
+  Json history = Json::array();
+};
+
+// one optimisation on the logs `which`, from the start, within `seconds` and `max_evals`. The
+// variables are scaled to [0, 1] across their bounds.
+Run Optimise(const Problem& p, const FitOptions& o, const std::vector<size_t>& which, double seconds,
+             const std::string& stage, int* evaluations, const FitProgress& progress) {
+  const size_t n = o.params.size();
+  const std::function<std::vector<double>(const std::vector<double>&)> unscale = [&](const std::vector<double>& u) {
+    std::vector<double> x(n);
+    for (size_t i = 0; i < n; ++i) x[i] = o.params[i].low + u[i] * (o.params[i].high - o.params[i].low);
+    return x;
+  };
+  Run run;
+  std::exception_ptr error;
+  nlopt::opt opt(nlopt::LN_SBPLX, static_cast<unsigned>(n));
+  opt.set_lower_bounds(0.0);
+  opt.set_upper_bounds(1.0);
+  opt.set_maxeval(o.max_evals);
+  opt.set_maxtime(std::max(1.0, seconds));
+  opt.set_xtol_abs(1e-3);
+  opt.set_ftol_abs(1e-4);
+  opt.set_initial_step(0.15);
+  struct Ctx {
+    const Problem* p;
+    const std::vector<size_t>* which;
+    const std::function<std::vector<double>(const std::vector<double>&)>* to_x;
+    Run* run;
+    std::exception_ptr* error;
+    nlopt::opt* opt;
+    int* evaluations;
+    const FitProgress* progress;
+    const std::string* stage;
+    double best = kInf;
+  } ctx{&p, &which, &unscale, &run, &error, &opt, evaluations, &progress, &stage};
+  opt.set_min_objective(
+      [](const std::vector<double>& u, std::vector<double>&, void* data) {
+        Ctx& c = *static_cast<Ctx*>(data);
+        try {
+          const std::vector<double> x = (*c.to_x)(u);
+          const double f = c.p->Evaluate(x, *c.which).objective;
+          c.best = std::min(c.best, f);
+          c.run->history.push_back({{"evaluation", c.run->history.size() + 1}, {"objective", f}, {"x", x}});
+          ++*c.evaluations;
+          if (*c.progress) (*c.progress)(*c.evaluations, *c.stage, c.best);
+          return f;
+        } catch (...) {
+          *c.error = std::current_exception();
+          c.opt->force_stop();
+          return kInf;
+        }
+      },
+      &ctx);
+  std::vector<double> u(n);
+  for (size_t i = 0; i < n; ++i)
+    u[i] = (p.start()[i] - o.params[i].low) / std::max(1e-300, o.params[i].high - o.params[i].low);
+  double f = 0.0;
+  nlopt::result r = nlopt::FAILURE;
+  try {
+    r = opt.optimize(u, f);
+  } catch (const nlopt::forced_stop&) {
+  } catch (const nlopt::roundoff_limited&) {
+    r = nlopt::ROUNDOFF_LIMITED;
+  }
+  if (error) std::rethrow_exception(error);
+  // the best point NLopt saw (it returns it in u).
+  run.x = unscale(u);
+  run.objective = f;
+  run.evaluations = static_cast<int>(run.history.size());
+  switch (r) {
+    case nlopt::MAXEVAL_REACHED: run.stop = "max evaluations"; break;
+    case nlopt::MAXTIME_REACHED: run.stop = "time budget"; break;
+    case nlopt::XTOL_REACHED: run.stop = "parameters converged (xtol)"; break;
+    case nlopt::FTOL_REACHED: run.stop = "objective converged (ftol)"; break;
+    case nlopt::ROUNDOFF_LIMITED: run.stop = "roundoff limited"; break;
+    default: run.stop = "nlopt result " + std::to_string(static_cast<int>(r)); break;
+  }
+  return run;
+}
+
+Json EvaluationJson(const FitEvaluation& e, const std::vector<std::string>& logs, const std::vector<size_t>& which) {
+  Json per = Json::array();
+  for (size_t k = 0; k < which.size(); ++k)
+    per.push_back({{"log", logs[which[k]]},
+                   {"cost", e.per_log[k]},
+                   {"end_position_error_m_median", e.end_position_m[k]},
+                   {"end_heading_error_deg_median", e.end_heading_rad[k] * kRadToDeg}});
+  return {{"objective", e.objective}, {"windows", e.windows}, {"logs", per}};
+}
+
+}  // namespace
+
+FitParameter ParseFitParameter(const std::string& text, const std::string& flag) {
+  const size_t eq = text.find('='), colon = text.find(':', eq == std::string::npos ? 0 : eq);
+  FitParameter p;
+  if (eq == std::string::npos || eq == 0 || colon == std::string::npos)
+    throw InputError(flag + " " + text + ": expected KEY=LOW:HIGH (e.g. wind.blowers[*].speed_mps=1.5:4)");
+  p.key = text.substr(0, eq);
+  try {
+    size_t used = 0;
+    p.low = std::stod(text.substr(eq + 1, colon - eq - 1), &used);
+    if (used != colon - eq - 1) throw std::invalid_argument("low");
+    p.high = std::stod(text.substr(colon + 1), &used);
+    if (used != text.size() - colon - 1) throw std::invalid_argument("high");
+  } catch (const std::exception&) {
+    throw InputError(flag + " " + text + ": LOW and HIGH must be numbers");
+  }
+  if (!std::isfinite(p.low) || !std::isfinite(p.high) || !(p.low < p.high))
+    throw InputError(flag + " " + text + ": needs finite LOW < HIGH");
+  return p;
+}
+
+Json Fit(const FitOptions& o, const FitProgress& progress) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
+  const Problem p(o);
+  std::vector<size_t> all(p.logs());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+  int evaluations = 0;
+  // the budget: 40% to the fit on all logs, the rest shared by the folds.
+  const bool cv = o.cross_validate && p.logs() > 1;
+  const Run main = Optimise(p, o, all, cv ? 0.4 * o.budget_s : o.budget_s, "fit", &evaluations, progress);
+  const FitEvaluation before = p.Evaluate(p.start(), all), after = p.Evaluate(main.x, all);
+
+  Json params = Json::array();
+  for (size_t i = 0; i < o.params.size(); ++i)
+    params.push_back({{"key", o.params[i].key},
+                      {"sets", p.keys()[i]},
+                      {"low", o.params[i].low},
+                      {"high", o.params[i].high},
+                      {"start", p.start()[i]},
+                      {"fitted", main.x[i]}});
+  Json fit;
+  fit["scene"] = o.scene;
+  fit["logs"] = o.logs;
+  fit["objective_definition"] =
+      "mean over every window that ran of (end position error / " + FormatDouble(o.position_scale_m) +
+      " m + end heading error / " + FormatDouble(o.heading_scale_rad * kRadToDeg) + " deg), windows of " +
+      FormatDouble(o.replay.window_s) + " s, seed " + std::to_string(o.replay.seed) +
+      (o.gusts ? ", the scene's gusts" : ", gusts off");
+  fit["algorithm"] = "NLopt LN_SBPLX (Subplex, bounded, derivative-free), variables scaled to [0, 1]";
+  fit["parameters"] = params;
+  fit["stop"] = main.stop;
+  fit["before"] = EvaluationJson(before, o.logs, all);
+  fit["after"] = EvaluationJson(after, o.logs, all);
+  fit["history"] = main.history;
+
+  Json folds = Json::array();
+  if (cv) {
+    const double each = (o.budget_s - elapsed()) / static_cast<double>(p.logs());
+    for (size_t k = 0; k < p.logs(); ++k) {
+      std::vector<size_t> train;
+      for (size_t i : all)
+        if (i != k) train.push_back(i);
+      const Run r = Optimise(p, o, train, std::max(1.0, each), "fold " + std::to_string(k + 1), &evaluations, progress);
+      const FitEvaluation held_before = p.Evaluate(p.start(), {k}), held_after = p.Evaluate(r.x, {k});
+      folds.push_back({{"held_out", o.logs[k]},
+                       {"fitted", r.x},
+                       {"evaluations", r.evaluations},
+                       {"train_objective", r.objective},
+                       {"held_out_before", EvaluationJson(held_before, o.logs, {k})},
+                       {"held_out_after", EvaluationJson(held_after, o.logs, {k})}});
+    }
+  }
+  fit["cross_validation"] = folds;
+
+  Json profiles = Json::array();
+  for (size_t i = 0; i < o.params.size() && o.profile_points > 1; ++i) {
+    Json pts = Json::array();
+    for (int k = 0; k < o.profile_points; ++k) {
+      std::vector<double> x = main.x;
+      x[i] = o.params[i].low + (o.params[i].high - o.params[i].low) * k / (o.profile_points - 1);
+      pts.push_back({{"value", x[i]}, {"objective", p.Evaluate(x, all).objective}});
+      ++evaluations;
+    }
+    profiles.push_back({{"key", o.params[i].key}, {"others_at", "the fit"}, {"points", pts}});
+  }
+  fit["profiles"] = profiles;
+  fit["evaluations"] = evaluations;
+  fit["wall_s"] = elapsed();
+  return fit;
+}
+
+std::string FittedYaml(const FitOptions& o, const Json& fit, const std::string& out_dir) {
+  std::vector<double> x;
+  for (const auto& p : fit["parameters"]) x.push_back(p["fitted"].get<double>());
+  const Problem p(o);  // re-reads the logs: cheap beside a fit, and keeps one way of building the scene
+  const Json scene = Json::parse(SceneToJson(LoadScene(o.scene, p.Sets(x))));
+  Json tree = Json::object();
+  for (const std::vector<std::string>& keys : p.keys())
+    for (const std::string& k : keys) {
+      const std::vector<std::string> path = PathOf(k);
+      // inside a list, the whole list (a scene file sets a list whole); else the value alone.
+      size_t upto = path.size();
+      for (size_t i = 0; i < path.size(); ++i)
+        if (path[i].front() == '[') {
+          upto = i;
+          break;
+        }
+      Json* t = &tree;
+      for (size_t i = 0; i + 1 < upto; ++i) t = &(*t)[path[i]];
+      (*t)[path[upto - 1]] = *At(scene, path, upto);
+    }
+  std::string y = "# fitted by tacksim fit to " + std::to_string(o.logs.size()) + " log(s); fit.json has how.\n";
+  y += "extends: " + fs::relative(fs::absolute(o.scene), fs::absolute(out_dir)).string() + "\n";
+  for (const auto& [k, v] : tree.items()) y += k + ": " + v.dump() + "\n";
+  return y;
+}
+
+}  // namespace tacksim

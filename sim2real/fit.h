@@ -1,0 +1,62 @@
+#pragma once
+// calibration: scene and boat parameters fitted to real logs by derivative-free optimisation
+// (NLopt) of the windowed replay error (sim2real/replay.h), with leave-one-log-out
+// cross-validation and each parameter's profile. docs/calibration.md.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sim/scene_io.h"
+#include "sim2real/replay.h"
+
+namespace tacksim {
+
+/// One fitted parameter: a scene key as `--set` names it, `[*]` standing for every element of a
+/// list (`wind.blowers[*].speed_mps`), searched within [low, high].
+struct FitParameter {
+  std::string key;
+  double low = 0.0, high = 0.0;
+};
+
+/// "KEY=LOW:HIGH"; InputError naming `flag` otherwise.
+FitParameter ParseFitParameter(const std::string& text, const std::string& flag = "--param");
+
+struct FitOptions {
+  std::vector<std::string> logs;
+  std::string scene;                       ///< the base scene file
+  std::vector<SceneOverride> sets;         ///< its --set overrides (not fitted)
+  std::vector<FitParameter> params;
+  ReplayOptions replay;                    ///< reading and windows (window_s, jobs, seed)
+  bool gusts = false;                      ///< keep the scene's gusts (default off: see docs/calibration.md)
+  double position_scale_m = 1.0;           ///< a window's cost: end position error / this
+  double heading_scale_rad = 0.785398163;  ///< + end heading error / this
+  double budget_s = 300.0;                 ///< wall time of the whole fit (all folds share it)
+  int max_evals = 200;                     ///< per optimisation
+  bool cross_validate = true;              ///< leave-one-log-out folds after the fit
+  int profile_points = 5;                  ///< per parameter, across its bounds
+};
+
+/// The objective over a set of logs at one parameter vector.
+struct FitEvaluation {
+  double objective = 0.0;                  ///< mean window cost over all windows that ran
+  std::vector<double> per_log;             ///< mean window cost of each log
+  std::vector<double> end_position_m;      ///< median end position error of each log
+  std::vector<double> end_heading_rad;     ///< median end heading error of each log
+  long windows = 0;
+};
+
+/// Progress: after each evaluation (its number, the stage, the best objective so far).
+using FitProgress = std::function<void(int evaluation, const std::string& stage, double best)>;
+
+/// Fits; returns fit.json. The logs are read once; every evaluation loads the scene with the
+/// parameters as overrides and replays every window of every log.
+nlohmann::ordered_json Fit(const FitOptions& o, const FitProgress& progress = {});
+
+/// fitted.yaml for `fit` (fit.json): a scene that extends `o.scene` (relative to `out_dir`)
+/// and sets only the fitted keys (a list whole, from the fitted scene, when a key is inside one).
+std::string FittedYaml(const FitOptions& o, const nlohmann::ordered_json& fit, const std::string& out_dir);
+
+}  // namespace tacksim
