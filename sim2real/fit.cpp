@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <memory>
 
 #include <nlopt.hpp>
 
@@ -91,6 +92,7 @@ class Problem {
     if (!(o.replay.window_s > 0.0)) throw InputError("--window-s: must be > 0");
     base_ = nlohmann::ordered_json::parse(SceneToJson(LoadScene(o.scene, Sets({}))));
     for (const FitParameter& p : o.params) {
+      reads_capture_ |= p.key.rfind("capture.", 0) == 0;
       keys_.push_back(Expand(p, base_));
       double mean = 0.0;
       for (const std::string& k : keys_.back()) {
@@ -126,7 +128,14 @@ class Problem {
     FitEvaluation ev;
     double total = 0.0;
     for (size_t li : which) {
-      const std::vector<WindowResult> ws = ReplayWindows(logs_[li], scene, o_.replay);
+      // a fitted capture key (a command's scale, say) changes how the log reads: read it again.
+      std::unique_ptr<LoadedLog> again;
+      if (reads_capture_) {
+        ReplayOptions r = o_.replay;
+        r.compare.reading.capture = scene.capture;
+        again = std::make_unique<LoadedLog>(LoadLog(o_.logs[li], r));
+      }
+      const std::vector<WindowResult> ws = ReplayWindows(again ? *again : logs_[li], scene, o_.replay);
       double sum = 0.0;
       long n = 0;
       std::vector<double> ep, eh;
@@ -155,6 +164,7 @@ class Problem {
   std::vector<std::vector<std::string>> keys_;
   std::vector<double> start_;
   std::vector<LoadedLog> logs_;
+  bool reads_capture_ = false;
 };
 
 struct Run {
