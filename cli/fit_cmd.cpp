@@ -1,5 +1,6 @@
 // tacksim fit: scene and boat parameters fitted to real logs (sim2real/fit.h).
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -16,7 +17,7 @@ namespace {
 struct FitArgs {
   std::vector<std::string> logs, params, sets;
   std::string scene, out;
-  double window_s = 5.0, budget_s = 300.0;
+  double window_s = 5.0, budget_s = 300.0, stats_window_s = 20.0;
   int max_evals = 200, jobs = 0, profile_points = 5;
   uint64_t seed = 0;
   bool gusts = false, no_cv = false;
@@ -40,6 +41,8 @@ int RunFitCmd(const FitArgs& a) {
   o.max_evals = a.max_evals;
   o.cross_validate = !a.no_cv;
   o.profile_points = a.profile_points;
+  RequireFinite("--stats-window-s", a.stats_window_s, false);
+  o.stats_window_s = std::max(0.0, a.stats_window_s);
   StagedDir dir(a.out, "choose a new --out");  // refused before the fit's minutes, not after
   const long total = static_cast<long>(a.max_evals) * (o.cross_validate ? 1 + static_cast<long>(a.logs.size()) : 1);
   Progress progress(total, "fit");
@@ -79,6 +82,10 @@ Command AddFitCommand(CLI::App& app) {
   f->add_option("--jobs", a->jobs, "threads for the windows (0: one per core)")->capture_default_str();
   f->add_option("--seed", a->seed, "of every window's sim (common random numbers)")->capture_default_str();
   f->add_option("--profile-points", a->profile_points, "objective profile points per parameter")->capture_default_str();
+  f->add_option("--stats-window-s", a->stats_window_s,
+                 "motion statistics (1 s speed, time near upwind, turn rates, hard-rudder turns) over windows of "
+                 "this, real against sim (0: none)")
+      ->capture_default_str();
   f->add_flag("--gusts", a->gusts, "keep the scene's gusts (default: off, so that evaluations differ only by the parameters)");
   f->add_flag("--no-cv", a->no_cv, "skip the leave-one-log-out folds");
   f->add_option("--out", a->out, "output directory (new): fitted.yaml, fit.json")->required();

@@ -11,6 +11,7 @@
 
 #include "base/error.h"
 #include "base/format.h"
+#include "sim2real/motion_stats.h"
 
 namespace tacksim {
 namespace {
@@ -158,7 +159,64 @@ class Problem {
     return ev;
   }
 
+  // the motion statistics of the logs `which` over windows of stats_window_s: the real samples
+  // and the sim's track at their times (and the logged rudder at them, in both).
+  std::pair<MotionStats, MotionStats> Motion(const std::vector<double>& x, const std::vector<size_t>& which) const {
+    const Scene scene = LoadScene(o_.scene, Sets(x));
+    ReplayOptions r = o_.replay;
+    r.window_s = o_.stats_window_s;
+    r.window_trajectories = true;
+    r.compare.reading.capture = scene.capture;
+    MotionStatsPool real(scene.control.upwind_rad), sim(scene.control.upwind_rad);
+    for (size_t li : which) {
+      const LoadedLog& base = logs_[li];
+      std::unique_ptr<LoadedLog> again;
+      if (reads_capture_) again = std::make_unique<LoadedLog>(LoadLog(o_.logs[li], r));
+      for (const WindowResult& w : ReplayWindows(again ? *again : base, scene, r)) {
+        if (w.status != "ok") continue;
+        Track rt, st;
+        std::vector<double> rudder;
+        for (const LogSample& q : base.samples) {
+          if (q.t_s < w.t0_s || q.t_s > w.t1_s) continue;
+          rt.t_s.push_back(q.t_s);
+          rt.p_m.push_back(q.p_m);
+          rt.yaw_rad.push_back(q.yaw_rad);
+          rudder.push_back(CommandAt(base.commands, q.t_s));
+        }
+        for (const TrajectoryRow& row : w.trajectory) {
+          st.t_s.push_back(row.t + w.t0_s);
+          st.p_m.emplace_back(row.x, row.y);
+          st.yaw_rad.push_back(row.yaw);
+        }
+        const Sampled at = SampleAt(st, rt.t_s);
+        Track sim_at;
+        std::vector<double> sim_rudder;
+        for (size_t i = 0; i < rt.t_s.size(); ++i) {
+          if (!at.inside[i]) continue;
+          sim_at.t_s.push_back(rt.t_s[i]);
+          sim_at.p_m.push_back(at.p_m[i]);
+          sim_at.yaw_rad.push_back(at.yaw_rad[i]);
+          sim_rudder.push_back(rudder[i]);
+        }
+        if (rt.t_s.empty() || sim_at.t_s.empty()) continue;
+        real.Add(rt, rudder);
+        sim.Add(sim_at, sim_rudder);
+      }
+    }
+    return {real.Stats(), sim.Stats()};
+  }
+
  private:
+  // the logged rudder command at t (held at the ends).
+  static double CommandAt(const LogCommands& c, double t) {
+    const auto it = std::lower_bound(c.t_s.begin(), c.t_s.end(), t);
+    if (it == c.t_s.begin()) return c.rudder_rad.front();
+    if (it == c.t_s.end()) return c.rudder_rad.back();
+    const size_t k = static_cast<size_t>(it - c.t_s.begin());
+    const double f = (t - c.t_s[k - 1]) / (c.t_s[k] - c.t_s[k - 1]);
+    return c.rudder_rad[k - 1] + f * (c.rudder_rad[k] - c.rudder_rad[k - 1]);
+  }
+
   const FitOptions& o_;
   Json base_;
   std::vector<std::vector<std::string>> keys_;
@@ -318,6 +376,14 @@ Json Fit(const FitOptions& o, const FitProgress& progress) {
   fit["before"] = EvaluationJson(before, o.logs, all);
   fit["after"] = EvaluationJson(after, o.logs, all);
   fit["history"] = main.history;
+  if (o.stats_window_s > 0.0) {
+    const auto [real, sim_before] = p.Motion(p.start(), all);
+    const MotionStats sim_after = p.Motion(main.x, all).second;
+    fit["motion"] = {{"window_s", o.stats_window_s},
+                     {"real", real.ToJson()},
+                     {"sim_before", sim_before.ToJson()},
+                     {"sim_after", sim_after.ToJson()}};
+  }
 
   Json folds = Json::array();
   if (cv) {
@@ -328,12 +394,19 @@ Json Fit(const FitOptions& o, const FitProgress& progress) {
         if (i != k) train.push_back(i);
       const Run r = Optimise(p, o, train, std::max(1.0, each), "fold " + std::to_string(k + 1), &evaluations, progress);
       const FitEvaluation held_before = p.Evaluate(p.start(), {k}), held_after = p.Evaluate(r.x, {k});
-      folds.push_back({{"held_out", o.logs[k]},
-                       {"fitted", r.x},
-                       {"evaluations", r.evaluations},
-                       {"train_objective", r.objective},
-                       {"held_out_before", EvaluationJson(held_before, o.logs, {k})},
-                       {"held_out_after", EvaluationJson(held_after, o.logs, {k})}});
+      Json fold = {{"held_out", o.logs[k]},
+                   {"fitted", r.x},
+                   {"evaluations", r.evaluations},
+                   {"train_objective", r.objective},
+                   {"held_out_before", EvaluationJson(held_before, o.logs, {k})},
+                   {"held_out_after", EvaluationJson(held_after, o.logs, {k})}};
+      if (o.stats_window_s > 0.0) {
+        const auto [real, before_k] = p.Motion(p.start(), {k});
+        fold["held_out_motion"] = {{"real", real.ToJson()},
+                                   {"sim_before", before_k.ToJson()},
+                                   {"sim_after", p.Motion(r.x, {k}).second.ToJson()}};
+      }
+      folds.push_back(fold);
     }
   }
   fit["cross_validation"] = folds;

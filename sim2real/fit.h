@@ -37,6 +37,7 @@ struct FitOptions {
   int max_evals = 200;                     ///< per optimisation
   bool cross_validate = true;              ///< leave-one-log-out folds after the fit
   int profile_points = 5;                  ///< per parameter, across its bounds
+  double stats_window_s = 20.0;            ///< motion statistics (sim2real/motion_stats.h) over windows of this (0: none)
 };
 
 /// The objective over a set of logs at one parameter vector.

@@ -25,7 +25,8 @@ tacksim_test_program(sim_tests tacksim_sim
 target_link_libraries(sim_tests PRIVATE PkgConfig::BULLET)
 tacksim_test_program(batch_tests tacksim_batch batch/batch_test.cpp)
 tacksim_test_program(sim2real_tests tacksim_sim2real
-  sim2real/metrics_test.cpp sim2real/mocap_log_test.cpp sim2real/replay_test.cpp sim2real/fit_test.cpp)
+  sim2real/metrics_test.cpp sim2real/mocap_log_test.cpp sim2real/replay_test.cpp sim2real/fit_test.cpp
+  sim2real/motion_stats_test.cpp)
 tacksim_test_program(render_tests tacksim_render render/render_test.cpp)
 target_link_libraries(render_tests PRIVATE opencv_imgproc)
 tacksim_test_program(cli_tests nlohmann_json::nlohmann_json cli/cli_test.cpp cli/sim2real_cli_test.cpp)

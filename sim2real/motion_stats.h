@@ -1,0 +1,40 @@
+#pragma once
+// how a boat moves, as the calibration issue measures it on real and simulated tracks alike:
+// speed over 1 s, time spent near dead upwind, turn rate by rudder, and how often hard rudder
+// turns the boat through 90°. Pure functions of a track and its rudder commands.
+
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sim2real/metrics.h"
+
+namespace tacksim {
+
+/// A track's motion statistics; NaN where there is nothing to measure.
+struct MotionStats {
+  long samples = 0;
+  double speed_median_mps = 0.0, speed_p90_mps = 0.0;  ///< over 1 s: |p(t + 1 s) − p(t)| / Δt
+  double upwind_share = 0.0;     ///< of samples heading within 45° of upwind
+  double yaw_rate_median_rps[3] = {0.0, 0.0, 0.0};  ///< |yaw rate| at |rudder| in [0, 0.2), [0.2, 0.5), [0.5, ∞) rad
+  long hard_onsets = 0;          ///< |rudder| rising through 0.5 rad with 8 s of track after
+  long onsets_reaching_90 = 0;   ///< of them, turned 90° within 8 s
+  nlohmann::ordered_json ToJson() const;
+};
+
+/// Pools several tracks' statistics (each track: its samples, its rudder commands at them, and
+/// the wind's upwind direction). Tracks are measured apart: no 1 s speed or turn spans two.
+class MotionStatsPool {
+ public:
+  explicit MotionStatsPool(double upwind_rad) : upwind_rad_(upwind_rad) {}
+  /// `rudder_rad[i]` is the rudder command at track sample i.
+  void Add(const Track& track, const std::vector<double>& rudder_rad);
+  MotionStats Stats() const;
+
+ private:
+  double upwind_rad_;
+  std::vector<double> speeds_, yaw_rates_[3];
+  long samples_ = 0, upwind_ = 0, onsets_ = 0, reached_ = 0;
+};
+
+}  // namespace tacksim

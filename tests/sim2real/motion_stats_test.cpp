@@ -1,0 +1,51 @@
+#include "sim2real/motion_stats.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "base/angles.h"
+
+namespace tacksim {
+namespace {
+
+TEST(MotionStatsTest, SpeedUpwindShareTurnRateAndHardRudderTurnsOfKnownTracks) {
+  MotionStatsPool pool(0.5 * kPi);  // the wind from +y
+  // 20 s straight upwind at 0.4 m/s, rudder amidships, at 10 Hz.
+  Track straight;
+  std::vector<double> amidships;
+  for (int i = 0; i <= 200; ++i) {
+    straight.t_s.push_back(0.1 * i);
+    straight.p_m.emplace_back(1.0, 1.0 + 0.04 * i);
+    straight.yaw_rad.push_back(0.5 * kPi);
+    amidships.push_back(0.0);
+  }
+  pool.Add(straight, amidships);
+  MotionStats s = pool.Stats();
+  EXPECT_NEAR(s.speed_median_mps, 0.4, 1e-9);
+  EXPECT_NEAR(s.upwind_share, 1.0, 1e-12);
+  EXPECT_NEAR(s.yaw_rate_median_rps[0], 0.0, 1e-12);
+  EXPECT_EQ(s.hard_onsets, 0);
+  // then 20 s across the wind, hard rudder from 5 s, turning at 0.3 rad/s from then on: 90° after 5.2 s.
+  Track turn;
+  std::vector<double> hard;
+  double yaw = 0.0;
+  for (int i = 0; i <= 200; ++i) {
+    const double t = 0.1 * i;
+    if (t > 5.0 + 1e-9) yaw += 0.03;
+    turn.t_s.push_back(t);
+    turn.p_m.emplace_back(0.04 * i, 5.0);
+    turn.yaw_rad.push_back(WrapAngle(yaw));
+    hard.push_back(t >= 5.0 - 1e-9 ? 0.6 : 0.0);
+  }
+  pool.Add(turn, hard);
+  s = pool.Stats();
+  EXPECT_EQ(s.hard_onsets, 1);
+  EXPECT_EQ(s.onsets_reaching_90, 1);
+  EXPECT_NEAR(s.yaw_rate_median_rps[2], 0.3, 1e-9);
+  EXPECT_LT(s.upwind_share, 0.75);  // the second track spends most of its time off the wind
+  EXPECT_GT(s.upwind_share, 0.5);
+}
+
+}  // namespace
+}  // namespace tacksim
