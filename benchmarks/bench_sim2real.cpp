@@ -1,0 +1,65 @@
+// the cost of sim-to-real work on a log: reading and cleaning a 10 Hz log, replaying it whole,
+// and replaying it in 5 s windows on 1 and 2 threads (the calibration's objective is the last).
+// The log is the sim's own (scenario 3, 300 s, gusts off, walls off), written as a 10 Hz plain
+// log with its commands, so that the benchmark needs no file outside the repository.
+
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "base/files.h"
+#include "sim/episode.h"
+#include "sim/output.h"
+#include "sim/scene_io.h"
+#include "sim2real/replay.h"
+
+namespace tacksim {
+namespace {
+
+const std::string kScene = std::string(TACKSIM_SOURCE_DIR) + "/scenes/scenario3_c2f.yaml";
+
+Scene BenchScene() {
+  return LoadScene(kScene, {ParseOverride("pool.walls=false"), ParseOverride("wind.gusts.enabled=false")});
+}
+
+// a 300 s log at 10 Hz (every fourth row of the 40 Hz trajectory), written once.
+const std::string& LogPath() {
+  static const std::string path = [] {
+    Scene s = BenchScene();
+    s.episode.timeout_s = 300.0;
+    s.start.heading_rad = 60.0 * kDegToRad;
+    Episode e(s, 1, std::make_unique<HoldHeading>(s.start.heading_rad));
+    e.Run();
+    std::vector<TrajectoryRow> rows;
+    for (size_t i = 0; i < e.trajectory().size(); i += 4) rows.push_back(e.trajectory()[i]);
+    const std::string p = (std::filesystem::temp_directory_path() / "tacksim_bench_log.csv").string();
+    WriteFileAtomically(p, TrajectoryCsv(rows));
+    return p;
+  }();
+  return path;
+}
+
+void BM_LoadLog10Hz300s(benchmark::State& state) {
+  ReplayOptions o;
+  for (auto _ : state) benchmark::DoNotOptimize(LoadLog(LogPath(), o));
+}
+BENCHMARK(BM_LoadLog10Hz300s)->Unit(benchmark::kMillisecond);
+
+void BM_ReplayWindows5s(benchmark::State& state) {
+  const Scene scene = BenchScene();
+  ReplayOptions o;
+  o.window_s = 5.0;
+  o.jobs = static_cast<int>(state.range(0));
+  const LoadedLog log = LoadLog(LogPath(), o);
+  size_t n = 0;
+  for (auto _ : state) n = ReplayWindows(log, scene, o).size();
+  state.counters["windows"] = static_cast<double>(n);
+}
+BENCHMARK(BM_ReplayWindows5s)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace tacksim
+
+BENCHMARK_MAIN();
