@@ -9,6 +9,7 @@
 #include "base/progress.h"
 #include "cli/commands.h"
 #include "cli/flags.h"
+#include "cli/plot.h"
 #include "sim2real/fit.h"
 
 namespace tacksim {
@@ -20,7 +21,7 @@ struct FitArgs {
   double window_s = 5.0, budget_s = 300.0, stats_window_s = 20.0;
   int max_evals = 200, jobs = 0, profile_points = 5;
   uint64_t seed = 0;
-  bool gusts = false, no_cv = false;
+  bool gusts = false, no_cv = false, plot = true;
 };
 
 int RunFitCmd(const FitArgs& a) {
@@ -51,6 +52,7 @@ int RunFitCmd(const FitArgs& a) {
   files.Add(dir.path() + "/fit.json", fit.dump(2) + "\n");
   files.Add(dir.path() + "/fitted.yaml", FittedYaml(o, fit, a.out));
   files.Commit();
+  if (a.plot) RunPlot({"fit", dir.path() + "/fit.json", "--out", dir.path() + "/fit.png"});
   dir.Commit();
   std::fprintf(stderr, "fit: objective %.4f -> %.4f in %d evaluations, %.1f s (%s)\n",
                fit["before"]["objective"].get<double>(), fit["after"]["objective"].get<double>(),
@@ -59,6 +61,7 @@ int RunFitCmd(const FitArgs& a) {
     std::fprintf(stderr, "  %s = %.4g (start %.4g, bounds %.4g..%.4g)\n", p["key"].get<std::string>().c_str(),
                  p["fitted"].get<double>(), p["start"].get<double>(), p["low"].get<double>(), p["high"].get<double>());
   std::printf("%s/fitted.yaml\n%s/fit.json\n", a.out.c_str(), a.out.c_str());
+  if (a.plot) std::printf("%s/fit.png\n", a.out.c_str());
   return 0;
 }
 
@@ -88,6 +91,7 @@ Command AddFitCommand(CLI::App& app) {
       ->capture_default_str();
   f->add_flag("--gusts", a->gusts, "keep the scene's gusts (default: off, so that evaluations differ only by the parameters)");
   f->add_flag("--no-cv", a->no_cv, "skip the leave-one-log-out folds");
+  f->add_flag("!--no-plot", a->plot, "leave out fit.png (objective history, profiles, motion real against sim)");
   f->add_option("--out", a->out, "output directory (new): fitted.yaml, fit.json")->required();
   return {f, [a](const MpiContext&) { return RunFitCmd(*a); }};
 }

@@ -7,6 +7,7 @@
     tacksim_plot.py trajectories run1.csv [run2.csv ...] --scene-json scene.json --out F.png
     tacksim_plot.py error     error.csv                       --out F.png   (tacksim compare)
     tacksim_plot.py campaign  validation.csv                  --out F.png   (tacksim validate)
+    tacksim_plot.py fit       fit.json                        --out F.png   (tacksim fit)
 
 `tacksim plot KIND INPUT... --out F.png` calls this script (and writes the scene JSON for
 trajectory overlays); commands that make such data take --plot. Files are written to a
@@ -181,9 +182,57 @@ def campaign(args):
     save(fig, args.out)
 
 
+def fit(args):
+    with open(args.inputs[0]) as f:
+        j = json.load(f)
+    profiles = j.get("profiles", [])
+    motion = j.get("motion")
+    panels = 1 + (1 if profiles else 0) + (1 if motion else 0)
+    fig, axes = plt.subplots(1, panels, figsize=(5.2 * panels, 4))
+    axes = list(axes) if panels > 1 else [axes]
+    ax = axes[0]
+    hist = [h["objective"] for h in j["history"]]
+    best = [min(hist[: i + 1]) for i in range(len(hist))]
+    ax.plot(range(1, len(hist) + 1), hist, ".", ms=3, color="0.6", label="evaluation")
+    ax.plot(range(1, len(hist) + 1), best, "-", color="tab:blue", label="best so far")
+    ax.axhline(j["before"]["objective"], color="tab:red", ls="--", lw=1, label="the base scene")
+    ax.set_xlabel("evaluation")
+    ax.set_ylabel("objective (mean window cost)")
+    ax.set_title("objective history (fit on all logs)", fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    k = 1
+    if profiles:
+        ax = axes[k]
+        k += 1
+        for prof, par in zip(profiles, j["parameters"]):
+            lo, hi = par["low"], par["high"]
+            u = [(q["value"] - lo) / (hi - lo) for q in prof["points"]]
+            ax.plot(u, [q["objective"] for q in prof["points"]], "o-", ms=3, label=prof["key"])
+        ax.set_xlabel("parameter across its bounds (0 = low, 1 = high)")
+        ax.set_ylabel("objective, the others at the fit")
+        ax.set_title("profiles", fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    if motion:
+        ax = axes[k]
+        stats = [("speed_1s_median_mps", "median 1 s speed (m/s)"), ("speed_1s_p90_mps", "p90 1 s speed (m/s)"),
+                 ("share_within_45deg_of_upwind", "share near upwind"), ("share_reaching_90deg", "hard rudder: 90° in 8 s")]
+        xs = range(len(stats))
+        for off, key, label in [(-0.27, "real", "real"), (0.0, "sim_before", "sim, base"), (0.27, "sim_after", "sim, fitted")]:
+            vals = [motion[key][s] if motion[key][s] is not None else math.nan for s, _ in stats]
+            ax.bar([x + off for x in xs], vals, 0.27, label=label)
+        ax.set_xticks(list(xs), [l for _, l in stats], rotation=20, ha="right", fontsize=8)
+        ax.set_title(f"motion over {motion['window_s']:g} s windows", fontsize=10)
+        ax.grid(alpha=0.3, axis="y")
+        ax.legend(fontsize=8)
+    fig.suptitle(args.title or f"tacksim fit: {len(j['logs'])} log(s), objective {j['before']['objective']:.3f} -> {j['after']['objective']:.3f}", fontsize=11)
+    save(fig, args.out)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("kind", choices=["heatmap", "learning", "polar", "trajectories", "error", "campaign"])
+    p.add_argument("kind", choices=["heatmap", "learning", "polar", "trajectories", "error", "campaign", "fit"])
     p.add_argument("inputs", nargs="+")
     p.add_argument("--out", required=True)
     p.add_argument("--metric")
@@ -195,7 +244,7 @@ def main():
     for path in args.inputs:
         if not os.path.exists(path):
             sys.exit(f"{path}: no such file")
-    {"heatmap": heatmap, "learning": learning, "polar": polar, "trajectories": trajectories, "error": error, "campaign": campaign}[args.kind](args)
+    {"heatmap": heatmap, "learning": learning, "polar": polar, "trajectories": trajectories, "error": error, "campaign": campaign, "fit": fit}[args.kind](args)
 
 
 if __name__ == "__main__":
