@@ -1,6 +1,6 @@
 # std-only foundations (DESIGN.md §1): the bad-input error and its location, files written
-# all-or-nothing, CSV reading, number formatting, angles, the progress line, a parallel loop.
-add_library(tacksim_base STATIC error.cpp files.cpp csv.cpp format.cpp progress.cpp parallel.cpp)
+# all-or-nothing, CSV reading, number formatting, angles, the progress line, a parallel loop, quantiles.
+add_library(tacksim_base STATIC error.cpp files.cpp csv.cpp format.cpp progress.cpp parallel.cpp quantile.cpp)
 target_include_directories(tacksim_base PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
 target_link_libraries(tacksim_base PRIVATE Threads::Threads)

@@ -4,16 +4,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "base/quantile.h"
+
 namespace tacksim {
 namespace {
-
-// quantile q of sorted v, linear between order statistics (type 7).
-double Quantile(const std::vector<double>& v, double q) {
-  const double h = (static_cast<double>(v.size()) - 1.0) * q;
-  const size_t i = static_cast<size_t>(std::floor(h));
-  if (i + 1 >= v.size()) return v.back();
-  return v[i] + (h - static_cast<double>(i)) * (v[i + 1] - v[i]);
-}
 
 nlohmann::ordered_json ProportionJson(const Proportion& p) {
   return {{"k", p.k}, {"n", p.n}, {"rate", p.p}, {"ci95", {p.lo, p.hi}}};
@@ -51,11 +45,11 @@ Spread SpreadOf(std::vector<double> v) {
   s.mean = sum / s.n;
   s.min = v.front();
   s.max = v.back();
-  s.p5 = Quantile(v, 0.05);
-  s.p25 = Quantile(v, 0.25);
-  s.p50 = Quantile(v, 0.50);
-  s.p75 = Quantile(v, 0.75);
-  s.p95 = Quantile(v, 0.95);
+  s.p5 = SortedQuantile(v, 0.05);
+  s.p25 = SortedQuantile(v, 0.25);
+  s.p50 = SortedQuantile(v, 0.50);
+  s.p75 = SortedQuantile(v, 0.75);
+  s.p95 = SortedQuantile(v, 0.95);
   return s;
 }
 

@@ -11,6 +11,7 @@
 
 #include "base/error.h"
 #include "base/format.h"
+#include "base/quantile.h"
 #include "sim2real/motion_stats.h"
 
 namespace tacksim {
@@ -76,13 +77,6 @@ std::vector<std::string> Expand(const FitParameter& p, const Json& scene) {
     keys.push_back(k);
   }
   return keys;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 class Problem {

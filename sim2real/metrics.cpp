@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "base/quantile.h"
 #include "models/param.h"
 
 namespace tacksim {
@@ -165,8 +166,7 @@ TrackComparison Compare(const Track& sim, const Track& real, double max_shift_s)
   TrackComparison c;
   std::vector<double> dts;
   for (size_t i = 1; i < sim.t_s.size(); ++i) dts.push_back(sim.t_s[i] - sim.t_s[i - 1]);
-  std::nth_element(dts.begin(), dts.begin() + static_cast<long>(dts.size() / 2), dts.end());
-  const double step = dts.empty() ? 0.0 : dts[dts.size() / 2];
+  const double step = dts.empty() ? 0.0 : Median(dts);
   c.shift_s = BestShift(sim, real, max_shift_s, step);
   const Sampled at = SampleAt(sim, Shifted(real.t_s, c.shift_s));
   const bool yaw = sim.has_yaw() && real.has_yaw();
@@ -188,8 +188,7 @@ TrackComparison Compare(const Track& sim, const Track& real, double max_shift_s)
   c.position_rmse_m = c.compared ? std::sqrt(sum / n) : kInf;
   c.heading_rmse_rad = yaw && c.compared ? std::sqrt(yaw_sum / n) : std::numeric_limits<double>::quiet_NaN();
   // both within a band around the aligned diagonal: O(n·band), not O(n²).
-  std::nth_element(real_dts.begin(), real_dts.begin() + static_cast<long>(real_dts.size() / 2), real_dts.end());
-  const double real_dt = real_dts.empty() ? 1.0 : real_dts[real_dts.size() / 2];
+  const double real_dt = real_dts.empty() ? 1.0 : Median(real_dts);
   // a real log finer than the sim's track is thinned to the sim's rate for these two (O(n·band)).
   const size_t every = std::max<long>(1, std::lround(step / real_dt));
   std::vector<Eigen::Vector2d> a2, b2;

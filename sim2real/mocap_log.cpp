@@ -9,6 +9,7 @@
 
 #include "base/csv.h"
 #include "base/error.h"
+#include "base/quantile.h"
 #include "models/param.h"
 
 namespace tacksim {
@@ -381,8 +382,9 @@ std::vector<Raw> Candidates(const std::vector<Raw>& raw, CleaningReport* rep) {
   return out;
 }
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
+// the upper middle value: an order statistic, so that a sample is held to one of its neighbours'
+// positions, never to a midpoint between a good one and a jump (Median interpolates).
+double MiddleValue(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
   return v[v.size() / 2];
 }
@@ -410,9 +412,9 @@ std::vector<Raw> Consensus(const std::vector<Raw>& c, const CleaningOptions& o, 
     }
     bool ok = true;
     if (!xs.empty()) {
-      const double dt = std::abs(Median(ts) - r.t);
-      ok = (Eigen::Vector2d(Median(xs), Median(ys)) - r.p).norm() <= o.jitter_m + o.max_speed_mps * dt &&
-           (!yaw || std::abs(Median(ds)) <= (o.jitter_deg + o.max_yaw_rate_dps * dt) * kDegToRad);
+      const double dt = std::abs(MiddleValue(ts) - r.t);
+      ok = (Eigen::Vector2d(MiddleValue(xs), MiddleValue(ys)) - r.p).norm() <= o.jitter_m + o.max_speed_mps * dt &&
+           (!yaw || std::abs(MiddleValue(ds)) <= (o.jitter_deg + o.max_yaw_rate_dps * dt) * kDegToRad);
     }
     if (ok) kept.push_back(r);
     else ++rep->jumps;
@@ -511,7 +513,7 @@ RealLog ImportLog(const std::string& text, const std::string& path, const std::s
   if (course) HeadingFromCourse(&kept);
   std::vector<double> intervals;
   for (size_t i = 1; i < kept.size(); ++i) intervals.push_back(kept[i].t - kept[i - 1].t);
-  rep.median_interval_s = Median(intervals);
+  rep.median_interval_s = intervals.empty() ? 0.0 : Median(intervals);
   if (rep.source_rate_hz <= 0.0 && rep.median_interval_s > 0.0) rep.source_rate_hz = 1.0 / rep.median_interval_s;
   rep.max_gap_s = o.GapLimit(rep.median_interval_s);
   log.segments.emplace_back();

@@ -12,6 +12,7 @@
 #include "base/files.h"
 #include "base/format.h"
 #include "base/parallel.h"
+#include "base/quantile.h"
 #include "sim/episode.h"
 #include "sim/executor.h"
 #include "sim/output.h"
@@ -78,11 +79,7 @@ Track TrackOfRows(const std::vector<TrajectoryRow>& rows, double t0_s) {
 nlohmann::ordered_json Distribution(std::vector<double> v) {
   if (v.empty()) return nullptr;
   std::sort(v.begin(), v.end());
-  const auto q = [&](double p) {
-    const double x = p * static_cast<double>(v.size() - 1);
-    const size_t i = static_cast<size_t>(x);
-    return i + 1 < v.size() ? v[i] + (x - static_cast<double>(i)) * (v[i + 1] - v[i]) : v.back();
-  };
+  const auto q = [&](double p) { return SortedQuantile(v, p); };
   double mean = 0.0;
   for (double x : v) mean += x / static_cast<double>(v.size());
   return {{"median", q(0.5)}, {"p10", q(0.1)}, {"p25", q(0.25)}, {"p75", q(0.75)}, {"p90", q(0.9)}, {"mean", mean}};

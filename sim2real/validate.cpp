@@ -12,6 +12,7 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "base/format.h"
+#include "base/quantile.h"
 #include "sim/scene_io.h"
 
 namespace tacksim {
@@ -110,8 +111,7 @@ struct Stat {
       if (std::abs(x) > std::abs(worst)) worst = x;
     }
     const size_t n = s.size();
-    const double median = n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
-    return {{"n", n}, {"mean", sum / n}, {"median", median}, {"worst", worst}};
+    return {{"n", n}, {"mean", sum / n}, {"median", SortedQuantile(s, 0.5)}, {"worst", worst}};
   }
 };
 
