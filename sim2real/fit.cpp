@@ -227,18 +227,58 @@ struct Run {
   Json history = Json::array();
 };
 
-// one optimisation on the logs `which`, from the start, within `seconds` and `max_evals`. The
-// variables are scaled to [0, 1] across their bounds.
+std::string StopReason(nlopt::result r) {
+  switch (r) {
+    case nlopt::MAXEVAL_REACHED: return "max evaluations";
+    case nlopt::MAXTIME_REACHED: return "time budget";
+    case nlopt::XTOL_REACHED: return "parameters converged (xtol)";
+    case nlopt::FTOL_REACHED: return "objective converged (ftol)";
+    case nlopt::ROUNDOFF_LIMITED: return "roundoff limited";
+    default: return "nlopt result " + std::to_string(static_cast<int>(r));
+  }
+}
+
+// the objective as NLopt calls it: the variables in [0, 1] scaled onto the bounds; an exception
+// stops the optimiser and is rethrown after it.
+struct Objective {
+  const Problem& p;
+  const FitOptions& o;
+  const std::vector<size_t>& which;
+  const std::string& stage;
+  int* evaluations;
+  const FitProgress& progress;
+  nlopt::opt* opt = nullptr;
+  Run run;
+  std::exception_ptr error;
+  double best = kInf;
+
+  std::vector<double> X(const std::vector<double>& u) const {
+    std::vector<double> x(u.size());
+    for (size_t i = 0; i < u.size(); ++i) x[i] = o.params[i].low + u[i] * (o.params[i].high - o.params[i].low);
+    return x;
+  }
+  static double Call(const std::vector<double>& u, std::vector<double>&, void* data) {
+    Objective& c = *static_cast<Objective*>(data);
+    try {
+      const std::vector<double> x = c.X(u);
+      const double f = c.p.Evaluate(x, c.which).objective;
+      c.best = std::min(c.best, f);
+      c.run.history.push_back({{"evaluation", c.run.history.size() + 1}, {"objective", f}, {"x", x}});
+      ++*c.evaluations;
+      if (c.progress) c.progress(*c.evaluations, c.stage, c.best);
+      return f;
+    } catch (...) {
+      c.error = std::current_exception();
+      c.opt->force_stop();
+      return kInf;
+    }
+  }
+};
+
+// one optimisation on the logs `which`, from the start, within `seconds` and `max_evals`.
 Run Optimise(const Problem& p, const FitOptions& o, const std::vector<size_t>& which, double seconds,
              const std::string& stage, int* evaluations, const FitProgress& progress) {
   const size_t n = o.params.size();
-  const std::function<std::vector<double>(const std::vector<double>&)> unscale = [&](const std::vector<double>& u) {
-    std::vector<double> x(n);
-    for (size_t i = 0; i < n; ++i) x[i] = o.params[i].low + u[i] * (o.params[i].high - o.params[i].low);
-    return x;
-  };
-  Run run;
-  std::exception_ptr error;
   nlopt::opt opt(nlopt::LN_SBPLX, static_cast<unsigned>(n));
   opt.set_lower_bounds(0.0);
   opt.set_upper_bounds(1.0);
@@ -247,36 +287,8 @@ Run Optimise(const Problem& p, const FitOptions& o, const std::vector<size_t>& w
   opt.set_xtol_abs(1e-3);
   opt.set_ftol_abs(1e-4);
   opt.set_initial_step(0.15);
-  struct Ctx {
-    const Problem* p;
-    const std::vector<size_t>* which;
-    const std::function<std::vector<double>(const std::vector<double>&)>* to_x;
-    Run* run;
-    std::exception_ptr* error;
-    nlopt::opt* opt;
-    int* evaluations;
-    const FitProgress* progress;
-    const std::string* stage;
-    double best = kInf;
-  } ctx{&p, &which, &unscale, &run, &error, &opt, evaluations, &progress, &stage};
-  opt.set_min_objective(
-      [](const std::vector<double>& u, std::vector<double>&, void* data) {
-        Ctx& c = *static_cast<Ctx*>(data);
-        try {
-          const std::vector<double> x = (*c.to_x)(u);
-          const double f = c.p->Evaluate(x, *c.which).objective;
-          c.best = std::min(c.best, f);
-          c.run->history.push_back({{"evaluation", c.run->history.size() + 1}, {"objective", f}, {"x", x}});
-          ++*c.evaluations;
-          if (*c.progress) (*c.progress)(*c.evaluations, *c.stage, c.best);
-          return f;
-        } catch (...) {
-          *c.error = std::current_exception();
-          c.opt->force_stop();
-          return kInf;
-        }
-      },
-      &ctx);
+  Objective obj{p, o, which, stage, evaluations, progress, &opt, Run{}, nullptr, kInf};
+  opt.set_min_objective(&Objective::Call, &obj);
   std::vector<double> u(n);
   for (size_t i = 0; i < n; ++i)
     u[i] = (p.start()[i] - o.params[i].low) / std::max(1e-300, o.params[i].high - o.params[i].low);
@@ -288,19 +300,13 @@ Run Optimise(const Problem& p, const FitOptions& o, const std::vector<size_t>& w
   } catch (const nlopt::roundoff_limited&) {
     r = nlopt::ROUNDOFF_LIMITED;
   }
-  if (error) std::rethrow_exception(error);
+  if (obj.error) std::rethrow_exception(obj.error);
   // the best point NLopt saw (it returns it in u).
-  run.x = unscale(u);
+  Run run = std::move(obj.run);
+  run.x = obj.X(u);
   run.objective = f;
   run.evaluations = static_cast<int>(run.history.size());
-  switch (r) {
-    case nlopt::MAXEVAL_REACHED: run.stop = "max evaluations"; break;
-    case nlopt::MAXTIME_REACHED: run.stop = "time budget"; break;
-    case nlopt::XTOL_REACHED: run.stop = "parameters converged (xtol)"; break;
-    case nlopt::FTOL_REACHED: run.stop = "objective converged (ftol)"; break;
-    case nlopt::ROUNDOFF_LIMITED: run.stop = "roundoff limited"; break;
-    default: run.stop = "nlopt result " + std::to_string(static_cast<int>(r)); break;
-  }
+  run.stop = StopReason(r);
   return run;
 }
 
@@ -312,6 +318,52 @@ Json EvaluationJson(const FitEvaluation& e, const std::vector<std::string>& logs
                    {"end_position_error_m_median", e.end_position_m[k]},
                    {"end_heading_error_deg_median", e.end_heading_rad[k] * kRadToDeg}});
   return {{"objective", e.objective}, {"windows", e.windows}, {"logs", per}};
+}
+
+// leave-one-log-out: each fold fits on all logs but one, from the same start, within its share of
+// `seconds`, and is measured on the one left out.
+Json CrossValidate(const Problem& p, const FitOptions& o, double seconds, int* evaluations, const FitProgress& progress) {
+  Json folds = Json::array();
+  const double each = seconds / static_cast<double>(p.logs());
+  for (size_t k = 0; k < p.logs(); ++k) {
+    std::vector<size_t> train;
+    for (size_t i = 0; i < p.logs(); ++i)
+      if (i != k) train.push_back(i);
+    const Run r = Optimise(p, o, train, std::max(1.0, each), "fold " + std::to_string(k + 1), evaluations, progress);
+    const FitEvaluation held_before = p.Evaluate(p.start(), {k}), held_after = p.Evaluate(r.x, {k});
+    Json fold = {{"held_out", o.logs[k]},
+                 {"fitted", r.x},
+                 {"evaluations", r.evaluations},
+                 {"train_objective", r.objective},
+                 {"held_out_before", EvaluationJson(held_before, o.logs, {k})},
+                 {"held_out_after", EvaluationJson(held_after, o.logs, {k})}};
+    if (o.stats_window_s > 0.0) {
+      const auto [real, before_k] = p.Motion(p.start(), {k});
+      fold["held_out_motion"] = {{"real", real.ToJson()},
+                                 {"sim_before", before_k.ToJson()},
+                                 {"sim_after", p.Motion(r.x, {k}).second.ToJson()}};
+    }
+    folds.push_back(fold);
+  }
+  return folds;
+}
+
+// each parameter's profile: the objective across its bounds, the others at `x`.
+Json Profiles(const Problem& p, const FitOptions& o, const std::vector<double>& x_fit, int* evaluations) {
+  std::vector<size_t> all(p.logs());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+  Json profiles = Json::array();
+  for (size_t i = 0; i < o.params.size() && o.profile_points > 1; ++i) {
+    Json pts = Json::array();
+    for (int k = 0; k < o.profile_points; ++k) {
+      std::vector<double> x = x_fit;
+      x[i] = o.params[i].low + (o.params[i].high - o.params[i].low) * k / (o.profile_points - 1);
+      pts.push_back({{"value", x[i]}, {"objective", p.Evaluate(x, all).objective}});
+      ++*evaluations;
+    }
+    profiles.push_back({{"key", o.params[i].key}, {"others_at", "the fit"}, {"points", pts}});
+  }
+  return profiles;
 }
 
 }  // namespace
@@ -379,44 +431,8 @@ Json Fit(const FitOptions& o, const FitProgress& progress) {
                      {"sim_after", sim_after.ToJson()}};
   }
 
-  Json folds = Json::array();
-  if (cv) {
-    const double each = (o.budget_s - elapsed()) / static_cast<double>(p.logs());
-    for (size_t k = 0; k < p.logs(); ++k) {
-      std::vector<size_t> train;
-      for (size_t i : all)
-        if (i != k) train.push_back(i);
-      const Run r = Optimise(p, o, train, std::max(1.0, each), "fold " + std::to_string(k + 1), &evaluations, progress);
-      const FitEvaluation held_before = p.Evaluate(p.start(), {k}), held_after = p.Evaluate(r.x, {k});
-      Json fold = {{"held_out", o.logs[k]},
-                   {"fitted", r.x},
-                   {"evaluations", r.evaluations},
-                   {"train_objective", r.objective},
-                   {"held_out_before", EvaluationJson(held_before, o.logs, {k})},
-                   {"held_out_after", EvaluationJson(held_after, o.logs, {k})}};
-      if (o.stats_window_s > 0.0) {
-        const auto [real, before_k] = p.Motion(p.start(), {k});
-        fold["held_out_motion"] = {{"real", real.ToJson()},
-                                   {"sim_before", before_k.ToJson()},
-                                   {"sim_after", p.Motion(r.x, {k}).second.ToJson()}};
-      }
-      folds.push_back(fold);
-    }
-  }
-  fit["cross_validation"] = folds;
-
-  Json profiles = Json::array();
-  for (size_t i = 0; i < o.params.size() && o.profile_points > 1; ++i) {
-    Json pts = Json::array();
-    for (int k = 0; k < o.profile_points; ++k) {
-      std::vector<double> x = main.x;
-      x[i] = o.params[i].low + (o.params[i].high - o.params[i].low) * k / (o.profile_points - 1);
-      pts.push_back({{"value", x[i]}, {"objective", p.Evaluate(x, all).objective}});
-      ++evaluations;
-    }
-    profiles.push_back({{"key", o.params[i].key}, {"others_at", "the fit"}, {"points", pts}});
-  }
-  fit["profiles"] = profiles;
+  fit["cross_validation"] = cv ? CrossValidate(p, o, o.budget_s - elapsed(), &evaluations, progress) : Json::array();
+  fit["profiles"] = Profiles(p, o, main.x, &evaluations);
   fit["evaluations"] = evaluations;
   fit["wall_s"] = elapsed();
   return fit;
