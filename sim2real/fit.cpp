@@ -155,19 +155,23 @@ class Problem {
 
   // the motion statistics of the logs `which` over windows of stats_window_s: the real samples
   // and the sim's track at their times (and the logged rudder at them, in both).
-  std::pair<MotionStats, MotionStats> Motion(const std::vector<double>& x, const std::vector<size_t>& which) const {
+  // Returned as JSON, the sim's with the medians of its windows' heading and position RMSE.
+  std::pair<Json, Json> Motion(const std::vector<double>& x, const std::vector<size_t>& which) const {
     const Scene scene = LoadScene(o_.scene, Sets(x));
     ReplayOptions r = o_.replay;
     r.window_s = o_.stats_window_s;
     r.window_trajectories = true;
     r.compare.reading.capture = scene.capture;
     MotionStatsPool real(scene.control.upwind_rad), sim(scene.control.upwind_rad);
+    std::vector<double> heading_rmse, position_rmse;
     for (size_t li : which) {
       const LoadedLog& base = logs_[li];
       std::unique_ptr<LoadedLog> again;
       if (reads_capture_) again = std::make_unique<LoadedLog>(LoadLog(o_.logs[li], r));
       for (const WindowResult& w : ReplayWindows(again ? *again : base, scene, r)) {
         if (w.status != "ok") continue;
+        heading_rmse.push_back(w.heading_rmse_rad * kRadToDeg);
+        position_rmse.push_back(w.position_rmse_m);
         Track rt, st;
         std::vector<double> rudder;
         for (const LogSample& q : base.samples) {
@@ -197,7 +201,10 @@ class Problem {
         sim.Add(sim_at, sim_rudder);
       }
     }
-    return {real.Stats(), sim.Stats()};
+    Json sim_json = sim.Stats().ToJson();
+    sim_json["window_heading_rmse_deg_median"] = heading_rmse.empty() ? Json() : Json(Median(heading_rmse));
+    sim_json["window_position_rmse_m_median"] = position_rmse.empty() ? Json() : Json(Median(position_rmse));
+    return {real.Stats().ToJson(), sim_json};
   }
 
  private:
@@ -339,9 +346,7 @@ Json CrossValidate(const Problem& p, const FitOptions& o, double seconds, int* e
                  {"held_out_after", EvaluationJson(held_after, o.logs, {k})}};
     if (o.stats_window_s > 0.0) {
       const auto [real, before_k] = p.Motion(p.start(), {k});
-      fold["held_out_motion"] = {{"real", real.ToJson()},
-                                 {"sim_before", before_k.ToJson()},
-                                 {"sim_after", p.Motion(r.x, {k}).second.ToJson()}};
+      fold["held_out_motion"] = {{"real", real}, {"sim_before", before_k}, {"sim_after", p.Motion(r.x, {k}).second}};
     }
     folds.push_back(fold);
   }
@@ -424,11 +429,10 @@ Json Fit(const FitOptions& o, const FitProgress& progress) {
   fit["history"] = main.history;
   if (o.stats_window_s > 0.0) {
     const auto [real, sim_before] = p.Motion(p.start(), all);
-    const MotionStats sim_after = p.Motion(main.x, all).second;
     fit["motion"] = {{"window_s", o.stats_window_s},
-                     {"real", real.ToJson()},
-                     {"sim_before", sim_before.ToJson()},
-                     {"sim_after", sim_after.ToJson()}};
+                     {"real", real},
+                     {"sim_before", sim_before},
+                     {"sim_after", p.Motion(main.x, all).second}};
   }
 
   fit["cross_validation"] = cv ? CrossValidate(p, o, o.budget_s - elapsed(), &evaluations, progress) : Json::array();
