@@ -175,14 +175,14 @@ class Problem {
         Track rt, st;
         std::vector<double> rudder;
         for (const LogSample& q : base.samples) {
-          if (q.t_s < w.t0_s || q.t_s > w.t1_s) continue;
+          if (q.t_s < w.start_s || q.t_s > w.t1_s) continue;
           rt.t_s.push_back(q.t_s);
           rt.p_m.push_back(q.p_m);
           rt.yaw_rad.push_back(q.yaw_rad);
           rudder.push_back(CommandAt(base.commands, q.t_s));
         }
         for (const TrajectoryRow& row : w.trajectory) {
-          st.t_s.push_back(row.t + w.t0_s);
+          st.t_s.push_back(row.t + w.start_s);
           st.p_m.emplace_back(row.x, row.y);
           st.yaw_rad.push_back(row.yaw);
         }

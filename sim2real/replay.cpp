@@ -94,25 +94,38 @@ WindowResult RunWindow(const LoadedLog& log, const Scene& scene, const ReplayOpt
   w.index = index;
   w.t0_s = log.log.t0_s() + index * o.window_s;
   w.t1_s = w.t0_s + o.window_s;
+  // the window starts at its first moment with enough samples around it for the fit: its own
+  // start, or a later sample within its first half (tracking lost at the start).
+  const double span = FitSpan(log, o);
+  w.start_s = w.t0_s;
+  w.start = FitStart(log.samples, w.start_s, span);
+  for (size_t i = 0; !w.start.ok && i < log.samples.size(); ++i) {
+    const double ti = log.samples[i].t_s;
+    if (ti <= w.t0_s) continue;
+    if (ti > w.t0_s + 0.5 * o.window_s) break;
+    const FittedStart f = FitStart(log.samples, ti, span);
+    if (f.ok) w.start = f, w.start_s = ti;
+  }
+  if (!w.start.ok) {
+    w.status = "skipped: no time in its first half with 4 samples within " + FormatFixed(0.5 * span, 2) + " s";
+    return w;
+  }
   std::vector<double> t;
   std::vector<size_t> at;
   for (size_t i = 0; i < log.samples.size(); ++i)
-    if (log.samples[i].t_s >= w.t0_s && log.samples[i].t_s <= w.t1_s + 1e-9) at.push_back(i), t.push_back(log.samples[i].t_s);
-  w.start = FitStart(log.samples, w.t0_s, FitSpan(log, o));
-  if (!w.start.ok) {
-    w.status = "skipped: " + w.start.why;
+    if (log.samples[i].t_s >= w.start_s && log.samples[i].t_s <= w.t1_s + 1e-9) at.push_back(i), t.push_back(log.samples[i].t_s);
+  // its end: the last sample in it, in its second half at least.
+  if (t.empty() || t.back() < w.t0_s + 0.5 * o.window_s) {
+    w.status = "skipped: no sample in its second half";
     return w;
   }
-  if (t.empty() || t.back() < w.t1_s - 0.5) {
-    w.status = "skipped: no sample within 0.5 s of its end";
-    return w;
-  }
-  Episode e(StartScene(scene, w.start, o.window_s), o.seed, std::make_unique<HoldHeading>(w.start.heading_rad));
+  w.end_s = t.back();
+  Episode e(StartScene(scene, w.start, w.t1_s - w.start_s), o.seed, std::make_unique<HoldHeading>(w.start.heading_rad));
   e.set_run_to_timeout(true);
-  e.set_actuator_source(Playback(log.commands, w.t0_s));
+  e.set_actuator_source(Playback(log.commands, w.start_s));
   e.Run();
   w.contacts = static_cast<int>(e.contacts().size());
-  const Sampled sim = SampleAt(TrackOfRows(e.trajectory(), w.t0_s), t);
+  const Sampled sim = SampleAt(TrackOfRows(e.trajectory(), w.start_s), t);
   double sp = 0.0, sy = 0.0;
   for (size_t k = 0; k < t.size(); ++k) {
     if (!sim.inside[k]) continue;
@@ -133,14 +146,15 @@ WindowResult RunWindow(const LoadedLog& log, const Scene& scene, const ReplayOpt
 
 std::string WindowsCsv(const std::vector<WindowResult>& ws) {
   std::string s =
-      "window,t0_s,t1_s,status,samples,end_position_error_m,end_heading_error_deg,position_rmse_m,heading_rmse_deg,"
+      "window,t0_s,t1_s,start_s,end_s,status,samples,end_position_error_m,end_heading_error_deg,position_rmse_m,heading_rmse_deg,"
       "contacts,start_x_m,start_y_m,start_heading_deg,start_surge_mps,start_sway_mps,start_yaw_rate_dps\n";
   for (const WindowResult& w : ws) {
     const bool ok = w.status == "ok";
     const auto num = [&](double v) { return ok ? FormatDouble(v) : std::string(); };
     std::string status = w.status;
     std::replace(status.begin(), status.end(), ',', ';');
-    s += std::to_string(w.index) + "," + FormatDouble(w.t0_s) + "," + FormatDouble(w.t1_s) + "," + status + "," +
+    s += std::to_string(w.index) + "," + FormatDouble(w.t0_s) + "," + FormatDouble(w.t1_s) + "," + num(w.start_s) + "," +
+         num(w.end_s) + "," + status + "," +
          std::to_string(w.samples) + "," + num(w.end_position_error_m) + "," + num(w.end_heading_error_rad * kRadToDeg) +
          "," + num(w.position_rmse_m) + "," + num(w.heading_rmse_rad * kRadToDeg) + "," + std::to_string(w.contacts) +
          "," + num(w.start.p_m.x()) + "," + num(w.start.p_m.y()) + "," + num(w.start.heading_rad * kRadToDeg) + "," +

@@ -49,7 +49,9 @@ struct ReplayOptions {
 struct WindowResult {
   int index = 0;
   double t0_s = 0.0, t1_s = 0.0;  ///< on the log's clock
-  std::string status = "ok";     ///< ok, or why it was skipped
+  double start_s = 0.0;          ///< where the sim started: t0, or the first fittable sample in the first half
+  double end_s = 0.0;            ///< the last real sample compared (in the second half)
+  std::string status = "ok";     ///< ok, or why it was skipped (no samples where they are needed)
   FittedStart start;
   long samples = 0;              ///< real samples compared
   double end_position_error_m = 0.0, end_heading_error_rad = 0.0;  ///< at the last real sample

@@ -278,10 +278,10 @@ TEST_F(CliTest, EveryRealLogReplaysWholeInTheLabsSceneWithNoOtherFlagAndInWindow
     EXPECT_EQ(rows.size(), static_cast<size_t>(std::floor(span / 5.0 + 1e-9))) << name;
     long ok = 0;
     for (const auto& f : rows) {
-      if (f[3] != "ok") continue;
+      if (f[5] != "ok") continue;
       ++ok;
-      EXPECT_FALSE(f[5].empty()) << name << " window " << f[0];
-      EXPECT_GE(std::stod(f[5]), 0.0);
+      EXPECT_FALSE(f[7].empty()) << name << " window " << f[0];
+      EXPECT_GE(std::stod(f[7]), 0.0);
     }
     EXPECT_EQ(ok, wr["ok"].get<long>()) << name;
     EXPECT_GT(ok, static_cast<long>(rows.size()) * 3 / 4) << name;
