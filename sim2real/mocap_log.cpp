@@ -33,7 +33,7 @@ struct Raw {
   bool occluded = false, zero = false, bad_yaw = false;
   Eigen::Vector2d p = Eigen::Vector2d::Zero();
   double yaw = 0.0;
-  std::vector<double> values;  // the row's pose numbers, for spotting exact repeats
+  std::vector<double> values;  // the row's pose numbers, for spotting an all-zero (lost) frame
 };
 
 Eigen::Vector3d AxisOf(const std::string& a) {
@@ -355,7 +355,6 @@ std::vector<Raw> ReadPlain(const std::vector<CsvRow>& rows, const std::string& p
       out.push_back(r);
       continue;
     }
-    r.values = {x, y, yaw};
     r.zero = x == 0.0 && y == 0.0 && yaw == 0.0;
     const double heading = cf.yaw.Map(yaw);
     r.bad_yaw = std::abs(heading) > 2.0 * kPi;
