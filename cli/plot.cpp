@@ -1,9 +1,13 @@
 #include "cli/plot.h"
 
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
@@ -21,9 +25,21 @@ std::string PlotScript() {
 }  // namespace
 
 void RunPlot(const std::vector<std::string>& args) {
-  std::string cmd = "/usr/bin/python3 '" + PlotScript() + "'";
-  for (const std::string& s : args) cmd += " '" + s + "'";
-  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("plotting failed: " + cmd);
+  // spawned with an argument vector, no shell: any path or label (quotes, spaces) goes through as is.
+  std::vector<std::string> words = {"/usr/bin/python3", PlotScript()};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
+  if (rc != 0) throw std::runtime_error("plotting: cannot start /usr/bin/python3: " + std::string(std::strerror(rc)));
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("plotting failed: tacksim_plot.py " + (args.empty() ? std::string() : args[0]) +
+                             (WIFEXITED(status) ? " exited " + std::to_string(WEXITSTATUS(status)) : " was killed"));
 }
 
 void RunPlotOnPool(const Scene& scene, std::vector<std::string> args, const std::string& out_png) {

@@ -295,6 +295,14 @@ TEST_F(CliTest, PlotDrawsPngsAndRefusesMissingInput) {
   const Result l = Tacksim("plot learning " + (dir_ / "train.csv").string() + " --out " + (dir_ / "l.png").string());
   ASSERT_EQ(l.status, 0) << l.out;
   EXPECT_EQ(Slurp(dir_ / "l.png").substr(1, 3), "PNG");
+  // the script is spawned with an argument vector: a quote or a space in a path or label is just text
+  // (with the shell and hand-added quotes this failed with "Unterminated quoted string").
+  fs::create_directories(dir_ / "it's a test");
+  const fs::path quoted = dir_ / "it's a test" / "l 2.png";
+  const Result q = Tacksim("plot learning " + (dir_ / "train.csv").string() + " --title \"Bob's run\" --out \"" +
+                           quoted.string() + "\"");
+  ASSERT_EQ(q.status, 0) << q.out;
+  EXPECT_EQ(Slurp(quoted).substr(1, 3), "PNG");
   ASSERT_EQ(Tacksim("run " + kScenes + "/scenario3_c2f.yaml --policy " + (dir_ / "p.yaml").string() + kShort +
                     " --out " + (dir_ / "r").string())
                 .status,
