@@ -79,13 +79,24 @@ std::vector<std::string> Expand(const FitParameter& p, const Json& scene) {
   return keys;
 }
 
+// the scene's --set, gusts off unless asked, then each parameter's keys at its value.
+std::vector<SceneOverride> FitOverrides(const FitOptions& o, const std::vector<std::vector<std::string>>& keys,
+                                        const std::vector<double>& x) {
+  std::vector<SceneOverride> s = o.sets;
+  if (!o.gusts) s.push_back({"wind.gusts.enabled", "false"});
+  for (size_t i = 0; i < x.size(); ++i)
+    for (const std::string& k : keys[i]) s.push_back({k, FormatDouble(x[i])});
+  return s;
+}
+
 class Problem {
  public:
   explicit Problem(const FitOptions& o) : o_(o) {
     if (o.logs.empty()) throw InputError("fit: no logs");
     if (o.params.empty()) throw InputError("fit: no --param to fit");
     if (!(o.replay.window_s > 0.0)) throw InputError("--window-s: must be > 0");
-    base_ = nlohmann::ordered_json::parse(SceneToJson(LoadScene(o.scene, Sets({}))));
+    const Scene base = LoadScene(o.scene, FitOverrides(o, {}, {}));
+    base_ = nlohmann::ordered_json::parse(SceneToJson(base));
     for (const FitParameter& p : o.params) {
       reads_capture_ |= p.key.rfind("capture.", 0) == 0;
       keys_.push_back(Expand(p, base_));
@@ -97,7 +108,7 @@ class Problem {
       start_.push_back(std::clamp(mean, p.low, p.high));
     }
     ReplayOptions r = o.replay;
-    r.compare.reading.capture = LoadScene(o.scene, Sets({})).capture;
+    r.compare.reading.capture = base.capture;
     for (const std::string& path : o.logs) {
       logs_.push_back(LoadLog(path, r));
       if (logs_.back().commands.t_s.empty())
@@ -109,14 +120,7 @@ class Problem {
   size_t logs() const { return logs_.size(); }
   const std::vector<std::vector<std::string>>& keys() const { return keys_; }
 
-  // the scene's --set, gusts off unless asked, then the parameters.
-  std::vector<SceneOverride> Sets(const std::vector<double>& x) const {
-    std::vector<SceneOverride> s = o_.sets;
-    if (!o_.gusts) s.push_back({"wind.gusts.enabled", "false"});
-    for (size_t i = 0; i < x.size(); ++i)
-      for (const std::string& k : keys_[i]) s.push_back({k, FormatDouble(x[i])});
-    return s;
-  }
+  std::vector<SceneOverride> Sets(const std::vector<double>& x) const { return FitOverrides(o_, keys_, x); }
 
   FitEvaluation Evaluate(const std::vector<double>& x, const std::vector<size_t>& which) const {
     const Scene scene = LoadScene(o_.scene, Sets(x));
@@ -172,21 +176,19 @@ class Problem {
         if (w.status != "ok") continue;
         heading_rmse.push_back(w.heading_rmse_rad * kRadToDeg);
         position_rmse.push_back(w.position_rmse_m);
-        Track rt, st;
+        Track rt;
         std::vector<double> rudder;
+        size_t cursor = 0;
         for (const LogSample& q : base.samples) {
           if (q.t_s < w.start_s || q.t_s > w.t1_s) continue;
           rt.t_s.push_back(q.t_s);
           rt.p_m.push_back(q.p_m);
           rt.yaw_rad.push_back(q.yaw_rad);
-          rudder.push_back(CommandAt(base.commands, q.t_s));
+          double r_rad = 0.0, sheet_rad = 0.0;
+          CommandsAt(base.commands, q.t_s, &cursor, &r_rad, &sheet_rad);
+          rudder.push_back(r_rad);
         }
-        for (const TrajectoryRow& row : w.trajectory) {
-          st.t_s.push_back(row.t + w.start_s);
-          st.p_m.emplace_back(row.x, row.y);
-          st.yaw_rad.push_back(row.yaw);
-        }
-        const Sampled at = SampleAt(st, rt.t_s);
+        const Sampled at = SampleAt(TrackOf(w.trajectory, w.start_s), rt.t_s);
         Track sim_at;
         std::vector<double> sim_rudder;
         for (size_t i = 0; i < rt.t_s.size(); ++i) {
@@ -208,16 +210,6 @@ class Problem {
   }
 
  private:
-  // the logged rudder command at t (held at the ends).
-  static double CommandAt(const LogCommands& c, double t) {
-    const auto it = std::lower_bound(c.t_s.begin(), c.t_s.end(), t);
-    if (it == c.t_s.begin()) return c.rudder_rad.front();
-    if (it == c.t_s.end()) return c.rudder_rad.back();
-    const size_t k = static_cast<size_t>(it - c.t_s.begin());
-    const double f = (t - c.t_s[k - 1]) / (c.t_s[k] - c.t_s[k - 1]);
-    return c.rudder_rad[k - 1] + f * (c.rudder_rad[k] - c.rudder_rad[k - 1]);
-  }
-
   const FitOptions& o_;
   Json base_;
   std::vector<std::vector<std::string>> keys_;
@@ -444,11 +436,14 @@ Json Fit(const FitOptions& o, const FitProgress& progress) {
 
 std::string FittedYaml(const FitOptions& o, const Json& fit, const std::string& out_dir) {
   std::vector<double> x;
-  for (const auto& p : fit["parameters"]) x.push_back(p["fitted"].get<double>());
-  const Problem p(o);  // re-reads the logs: cheap beside a fit, and keeps one way of building the scene
-  const Json scene = Json::parse(SceneToJson(LoadScene(o.scene, p.Sets(x))));
+  std::vector<std::vector<std::string>> all_keys;  // each parameter's keys, as the fit expanded them
+  for (const auto& p : fit["parameters"]) {
+    x.push_back(p["fitted"].get<double>());
+    all_keys.push_back(p["sets"].get<std::vector<std::string>>());
+  }
+  const Json scene = Json::parse(SceneToJson(LoadScene(o.scene, FitOverrides(o, all_keys, x))));
   Json tree = Json::object();
-  for (const std::vector<std::string>& keys : p.keys())
+  for (const std::vector<std::string>& keys : all_keys)
     for (const std::string& k : keys) {
       const std::vector<std::string> path = PathOf(k);
       // inside a list, the whole list (a scene file sets a list whole); else the value alone.

@@ -22,6 +22,14 @@ bool Number(const std::string& s, double* v) {
   return *end == '\0' && std::isfinite(*v);
 }
 
+// the cell of column `name` as a number: false when it is empty or missing, InputError when it is
+// something else.
+bool Cell(const std::vector<std::string>& c, size_t i, const std::string& name, const std::string& where, double* v) {
+  if (i >= c.size() || c[i].empty()) return false;
+  if (!Number(c[i], v)) throw InputError(where + ": " + name + ": not a number: '" + c[i] + "'");
+  return true;
+}
+
 std::string Lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
@@ -166,11 +174,7 @@ std::vector<Raw> ReadMotive(const std::vector<CsvRow>& rows, const std::string& 
     const size_t nr = rot.size();
     for (size_t k = 0; k < nr + 3; ++k) {
       const int col = k < nr ? rot[k] : pos[k - nr];
-      const bool ok = static_cast<size_t>(col) < c.size() && Number(c[static_cast<size_t>(col)], &v[k]);
-      if (!ok && static_cast<size_t>(col) < c.size() && !c[static_cast<size_t>(col)].empty())
-        throw InputError(at(li) + ": column " + std::to_string(col + 1) + ": not a number: '" +
-                         c[static_cast<size_t>(col)] + "'");
-      all &= ok;
+      all &= Cell(c, static_cast<size_t>(col), "column " + std::to_string(col + 1), at(li), &v[k]);
     }
     if (!all) {
       r.occluded = true;
@@ -255,11 +259,7 @@ std::vector<Raw> ReadVicon(const std::vector<CsvRow>& rows, const std::string& p
     bool all = true;
     int k = 0;
     for (const char* name : {"RX", "RY", "RZ", "TX", "TY", "TZ"}) {
-      const size_t i = static_cast<size_t>(col[name]);
-      const bool ok = i < c.size() && Number(c[i], &v[k]);
-      if (!ok && i < c.size() && !c[i].empty())
-        throw InputError(at(li) + ": " + name + ": not a number: '" + c[i] + "'");
-      all &= ok;
+      all &= Cell(c, static_cast<size_t>(col[name]), name, at(li), &v[k]);
       ++k;
     }
     if (!all) {
@@ -278,14 +278,6 @@ std::map<std::string, size_t> ColumnsOf(const std::vector<std::string>& head) {
   std::map<std::string, size_t> col;
   for (size_t i = 0; i < head.size(); ++i) col.emplace(head[i], i);
   return col;
-}
-
-// the cell of column `name` as a number: false when it is empty or missing, InputError when it is
-// something else.
-bool Cell(const std::vector<std::string>& c, size_t i, const std::string& name, const std::string& where, double* v) {
-  if (i >= c.size() || c[i].empty()) return false;
-  if (!Number(c[i], v)) throw InputError(where + ": " + name + ": not a number: '" + c[i] + "'");
-  return true;
 }
 
 bool CommandsOf(const std::vector<CsvRow>& rows, const std::string& path, const CaptureParams& cf, double offset_s,
@@ -421,16 +413,19 @@ std::vector<Raw> Consensus(const std::vector<Raw>& c, const CleaningOptions& o, 
   return kept;
 }
 
+// a step from `a` to `b` farther than max speed and jitter allow.
+bool Impossible(const Raw& a, const Raw& b, const CleaningOptions& o) {
+  return (b.p - a.p).norm() > o.jitter_m + o.max_speed_mps * (b.t - a.t);
+}
+
 // the kept samples cut into runs at steps no body could make (farther than max speed and jitter
 // allow); a run shorter than min_run_s with such a step at both ends is the tracker following
 // something else for a while, and goes (its samples counted in `jump_runs`).
 std::vector<Raw> DropShortRuns(const std::vector<Raw>& k, const CleaningOptions& o, CleaningReport* rep) {
-  const auto impossible = [&](size_t i) {  // the step from sample i − 1 to i
-    return (k[i].p - k[i - 1].p).norm() > o.jitter_m + o.max_speed_mps * (k[i].t - k[i - 1].t);
-  };
+
   std::vector<size_t> cuts = {0};
   for (size_t i = 1; i < k.size(); ++i)
-    if (impossible(i)) cuts.push_back(i);
+    if (Impossible(k[i - 1], k[i], o)) cuts.push_back(i);
   cuts.push_back(k.size());
   std::vector<Raw> out;
   for (size_t r = 0; r + 1 < cuts.size(); ++r) {
@@ -443,7 +438,7 @@ std::vector<Raw> DropShortRuns(const std::vector<Raw>& k, const CleaningOptions&
     out.insert(out.end(), k.begin() + static_cast<long>(a), k.begin() + static_cast<long>(b));
   }
   for (size_t i = 1; i < out.size(); ++i)
-    if ((out[i].p - out[i - 1].p).norm() > o.jitter_m + o.max_speed_mps * (out[i].t - out[i - 1].t)) ++rep->steps;
+    if (Impossible(out[i - 1], out[i], o)) ++rep->steps;
   return out;
 }
 

@@ -23,14 +23,9 @@ namespace {
 
 // the recorded commands interpolated on the sim's clock (`t0_s` on the log's).
 Episode::ActuatorSource Playback(const LogCommands& cmd, double t0_s) {
-  size_t k = 0;
-  return [&cmd, t0_s, k](double t, double* rudder, double* sheet) mutable {
-    const double tt = t + t0_s;
-    while (k + 1 < cmd.t_s.size() && cmd.t_s[k + 1] <= tt) ++k;
-    const size_t j = std::min(k + 1, cmd.t_s.size() - 1);
-    const double f = j == k ? 0.0 : std::clamp((tt - cmd.t_s[k]) / (cmd.t_s[j] - cmd.t_s[k]), 0.0, 1.0);
-    *rudder = cmd.rudder_rad[k] + f * (cmd.rudder_rad[j] - cmd.rudder_rad[k]);
-    *sheet = cmd.sheet_rad[k] + f * (cmd.sheet_rad[j] - cmd.sheet_rad[k]);
+  size_t cursor = 0;
+  return [&cmd, t0_s, cursor](double t, double* rudder, double* sheet) mutable {
+    CommandsAt(cmd, t + t0_s, &cursor, rudder, sheet);
     return true;
   };
 }
@@ -63,16 +58,6 @@ nlohmann::ordered_json ContactsJson(const Episode& e, double t0_s) {
   for (const Episode::Contact& k : e.contacts())
     c.push_back({{"t_s", k.t_s + t0_s}, {"with", k.kind == Outcome::kWall ? "wall" : "obstacle"}});
   return c;
-}
-
-Track TrackOfRows(const std::vector<TrajectoryRow>& rows, double t0_s) {
-  Track t;
-  for (const TrajectoryRow& r : rows) {
-    t.t_s.push_back(r.t + t0_s);
-    t.p_m.emplace_back(r.x, r.y);
-    t.yaw_rad.push_back(r.yaw);
-  }
-  return t;
 }
 
 // the percentiles of one column of the windows that ran.
@@ -125,7 +110,7 @@ WindowResult RunWindow(const LoadedLog& log, const Scene& scene, const ReplayOpt
   e.set_actuator_source(Playback(log.commands, w.start_s));
   e.Run();
   w.contacts = static_cast<int>(e.contacts().size());
-  const Sampled sim = SampleAt(TrackOfRows(e.trajectory(), w.start_s), t);
+  const Sampled sim = SampleAt(TrackOf(e.trajectory(), w.start_s), t);
   double sp = 0.0, sy = 0.0;
   for (size_t k = 0; k < t.size(); ++k) {
     if (!sim.inside[k]) continue;
@@ -274,6 +259,26 @@ std::string ReplayLine(const Episode& e, const LoadedLog& log, const ReplayOptio
 }
 
 }  // namespace
+
+void CommandsAt(const LogCommands& c, double t, size_t* cursor, double* rudder, double* sheet) {
+  size_t& k = *cursor;
+  if (k >= c.t_s.size() || c.t_s[k] > t) k = 0;  // an earlier time than the last call's: from the start
+  while (k + 1 < c.t_s.size() && c.t_s[k + 1] <= t) ++k;
+  const size_t j = std::min(k + 1, c.t_s.size() - 1);
+  const double f = j == k ? 0.0 : std::clamp((t - c.t_s[k]) / (c.t_s[j] - c.t_s[k]), 0.0, 1.0);
+  *rudder = c.rudder_rad[k] + f * (c.rudder_rad[j] - c.rudder_rad[k]);
+  *sheet = c.sheet_rad[k] + f * (c.sheet_rad[j] - c.sheet_rad[k]);
+}
+
+Track TrackOf(const std::vector<TrajectoryRow>& rows, double t0_s) {
+  Track t;
+  for (const TrajectoryRow& r : rows) {
+    t.t_s.push_back(r.t + t0_s);
+    t.p_m.emplace_back(r.x, r.y);
+    t.yaw_rad.push_back(r.yaw);
+  }
+  return t;
+}
 
 FittedStart FitStart(const std::vector<LogSample>& samples, double t_s, double span_s) {
   FittedStart f;

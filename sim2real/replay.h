@@ -16,6 +16,13 @@
 
 namespace tacksim {
 
+/// The recorded commands at `t` (linear between rows, held at the ends). `*cursor` (0 at first)
+/// keeps where the last call found its time, so that calls in increasing time cost O(1).
+void CommandsAt(const LogCommands& c, double t, size_t* cursor, double* rudder, double* sheet);
+
+/// A sim trajectory as a track, its times moved by `t0_s` (onto a log's clock).
+Track TrackOf(const std::vector<TrajectoryRow>& rows, double t0_s);
+
 /// The boat's state at a time, from a least-squares parabola through the log's samples around it.
 struct FittedStart {
   bool ok = false;
