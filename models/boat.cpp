@@ -64,7 +64,8 @@ double TrimSheet(const SailTrimParams& p, double awa_rad) {
 
 double BoomAngle(double sheet_rad, double awa_rad) {
   // a free boom lines up with the apparent wind (boom angle = awa); the sheet stops it.
-  return std::clamp(awa_rad, -sheet_rad, sheet_rad);
+  const double limit = std::max(sheet_rad, 0.0);  // a sheet cannot push the boom past the centreline
+  return std::clamp(awa_rad, -limit, limit);
 }
 
 }  // namespace tacksim

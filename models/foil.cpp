@@ -20,7 +20,20 @@ FoilCoefficients Coeffs(const FoilParams& p, double a, double s, double c) {
     const double x = d / p.luff_rad;
     luff = x * x * (3.0 - 2.0 * x);
   }
-  const double cl_att = luff * p.LiftSlope() * s * c;
+  // a cambered sail meets the flow at its zero-lift angle α₀ = −2·camber (thin-aerofoil theory,
+  // parabolic camber line: Abbott & von Doenhoff 1959, §4.3); a soft sail's camber blows to
+  // leeward on either tack, so the shift adds to the distance from the chord's direction. The
+  // lift then grows from α₀ with the lifting-line slope: sin·cos of the effective incidence.
+  double se = s, ce = c;  // sin and cos of the effective incidence
+  if (p.camber > 0.0) {
+    const double a0 = 2.0 * p.camber, sa = std::abs(s);
+    // |α| + α₀ measured from the nearer attached direction (0° or 180°), sign of α kept.
+    const double sd = sa * std::cos(a0) + std::abs(c) * std::sin(a0);
+    const double cd = std::abs(c) * std::cos(a0) - sa * std::sin(a0);
+    se = std::copysign(sd, s);
+    ce = std::copysign(cd, c);
+  }
+  const double cl_att = luff * p.LiftSlope() * se * ce;
   // separated: flat plate, normal force cd90·sin α split into lift and drag (Hoerner 1965).
   const double cl_fp = p.cd90 * s * c;
   const double cd_induced = cl_att * cl_att / (kPi * p.efficiency * p.aspect_ratio);

@@ -22,6 +22,9 @@ struct FoilParams {
   double luff_rad = 0.0;          ///< soft sails: within this angle of either attached direction (0°,
                                   ///< 180°) the sail luffs and its
                                   ///< attached lift fades to zero (0: a rigid foil), [0, 45°)
+  double camber = 0.0;            ///< soft sails: depth / chord of the sail's curve, which the wind
+                                  ///< blows to leeward on either tack; shifts the attached lift
+                                  ///< by the zero-lift angle 2·camber (rad), [0, 0.2]
 
   /// Lift slope per radian, 2π·AR/(AR+2) (Prandtl lifting line with Helmbold's low-AR form).
   double LiftSlope() const { return 2.0 * kPi * aspect_ratio / (aspect_ratio + 2.0); }
@@ -36,6 +39,7 @@ struct FoilParams {
     a.Scalar("cd90", cd90, kPositive);
     a.Scalar("efficiency", efficiency, Range{0.0, 1.0, true, false});
     a.Angle("luff_deg", luff_rad, Range{0.0, 45.0, false, true});
+    a.Scalar("camber", camber, Between(0.0, 0.2));
   }
 };
 

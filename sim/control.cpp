@@ -71,7 +71,7 @@ Helm::Order Helm::Update(double set_rad, double yaw_rad, const SurgeEstimator& s
 }
 
 double Servo::Step(double dt_s) {
-  const double goal = std::clamp(target_, -p_.max_rad, p_.max_rad);
+  const double goal = std::clamp(p_.Linkage(target_), -p_.max_rad, p_.max_rad);
   const double max_move = p_.rate_rad_s * dt_s;
   angle_ += std::clamp(goal - angle_, -max_move, max_move);
   return angle_;

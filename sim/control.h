@@ -2,6 +2,7 @@
 // the low-level loop on the boat: a heading PID on the rudder, and delay lines and servos between
 // the shore computer and the boat's actuators.
 
+#include <algorithm>
 #include <deque>
 
 #include <Eigen/Core>
@@ -118,7 +119,10 @@ class DelayLine {
 /// A servo: slews toward its target at its rate limit, saturates at ±max.
 class Servo {
  public:
-  explicit Servo(const ServoParams& p, double initial_rad = 0.0) : p_(p), angle_(initial_rad) {}
+  /// Starts at rest at the angle a command of `initial_rad` drives.
+  explicit Servo(const ServoParams& p, double initial_rad = 0.0)
+      : p_(p), angle_(std::clamp(p.Linkage(initial_rad), -p.max_rad, p.max_rad)), target_(initial_rad) {}
+  /// The command; the servo drives toward the angle its linkage makes of it.
   void SetTarget(double target_rad) { target_ = target_rad; }
   /// Advances by `dt_s`; returns the angle.
   double Step(double dt_s);
@@ -128,7 +132,7 @@ class Servo {
  private:
   ServoParams p_;
   double angle_;
-  double target_ = 0.0;
+  double target_;
 };
 
 }  // namespace tacksim

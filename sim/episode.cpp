@@ -332,6 +332,15 @@ void Episode::Sense() {
   if (mocap_line_.Pop(t, &sensed_)) surge_.Add(sensed_.stamp_s, sensed_.p_world, sensed_.yaw_rad);
 }
 
+void Episode::set_actuator_source(ActuatorSource s) {
+  actuator_source_ = std::move(s);
+  double rudder = 0.0, sheet = 0.0;
+  if (actuator_source_ && actuator_source_(time_s(), &rudder, &sheet)) {
+    rudder_ = Servo(scene_.control.rudder, rudder);
+    sheet_ = Servo(scene_.control.sail, sheet);
+  }
+}
+
 void Episode::Control() {
   // at the control rate: guidance sets a heading, the PID turns it into a rudder command, the
   // trim law turns the vane's apparent wind angle into a sheet command; both go over the link.

@@ -163,9 +163,11 @@ class Episode {
   void set_logging(bool on) { logging_ = on; }
   /// Recorded actuator positions to replay: called every step with the time; when it returns
   /// true the rudder and sheet servos are sent straight to the values it gives (no PID, no trim
-  /// law, no link delay), while guidance and sensing run as usual.
+  /// law, no link delay), while guidance and sensing run as usual. The servos start at rest where
+  /// the source's values at the current time put them: a replay starts in the middle of a run,
+  /// with the rudder and sheet already where the log had them.
   using ActuatorSource = std::function<bool(double t_s, double* rudder_rad, double* sheet_rad)>;
-  void set_actuator_source(ActuatorSource s) { actuator_source_ = std::move(s); }
+  void set_actuator_source(ActuatorSource s);
 
   /// For replays of real logs: contacts with the walls and obstacles (and reaching the goal) are
   /// recorded in contacts() instead of ending the run, which then ends at the timeout (or on

@@ -42,6 +42,11 @@ std::pair<std::string, std::string> Scene::Validate() const {
   }
   if (const auto [key, what] = policy.Validate(); !key.empty()) return {"policy." + key, what};
   if (const auto [key, what] = capture.Validate(); !key.empty()) return {"capture." + key, what};
+  // a soft sail's camber blows to leeward on either tack; head to wind it has no side, so the
+  // lift must fade out there (luff_deg) or it would jump from one tack's to the other's.
+  for (const auto& [foil_name, foil] : {std::pair<const char*, const FoilParams*>{"keel", &boat.keel}, {"rudder", &boat.rudder}, {"sail", &boat.sail}})
+    if (foil->camber > 0.0 && foil->luff_rad <= 0.0)
+      return {std::string("boat.") + foil_name + ".camber", "needs luff_deg > 0 (a cambered soft sail luffs head to wind)"};
   // the boat must float: its hull fully under, plus fin and bulb, must displace its mass.
   const MassProperties m = ComputeMassProperties(boat);
   const double volume = boat.hull.WaterplaneArea() * boat.hull.depth_m + boat.appendage_volume_m3;

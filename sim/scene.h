@@ -130,15 +130,24 @@ struct TackParams {
 };
 
 /// A servo behind the radio link: it moves toward its command at a limited rate and stops at
-/// its limits.
+/// its limits. Its linkage (servo horn, tiller arm, sheet winch) turns a command into the angle
+/// it drives: gain · command + offset (the rudder blade's angle; for the sheet, the boom's
+/// limit). An ideal linkage has gain 1, offset 0; a real one is measured or fitted (docs/calibration.md).
 struct ServoParams {
   double max_rad = 45.0 * kDegToRad;       ///< |angle| limit
   double rate_rad_s = 360.0 * kDegToRad;   ///< slew rate, > 0
+  double gain = 1.0;                       ///< driven angle per commanded angle, > 0
+  double offset_rad = 0.0;                 ///< driven angle at a zero command
+
+  /// The angle the linkage drives for a command, before the limits.
+  double Linkage(double command_rad) const { return gain * command_rad + offset_rad; }
 
   template <class A>
   void Serialize(A& a) {
     a.Angle("max_deg", max_rad, Range{0.0, 90.0, true, false});
     a.Angle("rate_deg_s", rate_rad_s, kPositive);
+    a.Scalar("gain", gain, Between(0.05, 5.0));
+    a.Angle("offset_deg", offset_rad, Between(-45.0, 45.0));
   }
 };
 

@@ -84,6 +84,31 @@ TEST(FoilTest, ASoftSailLuffsBelowItsLuffingAngleAndIsARigidFoilAboveIt) {
   EXPECT_NEAR(FoilCoeffs(soft, -half).cl, -FoilCoeffs(soft, half).cl, 1e-15);
 }
 
+TEST(FoilTest, ACamberedSailLiftsAsAFlatOneTwiceItsCamberMoreInclined) {
+  // thin-aerofoil theory: a camber line of depth h/c has its zero lift at α₀ = −2h/c.
+  FoilParams flat = Keel();
+  flat.stall_rad = 60.0 * kDegToRad;  // keep the blend out of the way
+  FoilParams cambered = flat;
+  cambered.camber = 0.08;
+  const double a0 = 2.0 * cambered.camber;
+  for (double deg : {2.0, 5.0, 10.0, 20.0}) {
+    const double a = deg * kDegToRad;
+    const FoilCoefficients c = FoilCoeffs(cambered, a), f = FoilCoeffs(flat, a + a0);
+    EXPECT_NEAR(c.cl, f.cl, 1e-3 * std::abs(f.cl)) << deg;
+    EXPECT_GT(c.cl, FoilCoeffs(flat, a).cl) << deg;
+    // the camber blows to leeward on either tack: odd in α, and so is the induced drag's source.
+    EXPECT_NEAR(FoilCoeffs(cambered, -a).cl, -c.cl, 1e-12) << deg;
+    EXPECT_NEAR(FoilCoeffs(cambered, -a).cd, c.cd, 1e-12) << deg;
+  }
+  // with a luffing angle, still no lift head to wind, and no jump across it.
+  cambered.luff_rad = 3.0 * kDegToRad;
+  EXPECT_NEAR(FoilCoeffs(cambered, 0.0).cl, 0.0, 1e-15);
+  for (double deg = -10.0; deg < 10.0; deg += 0.05) {
+    const double c0 = FoilCoeffs(cambered, deg * kDegToRad).cl, c1 = FoilCoeffs(cambered, (deg + 0.05) * kDegToRad).cl;
+    EXPECT_LT(std::abs(c1 - c0), 0.05) << deg;
+  }
+}
+
 TEST(FoilTest, LiftIsPerpendicularToRelativeFlow) {
   const FoilParams p = Keel();
   const double rho = 1000.0;

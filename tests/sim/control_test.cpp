@@ -77,6 +77,21 @@ TEST(ServoTest, SlewsAtItsRateAndStopsAtItsLimit) {
   EXPECT_NEAR(s.Step(0.1), 0.3, 1e-15);
 }
 
+TEST(ServoTest, ItsLinkageScalesAndShiftsTheCommandBeforeTheLimits) {
+  ServoParams p{0.5, 100.0};
+  p.gain = 0.6;
+  p.offset_rad = 0.05;
+  EXPECT_NEAR(p.Linkage(0.5), 0.35, 1e-15);
+  // starts at rest where its first command drives it, and drives gain · command + offset.
+  Servo s(p, 0.5);
+  EXPECT_NEAR(s.angle(), 0.35, 1e-15);
+  s.SetTarget(-0.25);
+  EXPECT_NEAR(s.Step(1.0), -0.1, 1e-15);
+  // the limit holds the driven angle, not the command: 0.6 · 1.2 + 0.05 = 0.77 stops at 0.5.
+  s.SetTarget(1.2);
+  EXPECT_NEAR(s.Step(1.0), 0.5, 1e-15);
+}
+
 /// An estimator fed 120 Hz fixes of a boat moving at `speed` along `course`, heading `yaw`.
 SurgeEstimator Moving(double speed, double course_rad, double yaw_rad, double duration_s = 1.0) {
   SurgeEstimator e(0.3);

@@ -47,6 +47,26 @@ uint64_t StateHash(const Episode& e) {
   return h;
 }
 
+TEST(EpisodeTest, ReplayedActuatorsStartWhereTheSourcePutsThemThroughTheirLinkage) {
+  Scene s = Calm();
+  s.control.rudder.gain = 0.5;
+  s.control.sail.gain = 0.8;
+  s.control.sail.offset_rad = -0.1;
+  Episode e(s, 0, Hold(0.0));
+  EXPECT_NEAR(e.rudder_rad(), 0.0, 1e-15);
+  // a replay starts mid-run: the servos are already where the log's commands have them.
+  e.set_actuator_source([](double, double* rudder, double* sheet) {
+    *rudder = 0.6;
+    *sheet = 1.0;
+    return true;
+  });
+  EXPECT_NEAR(e.rudder_rad(), 0.3, 1e-15);
+  const size_t rows = e.trajectory().size();
+  while (e.trajectory().size() == rows) e.Step();
+  EXPECT_NEAR(e.rudder_rad(), 0.3, 1e-15);
+  EXPECT_NEAR(e.trajectory().back().sheet, 0.7, 1e-12);
+}
+
 TEST(EpisodeTest, FloatsAtTheDraftArchimedesGivesAndRightsItself) {
   Scene s = Calm();
   s.start.heave_m = 0.02;              // dropped from 2 cm above equilibrium

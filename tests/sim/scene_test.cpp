@@ -100,6 +100,7 @@ TEST(SceneLoaderTest, CrossFieldProblemsPointAtTheKey) {
             "t.yaml:2:12: control.rate_hz: must divide physics.rate_hz (240) a whole number of times");
   EXPECT_EQ(ErrorOf("goal: {position_m: [9, 5]}\n"), "t.yaml:1:20: goal.position_m: must lie inside the pool");
   EXPECT_THAT(ErrorOf("boat: {bulb_mass_kg: 50}\n"), HasSubstr("t.yaml:1:22: boat.bulb_mass_kg: the boat sinks"));
+  EXPECT_THAT(ErrorOf("boat: {sail: {camber: 0.1, luff_deg: 0}}\n"), HasSubstr("boat.sail.camber: needs luff_deg > 0"));
 }
 
 TEST(SceneLoaderTest, ErrorsInsideAnExtendedFileOrBoatFileNameThatFile) {
