@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include "base/error.h"
@@ -15,11 +16,13 @@
 namespace tacksim {
 namespace {
 
+namespace fs = std::filesystem;
+
 struct FitArgs {
   std::vector<std::string> logs, params, sets;
-  std::string scene, out;
-  double window_s = 5.0, budget_s = 300.0, stats_window_s = 20.0;
-  int max_evals = 200, jobs = 0, profile_points = 5;
+  std::string scene, out, fitted;
+  double window_s = 5.0, budget_s = 300.0, stats_window_s = 20.0, distance_weight = 0.0;
+  int max_evals = 200, cv_max_evals = 0, jobs = 0, profile_points = 5;
   uint64_t seed = 0;
   bool gusts = false, no_cv = false, plot = true;
 };
@@ -34,23 +37,33 @@ int RunFitCmd(const FitArgs& a) {
   RequireFinite("--budget-s", a.budget_s, true);
   if (a.max_evals < 1) throw InputError("--max-evals: must be >= 1");
   if (a.jobs < 0) throw InputError("--jobs: must be >= 0 (0: one per core)");
+  RequireFinite("--distance-weight", a.distance_weight, false);
+  if (a.distance_weight < 0.0) throw InputError("--distance-weight: must be >= 0");
+  o.distance_weight = a.distance_weight;
   o.replay.window_s = a.window_s;
   o.replay.jobs = a.jobs;
   o.replay.seed = a.seed;
   o.gusts = a.gusts;
   o.budget_s = a.budget_s;
   o.max_evals = a.max_evals;
+  if (a.cv_max_evals < 0) throw InputError("--cv-max-evals: must be >= 0 (0: --max-evals)");
+  o.cv_max_evals = a.cv_max_evals;
   o.cross_validate = !a.no_cv;
   o.profile_points = a.profile_points;
   RequireFinite("--stats-window-s", a.stats_window_s, false);
   o.stats_window_s = std::max(0.0, a.stats_window_s);
   StagedDir dir(a.out, "choose a new --out");  // refused before the fit's minutes, not after
-  const long total = static_cast<long>(a.max_evals) * (o.cross_validate ? 1 + static_cast<long>(a.logs.size()) : 1);
+  const long total =
+      a.max_evals + (o.cross_validate ? static_cast<long>(o.CvMaxEvals()) * static_cast<long>(a.logs.size()) : 0L);
   Progress progress(total, "fit");
   const nlohmann::ordered_json fit = Fit(o, [&](int n, const std::string&, double) { progress.Tick(n); });
   OutputSet files;
   files.Add(dir.path() + "/fit.json", fit.dump(2) + "\n");
   files.Add(dir.path() + "/fitted.yaml", FittedYaml(o, fit, a.out));
+  if (!a.fitted.empty()) {
+    const std::string parent = fs::path(a.fitted).parent_path().string();
+    files.Add(a.fitted, FittedYaml(o, fit, parent.empty() ? "." : parent));
+  }
   files.Commit();
   if (a.plot) RunPlot({"fit", dir.path() + "/fit.json", "--out", dir.path() + "/fit.png"});
   dir.Commit();
@@ -61,6 +74,7 @@ int RunFitCmd(const FitArgs& a) {
     std::fprintf(stderr, "  %s = %.4g (start %.4g, bounds %.4g..%.4g)\n", p["key"].get<std::string>().c_str(),
                  p["fitted"].get<double>(), p["start"].get<double>(), p["low"].get<double>(), p["high"].get<double>());
   std::printf("%s/fitted.yaml\n%s/fit.json\n", a.out.c_str(), a.out.c_str());
+  if (!a.fitted.empty()) std::printf("%s\n", a.fitted.c_str());
   if (a.plot) std::printf("%s/fit.png\n", a.out.c_str());
   return 0;
 }
@@ -79,9 +93,14 @@ Command AddFitCommand(CLI::App& app) {
       ->required();
   AddSetOption(f, &a->sets);
   f->add_option("--window-s", a->window_s, "replay windows of this length")->capture_default_str();
+  f->add_option("--distance-weight", a->distance_weight,
+                "add this x |distance sailed in the window, sim - real| / 1 m to each window's cost (0: end point only)")
+      ->capture_default_str();
   f->add_option("--budget-s", a->budget_s, "wall time of the whole fit, cross-validation included")
       ->capture_default_str();
-  f->add_option("--max-evals", a->max_evals, "objective evaluations per optimisation")->capture_default_str();
+  f->add_option("--max-evals", a->max_evals, "objective evaluations of the fit on all logs")->capture_default_str();
+  f->add_option("--cv-max-evals", a->cv_max_evals, "objective evaluations of each leave-one-log-out fold (0: --max-evals)")
+      ->capture_default_str();
   f->add_option("--jobs", a->jobs, "threads for the windows (0: one per core)")->capture_default_str();
   f->add_option("--seed", a->seed, "of every window's sim (common random numbers)")->capture_default_str();
   f->add_option("--profile-points", a->profile_points, "objective profile points per parameter")->capture_default_str();
@@ -93,6 +112,8 @@ Command AddFitCommand(CLI::App& app) {
   f->add_flag("--no-cv", a->no_cv, "skip the leave-one-log-out folds");
   f->add_flag("!--no-plot", a->plot, "leave out fit.png (objective history, profiles, motion real against sim)");
   f->add_option("--out", a->out, "output directory (new): fitted.yaml, fit.json")->required();
+  f->add_option("--fitted", a->fitted,
+                "also write the fitted scene to this file (replaced if it exists; extends the base scene relative to it)");
   return {f, [a](const MpiContext&) { return RunFitCmd(*a); }};
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <memory>
 
 #include <nlopt.hpp>
@@ -140,7 +141,8 @@ class Problem {
       std::vector<double> ep, eh;
       for (const WindowResult& w : ws) {
         if (w.status != "ok") continue;
-        const double cost = w.end_position_error_m / o_.position_scale_m + w.end_heading_error_rad / o_.heading_scale_rad;
+        const double cost = w.end_position_error_m / o_.position_scale_m + w.end_heading_error_rad / o_.heading_scale_rad +
+                            o_.distance_weight * std::abs(w.sim_distance_m - w.real_distance_m) / o_.position_scale_m;
         sum += cost;
         ++n;
         ep.push_back(w.end_position_error_m);
@@ -157,6 +159,15 @@ class Problem {
     return ev;
   }
 
+  static constexpr size_t kExamples = 4;
+
+  // one window's track for the pictures: where and when it starts, its positions.
+  static Json ExampleJson(const std::string& log, double start_s, const Track& t) {
+    Json x = Json::array(), y = Json::array();
+    for (const Eigen::Vector2d& p : t.p_m) x.push_back(p.x()), y.push_back(p.y());
+    return {{"log", log}, {"start_s", start_s}, {"x_m", x}, {"y_m", y}};
+  }
+
   // the motion statistics of the logs `which` over windows of stats_window_s: the real samples
   // and the sim's track at their times (and the logged rudder at them, in both).
   // Returned as JSON, the sim's with the medians of its windows' heading and position RMSE.
@@ -168,7 +179,9 @@ class Problem {
     r.compare.reading.capture = scene.capture;
     MotionStatsPool real(scene.control.upwind_rad), sim(scene.control.upwind_rad);
     std::vector<double> heading_rmse, position_rmse;
+    Json real_examples = Json::array(), sim_examples = Json::array();  // a window of each of the first logs
     for (size_t li : which) {
+      bool example = real_examples.size() < kExamples;
       const LoadedLog& base = logs_[li];
       std::unique_ptr<LoadedLog> again;
       if (reads_capture_) again = std::make_unique<LoadedLog>(LoadLog(o_.logs[li], r));
@@ -201,12 +214,20 @@ class Problem {
         if (rt.t_s.empty() || sim_at.t_s.empty()) continue;
         real.Add(rt, rudder);
         sim.Add(sim_at, sim_rudder);
+        if (example) {
+          const std::string log = fs::path(o_.logs[li]).filename().string();
+          real_examples.push_back(ExampleJson(log, w.start_s, rt));
+          sim_examples.push_back(ExampleJson(log, w.start_s, sim_at));
+          example = false;
+        }
       }
     }
-    Json sim_json = sim.Stats().ToJson();
+    Json real_json = real.Stats().ToJson(), sim_json = sim.Stats().ToJson();
+    real_json["examples"] = real_examples;
+    sim_json["examples"] = sim_examples;
     sim_json["window_heading_rmse_deg_median"] = heading_rmse.empty() ? Json() : Json(Median(heading_rmse));
     sim_json["window_position_rmse_m_median"] = position_rmse.empty() ? Json() : Json(Median(position_rmse));
-    return {real.Stats().ToJson(), sim_json};
+    return {real_json, sim_json};
   }
 
  private:
@@ -275,13 +296,13 @@ struct Objective {
 };
 
 // one optimisation on the logs `which`, from the start, within `seconds` and `max_evals`.
-Run Optimise(const Problem& p, const FitOptions& o, const std::vector<size_t>& which, double seconds,
+Run Optimise(const Problem& p, const FitOptions& o, const std::vector<size_t>& which, double seconds, int max_evals,
              const std::string& stage, int* evaluations, const FitProgress& progress) {
   const size_t n = o.params.size();
   nlopt::opt opt(nlopt::LN_SBPLX, static_cast<unsigned>(n));
   opt.set_lower_bounds(0.0);
   opt.set_upper_bounds(1.0);
-  opt.set_maxeval(o.max_evals);
+  opt.set_maxeval(max_evals);
   opt.set_maxtime(std::max(1.0, seconds));
   opt.set_xtol_abs(1e-3);
   opt.set_ftol_abs(1e-4);
@@ -328,7 +349,7 @@ Json CrossValidate(const Problem& p, const FitOptions& o, double seconds, int* e
     std::vector<size_t> train;
     for (size_t i = 0; i < p.logs(); ++i)
       if (i != k) train.push_back(i);
-    const Run r = Optimise(p, o, train, std::max(1.0, each), "fold " + std::to_string(k + 1), evaluations, progress);
+    const Run r = Optimise(p, o, train, std::max(1.0, each), o.CvMaxEvals(), "fold " + std::to_string(k + 1), evaluations, progress);
     const FitEvaluation held_before = p.Evaluate(p.start(), {k}), held_after = p.Evaluate(r.x, {k});
     Json fold = {{"held_out", o.logs[k]},
                  {"fitted", r.x},
@@ -343,6 +364,35 @@ Json CrossValidate(const Problem& p, const FitOptions& o, double seconds, int* e
     folds.push_back(fold);
   }
   return folds;
+}
+
+// the calibration issue's acceptance figures: medians over the folds of each held-out log's
+// statistics (real, the base scene's sim, the fold's fitted sim), nulls left out.
+Json HeldOutSummary(const Json& folds) {
+  const auto median_of = [&](const std::function<const Json&(const Json&)>& get) {
+    std::vector<double> v;
+    for (const Json& f : folds) {
+      const Json& x = get(f);
+      if (x.is_number()) v.push_back(x.get<double>());
+    }
+    return v.empty() ? Json() : Json(Median(v));
+  };
+  Json out = {{"folds", folds.size()}};
+  for (const char* which : {"held_out_before", "held_out_after"})
+    out["end_position_error_m_median"][which == std::string("held_out_before") ? "sim_before" : "sim_after"] =
+        median_of([&](const Json& f) -> const Json& { return f[which]["logs"][0]["end_position_error_m_median"]; });
+  if (folds.empty() || !folds[0].contains("held_out_motion")) return out;
+  for (const char* stat : {"speed_1s_median_mps", "share_within_45deg_of_upwind", "share_reaching_90deg",
+                           "window_heading_rmse_deg_median", "window_position_rmse_m_median"})
+    for (const char* run : {"real", "sim_before", "sim_after"}) {
+      const Json v = median_of([&](const Json& f) -> const Json& {
+        static const Json none;
+        const Json& m = f["held_out_motion"][run];
+        return m.contains(stat) ? m[stat] : none;
+      });
+      if (!v.is_null()) out[stat][run] = v;
+    }
+  return out;
 }
 
 // each parameter's profile: the objective across its bounds, the others at `x`.
@@ -394,7 +444,7 @@ Json Fit(const FitOptions& o, const FitProgress& progress) {
   int evaluations = 0;
   // the budget: 40% to the fit on all logs, the rest shared by the folds.
   const bool cv = o.cross_validate && p.logs() > 1;
-  const Run main = Optimise(p, o, all, cv ? 0.4 * o.budget_s : o.budget_s, "fit", &evaluations, progress);
+  const Run main = Optimise(p, o, all, cv ? 0.4 * o.budget_s : o.budget_s, o.max_evals, "fit", &evaluations, progress);
   const FitEvaluation before = p.Evaluate(p.start(), all), after = p.Evaluate(main.x, all);
 
   Json params = Json::array();
@@ -410,7 +460,11 @@ Json Fit(const FitOptions& o, const FitProgress& progress) {
   fit["logs"] = o.logs;
   fit["objective_definition"] =
       "mean over every window that ran of (end position error / " + FormatDouble(o.position_scale_m) +
-      " m + end heading error / " + FormatDouble(o.heading_scale_rad * kRadToDeg) + " deg), windows of " +
+      " m + end heading error / " + FormatDouble(o.heading_scale_rad * kRadToDeg) + " deg" +
+      (o.distance_weight > 0.0 ? " + " + FormatDouble(o.distance_weight) + " x |distance sailed, sim - real| / " +
+                                     FormatDouble(o.position_scale_m) + " m"
+                               : std::string()) +
+      "), windows of " +
       FormatDouble(o.replay.window_s) + " s, seed " + std::to_string(o.replay.seed) +
       (o.gusts ? ", the scene's gusts" : ", gusts off");
   fit["algorithm"] = "NLopt LN_SBPLX (Subplex, bounded, derivative-free), variables scaled to [0, 1]";
@@ -428,6 +482,7 @@ Json Fit(const FitOptions& o, const FitProgress& progress) {
   }
 
   fit["cross_validation"] = cv ? CrossValidate(p, o, o.budget_s - elapsed(), &evaluations, progress) : Json::array();
+  if (cv) fit["held_out_summary"] = HeldOutSummary(fit["cross_validation"]);
   fit["profiles"] = Profiles(p, o, main.x, &evaluations);
   fit["evaluations"] = evaluations;
   fit["wall_s"] = elapsed();
@@ -442,22 +497,30 @@ std::string FittedYaml(const FitOptions& o, const Json& fit, const std::string& 
     all_keys.push_back(p["sets"].get<std::vector<std::string>>());
   }
   const Json scene = Json::parse(SceneToJson(LoadScene(o.scene, FitOverrides(o, all_keys, x))));
+  // the fit's --set overrides belong to the scene it fitted: they are written too.
+  std::vector<std::string> written;
+  for (const SceneOverride& s : o.sets) written.push_back(s.key);
+  for (const std::vector<std::string>& keys : all_keys) written.insert(written.end(), keys.begin(), keys.end());
   Json tree = Json::object();
-  for (const std::vector<std::string>& keys : all_keys)
-    for (const std::string& k : keys) {
-      const std::vector<std::string> path = PathOf(k);
-      // inside a list, the whole list (a scene file sets a list whole); else the value alone.
-      size_t upto = path.size();
-      for (size_t i = 0; i < path.size(); ++i)
-        if (path[i].front() == '[') {
-          upto = i;
-          break;
-        }
-      Json* t = &tree;
-      for (size_t i = 0; i + 1 < upto; ++i) t = &(*t)[path[i]];
-      (*t)[path[upto - 1]] = *At(scene, path, upto);
-    }
+  for (const std::string& k : written) {
+    const std::vector<std::string> path = PathOf(k);
+    // inside a list, the whole list (a scene file sets a list whole); else the value alone.
+    size_t upto = path.size();
+    for (size_t i = 0; i < path.size(); ++i)
+      if (path[i].front() == '[') {
+        upto = i;
+        break;
+      }
+    Json* t = &tree;
+    for (size_t i = 0; i + 1 < upto; ++i) t = &(*t)[path[i]];
+    (*t)[path[upto - 1]] = *At(scene, path, upto);
+  }
   std::string y = "# fitted by tacksim fit to " + std::to_string(o.logs.size()) + " log(s); fit.json has how.\n";
+  if (!o.sets.empty()) {
+    y += "# set, not fitted:";
+    for (const SceneOverride& s : o.sets) y += " " + s.key + "=" + s.value;
+    y += "\n";
+  }
   y += "extends: " + fs::relative(fs::absolute(o.scene), fs::absolute(out_dir)).string() + "\n";
   for (const auto& [k, v] : tree.items()) y += k + ": " + v.dump() + "\n";
   return y;

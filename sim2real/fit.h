@@ -33,8 +33,14 @@ struct FitOptions {
   bool gusts = false;                      ///< keep the scene's gusts (default off: see docs/calibration.md)
   double position_scale_m = 1.0;           ///< a window's cost: end position error / this
   double heading_scale_rad = 0.785398163;  ///< + end heading error / this
+  /// + this × |distance sailed by the sim − by the real boat| / position_scale_m (0: the end point
+  /// alone). The end point mixes speed and heading; a sim that errs in heading errs less when slow,
+  /// so the end point alone rewards a sluggish boat. The distance sailed is speed alone.
+  double distance_weight = 0.0;
   double budget_s = 300.0;                 ///< wall time of the whole fit (all folds share it)
-  int max_evals = 200;                     ///< per optimisation
+  int max_evals = 200;                     ///< of the fit on all logs
+  int cv_max_evals = 0;                    ///< of each leave-one-log-out fold (0: max_evals)
+  int CvMaxEvals() const { return cv_max_evals > 0 ? cv_max_evals : max_evals; }
   bool cross_validate = true;              ///< leave-one-log-out folds after the fit
   int profile_points = 5;                  ///< per parameter, across its bounds
   double stats_window_s = 20.0;            ///< motion statistics (sim2real/motion_stats.h) over windows of this (0: none)
@@ -57,7 +63,8 @@ using FitProgress = std::function<void(int evaluation, const std::string& stage,
 nlohmann::ordered_json Fit(const FitOptions& o, const FitProgress& progress = {});
 
 /// fitted.yaml for `fit` (fit.json): a scene that extends `o.scene` (relative to `out_dir`)
-/// and sets only the fitted keys (a list whole, from the fitted scene, when a key is inside one).
+/// and sets only the fitted keys and the fit's --set keys (a list whole, from the fitted scene,
+/// when a key is inside one).
 std::string FittedYaml(const FitOptions& o, const nlohmann::ordered_json& fit, const std::string& out_dir);
 
 }  // namespace tacksim

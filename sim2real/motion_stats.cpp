@@ -12,6 +12,14 @@ namespace {
 
 nlohmann::ordered_json Finite(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); }
 
+// shares of `v` in `bins` bins of `width` from zero, the last one open.
+std::vector<double> Histogram(const std::vector<double>& v, double width, int bins) {
+  std::vector<double> h(static_cast<size_t>(bins), 0.0);
+  for (double x : v) h[static_cast<size_t>(std::clamp(static_cast<int>(x / width), 0, bins - 1))] += 1.0;
+  for (double& c : h) c /= std::max<double>(1.0, static_cast<double>(v.size()));
+  return h;
+}
+
 }  // namespace
 
 void MotionStatsPool::Add(const Track& t, const std::vector<double>& rudder) {
@@ -30,7 +38,9 @@ void MotionStatsPool::Add(const Track& t, const std::vector<double>& rudder) {
       const double dt = t.t_s[j] - t.t_s[i];
       speeds_.push_back((t.p_m[j] - t.p_m[i]).norm() / dt);
       const double r = std::abs(rudder[i]);
-      yaw_rates_[r < 0.2 ? 0 : r < 0.5 ? 1 : 2].push_back(std::abs(heading[j] - heading[i]) / dt);
+      const double turn = std::abs(heading[j] - heading[i]) / dt;
+      yaw_rates_[r < 0.2 ? 0 : r < 0.5 ? 1 : 2].push_back(turn);
+      turn_rates_.push_back(turn);
     }
     // a hard-rudder onset, with 8 s of track after it.
     if (i > 0 && std::abs(rudder[i]) >= 0.5 && std::abs(rudder[i - 1]) < 0.5 && t.t_s.back() >= t.t_s[i] + 8.0) {
@@ -54,6 +64,8 @@ MotionStats MotionStatsPool::Stats() const {
   for (int b = 0; b < 3; ++b) s.yaw_rate_median_rps[b] = Quantile(yaw_rates_[b], 0.5);
   s.hard_onsets = onsets_;
   s.onsets_reaching_90 = reached_;
+  s.speed_histogram = Histogram(speeds_, MotionStats::kSpeedBin, MotionStats::kSpeedBins);
+  s.turn_histogram = Histogram(turn_rates_, MotionStats::kTurnBin, MotionStats::kTurnBins);
   return s;
 }
 
@@ -69,7 +81,9 @@ nlohmann::ordered_json MotionStats::ToJson() const {
           {"onsets_reaching_90deg_in_8s", onsets_reaching_90},
           {"share_reaching_90deg", hard_onsets ? nlohmann::ordered_json(static_cast<double>(onsets_reaching_90) /
                                                                          static_cast<double>(hard_onsets))
-                                               : nlohmann::ordered_json()}};
+                                               : nlohmann::ordered_json()},
+          {"speed_1s_histogram", {{"bin_mps", kSpeedBin}, {"shares", speed_histogram}}},
+          {"turn_rate_1s_histogram", {{"bin_rps", kTurnBin}, {"shares", turn_histogram}}}};
 }
 
 }  // namespace tacksim

@@ -19,6 +19,11 @@ struct MotionStats {
   double yaw_rate_median_rps[3] = {0.0, 0.0, 0.0};  ///< |yaw rate| at |rudder| in [0, 0.2), [0.2, 0.5), [0.5, ∞) rad
   long hard_onsets = 0;          ///< |rudder| rising through 0.5 rad with 8 s of track after
   long onsets_reaching_90 = 0;   ///< of them, turned 90° within 8 s
+  /// shares of the 1 s speeds in bins of kSpeedBin m/s, and of the 1 s turn rates (|yaw rate|) in
+  /// bins of kTurnBin rad/s; the last bin holds everything beyond.
+  static constexpr double kSpeedBin = 0.05, kTurnBin = 0.1;
+  static constexpr int kSpeedBins = 24, kTurnBins = 20;
+  std::vector<double> speed_histogram, turn_histogram;
   nlohmann::ordered_json ToJson() const;
 };
 
@@ -33,7 +38,7 @@ class MotionStatsPool {
 
  private:
   double upwind_rad_;
-  std::vector<double> speeds_, yaw_rates_[3];
+  std::vector<double> speeds_, yaw_rates_[3], turn_rates_;
   long samples_ = 0, upwind_ = 0, onsets_ = 0, reached_ = 0;
 };
 

@@ -112,9 +112,17 @@ WindowResult RunWindow(const LoadedLog& log, const Scene& scene, const ReplayOpt
   w.contacts = static_cast<int>(e.contacts().size());
   const Sampled sim = SampleAt(TrackOf(e.trajectory(), w.start_s), t);
   double sp = 0.0, sy = 0.0;
+  long last = -1;  // the last sample of the distances' 1 s thinning
   for (size_t k = 0; k < t.size(); ++k) {
     if (!sim.inside[k]) continue;
     const LogSample& r = log.samples[at[k]];
+    if (last < 0 || t[k] >= t[last] + 1.0 - 1e-9 || k + 1 == t.size()) {
+      if (last >= 0) {
+        w.real_distance_m += (r.p_m - log.samples[at[last]].p_m).norm();
+        w.sim_distance_m += (sim.p_m[k] - sim.p_m[last]).norm();
+      }
+      last = static_cast<long>(k);
+    }
     const double dp = (sim.p_m[k] - r.p_m).norm(), dy = WrapAngle(sim.yaw_rad[k] - r.yaw_rad);
     sp += dp * dp;
     sy += dy * dy;

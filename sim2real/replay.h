@@ -63,6 +63,9 @@ struct WindowResult {
   long samples = 0;              ///< real samples compared
   double end_position_error_m = 0.0, end_heading_error_rad = 0.0;  ///< at the last real sample
   double position_rmse_m = 0.0, heading_rmse_rad = 0.0;
+  /// distance sailed from the window's start to its end, real and sim, measured alike: along the
+  /// compared samples thinned to one a second (so that tracking jitter does not add up).
+  double real_distance_m = 0.0, sim_distance_m = 0.0;
   int contacts = 0;              ///< wall and obstacle contacts begun in the window
   std::vector<TrajectoryRow> trajectory;  ///< the sim's, when asked for
 };

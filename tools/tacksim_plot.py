@@ -188,9 +188,11 @@ def fit(args):
     profiles = j.get("profiles", [])
     motion = j.get("motion")
     panels = 1 + (1 if profiles else 0) + (1 if motion else 0)
-    fig, axes = plt.subplots(1, panels, figsize=(5.2 * panels, 4))
-    axes = list(axes) if panels > 1 else [axes]
-    ax = axes[0]
+    rows = 2 if motion and "speed_1s_histogram" in motion["real"] else 1
+    fig, axes = plt.subplots(rows, panels if rows == 1 else 3, figsize=(5.2 * (panels if rows == 1 else 3), 4 * rows),
+                             squeeze=False)
+    top = list(axes[0])
+    ax = top[0]
     hist = [h["objective"] for h in j["history"]]
     best = [min(hist[: i + 1]) for i in range(len(hist))]
     ax.plot(range(1, len(hist) + 1), hist, ".", ms=3, color="0.6", label="evaluation")
@@ -203,7 +205,7 @@ def fit(args):
     ax.legend(fontsize=8)
     k = 1
     if profiles:
-        ax = axes[k]
+        ax = top[k]
         k += 1
         for prof, par in zip(profiles, j["parameters"]):
             lo, hi = par["low"], par["high"]
@@ -214,19 +216,51 @@ def fit(args):
         ax.set_title("profiles", fontsize=10)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
+    runs = [("real", "real", "black"), ("sim_before", "sim, base", "tab:red"), ("sim_after", "sim, fitted", "tab:blue")]
     if motion:
-        ax = axes[k]
+        ax = top[k]
         stats = [("speed_1s_median_mps", "median 1 s speed (m/s)"), ("speed_1s_p90_mps", "p90 1 s speed (m/s)"),
                  ("share_within_45deg_of_upwind", "share near upwind"), ("share_reaching_90deg", "hard rudder: 90° in 8 s")]
         xs = range(len(stats))
-        for off, key, label in [(-0.27, "real", "real"), (0.0, "sim_before", "sim, base"), (0.27, "sim_after", "sim, fitted")]:
+        for off, (key, label, colour) in zip([-0.27, 0.0, 0.27], runs):
             vals = [motion[key][s] if motion[key][s] is not None else math.nan for s, _ in stats]
-            ax.bar([x + off for x in xs], vals, 0.27, label=label)
+            ax.bar([x + off for x in xs], vals, 0.27, label=label, color=colour, alpha=0.8)
         ax.set_xticks(list(xs), [l for _, l in stats], rotation=20, ha="right", fontsize=8)
         ax.set_title(f"motion over {motion['window_s']:g} s windows", fontsize=10)
         ax.grid(alpha=0.3, axis="y")
         ax.legend(fontsize=8)
+    for extra in top[k + 1:]:
+        extra.axis("off")
+    if rows == 2:
+        low = list(axes[1])
+        for ax, name, unit, bin_key in [(low[0], "speed_1s_histogram", "1 s speed (m/s)", "bin_mps"),
+                                        (low[1], "turn_rate_1s_histogram", "1 s turn rate (rad/s)", "bin_rps")]:
+            for key, label, colour in runs:
+                h = motion[key][name]
+                edges = [h[bin_key] * i for i in range(len(h["shares"]) + 1)]
+                ax.stairs(h["shares"], edges, label=label, color=colour, lw=1.5)
+            ax.set_xlabel(unit + " (last bin: and above)")
+            ax.set_ylabel("share of samples")
+            ax.set_title(name.replace("_", " ").replace("1s", "over 1 s"), fontsize=10)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+        ax = low[2]
+        for i, (real, before, after) in enumerate(zip(motion["real"]["examples"], motion["sim_before"]["examples"],
+                                                      motion["sim_after"]["examples"])):
+            for track, (key, label, colour) in zip([real, before, after], runs):
+                ax.plot(track["x_m"], track["y_m"], "-", color=colour, lw=1.3 if key == "real" else 1.0,
+                        label=label if i == 0 else None, ls="-" if key != "sim_before" else "--")
+            ax.plot(real["x_m"][:1], real["y_m"][:1], "o", color="black", ms=4)
+            ax.annotate(f"{real['log']} @ {real['start_s']:.0f} s", (real["x_m"][0], real["y_m"][0]), fontsize=6,
+                        xytext=(3, 3), textcoords="offset points")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m), toward the blowers")
+        ax.set_title(f"{motion['window_s']:g} s windows from the logs' states (start: dot)", fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
     fig.suptitle(args.title or f"tacksim fit: {len(j['logs'])} log(s), objective {j['before']['objective']:.3f} -> {j['after']['objective']:.3f}", fontsize=11)
+    fig.tight_layout()
     save(fig, args.out)
 
 

@@ -48,6 +48,7 @@ TEST(FitTest, TheBlowerSpeedTheLogsWereMadeWithComesBack) {
     o.logs.push_back(log);
   }
   o.params = {ParseFitParameter("wind.blowers[*].speed_mps=1.5:4")};
+  o.sets = {{"pool.wall_height_m", "0.35"}};  // set, not fitted: fitted.yaml carries it too
   o.replay.window_s = 4.0;
   o.max_evals = 40;
   o.budget_s = 60.0;
@@ -72,6 +73,7 @@ TEST(FitTest, TheBlowerSpeedTheLogsWereMadeWithComesBack) {
   ASSERT_EQ(back.wind.blowers.size(), 8u);
   for (const BlowerParams& b : back.wind.blowers) EXPECT_NEAR(b.speed_mps, fitted, 1e-9);
   EXPECT_EQ(back.obstacles.size(), LoadScene(kScene).obstacles.size());  // the rest is the base scene's
+  EXPECT_NEAR(back.pool.wall_height_m, 0.35, 1e-12);
   fs::remove_all(dir);
 }
 

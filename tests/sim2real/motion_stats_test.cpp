@@ -26,6 +26,11 @@ TEST(MotionStatsTest, SpeedUpwindShareTurnRateAndHardRudderTurnsOfKnownTracks) {
   EXPECT_NEAR(s.upwind_share, 1.0, 1e-12);
   EXPECT_NEAR(s.yaw_rate_median_rps[0], 0.0, 1e-12);
   EXPECT_EQ(s.hard_onsets, 0);
+  // every 1 s speed is 0.4 m/s: all in the 0.40–0.45 bin (up to rounding at the edge, 0.35–0.40),
+  // every turn rate zero.
+  ASSERT_EQ(s.speed_histogram.size(), static_cast<size_t>(MotionStats::kSpeedBins));
+  EXPECT_NEAR(s.speed_histogram[7] + s.speed_histogram[8], 1.0, 1e-12);
+  EXPECT_NEAR(s.turn_histogram[0], 1.0, 1e-12);
   // then 20 s across the wind, hard rudder from 5 s, turning at 0.3 rad/s from then on: 90° after 5.2 s.
   Track turn;
   std::vector<double> hard;
@@ -45,6 +50,13 @@ TEST(MotionStatsTest, SpeedUpwindShareTurnRateAndHardRudderTurnsOfKnownTracks) {
   EXPECT_NEAR(s.yaw_rate_median_rps[2], 0.3, 1e-9);
   EXPECT_LT(s.upwind_share, 0.75);  // the second track spends most of its time off the wind
   EXPECT_GT(s.upwind_share, 0.5);
+  // the turning part's 0.3 rad/s sits in the 0.3–0.4 bin (or at its edge, 0.2–0.3); shares sum to 1.
+  double speeds = 0.0, turns = 0.0;
+  for (double h : s.speed_histogram) speeds += h;
+  for (double h : s.turn_histogram) turns += h;
+  EXPECT_NEAR(speeds, 1.0, 1e-12);
+  EXPECT_NEAR(turns, 1.0, 1e-12);
+  EXPECT_GT(s.turn_histogram[2] + s.turn_histogram[3], 0.3);
 }
 
 }  // namespace

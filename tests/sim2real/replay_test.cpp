@@ -163,6 +163,9 @@ TEST_F(ReplayTest, WindowsStartFromTheLogAndGiveTheSameResultOnAnyNumberOfThread
     // the sim's own log, replayed in the same gusts from its own state: close at every window's end.
     EXPECT_LT(one[i].end_position_error_m, 0.05) << i;
     EXPECT_NEAR(one[i].t0_s, 4.0 * static_cast<double>(i), 1e-9);
+    // and it sails the distance the log's boat sailed (its own: a held heading, at some 0.25 m/s).
+    EXPECT_GT(one[i].real_distance_m, 0.5) << i;
+    EXPECT_NEAR(one[i].sim_distance_m, one[i].real_distance_m, 0.05) << i;
   }
 }
 
