@@ -32,7 +32,7 @@ struct FitOptions {
   ReplayOptions replay;                    ///< reading and windows (window_s, jobs, seed)
   bool gusts = false;                      ///< keep the scene's gusts (default off: see docs/calibration.md)
   double position_scale_m = 1.0;           ///< a window's cost: end position error / this
-  double heading_scale_rad = 0.785398163;  ///< + end heading error / this
+  double heading_scale_rad = 0.7853981633974483;  ///< + end heading error / this (45°)
   /// + this × |distance sailed by the sim − by the real boat| / position_scale_m (0: the end point
   /// alone). The end point mixes speed and heading; a sim that errs in heading errs less when slow,
   /// so the end point alone rewards a sluggish boat. The distance sailed is speed alone.

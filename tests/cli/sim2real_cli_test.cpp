@@ -312,3 +312,51 @@ TEST_F(CliTest, FitFitsAParameterOfTheSimsOwnLogAndRefusesBadParameters) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace tacksim_cli_test;
+namespace fs = std::filesystem;
+
+// the median over every window of every real log of the 5 s windows' end position error.
+double MedianWindowEndError(const std::string& scene, const std::vector<fs::path>& logs, const fs::path& dir) {
+  std::vector<double> errors;
+  for (const fs::path& log : logs) {
+    const fs::path out = dir / (log.stem().string() + "_" + fs::path(scene).stem().string());
+    const Result r = Tacksim("replay " + log.string() + " --scene " + scene + " --window-s 5 --out " + out.string());
+    EXPECT_EQ(r.status, 0) << log << "\n" << r.out;
+    for (const auto& f : DataRows(out / "windows.csv"))
+      if (f[5] == "ok") errors.push_back(std::stod(f[7]));
+  }
+  std::sort(errors.begin(), errors.end());
+  return errors.empty() ? NAN : errors[errors.size() / 2];
+}
+
+TEST_F(CliTest, TheFittedLabSceneReplaysEveryRealLogCloserAndSailsThePapersScenarios) {
+  const std::string fitted = kScenes + "/lab2019_fitted.yaml";
+  // the paper's scenarios on the fitted boat: trained and sailed with no other flag.
+  for (const char* scenario : {"lab2019_fitted_scenario2", "lab2019_fitted_scenario3"}) {
+    const Result r = Tacksim(std::string("run ") + kScenes + "/" + scenario + ".yaml --seed 1 --out " + (dir_ / scenario).string());
+    ASSERT_EQ(r.status, 0) << scenario << "\n" << r.out;
+    const nlohmann::json s = nlohmann::json::parse(Slurp(dir_ / scenario / "summary.json"));
+    EXPECT_GT(s["path_length_m"].get<double>(), 3.0) << scenario;  // it sails, whatever the outcome
+  }
+  const fs::path logs_dir = fs::path(TACKSIM_SOURCE_DIR) / ".." / "shared" / "real-logs";
+  if (!fs::is_directory(logs_dir)) GTEST_SKIP() << logs_dir << " is not here (a bare clone)";
+  std::vector<fs::path> logs;
+  for (const auto& e : fs::directory_iterator(logs_dir))
+    if (e.path().extension() == ".csv") logs.push_back(e.path());
+  std::sort(logs.begin(), logs.end());
+  // every log replays whole with no other flag.
+  for (const fs::path& log : logs) {
+    const Result r = Tacksim("replay " + log.string() + " --scene " + fitted + " --no-plot --out " +
+                             (dir_ / (log.stem().string() + "_whole")).string());
+    EXPECT_EQ(r.status, 0) << log << "\n" << r.out;
+  }
+  // and ends its 5 s windows closer to the real boat than the uncalibrated boat does (docs/calibration.md).
+  const double base = MedianWindowEndError(kScenes + "/lab2019.yaml", logs, dir_);
+  const double after = MedianWindowEndError(fitted, logs, dir_);
+  EXPECT_LT(after, 0.75 * base) << "base " << base << " m, fitted " << after << " m";
+}
+
+}  // namespace

@@ -64,6 +64,14 @@ TEST(FitTest, TheBlowerSpeedTheLogsWereMadeWithComesBack) {
   for (const auto& fold : fit["cross_validation"])
     EXPECT_LT(fold["held_out_after"]["objective"].get<double>(), fold["held_out_before"]["objective"].get<double>());
   EXPECT_EQ(fit["profiles"][0]["points"].size(), 3u);
+  // the medians over the folds of the held-out logs' figures: fitted below base.
+  const auto& summary = fit["held_out_summary"];
+  EXPECT_EQ(summary["folds"].get<int>(), 2);
+  EXPECT_LT(summary["end_position_error_m_median"]["sim_after"].get<double>(),
+            summary["end_position_error_m_median"]["sim_before"].get<double>());
+  // the pictures' data: a window of each log, real and sim, alike in length.
+  ASSERT_EQ(fit["motion"]["real"]["examples"].size(), fit["motion"]["sim_after"]["examples"].size());
+  EXPECT_FALSE(fit["motion"]["real"]["examples"].empty());
   EXPECT_GE(calls, 3);
   // fitted.yaml extends the scene and sets the blowers, which load with the fitted speed.
   const fs::path out = dir / "out";
