@@ -2,7 +2,7 @@
 # function with values and prints (DESIGN.md §1).
 add_executable(tacksim main.cpp flags.cpp plot.cpp hold_cmd.cpp train_cmd.cpp run_cmd.cpp render_cmd.cpp
                polar_cmd.cpp batch_cmd.cpp plot_cmd.cpp compare_cmd.cpp replay_cmd.cpp validate_cmd.cpp
-               fit_cmd.cpp)
+               fit_cmd.cpp keys_cmd.cpp)
 target_include_directories(tacksim PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(tacksim PRIVATE TACKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(tacksim PRIVATE tacksim_batch tacksim_sim2real tacksim_sim tacksim_policy tacksim_models

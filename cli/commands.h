@@ -35,5 +35,6 @@ Command AddCompareCommand(CLI::App& app);
 Command AddReplayCommand(CLI::App& app);
 Command AddValidateCommand(CLI::App& app);
 Command AddFitCommand(CLI::App& app);
+Command AddKeysCommand(CLI::App& app);
 
 }  // namespace tacksim

@@ -47,7 +47,7 @@ Command AddCompareCommand(CLI::App& app) {
   cp->add_option("--scene", a->scene,
                  "scene YAML: its capture: section (unless --transform), time-to-goal and clearance differences, "
                  "and the overlay picture");
-  cp->add_flag("!--no-plot", a->plot, "leave out error.png and overlay.png");
+  AddNoPlotFlag(cp, &a->plot, "leave out error.png and overlay.png");
   cp->add_option("--out", a->out, "output directory (report.json, real_aligned.csv, error.csv, pictures)")->required();
   return {cp, [a](const MpiContext&) { return RunCompareCmd(*a); }};
 }

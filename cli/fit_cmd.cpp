@@ -110,7 +110,7 @@ Command AddFitCommand(CLI::App& app) {
       ->capture_default_str();
   f->add_flag("--gusts", a->gusts, "keep the scene's gusts (default: off, so that evaluations differ only by the parameters)");
   f->add_flag("--no-cv", a->no_cv, "skip the leave-one-log-out folds");
-  f->add_flag("!--no-plot", a->plot, "leave out fit.png (objective history, profiles, motion real against sim)");
+  AddNoPlotFlag(f, &a->plot, "leave out fit.png (objective history, profiles, motion real against sim)");
   f->add_option("--out", a->out, "output directory (new): fitted.yaml, fit.json")->required();
   f->add_option("--fitted", a->fitted,
                 "also write the fitted scene to this file (replaced if it exists; extends the base scene relative to it)");

@@ -12,6 +12,10 @@ void RequireFinite(const char* flag, double v, bool positive) {
     throw InputError(std::string(flag) + ": must be " + (positive ? "a finite number > 0" : "finite"));
 }
 
+void AddNoPlotFlag(CLI::App* c, bool* plot, const std::string& what) {
+  c->add_flag_callback("--no-plot", [plot] { *plot = false; }, what);
+}
+
 void AddSetOption(CLI::App* c, std::vector<std::string>* sets) {
   c->add_option("--set", *sets, "override a scene value, KEY.PATH=VALUE (repeatable)");
 }

@@ -15,6 +15,9 @@ namespace tacksim {
 /// InputError "FLAG: must be ..." unless `v` is finite (and > 0 when `positive`).
 void RequireFinite(const char* flag, double v, bool positive);
 
+/// --no-plot: sets `*plot` false (help shows it as a plain flag, not CLI11's "{false}").
+void AddNoPlotFlag(CLI::App* c, bool* plot, const std::string& what);
+
 /// --set KEY.PATH=VALUE (repeatable).
 void AddSetOption(CLI::App* c, std::vector<std::string>* sets);
 /// The scene file with its --set overrides applied, validated.

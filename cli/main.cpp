@@ -4,12 +4,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
 #include "base/error.h"
+#include "base/suggest.h"
 #include "cli/commands.h"
 #include "tacksim_version.h"
 
@@ -30,7 +32,22 @@ int ParseFailure(const CLI::App& app, const CLI::ParseError& e, int argc, char**
     std::fprintf(stderr, "tacksim: unknown command '%s' (see tacksim --help)\n", first.c_str());
     return kExitBadInput;
   }
-  std::fprintf(stderr, "tacksim: %s (see tacksim --help)\n", e.what());
+  // a mistyped flag: the nearest the subcommand has.
+  std::string hint;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    if (sub->get_name() != first) continue;
+    std::vector<std::string> flags;
+    for (const CLI::Option* o : sub->get_options())
+      for (const std::string& n : o->get_lnames()) flags.push_back("--" + n);
+    for (int i = 2; i < argc && hint.empty(); ++i) {
+      const std::string arg = std::string(argv[i]).substr(0, std::string(argv[i]).find('='));
+      if (arg.rfind("--", 0) != 0 || std::find(flags.begin(), flags.end(), arg) != flags.end()) continue;
+      const std::string near = ClosestMatch(arg, flags);
+      hint = near.empty() ? "" : "; did you mean " + near + " for " + arg + "?";
+    }
+  }
+  const std::string help = known ? "tacksim " + first + " --help" : "tacksim --help";
+  std::fprintf(stderr, "tacksim: %s%s (see %s)\n", e.what(), hint.c_str(), help.c_str());
   return kExitBadInput;
 }
 
@@ -46,7 +63,7 @@ int Main(int argc, char** argv, const MpiContext& mpi) {
       AddHoldCommand(app),  AddTrainCommand(app), AddRunCommand(app),   AddRenderCommand(app),
       AddPolarCommand(app), AddBatchCommand(app), AddSweepCommand(app), AddMergeCommand(app),
       AddPlotCommand(app),  AddCompareCommand(app), AddReplayCommand(app), AddValidateCommand(app),
-      AddFitCommand(app)};
+      AddFitCommand(app), AddKeysCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "base/error.h"
 #include "base/files.h"
 #include "sim/scene_io.h"
 
@@ -31,15 +32,38 @@ void RunPlot(const std::vector<std::string>& args) {
   std::vector<char*> argv;
   for (std::string& w : words) argv.push_back(w.data());
   argv.push_back(nullptr);
+  // its stderr comes back through a pipe: a refusal of bad input (exit 2) is our bad input too.
+  int pipe_fd[2];
+  if (pipe(pipe_fd) != 0) throw std::runtime_error("plotting: cannot make a pipe: " + std::string(std::strerror(errno)));
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fd[1], STDERR_FILENO);
+  posix_spawn_file_actions_addclose(&actions, pipe_fd[0]);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(pipe_fd[1]);
+  std::string err;
+  char buf[4096];
+  for (ssize_t n; (n = read(pipe_fd[0], buf, sizeof buf)) != 0;) {
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) break;
+    err.append(buf, static_cast<size_t>(n));
+  }
+  close(pipe_fd[0]);
   if (rc != 0) throw std::runtime_error("plotting: cannot start /usr/bin/python3: " + std::string(std::strerror(rc)));
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
+  const std::string kind = args.empty() ? std::string() : args[0];
+  while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
+  const std::string last = err.substr(err.find_last_of('\n') == std::string::npos ? 0 : err.find_last_of('\n') + 1);
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 2) throw InputError("plot " + kind + ": " + last);
+  if (!err.empty() && WIFEXITED(status) && WEXITSTATUS(status) == 0) std::fprintf(stderr, "%s\n", err.c_str());
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error("plotting failed: tacksim_plot.py " + (args.empty() ? std::string() : args[0]) +
-                             (WIFEXITED(status) ? " exited " + std::to_string(WEXITSTATUS(status)) : " was killed"));
+    throw std::runtime_error("plotting failed: tacksim_plot.py " + kind +
+                             (WIFEXITED(status) ? " exited " + std::to_string(WEXITSTATUS(status)) : " was killed") +
+                             (last.empty() ? std::string() : ": " + last));
 }
 
 void RunPlotOnPool(const Scene& scene, std::vector<std::string> args, const std::string& out_png) {

@@ -84,7 +84,7 @@ Command AddReplayCommand(CLI::App& app) {
   a->capture.max_shift_s = 0.0;  // a replay runs on the log's own clock unless a search is asked for
   AddCaptureOptions(rp, &a->capture);
   AddSetOption(rp, &a->sets);
-  rp->add_flag("!--no-plot", a->plot, "leave out the pictures");
+  AddNoPlotFlag(rp, &a->plot, "leave out the pictures");
   rp->add_option("--out", a->out, "output directory (sim/, report.json, pictures)")->required();
   return {rp, [a](const MpiContext&) { return RunReplayCmd(*a); }};
 }

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "base/error.h"
 #include "base/files.h"
 #include "base/format.h"
 #include "cli/commands.h"
@@ -20,6 +21,7 @@ namespace {
 struct RunArgs {
   std::string scene, policy, out;
   uint64_t seed = 0;
+  double duration_s = 0.0;  // 0: the scene's episode.timeout_s
   std::vector<std::string> sets;
   render::PictureOptions pictures;
 };
@@ -33,7 +35,10 @@ void SayRun(const RunArgs& a, const Episode& e, const ExecutorStats& ex) {
 }
 
 int RunRun(const RunArgs& a) {
-  const Scene scene = LoadSceneWithSets(a.scene, a.sets);
+  Scene scene = LoadSceneWithSets(a.scene, a.sets);
+  RequireFinite("--duration-s", a.duration_s, false);
+  if (a.duration_s < 0.0) throw InputError("--duration-s: must be > 0 (or 0: the scene's episode.timeout_s)");
+  if (a.duration_s > 0.0) scene.episode.timeout_s = a.duration_s;
   const Maze maze = BuildMaze(MazeSpecFromScene(scene));
   // picture flags are checked (and the renderer made) before anything runs.
   std::unique_ptr<render::Recorder> recorder;
@@ -73,6 +78,8 @@ Command AddRunCommand(CLI::App& app) {
   r->add_option("scene", a->scene, "scene YAML file")->required();
   r->add_option("--policy", a->policy, "Q-table from tacksim train (default: train the scene's policy now)");
   r->add_option("--seed", a->seed, "seed of gusts and sensor noise")->capture_default_str();
+  r->add_option("--duration-s", a->duration_s, "end the run after this long, s (0: the scene's episode.timeout_s)")
+      ->capture_default_str();
   AddSetOption(r, &a->sets);
   r->add_option("--out", a->out, "output directory (trajectory.csv, summary.json)")->required();
   AddPictureOptions(r, a->pictures, true);

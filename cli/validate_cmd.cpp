@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/flags.h"
 #include "cli/plot.h"
 #include "sim2real/validate.h"
 #include "tacksim_version.h"
@@ -42,7 +43,7 @@ Command AddValidateCommand(CLI::App& app) {
   va->add_option("manifest", a->manifest,
                  "manifest YAML: defaults {scene, format, transform, ...}, runs [{name, real, sim, ...}]")
       ->required();
-  va->add_flag("!--no-plot", a->plot, "leave out the pictures");
+  AddNoPlotFlag(va, &a->plot, "leave out the pictures");
   va->add_option("--out", a->out, "a new output directory (validation.csv, summary.json, campaign.png, runs/NAME/)")
       ->required();
   return {va, [a](const MpiContext&) { return RunValidateCmd(*a); }};

@@ -1,5 +1,7 @@
 #include "render/recorder.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -70,6 +72,11 @@ FrameSink::FrameSink(const PictureOptions& a, const RenderOptions& o) : impl_(st
     std::error_code ec;
     const fs::path dir = fs::path(a.video).parent_path();
     if (!dir.empty() && !fs::is_directory(dir, ec)) throw InputError(a.video + ": no such directory " + dir.string());
+    // OpenCV's FFmpeg writer puts H.264 or MPEG-4 into whatever the name says; only these hold them.
+    std::string ext = fs::path(a.video).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext != ".mp4" && ext != ".m4v" && ext != ".mov")
+      throw InputError(a.video + ": videos are H.264 (or MPEG-4) in an MP4 container; name the file .mp4 (or .m4v, .mov)");
     impl_->video_path = a.video;
     impl_->video = LoadModule().video(a.video, a.fps, o.width, o.height);
   }

@@ -1,6 +1,8 @@
 #include "sim/scene_io.h"
 
 #include "base/files.h"
+#include "base/format.h"
+#include "base/suggest.h"
 
 #include <openssl/evp.h>
 #include <yaml-cpp/yaml.h>
@@ -80,7 +82,9 @@ class YamlReader {
     obj.Serialize(*this);
     for (const auto& kv : node_) {
       const std::string k = kv.first.as<std::string>();
-      if (!known_.count(k)) Fail(Where(file_, kv.first.Mark()), Key(k), "unknown key");
+      if (known_.count(k)) continue;
+      const std::string near = ClosestMatch(k, std::vector<std::string>(known_.begin(), known_.end()));
+      Fail(Where(file_, kv.first.Mark()), Key(k), near.empty() ? "unknown key" : "unknown key (did you mean " + near + "?)");
     }
   }
 
@@ -434,6 +438,133 @@ class JsonWriter {
 };
 
 }  // namespace
+
+namespace {
+
+// the unit a key's name ends in (the house names keys by their unit: speed_mps, latency_s, …).
+std::string UnitOf(const std::string& name) {
+  static const std::pair<const char*, const char*> kUnits[] = {
+      {"_mps2", "m/s²"}, {"_mps", "m/s"}, {"_deg_s", "°/s"}, {"_dps", "°/s"}, {"_deg", "°"}, {"_hz", "Hz"},
+      {"_kgm3", "kg/m³"}, {"_m2ps", "m²/s"}, {"_nspm", "N·s/m"}, {"_nms", "N·m·s"}, {"_kg", "kg"},
+      {"_m2", "m²"}, {"_m3", "m³"}, {"_m", "m"}, {"_s", "s"}, {"_frac", "fraction"}};
+  for (const auto& [suffix, unit] : kUnits) {
+    const std::string s = suffix;
+    if (name.size() > s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0) return unit;
+  }
+  return "";
+}
+
+std::string Number(double v) {
+  if (!std::isfinite(v)) return v > 0 ? "inf" : "-inf";
+  return FormatDouble(v);
+}
+
+std::string RangeText(const Range& r) {
+  const std::string d = r.Describe();
+  return d.rfind("must be ", 0) == 0 ? d.substr(8) : d;
+}
+
+// walks a struct's Serialize list and writes down each key.
+class KeyLister {
+ public:
+  KeyLister(std::vector<SceneKey>* out, std::string path) : out_(out), path_(std::move(path)) {}
+  void Scalar(const char* name, double& v, const Range& r) { Add(name, "number", UnitOf(name), Number(v), RangeText(r)); }
+  void Angle(const char* name, double& v_rad, const Range& r_deg) {
+    // degrees as written (the radians' round trip leaves 6.000000000000001).
+    const std::string unit = UnitOf(name);  // ° unless the name says °/s
+    Add(name, "angle", unit.empty() || unit == "°" ? "°" : unit, Number(std::round(v_rad * kRadToDeg * 1e9) / 1e9),
+        RangeText(r_deg));
+  }
+  void Integer(const char* name, int& v, const Range& r) { Add(name, "integer", UnitOf(name), std::to_string(v), RangeText(r)); }
+  void Bool(const char* name, bool& v) { Add(name, "bool", "", v ? "true" : "false", "true or false"); }
+  void String(const char* name, std::string& v) { Add(name, "string", "", v.empty() ? "\"\"" : v, ""); }
+  void Choice(const char* name, std::string& v, std::initializer_list<const char*> options) {
+    std::string list;
+    for (const char* o : options) list += (list.empty() ? "" : ", ") + std::string(o);
+    Add(name, "choice", "", v, "one of " + list);
+  }
+  template <class E>
+  void Enum(const char* name, E& v, std::initializer_list<std::pair<E, const char*>> options) {
+    std::string list, now;
+    for (const auto& [value, text] : options) {
+      list += (list.empty() ? "" : ", ") + std::string(text);
+      if (value == v) now = text;
+    }
+    Add(name, "choice", "", now, "one of " + list);
+  }
+  template <int N>
+  void Vector(const char* name, Eigen::Matrix<double, N, 1>& v) {
+    std::string d = "[";
+    for (int i = 0; i < N; ++i) d += (i ? ", " : "") + Number(v[i]);
+    Add(name, "vector of " + std::to_string(N), UnitOf(name), d + "]", "finite");
+  }
+  void Numbers(const char* name, std::vector<double>& v, const Range& r) {
+    std::string d = "[";
+    for (size_t i = 0; i < v.size(); ++i) d += (i ? ", " : "") + Number(v[i]);
+    Add(name, "list of numbers", UnitOf(name), d + "]", "each " + RangeText(r));
+  }
+  template <class T>
+  void Struct(const char* name, T& obj) {
+    KeyLister inner(out_, Key(name));
+    obj.Serialize(inner);
+  }
+  template <class T>
+  void List(const char* name, std::vector<T>& list) {
+    Add(name, "list", "", list.empty() ? "[]" : std::to_string(list.size()) + " elements", "a YAML sequence of mappings");
+    T element{};
+    KeyLister inner(out_, Key(name) + "[i]");
+    element.Serialize(inner);
+  }
+  void BoatFile(const char* name, BoatParams& b) {
+    Add("boat.file", "string", "", "\"\"", "a boat YAML, relative to the scene; the other boat keys override it", false);
+    Struct(name, b);
+  }
+
+ private:
+  std::string Key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
+  void Add(const std::string& name, std::string type, std::string unit, std::string def, std::string range,
+           bool relative = true) {
+    out_->push_back({relative ? Key(name) : name, std::move(type), std::move(unit), std::move(def), std::move(range)});
+  }
+  std::vector<SceneKey>* out_;
+  std::string path_;
+};
+
+}  // namespace
+
+std::vector<SceneKey> SceneKeys() {
+  std::vector<SceneKey> keys = {
+      {"extends", "string", "", "\"\"", "a scene YAML (relative to this one) read first; this file overrides it"}};
+  Scene s;
+  KeyLister lister(&keys, "");
+  s.Serialize(lister);
+  return keys;
+}
+
+std::string SceneReferenceMarkdown() {
+  std::string md =
+      "# Scene reference\n\n"
+      "Every key a scene file (and `--set KEY=VALUE`) accepts, generated from the loader's own table\n"
+      "of keys (`tacksim keys --markdown > docs/scene-reference.md`; a test fails when this file is\n"
+      "stale). Defaults are those built into tacksim, used when no file sets a key;\n"
+      "`scenes/testbed.yaml` sets most of them for the testbed, and scenes that `extends:` it inherit\n"
+      "its values. A list's elements are written `[i]` (for `--set`, `wind.blowers[2].speed_mps=3`);\n"
+      "their defaults are a new element's. Angles are read in degrees. Units follow the keys'\n"
+      "suffixes. Lookup from the command line: `tacksim keys [PREFIX]`.\n";
+  std::string section;
+  for (const SceneKey& k : SceneKeys()) {
+    const size_t cut = k.key.find_first_of(".[");
+    const std::string top = cut == std::string::npos ? "the file itself" : "`" + k.key.substr(0, cut) + "`";
+    if (top != section) {
+      section = top;
+      md += "\n## " + top + "\n\n| key | type | unit | default | allowed |\n|---|---|---|---|---|\n";
+    }
+    std::string range = k.range;
+    for (size_t p = 0; (p = range.find('|', p)) != std::string::npos; p += 2) range.replace(p, 1, "\\|");
+    md += "| `" + k.key + "` | " + k.type + " | " + k.unit + " | " + k.default_value + " | " + range + " |\n";
+  }
+  return md;
+}
 
 std::string SceneToJson(const Scene& s) {
   Scene copy = s;  // Serialize takes references for reading and writing alike

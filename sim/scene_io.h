@@ -36,6 +36,22 @@ CaptureParams LoadCaptureFile(const std::string& path);
 /// The fully resolved scene as canonical JSON text (degrees where the YAML keys say so).
 std::string SceneToJson(const Scene& s);
 
+/// One key a scene file (and --set) accepts, as the loader's own table of keys lists it.
+struct SceneKey {
+  std::string key;            ///< dotted path; a list's elements as `[i]`: wind.blowers[i].speed_mps
+  std::string type;           ///< number, angle, integer, bool, string, one of …, vector of N, list
+  std::string unit;           ///< from the key's suffix (m, m/s, °, s, Hz, …), or empty
+  std::string default_value;  ///< built in, when no file sets it (a list element's: a new element's)
+  std::string range;          ///< what a value must be, or the choices
+};
+
+/// Every key, in the order of the structs' Serialize lists, with the defaults built into tacksim
+/// (scenes/testbed.yaml sets many of them differently).
+std::vector<SceneKey> SceneKeys();
+
+/// docs/scene-reference.md: SceneKeys as Markdown tables, one per top-level section.
+std::string SceneReferenceMarkdown();
+
 /// SHA-256 (hex) of SceneToJson: the provenance of a run.
 std::string SceneSha256(const Scene& s);
 

@@ -25,6 +25,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 from matplotlib.patches import Circle, Polygon, Rectangle  # noqa: E402
 
 
@@ -40,33 +41,84 @@ def save(fig, out):
     os.replace(tmp, out)
 
 
+def bad_input(message):
+    """Bad input: one line on stderr and exit status 2 (tacksim passes the line on)."""
+    print(message, file=sys.stderr)
+    sys.exit(2)
+
+
+UNITS = [("_mps2", "m/s²"), ("_mps", "m/s"), ("_deg_s", "°/s"), ("_deg", "°"), ("_rad", "rad"), ("_hz", "Hz"),
+         ("_kg", "kg"), ("_m2", "m²"), ("_m3", "m³"), ("_m", "m"), ("_s", "s")]
+
+
+def axis_name(key):
+    """A readable axis name with its unit: control.latency_s -> 'control latency (s)'."""
+    leaf = key.split(".")[-1]
+    if key.endswith("_scale"):
+        return key.replace("_scale", "").replace(".", " ").replace("_", " ") + " (×)"
+    for suffix, unit in UNITS:
+        if leaf.endswith(suffix):
+            return key[: -len(suffix)].replace(".", " ").replace("_", " ") + f" ({unit})"
+    return key.replace(".", " ").replace("_", " ")
+
+
+def percent(v):
+    """A rate as a label that never rounds a non-zero rate to 0%: 0%, 0.5%, 2.5%, 92%, 100%."""
+    text = f"{100 * v:.1f}"
+    return (text[:-2] if text.endswith(".0") else text) + "%"
+
+
 def heatmap(args):
     rows = read_csv(args.inputs[0])
-    keys = args.keys.split(",") if args.keys else list(rows[0].keys())[:2]
+    if not rows:
+        bad_input(f"{args.inputs[0]}: no rows")
+    columns = list(rows[0].keys())
+    keys = args.keys.split(",") if args.keys else columns[:2]
     metric = args.metric or "goal_or_adjacent_rate"
-    if metric not in rows[0]:
-        sys.exit(f"{args.inputs[0]}: no column '{metric}'")
+    for c in keys + [metric]:
+        if c not in rows[0]:
+            bad_input(f"{args.inputs[0]}: no column '{c}'; its columns: {', '.join(columns)}")
+    if len(keys) != 2:
+        bad_input(f"--keys: two columns, K1,K2 (got {args.keys})")
     xs = sorted({float(r[keys[0]]) for r in rows})
     ys = sorted({float(r[keys[1]]) for r in rows})
     grid = [[math.nan] * len(xs) for _ in ys]
+    ci = {}
+    stem = metric[: -len("_rate")] if metric.endswith("_rate") else None
     for r in rows:
         v = r[metric]
-        grid[ys.index(float(r[keys[1]]))][xs.index(float(r[keys[0]]))] = float(v) if v != "" else math.nan
-    fig, ax = plt.subplots(figsize=(1.4 * len(xs) + 2.5, 1.0 * len(ys) + 2))
+        j, i = ys.index(float(r[keys[1]])), xs.index(float(r[keys[0]]))
+        grid[j][i] = float(v) if v != "" else math.nan
+        if stem and r.get(stem + "_ci_lo", "") != "" and r.get(stem + "_ci_hi", "") != "":
+            ci[(j, i)] = (float(r[stem + "_ci_lo"]), float(r[stem + "_ci_hi"]))
     rate = metric.endswith("_rate")
-    im = ax.imshow(grid, origin="lower", cmap="viridis", aspect="auto", vmin=0 if rate else None, vmax=1 if rate else None)
+    values = [v for row in grid for v in row if not math.isnan(v)]
+    lo, hi = (min(values), max(values)) if values else (0.0, 1.0)
+    if hi - lo < 1e-12:
+        lo, hi = lo - 0.5 * (abs(lo) or 1), hi + 0.5 * (abs(hi) or 1)
+    fig, ax = plt.subplots(figsize=(1.6 * len(xs) + 3.0, 1.1 * len(ys) + 2))
+    # the colour scale spans the data, so that 97% and 100% differ; the labels carry the values.
+    im = ax.imshow(grid, origin="lower", cmap="viridis", aspect="auto", vmin=lo, vmax=hi)
     for j, row in enumerate(grid):
         for i, v in enumerate(row):
-            if not math.isnan(v):
-                ax.text(i, j, f"{100 * v:.0f}%" if rate else f"{v:.3g}", ha="center", va="center",
-                        color="white" if (rate and v < 0.6) else "black", fontsize=9)
+            if math.isnan(v):
+                continue
+            dark = (v - lo) / (hi - lo) < 0.6
+            label = percent(v) if rate else f"{v:.3g}"
+            if (j, i) in ci:
+                label += f"\n[{percent(ci[(j, i)][0])}–{percent(ci[(j, i)][1])}]"
+            ax.text(i, j, label, ha="center", va="center", color="white" if dark else "black", fontsize=9)
     ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs])
     ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys])
-    ax.set_xlabel(keys[0])
-    ax.set_ylabel(keys[1])
+    ax.set_xlabel(axis_name(keys[0]), fontsize=10)
+    ax.set_ylabel(axis_name(keys[1]), fontsize=10)
     n = rows[0].get("episodes", "?")
-    ax.set_title(f"{metric.replace('_', ' ')} ({n} episodes each)")
-    fig.colorbar(im, ax=ax)
+    name = metric.replace("_rate", " rate").replace("_", " ")
+    ax.set_title(args.title or f"{name} ({n} episodes a cell" + (", Wilson 95% interval" if ci else "") + ")", fontsize=10)
+    bar = fig.colorbar(im, ax=ax)
+    if rate:
+        bar.ax.yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: percent(v)))
+    bar.set_label(name + (" (%)" if rate else ""))
     save(fig, args.out)
 
 
@@ -107,7 +159,7 @@ def polar(args):
 
 def trajectories(args):
     if not args.scene_json:
-        sys.exit("trajectories: --scene-json is required")
+        bad_input("trajectories: --scene-json is required")
     with open(args.scene_json) as f:
         scene = json.load(f)
     w, l = scene["pool"]["width_m"], scene["pool"]["length_m"]
@@ -248,7 +300,7 @@ def fit(args):
         for i, (real, before, after) in enumerate(zip(motion["real"]["examples"], motion["sim_before"]["examples"],
                                                       motion["sim_after"]["examples"])):
             for track, (key, label, colour) in zip([real, before, after], runs):
-                ax.plot(track["x_m"], track["y_m"], "-", color=colour, lw=1.3 if key == "real" else 1.0,
+                ax.plot(track["x_m"], track["y_m"], color=colour, lw=1.3 if key == "real" else 1.0,
                         label=label if i == 0 else None, ls="-" if key != "sim_before" else "--")
             ax.plot(real["x_m"][:1], real["y_m"][:1], "o", color="black", ms=4)
             ax.annotate(f"{real['log']} @ {real['start_s']:.0f} s", (real["x_m"][0], real["y_m"][0]), fontsize=6,
@@ -277,7 +329,7 @@ def main():
     args = p.parse_args()
     for path in args.inputs:
         if not os.path.exists(path):
-            sys.exit(f"{path}: no such file")
+            bad_input(f"{path}: no such file")
     {"heatmap": heatmap, "learning": learning, "polar": polar, "trajectories": trajectories, "error": error, "campaign": campaign, "fit": fit}[args.kind](args)
 
 

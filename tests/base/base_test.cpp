@@ -14,6 +14,7 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "base/format.h"
+#include "base/suggest.h"
 
 namespace tacksim {
 namespace {
@@ -152,6 +153,19 @@ TEST(CsvTest, AnUnterminatedQuoteIsNamedWithTheLineItOpensOn) {
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "bad.csv:3: a quoted field is never closed");
   }
+}
+
+TEST(SuggestTest, EditDistanceCountsEditsAndTheClosestNameIsOfferedOnlyWhenClose) {
+  EXPECT_EQ(EditDistance("", ""), 0);
+  EXPECT_EQ(EditDistance("seed", "seed"), 0);
+  EXPECT_EQ(EditDistance("sede", "seed"), 1);   // two neighbours swapped: one edit
+  EXPECT_EQ(EditDistance("kitten", "sitting"), 3);
+  EXPECT_EQ(EditDistance("abc", ""), 3);
+  const std::vector<std::string> flags = {"--seed", "--set", "--out", "--policy"};
+  EXPECT_EQ(ClosestMatch("--sede", flags), "--seed");
+  EXPECT_EQ(ClosestMatch("--ot", flags), "--out");
+  EXPECT_EQ(ClosestMatch("--video-codec", flags), "");  // nothing near: no guess
+  EXPECT_EQ(ClosestMatch("luff_dge", {"luff_deg", "camber"}), "luff_deg");
 }
 
 }  // namespace

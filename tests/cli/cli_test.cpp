@@ -314,6 +314,63 @@ TEST_F(CliTest, PlotDrawsPngsAndRefusesMissingInput) {
   for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().string().find(".json"), std::string::npos);
   ExpectBadInput(Tacksim("plot polar " + (dir_ / "missing.csv").string() + " --out " + (dir_ / "x.png").string()),
                  "missing.csv", dir_ / "x.png");
+  // a mistyped metric is bad input: exit 2, one line that lists the columns there are.
+  std::ofstream(dir_ / "sweep.csv") << (
+                      "boat.inertia_scale,control.latency_s,episodes,collision_rate,collision_ci_lo,collision_ci_hi\n"
+                      "1,0,200,0.005,0.001,0.028\n2,0,200,0.025,0.011,0.057\n1,0.1,200,0,0,0.019\n2,0.1,200,0.975,0.943,0.989\n");
+  const Result bad = Tacksim("plot heatmap " + (dir_ / "sweep.csv").string() + " --metric collison_rate --out " +
+                             (dir_ / "h.png").string());
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_THAT(bad.out, HasSubstr("no column 'collison_rate'; its columns: boat.inertia_scale, control.latency_s"));
+  EXPECT_EQ(bad.out.find("python3"), std::string::npos) << bad.out;  // not the command line
+  EXPECT_FALSE(fs::exists(dir_ / "h.png"));
+  const Result h = Tacksim("plot heatmap " + (dir_ / "sweep.csv").string() + " --metric collision_rate --out " +
+                           (dir_ / "h.png").string());
+  ASSERT_EQ(h.status, 0) << h.out;
+  EXPECT_EQ(Slurp(dir_ / "h.png").substr(1, 3), "PNG");
+}
+
+TEST(PlotLabelTest, RatesAreLabelledExactlyAndANonZeroRateNeverReadsZero) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) GTEST_SKIP() << "no matplotlib";
+  const Result r = Shell("cd " + std::string(TACKSIM_SOURCE_DIR) +
+                         "/tools && /usr/bin/python3 -c 'import tacksim_plot as t; print(t.percent(0.005), t.percent(0.025), "
+                         "t.percent(0.0), t.percent(0.92), t.percent(1.0), t.percent(0.9749999), t.axis_name(\"control.latency_s\"), "
+                         "t.axis_name(\"boat.inertia_scale\"))'");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("0.5% 2.5% 0% 92% 100% 97.5% control latency (s) boat inertia (×)"));
+}
+
+TEST_F(CliTest, MistypedFlagsAndKeysGetASuggestionAndRunTakesADuration) {
+  const std::string scene = kScenes + "/scenario3_c2f.yaml";
+  const Result f = Tacksim("run " + scene + " --sede 3 --out " + (dir_ / "r").string());
+  EXPECT_EQ(f.status, 2);
+  EXPECT_THAT(f.out, HasSubstr("did you mean --seed for --sede?"));
+  EXPECT_THAT(f.out, HasSubstr("(see tacksim run --help)"));
+  const Result k = Tacksim("run " + scene + " --set boat.sail.luff_dge=3 --out " + (dir_ / "r").string());
+  EXPECT_EQ(k.status, 2);
+  EXPECT_THAT(k.out, HasSubstr("boat.sail.luff_dge: unknown key (did you mean luff_deg?)"));
+  const Result far = Tacksim("run " + scene + " --set boat.nothing_like_it=3 --out " + (dir_ / "r").string());
+  EXPECT_THAT(far.out, HasSubstr("unknown key"));
+  EXPECT_EQ(far.out.find("did you mean"), std::string::npos) << far.out;
+  // tacksim keys lists what --set takes; a prefix that matches nothing is bad input, with a guess.
+  const Result keys = Tacksim("keys boat.sail.lu");
+  ASSERT_EQ(keys.status, 0) << keys.out;
+  EXPECT_THAT(keys.out, HasSubstr("boat.sail.luff_deg"));
+  EXPECT_THAT(keys.out, HasSubstr("in [0, 45)"));
+  const Result nokey = Tacksim("keys bot.sail");
+  EXPECT_EQ(nokey.status, 2);
+  EXPECT_THAT(nokey.out, HasSubstr("(did you mean boat.sail?)"));
+  // --help shows --no-plot as a plain flag.
+  EXPECT_EQ(Tacksim("replay --help").out.find("{false}"), std::string::npos);
+  // run --duration-s ends the run then; a video must be named for its container.
+  const Result d = Tacksim("run " + scene + " --duration-s 3 --out " + (dir_ / "d").string());
+  ASSERT_EQ(d.status, 0) << d.out;
+  const nlohmann::json sum = nlohmann::json::parse(Slurp(dir_ / "d/summary.json"));
+  EXPECT_EQ(sum["outcome"], "timeout");
+  EXPECT_NEAR(sum["time_s"].get<double>(), 3.0, 0.01);
+  ExpectBadInput(Tacksim("run " + scene + " --duration-s 3 --video " + (dir_ / "v.avi").string() + " --out " +
+                         (dir_ / "v").string()),
+                 "name the file .mp4", dir_ / "v");
 }
 
 // frames and sizes of a video as read back, frame by frame.

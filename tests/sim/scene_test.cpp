@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 namespace tacksim {
 namespace {
@@ -72,8 +73,49 @@ TEST(SceneLoaderTest, SyntaxErrorNamesFileLineAndColumn) {
   EXPECT_THAT(ErrorOf("pool:\n  width_m: [1, 2\n"), HasSubstr("t.yaml:3:1: syntax error"));
 }
 
+TEST(SceneKeysTest, EveryKeyIsListedWithItsTypeUnitDefaultAndRangeAndTheReferenceIsCurrent) {
+  const std::vector<SceneKey> keys = SceneKeys();
+  const auto find = [&](const std::string& k) {
+    for (const SceneKey& s : keys)
+      if (s.key == k) return s;
+    return SceneKey{};
+  };
+  EXPECT_EQ(find("boat.sail.luff_deg").type, "angle");
+  EXPECT_EQ(find("boat.sail.luff_deg").range, "in [0, 45)");
+  EXPECT_EQ(find("control.rudder.rate_deg_s").unit, "°/s");
+  EXPECT_EQ(find("control.rudder.rate_deg_s").default_value, "360");
+  EXPECT_EQ(find("wind.blowers[i].speed_mps").unit, "m/s");
+  EXPECT_EQ(find("capture.heading").range, "one of pose, course");
+  EXPECT_EQ(find("boat.file").type, "string");
+  // every key listed loads through --set (a list element's through [0] of testbed's lists).
+  for (const SceneKey& k : keys) {
+    if (k.type == "list" || k.key == "boat.file" || k.key == "extends" || k.key.find("obstacles[i]") != std::string::npos)
+      continue;
+    std::string key = k.key;
+    if (const size_t i = key.find("[i]"); i != std::string::npos) key.replace(i, 3, "[0]");
+    std::string value = k.default_value;
+    if (k.type.rfind("vector", 0) == 0 || k.type == "list of numbers") continue;  // set element-wise
+    if (value == "\"\"") value = "x";
+    if (k.type == "choice") value = k.range.substr(7, k.range.find(',') == std::string::npos ? std::string::npos : k.range.find(',') - 7);
+    try {
+      LoadScene(kScenes + "/testbed.yaml", {{key, value}});
+    } catch (const InputError& e) {
+      // a value can be out of a cross-field rule for testbed's other values; never an unknown key.
+      EXPECT_EQ(std::string(e.what()).find("unknown key"), std::string::npos) << e.what();
+    }
+  }
+  // docs/scene-reference.md is this table: regenerate it with tacksim keys --markdown.
+  std::ifstream f(std::string(TACKSIM_SOURCE_DIR) + "/docs/scene-reference.md");
+  std::stringstream text;
+  text << f.rdbuf();
+  EXPECT_EQ(text.str(), SceneReferenceMarkdown())
+      << "docs/scene-reference.md is stale: build/cli/tacksim keys --markdown > docs/scene-reference.md";
+}
+
 TEST(SceneLoaderTest, UnknownKeyIsAnError) {
-  EXPECT_EQ(ErrorOf("pool:\n  widht_m: 8\n"), "t.yaml:2:3: pool.widht_m: unknown key");
+  // with the nearest key of that mapping, when one is near.
+  EXPECT_EQ(ErrorOf("pool:\n  widht_m: 8\n"), "t.yaml:2:3: pool.widht_m: unknown key (did you mean width_m?)");
+  EXPECT_EQ(ErrorOf("pool:\n  colour: blue\n"), "t.yaml:2:3: pool.colour: unknown key");
 }
 
 TEST(SceneLoaderTest, DuplicateKeyIsAnError) {
@@ -127,7 +169,8 @@ TEST(SceneLoaderTest, BadSetKeyOrValueNamesTheFlag) {
     }
     return std::string("(no error)");
   };
-  EXPECT_EQ(err("boat.inertia_scal=2"), "--set boat.inertia_scal=2: boat.inertia_scal: unknown key");
+  EXPECT_EQ(err("boat.inertia_scal=2"),
+            "--set boat.inertia_scal=2: boat.inertia_scal: unknown key (did you mean inertia_scale?)");
   EXPECT_EQ(err("boat.inertia_scale=-2"), "--set boat.inertia_scale=-2: boat.inertia_scale: must be > 0");
   EXPECT_EQ(err("boat.inertia_scale=big"), "--set boat.inertia_scale=big: boat.inertia_scale: must be a number");
   EXPECT_EQ(err("wind.blowers[9].speed_mps=1"),
