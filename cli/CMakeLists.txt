@@ -8,6 +8,8 @@ target_compile_definitions(tacksim PRIVATE TACKSIM_SOURCE_DIR="${PROJECT_SOURCE_
 target_link_libraries(tacksim PRIVATE tacksim_batch tacksim_sim2real tacksim_sim tacksim_policy tacksim_models
                       tacksim_base tacksim_render_loader CLI11::CLI11)
 install(TARGETS tacksim RUNTIME DESTINATION bin)
+# the pictures' script, found beside the executable once installed (cli/plot.cpp, PlotScript).
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/tacksim_plot.py DESTINATION share/tacksim)
 if(TACKSIM_WITH_MPI)
   # main() joins an MPI job when launched by mpirun; batch/ does the rest.
   target_compile_definitions(tacksim PRIVATE TACKSIM_WITH_MPI)

@@ -18,8 +18,16 @@
 namespace tacksim {
 namespace {
 
+// the plot script: $TACKSIM_PLOT, else the installed copy beside the executable
+// (PREFIX/bin/tacksim → PREFIX/share/tacksim/tacksim_plot.py), else the source tree's.
 std::string PlotScript() {
-  if (const char* env = std::getenv("TACKSIM_PLOT")) return env;
+  if (const char* env = std::getenv("TACKSIM_PLOT"); env && *env) return env;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "tacksim" / "tacksim_plot.py";
+    if (std::filesystem::is_regular_file(installed, ec)) return installed.string();
+  }
   return std::string(TACKSIM_SOURCE_DIR) + "/tools/tacksim_plot.py";
 }
 

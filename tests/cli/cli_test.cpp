@@ -478,4 +478,36 @@ TEST_F(CliTest, OnlyPicturesNeedTheRenderModule) {
   EXPECT_THAT(ldd.out, Not(HasSubstr("opencv")));
 }
 
+
+TEST_F(CliTest, TheInstalledTreeFindsItsOwnPlotScriptAndRenderModuleFromAnywhere) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) GTEST_SKIP() << "no matplotlib";
+  // cmake --install of this build into a fresh prefix.
+  const fs::path build = fs::path(kBin).parent_path().parent_path(), prefix = dir_ / "prefix";
+  const Result inst = Shell("cmake --install " + build.string() + " --prefix " + prefix.string() + " >/dev/null");
+  ASSERT_EQ(inst.status, 0) << inst.out;
+  const fs::path share = prefix / "share" / "tacksim";
+  ASSERT_TRUE(fs::exists(share / "tacksim_plot.py"));
+  ASSERT_TRUE(fs::exists(prefix / "lib" / "libtacksim_render.so"));
+  // the installed script, wrapped so that using it leaves a mark (the source tree's copy would not).
+  fs::rename(share / "tacksim_plot.py", share / "real.py");
+  std::ofstream(share / "tacksim_plot.py") << "import os, runpy, sys\n"
+                                              "here = os.path.dirname(os.path.abspath(__file__))\n"
+                                              "open(os.path.join(here, 'used'), 'w').close()\n"
+                                              "sys.argv[0] = os.path.join(here, 'real.py')\n"
+                                              "runpy.run_path(sys.argv[0], run_name='__main__')\n";
+  const std::string bin = (prefix / "bin" / "tacksim").string(), scene = kScenes + "/scenario3_c2f.yaml";
+  const std::string in_root = "cd / && env -u TACKSIM_PLOT -u TACKSIM_RENDER_MODULE " + bin;
+  ASSERT_EQ(Shell(in_root + " train " + scene + " --out " + (dir_ / "p.yaml").string() + " --log " +
+                  (dir_ / "train.csv").string()).status, 0);
+  const Result plot = Shell(in_root + " plot learning " + (dir_ / "train.csv").string() + " --out " + (dir_ / "l.png").string());
+  ASSERT_EQ(plot.status, 0) << plot.out;
+  EXPECT_EQ(Slurp(dir_ / "l.png").substr(1, 3), "PNG");
+  EXPECT_TRUE(fs::exists(share / "used")) << "the installed tacksim did not use its own plot script";
+  const Result run = Shell(in_root + " run " + scene + " --policy " + (dir_ / "p.yaml").string() +
+                           " --duration-s 2 --size 320x240 --frames " + (dir_ / "frames").string() + " --out " +
+                           (dir_ / "r").string());
+  ASSERT_EQ(run.status, 0) << run.out;
+  EXPECT_TRUE(fs::exists(dir_ / "frames/frame_000000.png"));
+}
+
 }  // namespace
