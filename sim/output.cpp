@@ -15,10 +15,14 @@ std::string TrajectoryCsv(const std::vector<TrajectoryRow>& rows) {
   for (const TrajectoryRow& r : rows) {
     const double head[] = {r.t, r.x, r.y, r.z, r.roll, r.pitch, r.yaw, r.u, r.v, r.r, r.rudder, r.sail, r.heading_set};
     for (double d : head) out += FormatDouble(d) + ",";
-    out += std::string(GuidanceModeName(r.mode)) + "," + GuidanceActionName(r.action) + "," + FormatDouble(r.clearance);
+    out += std::string(GuidanceModeName(r.mode)) + "," + GuidanceActionName(r.action) + "," +
+           (std::isfinite(r.clearance) ? FormatDouble(r.clearance) : std::string());
     const double tail[] = {r.sheet, r.wind_x, r.wind_y, r.awa, r.mocap_x, r.mocap_y, r.mocap_yaw};
-    for (double d : tail) out += "," + FormatDouble(d);
-    out += "," + std::to_string(r.cell_col) + "," + std::to_string(r.cell_row) + "\n";
+    // absent values (no clearance without an obstacle, no motion-capture fix yet, no maze cell)
+    // are empty cells, not inf or -1.
+    for (double d : tail) out += "," + (std::isfinite(d) ? FormatDouble(d) : std::string());
+    out += "," + (r.cell_col >= 0 ? std::to_string(r.cell_col) : std::string()) + "," +
+           (r.cell_row >= 0 ? std::to_string(r.cell_row) : std::string()) + "\n";
   }
   return out;
 }

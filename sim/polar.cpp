@@ -51,7 +51,9 @@ std::vector<PolarPoint> RunPolar(const Scene& scene, const PolarOptions& o) {
         *v /= static_cast<double>(samples);
     }
     pt.heading_rms_rad = e.stats().HeadingRms();
-    pt.outcome = OutcomeName(e.outcome());
+    // a point runs its settling and averaging time out: that is "ok"; anything else (a wall, a
+    // diverged state) marks a point not to trust.
+    pt.outcome = e.outcome() == Outcome::kTimeout ? "ok" : OutcomeName(e.outcome());
     out.push_back(pt);
   }
   return out;
@@ -60,7 +62,8 @@ std::vector<PolarPoint> RunPolar(const Scene& scene, const PolarOptions& o) {
 std::string PolarCsv(const std::vector<PolarPoint>& points) {
   std::string s = "twa_deg,speed_mps,heel_deg,leeway_deg,vmg_mps,rudder_deg,boom_deg,heading_rms_deg,outcome\n";
   for (const PolarPoint& p : points) {
-    const double v[] = {p.twa_rad * kRadToDeg, p.speed_mps, p.heel_rad * kRadToDeg, p.leeway_rad * kRadToDeg,
+    // the angle on its grid as written (i · step in degrees, not 14.999999999999998).
+    const double v[] = {std::round(p.twa_rad * kRadToDeg * 1e9) / 1e9, p.speed_mps, p.heel_rad * kRadToDeg, p.leeway_rad * kRadToDeg,
                         p.vmg_mps, p.rudder_rad * kRadToDeg, p.boom_rad * kRadToDeg, p.heading_rms_rad * kRadToDeg};
     for (double d : v) s += FormatDouble(d) + ",";
     s += p.outcome + "\n";

@@ -508,7 +508,11 @@ RealLog ImportLog(const std::string& text, const std::string& path, const std::s
   std::vector<double> intervals;
   for (size_t i = 1; i < kept.size(); ++i) intervals.push_back(kept[i].t - kept[i - 1].t);
   rep.median_interval_s = intervals.empty() ? 0.0 : Median(intervals);
-  if (rep.source_rate_hz <= 0.0 && rep.median_interval_s > 0.0) rep.source_rate_hz = 1.0 / rep.median_interval_s;
+  // a rate from a clock rounded to its digits (39.99999999999943 Hz): kept to six significant digits.
+  if (rep.source_rate_hz <= 0.0 && rep.median_interval_s > 0.0) {
+    const double r = 1.0 / rep.median_interval_s, scale = std::pow(10.0, 5 - std::floor(std::log10(r)));
+    rep.source_rate_hz = std::round(r * scale) / scale;
+  }
   rep.max_gap_s = o.GapLimit(rep.median_interval_s);
   log.segments.emplace_back();
   for (size_t i = 0; i < kept.size(); ++i) {

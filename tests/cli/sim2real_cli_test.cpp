@@ -52,6 +52,21 @@ TEST_F(CliTest, CompareRecoversTheShiftAndNoiseOfARotatedScaledCopyOfASimRun) {
                  "bad.yaml:2:1: rotaton_deg: unknown key", dir_ / "bad");
 }
 
+TEST_F(CliTest, CompareFindsTheGoalWhenTheRunSaysItReachedIt) {
+  // issue 19: compare reported time_to_goal_s.sim = null for a run whose summary said goal.
+  const fs::path run = dir_ / "run";
+  ASSERT_EQ(Tacksim("run " + kScenes + "/scenario3_c2f.yaml --seed 0 --out " + run.string()).status, 0);
+  const nlohmann::json summary = nlohmann::json::parse(Slurp(run / "summary.json"));
+  ASSERT_EQ(summary["outcome"], "goal");
+  const Result c = Tacksim("compare --real " + (run / "trajectory.csv").string() + " --sim " +
+                           (run / "trajectory.csv").string() + " --scene " + kScenes + "/scenario3_c2f.yaml --no-plot --out " +
+                           (dir_ / "c").string());
+  ASSERT_EQ(c.status, 0) << c.out;
+  const nlohmann::json m = nlohmann::json::parse(Slurp(dir_ / "c/report.json"))["metrics"]["time_to_goal_s"];
+  ASSERT_TRUE(m["sim"].is_number()) << m;
+  EXPECT_NEAR(m["sim"].get<double>(), summary["time_s"].get<double>(), 1e-9);  // its last row is where it ended
+}
+
 TEST_F(CliTest, PlainCopiesOfARunAtRealRatesComeBackWithTheirDelayAndNoiseWithDefaultOptions) {
   // the issue's acceptance: scenario 3, seed 0, logged by a "tracker" at 10, 5 and 120 Hz, 0.5 s
   // late, σ = 2 cm per axis, its clock rounded as the lab's is; compared with no option at all.
