@@ -30,7 +30,13 @@ void AddPictureOptions(CLI::App* c, render::PictureOptions& p, bool with_outputs
     c->add_option("--frames", p.frames, "also write the run as PNG frames into this new directory");
   }
   c->add_option("--fps", p.fps, "frames per second of sim time (must divide physics.rate_hz)")->capture_default_str();
-  c->add_option("--size", p.size, "image size WIDTHxHEIGHT")->capture_default_str();
+  c->add_option("--size", p.size,
+                "image size WIDTHxHEIGHT, or auto: the top camera the pool's shape, 1280 px on its long side; the "
+                "oblique camera 1280x720")
+      ->capture_default_str();
+  c->add_option("--hud", p.hud, "on or off: time, speed, headings, mode and outcome, the wind's colour key and a 1 m "
+                                "scale bar (the top camera keeps them beside the pool, never over it)")
+      ->capture_default_str();
   c->add_option("--camera", p.camera, "top (orthographic, like the motion capture) or oblique (perspective)")
       ->capture_default_str();
   c->add_option("--aa", p.aa, "anti-aliasing: draw at this many times the size and average down (1-4)")

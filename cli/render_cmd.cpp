@@ -47,7 +47,7 @@ bool EndsWith(const std::string& s, const char* suffix) {
 
 // one still: the whole run's trail, the boat where the run ended.
 void DrawStill(const RenderArgs& a, const render::PoolView& pool, const RecordedTrack& track, double t_end) {
-  const render::RenderOptions o = render::RenderOptionsOf(a.pictures);
+  const render::RenderOptions o = render::RenderOptionsOf(a.pictures, pool);
   const std::unique_ptr<render::Drawing> r = render::LoadModule().drawing(pool, o);
   std::vector<Eigen::Vector2d> trail;
   for (size_t i = 0; i < track.rows.size(); ++i) trail.emplace_back(track.Num(i, "x"), track.Num(i, "y"));
@@ -64,7 +64,7 @@ std::string DrawFrames(const RenderArgs& a, const render::PoolView& pool, const 
   if (EndsWith(a.out, ".mp4") || EndsWith(a.out, ".avi") || EndsWith(a.out, ".mkv")) p.video = a.out;
   else p.frames = a.out;
   if (!(p.fps > 0.0) || !std::isfinite(p.fps)) throw InputError("--fps: must be > 0");
-  const render::RenderOptions o = render::RenderOptionsOf(p);
+  const render::RenderOptions o = render::RenderOptionsOf(p, pool);
   const std::unique_ptr<render::Drawing> r = render::LoadModule().drawing(pool, o);
   render::FrameSink sink(p, o);
   std::vector<Eigen::Vector2d> trail;

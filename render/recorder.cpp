@@ -24,7 +24,7 @@ Size ParseSize(const std::string& s) {
   int w = 0, h = 0;
   char x = 0, tail = 0;
   if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &tail) != 3 || (x != 'x' && x != 'X'))
-    throw InputError("--size " + s + ": expected WIDTHxHEIGHT, for example 1280x720");
+    throw InputError("--size " + s + ": expected WIDTHxHEIGHT (for example 1280x720) or auto");
   if (w < 16 || h < 16 || w > 8192 || h > 8192 || w % 2 || h % 2)
     throw InputError("--size " + s + ": width and height must be even and between 16 and 8192");
   return {w, h};
@@ -38,16 +38,33 @@ std::string FramePath(const std::string& dir, long i) {
 
 }  // namespace
 
-RenderOptions RenderOptionsOf(const PictureOptions& a) {
+// --size auto: the oblique camera 1280x720; the top camera the pool's own shape (with its
+// blowers' margin) and room for the HUD, 1280 pixels on its long side.
+Size AutoSize(Camera camera, const PoolView& pool) {
+  if (camera != Camera::kTop) return {1280, 720};
+  const auto even = [](double v) { return std::max(16, 2 * static_cast<int>(std::lround(0.5 * v))); };
+  const double box_w = pool.width_m + 0.9, box_h = pool.length_m + 1.2;
+  if (box_w <= box_h) {
+    // a band of 112 px per 720 px of width above the pool: H = box_h·s + 112·(box_w·s)/720.
+    const double s = 1280.0 / (box_h + 112.0 * box_w / 720.0);
+    return {even(box_w * s), 1280};
+  }
+  const double s = (1280.0 - 330.0) / box_w;  // a column of 330 px beside the pool
+  return {1280, even(box_h * s)};
+}
+
+RenderOptions RenderOptionsOf(const PictureOptions& a, const PoolView& pool) {
   RenderOptions o;
-  const Size sz = ParseSize(a.size);
-  o.width = sz.w;
-  o.height = sz.h;
   try {
     o.camera = ParseCamera(a.camera);
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("--camera: ") + e.what());
   }
+  const Size sz = a.size == "auto" ? AutoSize(o.camera, pool) : ParseSize(a.size);
+  o.width = sz.w;
+  o.height = sz.h;
+  if (a.hud != "on" && a.hud != "off") throw InputError("--hud " + a.hud + ": expected on or off");
+  o.hud = a.hud == "on";
   if (a.aa < 1 || a.aa > 4) throw InputError("--aa " + std::to_string(a.aa) + ": expected 1 (off) to 4");
   o.supersample = a.aa;
   o.grid = !a.no_grid;
@@ -112,7 +129,7 @@ Recorder::Recorder(const PoolView& pool, const PictureOptions& a, double physics
     throw InputError("--fps " + FormatDouble(a.fps) + ": must divide physics.rate_hz (" +
                      FormatDouble(physics_rate_hz) + "), so that frames fall on physics steps");
   every_ = std::lround(k);
-  const RenderOptions o = RenderOptionsOf(a);
+  const RenderOptions o = RenderOptionsOf(a, pool);
   drawing_ = LoadModule().drawing(pool, o);
   sink_ = std::make_unique<FrameSink>(a, o);
 }

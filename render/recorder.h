@@ -16,15 +16,16 @@ namespace tacksim::render {
 struct PictureOptions {
   std::string video, frames;
   double fps = 30.0;
-  std::string size = "1280x720";
+  std::string size = "auto";   ///< WIDTHxHEIGHT, or auto: from the pool's shape (top) or 1280x720 (oblique)
+  std::string hud = "on";
   std::string camera = "top";
   int aa = 1;
   bool no_grid = false;
   bool any() const { return !video.empty() || !frames.empty(); }
 };
 
-/// The renderer options of the flags; throws InputError naming the flag.
-RenderOptions RenderOptionsOf(const PictureOptions& a);
+/// The renderer options of the flags for drawing `pool`; throws InputError naming the flag.
+RenderOptions RenderOptionsOf(const PictureOptions& a, const PoolView& pool);
 
 /// Where frames go: a video and/or a new directory of PNGs, both under temporary names until
 /// Finish(); dropped unfinished, nothing is left behind.

@@ -148,6 +148,12 @@ std::string Deg(double rad) {
 
 }  // namespace
 
+namespace {
+// the HUD's text scale: 1 for a 720-pixel side, growing with the image.
+double HudScale(const RenderOptions& o) { return std::min(o.width, o.height) / 720.0; }
+constexpr double kHudBandPx = 112, kHudColumnPx = 330;  // at scale 1
+}  // namespace
+
 struct Renderer::Gl {
   OSMesaContext ctx = nullptr;
   std::vector<unsigned char> buffer;
@@ -184,12 +190,31 @@ Renderer::Renderer(PoolView pool, RenderOptions options)
   const double W = pool_.width_m, L = pool_.length_m;
   view_ = Eigen::Matrix4d::Identity();
   if (options_.camera == Camera::kTop) {
-    // the pool (with room for the blowers) fitted into the image, centred.
+    // the pool (with room for the blowers) fitted into the image beside the HUD's own space: a
+    // band above it when the image is taller than the pool, else a column to its left.
     const double mx = 0.45, y0 = -0.45, y1 = L + 0.75;
-    double half_w = 0.5 * (W + 2 * mx), half_h = 0.5 * (y1 - y0);
-    if (half_w / half_h > aspect) half_h = half_w / aspect; else half_w = half_h * aspect;
+    const double box_w = W + 2 * mx, box_h = y1 - y0;
+    const double w_px = options_.width, h_px = options_.height, k = HudScale(options_);
+    double ax0 = 0, ay0 = 0, aw = w_px, ah = h_px;  // the pool's rectangle, image pixels (y down)
+    if (options_.hud) {
+      if (w_px / h_px > box_w / box_h) {
+        const int col = std::min(options_.width / 2, static_cast<int>(std::lround(kHudColumnPx * k)));
+        hud_rect_ = cv::Rect(0, 0, col, options_.height);
+        ax0 = col, aw = w_px - col;
+      } else {
+        const int band = std::min(options_.height / 2, static_cast<int>(std::lround(kHudBandPx * k)));
+        hud_rect_ = cv::Rect(0, 0, options_.width, band);
+        ay0 = band, ah = h_px - band;
+      }
+    }
+    const double ppm = std::min(aw / box_w, ah / box_h);
+    pixels_per_m_ = ppm;
+    // the box's centre goes to the rectangle's centre; GL's y runs up from the image's bottom.
     const double cx = 0.5 * W, cy = 0.5 * (y0 + y1);
-    projection_ = Ortho(cx - half_w, cx + half_w, cy - half_h, cy + half_h, -10, 10);
+    const double px = ax0 + 0.5 * aw, py_up = h_px - (ay0 + 0.5 * ah);
+    const double left = cx - px / ppm, bottom = cy - py_up / ppm;
+    projection_ = Ortho(left, left + w_px / ppm, bottom, bottom + h_px / ppm, -10, 10);
+    (void)aspect;
   } else {
     projection_ = Perspective(50 * kPi / 180, aspect, 0.05, 60);
     Follow(Eigen::Vector3d(0.5 * W, 0.5 * L, 0));
@@ -294,6 +319,15 @@ void Renderer::DrawPool(const BoatFrame& f) {
   glBegin(GL_POINTS);
   Vertex({pool_.goal_m.x(), pool_.goal_m.y(), 0.004});
   glEnd();
+  // the start: an open square, 0.3 m a side
+  if (std::isfinite(pool_.start_m.x())) {
+    glLineWidth(2.5f * options_.supersample);
+    glBegin(GL_LINE_LOOP);
+    Colour(0.1, 0.3, 0.85);
+    for (const auto& [dx, dy] : {std::pair{-0.15, -0.15}, {0.15, -0.15}, {0.15, 0.15}, {-0.15, 0.15}})
+      Vertex({pool_.start_m.x() + dx, pool_.start_m.y() + dy, 0.004});
+    glEnd();
+  }
   // wind arrows, coloured by speed
   if (options_.wind) {
     glLineWidth(1.5f * options_.supersample);
@@ -395,9 +429,10 @@ void Renderer::DrawBoat(const BoatFrame& f) {
 }
 
 void Renderer::DrawHud(cv::Mat& img, const BoatFrame& f) const {
-  const double k = options_.height / 720.0;
-  const double fs = 0.6 * k;
+  const double k = HudScale(options_);
+  const double fs = 0.55 * k;
   const int th = std::max(1, static_cast<int>(std::lround(1.5 * k)));
+  const int line_h = static_cast<int>(24 * k), pad = static_cast<int>(12 * k);
   char b[128];
   std::vector<std::string> lines;
   lines.push_back(pool_.name);
@@ -410,15 +445,54 @@ void Renderer::DrawHud(cv::Mat& img, const BoatFrame& f) const {
   lines.push_back("mode " + (f.mode.empty() ? std::string("-") : f.mode) + "   action " +
                   (f.action.empty() ? std::string("-") : f.action));
   lines.push_back("outcome " + (f.outcome.empty() ? std::string("running") : f.outcome));
-  // a light panel under the text, so that it reads over anything
-  const cv::Rect panel(0, 0, std::min(img.cols, static_cast<int>(360 * k)), std::min(img.rows, static_cast<int>((14 + 26 * lines.size()) * k)));
-  cv::Mat roi = img(panel);
-  cv::addWeighted(roi, 0.35, cv::Mat(roi.size(), roi.type(), cv::Scalar(245, 245, 245)), 0.65, 0.0, roi);
-  int y = static_cast<int>(30 * k);
-  for (const std::string& l : lines) {
-    cv::putText(img, l, {static_cast<int>(14 * k), y}, cv::FONT_HERSHEY_SIMPLEX, fs, {255, 255, 255}, th + 2, cv::LINE_AA);
-    cv::putText(img, l, {static_cast<int>(14 * k), y}, cv::FONT_HERSHEY_SIMPLEX, fs, {30, 30, 30}, th, cv::LINE_AA);
-    y += static_cast<int>(26 * k);
+  const auto text = [&](const std::string& l, int x, int y, double scale) {
+    cv::putText(img, l, {x, y}, cv::FONT_HERSHEY_SIMPLEX, scale, {30, 30, 30}, th, cv::LINE_AA);
+  };
+  if (options_.camera != Camera::kTop) {
+    // the oblique view: a light panel at the top left, so that the text reads over anything.
+    const cv::Rect panel(0, 0, std::min(img.cols, static_cast<int>(360 * k)),
+                         std::min(img.rows, static_cast<int>(pad + line_h * static_cast<int>(lines.size()))));
+    cv::Mat roi = img(panel);
+    cv::addWeighted(roi, 0.35, cv::Mat(roi.size(), roi.type(), cv::Scalar(245, 245, 245)), 0.65, 0.0, roi);
+    for (size_t i = 0; i < lines.size(); ++i) text(lines[i], pad, pad + line_h * static_cast<int>(i + 1) - line_h / 4, fs);
+    return;
+  }
+  // the top view: the HUD's own band or column, never over the pool.
+  const cv::Rect& r = hud_rect_;
+  img(r).setTo(cv::Scalar(250, 250, 250));
+  const bool band = r.width > r.height;
+  const int rows = band ? 3 : static_cast<int>(lines.size());
+  const int col_w = band ? static_cast<int>(290 * k) : r.width;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const int c = static_cast<int>(i) / rows, row = static_cast<int>(i) % rows;
+    text(lines[i], r.x + pad + c * col_w, r.y + pad + line_h * (row + 1) - line_h / 4, fs);
+  }
+  // the keys: the wind arrows' colours, and a 1 m scale bar.
+  const int key_x = band ? r.x + pad + 2 * col_w : r.x + pad;
+  int key_y = band ? r.y + pad : r.y + pad + line_h * static_cast<int>(lines.size()) + pad;
+  const int bar_w = std::max(40, std::min(static_cast<int>(220 * k), r.x + r.width - key_x - pad));
+  if (options_.wind && !pool_.wind.empty()) {
+    text("wind (m/s)", key_x, key_y + line_h - line_h / 4, fs);
+    key_y += line_h;
+    const int bar_h = static_cast<int>(12 * k);
+    for (int i = 0; i < bar_w; ++i) {
+      const Eigen::Vector3d c = Speed(static_cast<double>(i) / std::max(1, bar_w - 1));
+      cv::line(img, {key_x + i, key_y}, {key_x + i, key_y + bar_h}, cv::Scalar(255 * c.z(), 255 * c.y(), 255 * c.x()));
+    }
+    std::snprintf(b, sizeof b, "%.2f", wind_min_);
+    text(b, key_x, key_y + bar_h + line_h - line_h / 3, 0.8 * fs);
+    std::snprintf(b, sizeof b, "%.2f", wind_max_);
+    int base = 0;
+    const cv::Size sz = cv::getTextSize(b, cv::FONT_HERSHEY_SIMPLEX, 0.8 * fs, th, &base);
+    text(b, key_x + bar_w - sz.width, key_y + bar_h + line_h - line_h / 3, 0.8 * fs);
+    key_y += bar_h + line_h + pad / 2;
+  }
+  const int m_px = static_cast<int>(std::lround(pixels_per_m_));
+  if (m_px > 4) {
+    const int y = key_y + line_h / 2;
+    cv::line(img, {key_x, y}, {key_x + m_px, y}, {30, 30, 30}, th + 1);
+    for (int x : {key_x, key_x + m_px}) cv::line(img, {x, y - line_h / 4}, {x, y + line_h / 4}, {30, 30, 30}, th + 1);
+    text("1 m", key_x + m_px + pad / 2, y + line_h / 4, 0.8 * fs);
   }
 }
 

@@ -27,6 +27,11 @@ class Renderer {
   Eigen::Vector2d Project(const Eigen::Vector3d& p_world) const;
 
   const RenderOptions& options() const { return options_; }
+  /// Where the top camera's HUD goes (output pixels): a band above the pool or a column beside
+  /// it, never over it; empty without a HUD or with the oblique camera (a panel at the top left).
+  const cv::Rect& hud_rect() const { return hud_rect_; }
+  /// The top camera's scale, output pixels per metre (0 for the oblique camera).
+  double pixels_per_m() const { return pixels_per_m_; }
 
  private:
   struct Gl;  // the OSMesa context and buffer
@@ -39,6 +44,8 @@ class Renderer {
   RenderOptions options_;
   Eigen::Matrix4d projection_, view_;
   double wind_min_ = 0.0, wind_max_ = 1.0;  // the arrows' colour scale
+  cv::Rect hud_rect_;
+  double pixels_per_m_ = 0.0;
   std::unique_ptr<Gl> gl_;
 };
 

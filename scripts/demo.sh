@@ -27,6 +27,6 @@ echo "  $out/train.csv             per training episode: steps, outcome, rolling
 echo "  $out/run/trajectory.csv    the closed-loop run, one row every 25 ms"
 echo "  $out/run/summary.json      outcome, tacks, fine-stage time, clearance, provenance"
 echo "  $out/train.png             the learning curve: collision and goal rates against episode"
-echo "  $out/run.mp4               the run as a 1280x720 H.264 video, 30 frames per second of sim time"
+echo "  $out/run.mp4               the run as an H.264 video (906x1280: the pool and its HUD), 30 frames per second of sim time"
 echo "  $out/still.png             the whole run's trail over the pool (OSMesa, top camera)"
 echo "  $out/run.png               the run over the pool map (matplotlib)"

@@ -30,6 +30,7 @@ render::PoolView MakePoolView(const Scene& s, const Maze* maze) {
   }
   v.goal_m = s.goal.position_m;
   v.goal_radius_m = s.goal.radius_m;
+  v.start_m = s.start.position_m;
   // the arrows sample the physics' own wind field at the sail's height, gusts calm.
   const WindField field(s.wind);
   const GustState calm;

@@ -64,6 +64,7 @@ struct PoolView {
   std::vector<ObstacleView> obstacles;
   Eigen::Vector2d goal_m = Eigen::Vector2d::Zero();
   double goal_radius_m = 0.2;
+  Eigen::Vector2d start_m = Eigen::Vector2d(kUnknown, kUnknown);  ///< where runs start (NaN: not drawn)
   std::vector<WindSample> wind;  ///< arrows, sampled from the physics' own wind field
   GridView grid;
   BoatShape boat;
@@ -90,7 +91,7 @@ struct RenderOptions {
   int supersample = 1;  ///< anti-aliasing: draw at this many times the size, then average down
   bool grid = true;     ///< the maze's cells (and the fine block's while the boat is in it)
   bool wind = true;     ///< wind arrows
-  bool hud = true;      ///< time, speed, headings, mode, action, outcome
+  bool hud = true;      ///< time, speed, headings, mode, action, outcome, the wind's colour key, a scale bar
 };
 
 /// Parses "top" or "oblique"; throws std::invalid_argument otherwise.

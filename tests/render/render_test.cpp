@@ -1,4 +1,6 @@
 #include "render/renderer.h"
+#include "base/error.h"
+#include "render/recorder.h"
 
 #include <gtest/gtest.h>
 
@@ -133,6 +135,50 @@ TEST(RendererTest, TheTopCameraMapsThePoolUprightAndToScale) {
   EXPECT_LT(a.x(), b.x());  // +x to the right
   EXPECT_GT(a.y(), b.y());  // +y up the image
   EXPECT_NEAR((b.x() - a.x()) / 8.0, (a.y() - b.y()) / 10.0, 1e-9);  // square pixels
+}
+
+// the pixel rectangle the pool and its blowers' margin are drawn in, by the top camera.
+cv::Rect2d DrawnPool(const Renderer& r, const PoolView& pool) {
+  const Eigen::Vector2d a = r.Project({-0.45, -0.45, 0}), b = r.Project({pool.width_m + 0.45, pool.length_m + 0.75, 0});
+  return {std::min(a.x(), b.x()), std::min(a.y(), b.y()), std::abs(b.x() - a.x()), std::abs(b.y() - a.y())};
+}
+
+TEST(RendererTest, TheTopViewFillsItsDefaultFrameAndItsHudNeverCoversThePool) {
+  const PoolView pool = Pool();
+  PictureOptions a;  // --size auto, --hud on
+  a.hud = "off";
+  const RenderOptions off = RenderOptionsOf(a, pool);
+  EXPECT_EQ(off.height, 1280);  // the pool's portrait shape, 1280 px on its long side
+  EXPECT_EQ(off.width % 2, 0);
+  {
+    Renderer r(pool, off);
+    const cv::Rect2d d = DrawnPool(r, pool);
+    EXPECT_GE(d.area() / (off.width * off.height), 0.6) << d;  // issue 19: it was 39% at 1280x720
+    EXPECT_TRUE(r.hud_rect().empty());
+  }
+  // with the HUD, at the default size and at a landscape one: its own band or column, inside the
+  // image, clear of the pool.
+  a.hud = "on";
+  for (const std::string size : {"auto", "1280x720", "640x480", "800x1000"}) {
+    a.size = size;
+    const RenderOptions o = RenderOptionsOf(a, pool);
+    Renderer r(pool, o);
+    const cv::Rect2d d = DrawnPool(r, pool), h(r.hud_rect());
+    EXPECT_FALSE(r.hud_rect().empty()) << size;
+    EXPECT_LE(h.x + h.width, o.width) << size;
+    EXPECT_LE(h.y + h.height, o.height) << size;
+    EXPECT_LE((d & h).area(), 1e-9) << size << ": the HUD " << h << " covers the pool " << d;
+    EXPECT_GE(d.x, -1e-6) << size;
+    EXPECT_LE(d.x + d.width, o.width + 1e-6) << size;
+    EXPECT_LE(d.y + d.height, o.height + 1e-6) << size;
+    EXPECT_GT(r.pixels_per_m(), 0.0);
+    // it draws, and the drawn frame has the size asked for.
+    const cv::Mat img = r.Draw(At(2.0, 1.0, 0.8), {});
+    EXPECT_EQ(img.cols, o.width);
+    EXPECT_EQ(img.rows, o.height);
+  }
+  a.hud = "maybe";
+  EXPECT_THROW(RenderOptionsOf(a, pool), InputError);
 }
 
 TEST(RendererTest, SupersamplingKeepsTheSizeAndSmoothsEdges) {
