@@ -55,7 +55,7 @@ int RunFitCmd(const FitArgs& a) {
   StagedDir dir(a.out, "choose a new --out");  // refused before the fit's minutes, not after
   const long total =
       a.max_evals + (o.cross_validate ? static_cast<long>(o.CvMaxEvals()) * static_cast<long>(a.logs.size()) : 0L);
-  Progress progress(total, "fit");
+  Progress progress(total, "fit", "evals");
   const nlohmann::ordered_json fit = Fit(o, [&](int n, const std::string&, double) { progress.Tick(n); });
   OutputSet files;
   files.Add(dir.path() + "/fit.json", fit.dump(2) + "\n");

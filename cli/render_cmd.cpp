@@ -10,6 +10,7 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "base/progress.h"
 #include "cli/commands.h"
 #include "cli/flags.h"
 #include "render/recorder.h"
@@ -69,10 +70,12 @@ std::string DrawFrames(const RenderArgs& a, const render::PoolView& pool, const 
   render::FrameSink sink(p, o);
   std::vector<Eigen::Vector2d> trail;
   const long n = static_cast<long>(std::ceil((t_end - t_begin) * p.fps - 1e-9));
+  Progress progress(std::max(1L, n), "frames", "frames");
   for (long i = 0; i < std::max(1L, n); ++i) {
     const render::BoatFrame f = FrameAt(track, t_begin + i / p.fps, 0.0);
     trail.emplace_back(f.p_world.x(), f.p_world.y());
     sink.Write(r->Draw(f, trail));
+    progress.Tick(i + 1);
   }
   return sink.Finish();
 }

@@ -43,7 +43,8 @@ int RunRun(const RunArgs& a) {
   // picture flags are checked (and the renderer made) before anything runs.
   std::unique_ptr<render::Recorder> recorder;
   if (a.pictures.any())
-    recorder = std::make_unique<render::Recorder>(MakePoolView(scene, &maze), a.pictures, scene.physics.rate_hz);
+    recorder = std::make_unique<render::Recorder>(MakePoolView(scene, &maze), a.pictures, scene.physics.rate_hz,
+                                                  scene.episode.timeout_s);
   if (a.policy.empty())
     std::fprintf(stderr, "no --policy: training the scene's policy (%d episodes, seed %d)\n", scene.policy.episodes,
                  scene.policy.seed);

@@ -122,7 +122,7 @@ std::string FrameSink::Finish() {
   return msg;
 }
 
-Recorder::Recorder(const PoolView& pool, const PictureOptions& a, double physics_rate_hz) {
+Recorder::Recorder(const PoolView& pool, const PictureOptions& a, double physics_rate_hz, double max_duration_s) {
   if (!(a.fps > 0.0) || !std::isfinite(a.fps)) throw InputError("--fps: must be > 0");
   const double k = physics_rate_hz / a.fps;
   if (std::abs(k - std::round(k)) > 1e-9 || std::round(k) < 1)
@@ -132,6 +132,7 @@ Recorder::Recorder(const PoolView& pool, const PictureOptions& a, double physics
   const RenderOptions o = RenderOptionsOf(a, pool);
   drawing_ = LoadModule().drawing(pool, o);
   sink_ = std::make_unique<FrameSink>(a, o);
+  progress_ = std::make_unique<Progress>(static_cast<long>(std::floor(max_duration_s * a.fps + 1e-9)) + 1, "frames", "frames");
 }
 
 Recorder::~Recorder() = default;
@@ -139,8 +140,12 @@ Recorder::~Recorder() = default;
 void Recorder::Add(const BoatFrame& f) {
   trail_.emplace_back(f.p_world.x(), f.p_world.y());
   sink_->Write(drawing_->Draw(f, trail_));
+  progress_->Tick(++frames_);
 }
 
-std::string Recorder::Finish() { return sink_->Finish(); }
+std::string Recorder::Finish() {
+  progress_->Finish();
+  return sink_->Finish();
+}
 
 }  // namespace tacksim::render

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "base/progress.h"
 #include "render/module.h"
 #include "sim/snapshot.h"
 
@@ -50,7 +51,8 @@ class FrameSink {
 class Recorder {
  public:
   /// `physics_rate_hz` must be a whole multiple of the frame rate: InputError naming --fps otherwise.
-  Recorder(const PoolView& pool, const PictureOptions& a, double physics_rate_hz);
+  /// A progress line on a terminal counts frames against the most a run of `max_duration_s` has.
+  Recorder(const PoolView& pool, const PictureOptions& a, double physics_rate_hz, double max_duration_s);
   ~Recorder();
   /// Whether the step `step` is drawn.
   bool Due(long step) const { return step % every_ == 0; }
@@ -60,7 +62,8 @@ class Recorder {
   std::string Finish();
 
  private:
-  long every_ = 1;
+  long every_ = 1, frames_ = 0;
+  std::unique_ptr<Progress> progress_;
   std::unique_ptr<Drawing> drawing_;
   std::unique_ptr<FrameSink> sink_;
   std::vector<Eigen::Vector2d> trail_;

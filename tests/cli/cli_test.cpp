@@ -201,6 +201,13 @@ TEST_F(CliTest, ProgressIsDrawnOnATerminalOnly) {
   const std::string out = Shell("script -qec \"" + kBin + " " + batch + (dir_ / "tty").string() + "\" /dev/null").out;
   EXPECT_THAT(out, HasSubstr("4/4"));
   EXPECT_THAT(out, HasSubstr("ep/s"));
+  // a long render counts its frames too (issue 19: a video's 50 s went by in silence); a run that
+  // ends before its timeout ends the line there.
+  const std::string run = "run " + kScenes + "/scenario3_c2f.yaml --duration-s 6 --size 640x480 --fps 30 --frames ";
+  const std::string frames = Shell("script -qec \"" + kBin + " " + run + (dir_ / "f").string() + " --out " +
+                                   (dir_ / "r").string() + "\" /dev/null").out;
+  EXPECT_THAT(frames, HasSubstr("frames/s"));
+  EXPECT_THAT(frames, HasSubstr("/181"));  // at most 6 s at 30 frames a second, both ends
 }
 
 TEST_F(CliTest, AKilledBatchResumedEqualsAnUninterruptedOne) {
