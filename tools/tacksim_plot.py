@@ -124,18 +124,21 @@ def heatmap(args):
 
 def learning(args):
     fig, ax = plt.subplots(figsize=(7, 4))
-    for path in args.inputs:
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, path in enumerate(args.inputs):
         rows = read_csv(path)
         ep = [int(r["episode"]) for r in rows]
         label = os.path.splitext(os.path.basename(path))[0]
-        ax.plot(ep, [float(r["collision_rate"]) for r in rows], label=f"{label}: collision rate")
-        ax.plot(ep, [float(r["goal_rate"]) for r in rows], label=f"{label}: goal rate")
-    ax.set_xlabel("training episode")
-    ax.set_ylabel("rate over the last 50 episodes")
+        colour = colours[k % len(colours)]  # one colour a file; the line style tells the rate
+        ax.plot(ep, [float(r["goal_rate"]) for r in rows], color=colour, ls="-", label=f"{label}: goal rate")
+        ax.plot(ep, [float(r["collision_rate"]) for r in rows], color=colour, ls="--", label=f"{label}: collision rate")
+    ax.set_xlabel("training episode", fontsize=10)
+    ax.set_ylabel("rate over the last 50 episodes", fontsize=10)
     ax.set_ylim(0, 1)
+    ax.yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: percent(v)))
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title("learning curves")
+    ax.legend(fontsize=9)
+    ax.set_title(args.title or "learning curves")
     save(fig, args.out)
 
 
@@ -152,8 +155,9 @@ def polar(args):
     ax.plot(twa, speed, "o-", ms=3)
     best = max(range(len(rows)), key=lambda i: speed[i] * math.cos(twa[i]))
     ax.plot([twa[best]], [speed[best]], "r*", ms=12, label=f"best VMG upwind: {math.degrees(twa[best]):.0f}°")
-    ax.set_title("boat speed (m/s) against true wind angle")
-    ax.legend(loc="lower left", fontsize=8)
+    ax.set_title(args.title or "boat speed (m/s) against true wind angle")
+    # below the half-disc, clear of the data
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.02), fontsize=9, frameon=False)
     save(fig, args.out)
 
 
@@ -183,21 +187,26 @@ def trajectories(args):
         d = math.radians(b["direction_deg"])
         ax.annotate("", xy=(bx + 0.5 * math.cos(d), min(by, l) + 0.5 * math.sin(d)), xytext=(bx, min(by, l)),
                     arrowprops=dict(arrowstyle="->", color="tab:blue"))
-    for path in args.inputs:
-        rows = read_csv(path)
+    styles = ["-", "--", ":", "-."]
+    for k, path in enumerate(args.inputs):
+        rows = [r for r in read_csv(path) if r.get("x", "") != "" and r.get("y", "") != ""]
         x = [float(r["x"]) for r in rows]
         y = [float(r["y"]) for r in rows]
         label = args.labels.pop(0) if args.labels else os.path.basename(os.path.dirname(os.path.abspath(path)))
-        line, = ax.plot(x, y, lw=1, label=label)
-        ax.plot(x[-1:], y[-1:], "x", color=line.get_color())
+        # tracks that coincide stay apart: each its own dash and width, the first drawn widest.
+        line, = ax.plot(x, y, lw=2.2 - 0.5 * min(k, 3), ls=styles[k % len(styles)], label=label, zorder=3 + k)
+        ax.plot(x[:1], y[:1], "o", color=line.get_color(), ms=6, mfc="white", zorder=5 + k)  # start
+        ax.plot(x[-1:], y[-1:], "x", color=line.get_color(), ms=7, mew=2, zorder=5 + k)  # end
     ax.set_xlim(-0.2, w + 0.2)
     ax.set_ylim(-0.2, l + 0.5)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m), toward the blowers")
     ax.set_title(args.title or scene.get("name", ""))
+    ax.plot([], [], "o", color="0.3", mfc="white", label="start")
+    ax.plot([], [], "x", color="0.3", mew=2, label="end")
     if len(args.inputs) <= 12:
-        ax.legend(fontsize=7, loc="lower right")
+        ax.legend(fontsize=9, loc="lower right")
     save(fig, args.out)
 
 
@@ -205,14 +214,17 @@ def error(args):
     rows = read_csv(args.inputs[0])
     t = [float(r["t"]) for r in rows]
     e = [float(r["error_m"]) for r in rows]
+    # millimetres when the errors are below 10 cm: "4.7 mm", not "0.005 m".
+    mm = bool(e) and max(e) < 0.1
+    k, unit = (1000.0, "mm") if mm else (1.0, "m")
     fig, ax = plt.subplots(figsize=(7, 3.5))
-    ax.plot(t, e, lw=1)
+    ax.plot(t, [k * x for x in e], lw=1)
     if e:
         rmse = math.sqrt(sum(x * x for x in e) / len(e))
-        ax.axhline(rmse, color="tab:red", ls="--", lw=1, label=f"RMSE {rmse:.3f} m")
-        ax.legend(fontsize=8)
-    ax.set_xlabel("t (s, sim clock)")
-    ax.set_ylabel("position error (m)")
+        ax.axhline(k * rmse, color="tab:red", ls="--", lw=1, label=f"RMSE {k * rmse:.3g} {unit}")
+        ax.legend(fontsize=9)
+    ax.set_xlabel("t (s, sim clock)", fontsize=10)
+    ax.set_ylabel(f"position error ({unit})", fontsize=10)
     ax.grid(alpha=0.3)
     ax.set_title(args.title or "real against sim, after the time shift")
     save(fig, args.out)
@@ -221,12 +233,12 @@ def error(args):
 def campaign(args):
     rows = read_csv(args.inputs[0])
     names = [r["name"] for r in rows]
-    fig, ax = plt.subplots(figsize=(max(6, 0.45 * len(rows) + 2), 4))
+    fig, ax = plt.subplots(figsize=(max(6, 0.6 * len(rows) + 2), 4.5))
     xs = range(len(rows))
     val = lambda r, k: float(r[k]) if r[k] != "" else math.nan
     ax.bar([x - 0.2 for x in xs], [val(r, "position_rmse_m") for r in rows], 0.4, label="position RMSE")
     ax.bar([x + 0.2 for x in xs], [val(r, "frechet_m") for r in rows], 0.4, label="Fréchet")
-    ax.set_xticks(list(xs), names, rotation=60, ha="right", fontsize=7)
+    ax.set_xticks(list(xs), names, rotation=30, ha="right", fontsize=9)
     ax.set_ylabel("m")
     ax.grid(alpha=0.3, axis="y")
     ax.legend(fontsize=8)
