@@ -37,7 +37,9 @@ void AddPictureOptions(CLI::App* c, render::PictureOptions& p, bool with_outputs
   c->add_option("--hud", p.hud, "on or off: time, speed, headings, mode and outcome, the wind's colour key and a 1 m "
                                 "scale bar (the top camera keeps them beside the pool, never over it)")
       ->capture_default_str();
-  c->add_option("--camera", p.camera, "top (orthographic, like the motion capture) or oblique (perspective)")
+  c->add_option("--camera", p.camera,
+                "top (orthographic, like the motion capture), oblique (perspective, the whole pool from behind and "
+                "above) or follow (perspective, close behind the boat)")
       ->capture_default_str();
   c->add_option("--aa", p.aa, "anti-aliasing: draw at this many times the size and average down (1-4)")
       ->capture_default_str();

@@ -215,6 +215,33 @@ Renderer::Renderer(PoolView pool, RenderOptions options)
     const double left = cx - px / ppm, bottom = cy - py_up / ppm;
     projection_ = Ortho(left, left + w_px / ppm, bottom, bottom + h_px / ppm, -10, 10);
     (void)aspect;
+  } else if (options_.camera == Camera::kOblique) {
+    // the whole pool from behind (downwind) and 40° up, looking upwind at its centre: the camera
+    // backs off until the walls' corners and the blowers' tops are in view, below a HUD band.
+    const double band = options_.hud ? std::min(0.5 * options_.height, kHudBandPx * HudScale(options_)) : 0.0;
+    if (options_.hud) hud_rect_ = cv::Rect(0, 0, options_.width, static_cast<int>(std::lround(band)));
+    const double b = band / options_.height;  // the band's share of the image's height
+    Eigen::Matrix4d shift = Eigen::Matrix4d::Identity();  // the picture scaled into the rest, below it
+    shift(0, 0) = shift(1, 1) = 1.0 - b;
+    shift(1, 3) = -b;
+    projection_ = shift * Perspective(40 * kPi / 180, aspect, 0.1, 100);
+    const Eigen::Vector3d at(0.5 * W, 0.5 * L, 0.0), back(0.0, -std::cos(40 * kPi / 180), std::sin(40 * kPi / 180));
+    double top = 0.3;
+    for (const BlowerView& bl : pool_.blowers) top = std::max(top, bl.position_m.z() + 0.5 * bl.diameter_m);
+    const double t = pool_.wall_thickness_m;
+    std::vector<Eigen::Vector3d> corners;
+    for (const double x : {-t, W + t})
+      for (const double y : {-t, L + t}) corners.push_back({x, y, 0.0}), corners.push_back({x, y, top});
+    for (const BlowerView& bl : pool_.blowers) corners.push_back(bl.position_m);
+    for (double d = 2.0; d < 80.0; d *= 1.02) {
+      view_ = LookAt(at + d * back, at, {0, 0, 1});
+      bool inside = true;
+      for (const Eigen::Vector3d& c : corners) {
+        const Eigen::Vector4d q = projection_ * view_ * Eigen::Vector4d(c.x(), c.y(), c.z(), 1.0);
+        inside &= q.w() > 0 && std::abs(q.x() / q.w()) < 0.96 && q.y() / q.w() < 0.96 - 2 * b && q.y() / q.w() > -0.96;
+      }
+      if (inside) break;
+    }
   } else {
     projection_ = Perspective(50 * kPi / 180, aspect, 0.05, 60);
     Follow(Eigen::Vector3d(0.5 * W, 0.5 * L, 0));
@@ -222,9 +249,9 @@ Renderer::Renderer(PoolView pool, RenderOptions options)
 }
 
 void Renderer::Follow(const Eigen::Vector3d& p) {
-  // the oblique camera rides 2.4 m behind (toward −y, downwind of the blowers) and 1.5 m above
+  // the follow camera rides 2.4 m behind (toward −y, downwind of the blowers) and 1.5 m above
   // the boat, looking upwind past it: big enough to see the sail, the rudder and the heel.
-  if (options_.camera != Camera::kOblique) return;
+  if (options_.camera != Camera::kFollow) return;
   const Eigen::Vector3d at(p.x(), p.y() + 0.8, 0.0);
   view_ = LookAt(Eigen::Vector3d(p.x(), p.y() - 2.4, 1.5), at, {0, 0, 1});
 }
@@ -448,8 +475,8 @@ void Renderer::DrawHud(cv::Mat& img, const BoatFrame& f) const {
   const auto text = [&](const std::string& l, int x, int y, double scale) {
     cv::putText(img, l, {x, y}, cv::FONT_HERSHEY_SIMPLEX, scale, {30, 30, 30}, th, cv::LINE_AA);
   };
-  if (options_.camera != Camera::kTop) {
-    // the oblique view: a light panel at the top left, so that the text reads over anything.
+  if (hud_rect_.empty()) {
+    // the follow camera: a light panel at the top left, so that the text reads over anything.
     const cv::Rect panel(0, 0, std::min(img.cols, static_cast<int>(360 * k)),
                          std::min(img.rows, static_cast<int>(pad + line_h * static_cast<int>(lines.size()))));
     cv::Mat roi = img(panel);
@@ -457,7 +484,7 @@ void Renderer::DrawHud(cv::Mat& img, const BoatFrame& f) const {
     for (size_t i = 0; i < lines.size(); ++i) text(lines[i], pad, pad + line_h * static_cast<int>(i + 1) - line_h / 4, fs);
     return;
   }
-  // the top view: the HUD's own band or column, never over the pool.
+  // the top and oblique views: the HUD's own band or column, never over the pool.
   const cv::Rect& r = hud_rect_;
   img(r).setTo(cv::Scalar(250, 250, 250));
   const bool band = r.width > r.height;

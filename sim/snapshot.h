@@ -81,9 +81,10 @@ struct BoatFrame {
   bool fine = false;  ///< in the fine block: its cells are drawn
 };
 
-/// kTop: orthographic from above, the whole pool (like the motion capture). kOblique:
-/// perspective from behind and above the boat, following it.
-enum class Camera { kTop, kOblique };
+/// kTop: orthographic from above, the whole pool (like the motion capture). kOblique: perspective
+/// from behind (downwind of) and above the pool, the whole of it in view. kFollow: perspective from
+/// behind and above the boat, following it (the sail, rudder and heel seen close).
+enum class Camera { kTop, kOblique, kFollow };
 
 struct RenderOptions {
   int width = 1280, height = 720;
@@ -94,11 +95,12 @@ struct RenderOptions {
   bool hud = true;      ///< time, speed, headings, mode, action, outcome, the wind's colour key, a scale bar
 };
 
-/// Parses "top" or "oblique"; throws std::invalid_argument otherwise.
+/// Parses "top", "oblique" or "follow"; throws std::invalid_argument otherwise.
 inline Camera ParseCamera(const std::string& name) {
   if (name == "top") return Camera::kTop;
   if (name == "oblique") return Camera::kOblique;
-  throw std::invalid_argument("camera '" + name + "': expected top or oblique");
+  if (name == "follow") return Camera::kFollow;
+  throw std::invalid_argument("camera '" + name + "': expected top, oblique or follow");
 }
 
 }  // namespace tacksim::render

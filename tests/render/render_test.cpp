@@ -66,7 +66,7 @@ cv::Mat DeckMask(const cv::Mat& bgr) {
 }
 
 TEST(RendererTest, AFrameHasItsSizeAndIsNotBlank) {
-  for (const Camera c : {Camera::kTop, Camera::kOblique}) {
+  for (const Camera c : {Camera::kTop, Camera::kOblique, Camera::kFollow}) {
     Renderer r(Pool(), Plain(c));
     const cv::Mat img = r.Draw(At(2, 3, 0.8), {{1, 1}, {1.5, 2}, {2, 3}});
     EXPECT_EQ(img.cols, 640);
@@ -94,9 +94,12 @@ TEST(RendererTest, OnTwoCoresLlvmpipeDrawsOnTheCallingThreadUnlessToldOtherwise)
 }
 
 TEST(RendererTest, TheBoatIsDrawnWhereTheCameraProjectsIt) {
-  for (const Camera c : {Camera::kTop, Camera::kOblique}) {
+  for (const Camera c : {Camera::kTop, Camera::kOblique, Camera::kFollow}) {
     for (const auto& [x, y, yaw] : {std::tuple{2.0, 3.0, 0.8}, {6.0, 7.5, 2.5}, {4.5, 2.0, -1.2}}) {
-      Renderer r(Pool(), Plain(c));
+      // the oblique camera shows the whole pool: at 640 px its boat is a few pixels, so a larger image.
+      RenderOptions o = Plain(c);
+      if (c == Camera::kOblique) o.width = 1600, o.height = 1200;
+      Renderer r(Pool(), o);
       const BoatFrame f = At(x, y, yaw);
       const cv::Mat mask = DeckMask(r.Draw(f, {}));
       const cv::Moments m = cv::moments(mask, true);
@@ -109,8 +112,9 @@ TEST(RendererTest, TheBoatIsDrawnWhereTheCameraProjectsIt) {
       for (const Eigen::Vector2d& q : pool.boat.outline)
         expect += r.Project(f.p_world + R * Eigen::Vector3d(q.x(), q.y(), pool.boat.deck_z_m));
       expect /= static_cast<double>(pool.boat.outline.size());
-      // the sail hides part of the deck from the oblique camera, which sees the boat about 100 px long.
-      const double tol = c == Camera::kTop ? 3.0 : 8.0;
+      // the sail hides part of the deck from the perspective cameras (the follow camera sees the boat
+      // about 100 px long, the oblique one at this size 60–80 px).
+      const double tol = c == Camera::kTop ? 3.0 : c == Camera::kOblique ? 10.0 : 8.0;
       EXPECT_LT((seen - expect).norm(), tol) << (c == Camera::kTop ? "top " : "oblique ") << x << "," << y
                                              << ": seen " << seen.transpose() << ", expected " << expect.transpose();
       // and no deck pixel lies outside the projected hull's bounding box (2 px of rasterising).
