@@ -152,6 +152,18 @@ namespace {
 // the HUD's text scale: 1 for a 720-pixel side, growing with the image.
 double HudScale(const RenderOptions& o) { return std::min(o.width, o.height) / 720.0; }
 constexpr double kHudBandPx = 112, kHudColumnPx = 330;  // at scale 1
+
+// the HUD's lettering at the image's scale.
+struct HudStyle {
+  explicit HudStyle(const RenderOptions& o)
+      : k(HudScale(o)), fs(0.55 * k), th(std::max(1, static_cast<int>(std::lround(1.5 * k)))),
+        line_h(static_cast<int>(24 * k)), pad(static_cast<int>(12 * k)) {}
+  void Text(cv::Mat& img, const std::string& l, int x, int y, double smaller = 1.0) const {
+    cv::putText(img, l, {x, y}, cv::FONT_HERSHEY_SIMPLEX, smaller * fs, {30, 30, 30}, th, cv::LINE_AA);
+  }
+  double k, fs;
+  int th, line_h, pad;
+};
 }  // namespace
 
 struct Renderer::Gl {
@@ -186,66 +198,76 @@ Renderer::Renderer(PoolView pool, RenderOptions options)
     wind_max_ = std::max(wind_max_, 1e-6);
   }
 
+  view_ = Eigen::Matrix4d::Identity();
+  if (options_.camera == Camera::kTop) FrameTop();
+  else if (options_.camera == Camera::kOblique) FrameOblique();
+  else FrameFollow();
+}
+
+void Renderer::FrameTop() {
+  const double W = pool_.width_m, L = pool_.length_m;
+  // the pool (with room for the blowers) fitted into the image beside the HUD's own space: a
+  // band above it when the image is taller than the pool, else a column to its left.
+  const double mx = 0.45, y0 = -0.45, y1 = L + 0.75;
+  const double box_w = W + 2 * mx, box_h = y1 - y0;
+  const double w_px = options_.width, h_px = options_.height, k = HudScale(options_);
+  double ax0 = 0, ay0 = 0, aw = w_px, ah = h_px;  // the pool's rectangle, image pixels (y down)
+  if (options_.hud) {
+    if (w_px / h_px > box_w / box_h) {
+      const int col = std::min(options_.width / 2, static_cast<int>(std::lround(kHudColumnPx * k)));
+      hud_rect_ = cv::Rect(0, 0, col, options_.height);
+      ax0 = col, aw = w_px - col;
+    } else {
+      const int band = std::min(options_.height / 2, static_cast<int>(std::lround(kHudBandPx * k)));
+      hud_rect_ = cv::Rect(0, 0, options_.width, band);
+      ay0 = band, ah = h_px - band;
+    }
+  }
+  const double ppm = std::min(aw / box_w, ah / box_h);
+  pixels_per_m_ = ppm;
+  // the box's centre goes to the rectangle's centre; GL's y runs up from the image's bottom.
+  const double cx = 0.5 * W, cy = 0.5 * (y0 + y1);
+  const double px = ax0 + 0.5 * aw, py_up = h_px - (ay0 + 0.5 * ah);
+  const double left = cx - px / ppm, bottom = cy - py_up / ppm;
+  projection_ = Ortho(left, left + w_px / ppm, bottom, bottom + h_px / ppm, -10, 10);
+}
+
+void Renderer::FrameOblique() {
   const double aspect = static_cast<double>(options_.width) / options_.height;
   const double W = pool_.width_m, L = pool_.length_m;
-  view_ = Eigen::Matrix4d::Identity();
-  if (options_.camera == Camera::kTop) {
-    // the pool (with room for the blowers) fitted into the image beside the HUD's own space: a
-    // band above it when the image is taller than the pool, else a column to its left.
-    const double mx = 0.45, y0 = -0.45, y1 = L + 0.75;
-    const double box_w = W + 2 * mx, box_h = y1 - y0;
-    const double w_px = options_.width, h_px = options_.height, k = HudScale(options_);
-    double ax0 = 0, ay0 = 0, aw = w_px, ah = h_px;  // the pool's rectangle, image pixels (y down)
-    if (options_.hud) {
-      if (w_px / h_px > box_w / box_h) {
-        const int col = std::min(options_.width / 2, static_cast<int>(std::lround(kHudColumnPx * k)));
-        hud_rect_ = cv::Rect(0, 0, col, options_.height);
-        ax0 = col, aw = w_px - col;
-      } else {
-        const int band = std::min(options_.height / 2, static_cast<int>(std::lround(kHudBandPx * k)));
-        hud_rect_ = cv::Rect(0, 0, options_.width, band);
-        ay0 = band, ah = h_px - band;
-      }
+  // the whole pool from behind (downwind) and 40° up, looking upwind at its centre: the camera
+  // backs off until the walls' corners and the blowers' tops are in view, below a HUD band.
+  const double band = options_.hud ? std::min(0.5 * options_.height, kHudBandPx * HudScale(options_)) : 0.0;
+  if (options_.hud) hud_rect_ = cv::Rect(0, 0, options_.width, static_cast<int>(std::lround(band)));
+  const double b = band / options_.height;  // the band's share of the image's height
+  Eigen::Matrix4d shift = Eigen::Matrix4d::Identity();  // the picture scaled into the rest, below it
+  shift(0, 0) = shift(1, 1) = 1.0 - b;
+  shift(1, 3) = -b;
+  projection_ = shift * Perspective(40 * kPi / 180, aspect, 0.1, 100);
+  const Eigen::Vector3d at(0.5 * W, 0.5 * L, 0.0), back(0.0, -std::cos(40 * kPi / 180), std::sin(40 * kPi / 180));
+  double top = 0.3;
+  for (const BlowerView& bl : pool_.blowers) top = std::max(top, bl.position_m.z() + 0.5 * bl.diameter_m);
+  const double t = pool_.wall_thickness_m;
+  std::vector<Eigen::Vector3d> corners;
+  for (const double x : {-t, W + t})
+    for (const double y : {-t, L + t}) corners.push_back({x, y, 0.0}), corners.push_back({x, y, top});
+  for (const BlowerView& bl : pool_.blowers) corners.push_back(bl.position_m);
+  for (double d = 2.0; d < 80.0; d *= 1.02) {
+    view_ = LookAt(at + d * back, at, {0, 0, 1});
+    bool inside = true;
+    for (const Eigen::Vector3d& c : corners) {
+      const Eigen::Vector4d q = projection_ * view_ * Eigen::Vector4d(c.x(), c.y(), c.z(), 1.0);
+      inside &= q.w() > 0 && std::abs(q.x() / q.w()) < 0.96 && q.y() / q.w() < 0.96 - 2 * b && q.y() / q.w() > -0.96;
     }
-    const double ppm = std::min(aw / box_w, ah / box_h);
-    pixels_per_m_ = ppm;
-    // the box's centre goes to the rectangle's centre; GL's y runs up from the image's bottom.
-    const double cx = 0.5 * W, cy = 0.5 * (y0 + y1);
-    const double px = ax0 + 0.5 * aw, py_up = h_px - (ay0 + 0.5 * ah);
-    const double left = cx - px / ppm, bottom = cy - py_up / ppm;
-    projection_ = Ortho(left, left + w_px / ppm, bottom, bottom + h_px / ppm, -10, 10);
-    (void)aspect;
-  } else if (options_.camera == Camera::kOblique) {
-    // the whole pool from behind (downwind) and 40° up, looking upwind at its centre: the camera
-    // backs off until the walls' corners and the blowers' tops are in view, below a HUD band.
-    const double band = options_.hud ? std::min(0.5 * options_.height, kHudBandPx * HudScale(options_)) : 0.0;
-    if (options_.hud) hud_rect_ = cv::Rect(0, 0, options_.width, static_cast<int>(std::lround(band)));
-    const double b = band / options_.height;  // the band's share of the image's height
-    Eigen::Matrix4d shift = Eigen::Matrix4d::Identity();  // the picture scaled into the rest, below it
-    shift(0, 0) = shift(1, 1) = 1.0 - b;
-    shift(1, 3) = -b;
-    projection_ = shift * Perspective(40 * kPi / 180, aspect, 0.1, 100);
-    const Eigen::Vector3d at(0.5 * W, 0.5 * L, 0.0), back(0.0, -std::cos(40 * kPi / 180), std::sin(40 * kPi / 180));
-    double top = 0.3;
-    for (const BlowerView& bl : pool_.blowers) top = std::max(top, bl.position_m.z() + 0.5 * bl.diameter_m);
-    const double t = pool_.wall_thickness_m;
-    std::vector<Eigen::Vector3d> corners;
-    for (const double x : {-t, W + t})
-      for (const double y : {-t, L + t}) corners.push_back({x, y, 0.0}), corners.push_back({x, y, top});
-    for (const BlowerView& bl : pool_.blowers) corners.push_back(bl.position_m);
-    for (double d = 2.0; d < 80.0; d *= 1.02) {
-      view_ = LookAt(at + d * back, at, {0, 0, 1});
-      bool inside = true;
-      for (const Eigen::Vector3d& c : corners) {
-        const Eigen::Vector4d q = projection_ * view_ * Eigen::Vector4d(c.x(), c.y(), c.z(), 1.0);
-        inside &= q.w() > 0 && std::abs(q.x() / q.w()) < 0.96 && q.y() / q.w() < 0.96 - 2 * b && q.y() / q.w() > -0.96;
-      }
-      if (inside) break;
-    }
-  } else {
-    projection_ = Perspective(50 * kPi / 180, aspect, 0.05, 60);
-    Follow(Eigen::Vector3d(0.5 * W, 0.5 * L, 0));
+    if (inside) break;
   }
+}
+
+void Renderer::FrameFollow() {
+  const double aspect = static_cast<double>(options_.width) / options_.height;
+  const double W = pool_.width_m, L = pool_.length_m;
+  projection_ = Perspective(50 * kPi / 180, aspect, 0.05, 60);
+  Follow(Eigen::Vector3d(0.5 * W, 0.5 * L, 0));
 }
 
 void Renderer::Follow(const Eigen::Vector3d& p) {
@@ -456,10 +478,9 @@ void Renderer::DrawBoat(const BoatFrame& f) {
 }
 
 void Renderer::DrawHud(cv::Mat& img, const BoatFrame& f) const {
-  const double k = HudScale(options_);
-  const double fs = 0.55 * k;
-  const int th = std::max(1, static_cast<int>(std::lround(1.5 * k)));
-  const int line_h = static_cast<int>(24 * k), pad = static_cast<int>(12 * k);
+  const HudStyle st(options_);
+  const double k = st.k;
+  const int line_h = st.line_h, pad = st.pad;
   char b[128];
   std::vector<std::string> lines;
   lines.push_back(pool_.name);
@@ -472,16 +493,13 @@ void Renderer::DrawHud(cv::Mat& img, const BoatFrame& f) const {
   lines.push_back("mode " + (f.mode.empty() ? std::string("-") : f.mode) + "   action " +
                   (f.action.empty() ? std::string("-") : f.action));
   lines.push_back("outcome " + (f.outcome.empty() ? std::string("running") : f.outcome));
-  const auto text = [&](const std::string& l, int x, int y, double scale) {
-    cv::putText(img, l, {x, y}, cv::FONT_HERSHEY_SIMPLEX, scale, {30, 30, 30}, th, cv::LINE_AA);
-  };
   if (hud_rect_.empty()) {
     // the follow camera: a light panel at the top left, so that the text reads over anything.
     const cv::Rect panel(0, 0, std::min(img.cols, static_cast<int>(360 * k)),
                          std::min(img.rows, static_cast<int>(pad + line_h * static_cast<int>(lines.size()))));
     cv::Mat roi = img(panel);
     cv::addWeighted(roi, 0.35, cv::Mat(roi.size(), roi.type(), cv::Scalar(245, 245, 245)), 0.65, 0.0, roi);
-    for (size_t i = 0; i < lines.size(); ++i) text(lines[i], pad, pad + line_h * static_cast<int>(i + 1) - line_h / 4, fs);
+    for (size_t i = 0; i < lines.size(); ++i) st.Text(img, lines[i], pad, pad + line_h * static_cast<int>(i + 1) - line_h / 4);
     return;
   }
   // the top and oblique views: the HUD's own band or column, never over the pool.
@@ -492,14 +510,23 @@ void Renderer::DrawHud(cv::Mat& img, const BoatFrame& f) const {
   const int col_w = band ? static_cast<int>(290 * k) : r.width;
   for (size_t i = 0; i < lines.size(); ++i) {
     const int c = static_cast<int>(i) / rows, row = static_cast<int>(i) % rows;
-    text(lines[i], r.x + pad + c * col_w, r.y + pad + line_h * (row + 1) - line_h / 4, fs);
+    st.Text(img, lines[i], r.x + pad + c * col_w, r.y + pad + line_h * (row + 1) - line_h / 4);
   }
-  // the keys: the wind arrows' colours, and a 1 m scale bar.
-  const int key_x = band ? r.x + pad + 2 * col_w : r.x + pad;
-  int key_y = band ? r.y + pad : r.y + pad + line_h * static_cast<int>(lines.size()) + pad;
+  // the keys, after the text: beside it in a band, below it in a column.
+  DrawKeys(img, band ? r.x + pad + 2 * col_w : r.x + pad,
+           band ? r.y + pad : r.y + pad + line_h * static_cast<int>(lines.size()) + pad);
+}
+
+// the wind arrows' colour key (m/s) and, for the top camera, a 1 m scale bar, from (x, y) down.
+void Renderer::DrawKeys(cv::Mat& img, int key_x, int key_y) const {
+  const HudStyle st(options_);
+  const double k = st.k;
+  const int th = st.th, line_h = st.line_h, pad = st.pad;
+  char b[32];
+  const cv::Rect& r = hud_rect_;
   const int bar_w = std::max(40, std::min(static_cast<int>(220 * k), r.x + r.width - key_x - pad));
   if (options_.wind && !pool_.wind.empty()) {
-    text("wind (m/s)", key_x, key_y + line_h - line_h / 4, fs);
+    st.Text(img, "wind (m/s)", key_x, key_y + line_h - line_h / 4);
     key_y += line_h;
     const int bar_h = static_cast<int>(12 * k);
     for (int i = 0; i < bar_w; ++i) {
@@ -507,11 +534,11 @@ void Renderer::DrawHud(cv::Mat& img, const BoatFrame& f) const {
       cv::line(img, {key_x + i, key_y}, {key_x + i, key_y + bar_h}, cv::Scalar(255 * c.z(), 255 * c.y(), 255 * c.x()));
     }
     std::snprintf(b, sizeof b, "%.2f", wind_min_);
-    text(b, key_x, key_y + bar_h + line_h - line_h / 3, 0.8 * fs);
+    st.Text(img, b, key_x, key_y + bar_h + line_h - line_h / 3, 0.8);
     std::snprintf(b, sizeof b, "%.2f", wind_max_);
     int base = 0;
-    const cv::Size sz = cv::getTextSize(b, cv::FONT_HERSHEY_SIMPLEX, 0.8 * fs, th, &base);
-    text(b, key_x + bar_w - sz.width, key_y + bar_h + line_h - line_h / 3, 0.8 * fs);
+    const cv::Size sz = cv::getTextSize(b, cv::FONT_HERSHEY_SIMPLEX, 0.8 * st.fs, th, &base);
+    st.Text(img, b, key_x + bar_w - sz.width, key_y + bar_h + line_h - line_h / 3, 0.8);
     key_y += bar_h + line_h + pad / 2;
   }
   const int m_px = static_cast<int>(std::lround(pixels_per_m_));
@@ -519,7 +546,7 @@ void Renderer::DrawHud(cv::Mat& img, const BoatFrame& f) const {
     const int y = key_y + line_h / 2;
     cv::line(img, {key_x, y}, {key_x + m_px, y}, {30, 30, 30}, th + 1);
     for (int x : {key_x, key_x + m_px}) cv::line(img, {x, y - line_h / 4}, {x, y + line_h / 4}, {30, 30, 30}, th + 1);
-    text("1 m", key_x + m_px + pad / 2, y + line_h / 4, 0.8 * fs);
+    st.Text(img, "1 m", key_x + m_px + pad / 2, y + line_h / 4, 0.8);
   }
 }
 

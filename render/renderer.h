@@ -39,6 +39,11 @@ class Renderer {
   void DrawBoat(const BoatFrame& f);
   void DrawHud(cv::Mat& img, const BoatFrame& f) const;
   void Follow(const Eigen::Vector3d& p_world);
+  // each camera's projection and view (and the HUD's place), from the pool and the options.
+  void FrameTop();
+  void FrameOblique();
+  void FrameFollow();
+  void DrawKeys(cv::Mat& img, int x, int y) const;
 
   PoolView pool_;
   RenderOptions options_;
