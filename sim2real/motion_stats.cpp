@@ -15,7 +15,7 @@ nlohmann::ordered_json Finite(double v) { return std::isfinite(v) ? nlohmann::or
 // shares of `v` in `bins` bins of `width` from zero, the last one open.
 std::vector<double> Histogram(const std::vector<double>& v, double width, int bins) {
   std::vector<double> h(static_cast<size_t>(bins), 0.0);
-  for (double x : v) h[static_cast<size_t>(std::clamp(static_cast<int>(x / width), 0, bins - 1))] += 1.0;
+  for (double x : v) h[static_cast<size_t>(std::clamp(x / width, 0.0, bins - 1.0))] += 1.0;  // clamped before the cast
   for (double& c : h) c /= std::max<double>(1.0, static_cast<double>(v.size()));
   return h;
 }
