@@ -10,6 +10,7 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "base/format.h"
 #include "base/progress.h"
 #include "cli/commands.h"
 #include "cli/flags.h"
@@ -17,6 +18,7 @@
 #include "sim/policy_bridge.h"
 #include "sim/pool_view.h"
 #include "sim/scene_io.h"
+#include "sim2real/mocap_log.h"
 
 namespace tacksim {
 namespace {
@@ -80,9 +82,25 @@ std::string DrawFrames(const RenderArgs& a, const render::PoolView& pool, const 
   return sink.Finish();
 }
 
+// the track to draw: a Motive or Vicon take read and cleaned through the scene's capture section
+// (docs/sim-to-real.md), any other file as a t,x,y,yaw CSV.
+RecordedTrack ReadTrackToDraw(const std::string& path, const Scene& scene) {
+  const std::string text = ReadTextFile(path);
+  const std::string format = DetectFormat(text, path, scene.capture);
+  if (format == "plain") return ReadRecordedTrack(path);
+  const RealLog log = ImportLog(text, path, format, scene.capture, CleaningOptions{});
+  RecordedTrack t;
+  t.names = {"t", "x", "y", "yaw"};
+  for (size_t i = 0; i < t.names.size(); ++i) t.col[t.names[i]] = static_cast<int>(i);
+  for (const LogSample& q : log.Samples())
+    t.rows.push_back({FormatDouble(q.t_s), FormatDouble(q.p_m.x()), FormatDouble(q.p_m.y()), FormatDouble(q.yaw_rad)});
+  std::fprintf(stderr, "%s: a %s take, %zu samples of the pose after cleaning\n", path.c_str(), format.c_str(), t.rows.size());
+  return t;
+}
+
 int RunRenderCmd(const RenderArgs& a) {
   const Scene scene = LoadScene(a.scene);
-  const RecordedTrack track = ReadRecordedTrack(a.trajectory);
+  const RecordedTrack track = ReadTrackToDraw(a.trajectory, scene);
   const Maze maze = BuildMaze(MazeSpecFromScene(scene));
   const render::PoolView pool = MakePoolView(scene, &maze);
   const double t_begin = track.Num(0, "t"), t_end = track.Num(track.rows.size() - 1, "t");
@@ -96,10 +114,13 @@ int RunRenderCmd(const RenderArgs& a) {
 
 Command AddRenderCommand(CLI::App& app) {
   auto a = std::make_shared<RenderArgs>();
-  CLI::App* rd = app.add_subcommand("render", "draw a recorded trajectory (from tacksim or any t,x,y,yaw CSV)");
-  rd->add_option("trajectory", a->trajectory, "trajectory CSV: t,x,y,yaw at least; other columns as tacksim writes them")
+  CLI::App* rd = app.add_subcommand("render", "draw a recorded trajectory (tacksim's, any t,x,y,yaw CSV, or a Motive or Vicon take)");
+  rd->add_option("trajectory", a->trajectory,
+                 "trajectory CSV: t,x,y,yaw at least, other columns as tacksim writes them; or a Motive or Vicon take, "
+                 "read through the scene's capture section")
       ->required();
-  rd->add_option("--scene", a->scene, "scene YAML file: the pool to draw it in")->required();
+  rd->add_option("--scene", a->scene, "scene YAML file: the pool to draw it in (and its capture section for takes)")
+      ->required();
   rd->add_option("--out", a->out, "FILE.mp4 (video), FILE.png (one still with the whole trail) or a new DIR (PNG frames)")
       ->required();
   AddPictureOptions(rd, a->pictures, false);

@@ -221,6 +221,12 @@ TEST_F(CliTest, AMotiveTakeIsReadThroughTheScenesCaptureSectionAndReplayedFromAS
   cmds.close();
   std::ofstream(dir_ / "pool.yaml") << "extends: " << scene << "\ncapture: {up: y, body: boat}\n";
   const std::string pool = (dir_ / "pool.yaml").string();
+  // render draws the take itself, read through the scene's capture section (issue 19: it refused one).
+  const Result still = Tacksim("render " + (dir_ / "take.csv").string() + " --scene " + pool + " --size 320x240 --out " +
+                               (dir_ / "take.png").string());
+  ASSERT_EQ(still.status, 0) << still.out;
+  EXPECT_THAT(still.out, HasSubstr("a motive take"));
+  EXPECT_EQ(Slurp(dir_ / "take.png").substr(1, 3), "PNG");
   // compare takes the transform from the scene: the boat, not the wand, comes back as the sim run.
   const Result c = Tacksim("compare --real " + (dir_ / "take.csv").string() + " --sim " +
                            (dir_ / "src/trajectory.csv").string() + " --scene " + pool + " --no-plot --out " +
