@@ -1,7 +1,9 @@
 // the cost of sim-to-real work on a log: reading and cleaning a 10 Hz log, replaying it whole,
 // and replaying it in 5 s windows on 1 and 2 threads (the calibration's objective is the last).
 // The log is the sim's own (scenario 3, 300 s, gusts off, walls off), written as a 10 Hz plain
-// log with its commands, so that the benchmark needs no file outside the repository.
+// log with its commands, so that the benchmark needs no file outside the repository. The last
+// benchmark is one objective evaluation of `tacksim fit` over the seven real logs in
+// ../shared/real-logs (skipped when they are absent).
 
 #include <benchmark/benchmark.h>
 
@@ -58,6 +60,33 @@ void BM_ReplayWindows5s(benchmark::State& state) {
   state.counters["windows"] = static_cast<double>(n);
 }
 BENCHMARK(BM_ReplayWindows5s)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// one evaluation of the calibration's objective: every 5 s window of the seven real logs, replayed
+// in the fitted lab scene with the gusts off (as tacksim fit runs them), on every core.
+void BM_FitObjectiveSevenRealLogs(benchmark::State& state) {
+  const std::filesystem::path dir = std::filesystem::path(TACKSIM_SOURCE_DIR) / ".." / "shared" / "real-logs";
+  if (!std::filesystem::is_directory(dir)) {
+    state.SkipWithError("../shared/real-logs is not here");
+    return;
+  }
+  Scene scene = LoadScene(std::string(TACKSIM_SOURCE_DIR) + "/scenes/lab2019_fitted.yaml");
+  scene.wind.gusts.enabled = false;
+  ReplayOptions o;
+  o.window_s = 5.0;
+  o.compare.reading.capture = scene.capture;
+  std::vector<LoadedLog> logs;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".csv") logs.push_back(LoadLog(e.path().string(), o));
+  size_t n = 0;
+  for (auto _ : state) {
+    n = 0;
+    for (const LoadedLog& log : logs)
+      for (const WindowResult& w : ReplayWindows(log, scene, o)) n += w.status == "ok";
+  }
+  state.counters["logs"] = static_cast<double>(logs.size());
+  state.counters["windows"] = static_cast<double>(n);
+}
+BENCHMARK(BM_FitObjectiveSevenRealLogs)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace tacksim
