@@ -17,6 +17,12 @@ namespace {
 std::string TempSuffix() { return ".tmp" + std::to_string(::getpid()); }
 }  // namespace
 
+std::string ExecutableDir() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : exe.parent_path().string();
+}
+
 std::string ReadTextFile(const std::string& path, const std::string& referrer) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError((referrer.empty() ? path : referrer) + ": cannot read file '" + path + "'");

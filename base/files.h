@@ -12,6 +12,10 @@ namespace tacksim {
 /// with a `referrer` (where the path was named, e.g. "x.yaml:3:10: extends"), that stands first.
 std::string ReadTextFile(const std::string& path, const std::string& referrer = "");
 
+/// The directory of the running executable (from /proc/self/exe), or "" when it cannot be told:
+/// where an installed tacksim looks for its plot script and render module.
+std::string ExecutableDir();
+
 /// Files written all-or-nothing: each goes to a temporary name first, and only when all are
 /// written are they renamed into place. On failure, whatever was created (temporary files,
 /// directories) is removed and InputError names the path.

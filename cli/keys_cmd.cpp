@@ -22,13 +22,14 @@ int RunKeys(const KeysArgs& a) {
     std::fputs(SceneReferenceMarkdown().c_str(), stdout);
     return 0;
   }
+  const std::vector<SceneKey> keys = SceneKeys();
   std::vector<SceneKey> shown;
-  for (const SceneKey& k : SceneKeys())
+  for (const SceneKey& k : keys)
     if (k.key.rfind(a.prefix, 0) == 0) shown.push_back(k);
   if (shown.empty()) {
     // the sections and keys, each cut at its dots: boat, boat.sail, boat.sail.area_m2, …
     std::vector<std::string> all;
-    for (const SceneKey& k : SceneKeys()) {
+    for (const SceneKey& k : keys) {
       std::vector<std::string> cuts = {k.key};
       for (size_t p = k.key.find('.'); p != std::string::npos; p = k.key.find('.', p + 1)) cuts.push_back(k.key.substr(0, p));
       for (const std::string& c : cuts)

@@ -34,17 +34,15 @@ int ParseFailure(const CLI::App& app, const CLI::ParseError& e, int argc, char**
   }
   // a mistyped flag: the nearest the subcommand has.
   std::string hint;
-  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
-    if (sub->get_name() != first) continue;
-    std::vector<std::string> flags;
-    for (const CLI::Option* o : sub->get_options())
+  std::vector<std::string> flags;
+  if (known)
+    for (const CLI::Option* o : app.get_subcommand(first)->get_options())
       for (const std::string& n : o->get_lnames()) flags.push_back("--" + n);
-    for (int i = 2; i < argc && hint.empty(); ++i) {
-      const std::string arg = std::string(argv[i]).substr(0, std::string(argv[i]).find('='));
-      if (arg.rfind("--", 0) != 0 || std::find(flags.begin(), flags.end(), arg) != flags.end()) continue;
-      const std::string near = ClosestMatch(arg, flags);
-      hint = near.empty() ? "" : "; did you mean " + near + " for " + arg + "?";
-    }
+  for (int i = 2; i < argc && !flags.empty() && hint.empty(); ++i) {
+    const std::string arg = std::string(argv[i]).substr(0, std::string(argv[i]).find('='));
+    if (arg.rfind("--", 0) != 0 || std::find(flags.begin(), flags.end(), arg) != flags.end()) continue;
+    const std::string near = ClosestMatch(arg, flags);
+    if (!near.empty()) hint = "; did you mean " + near + " for " + arg + "?";
   }
   const std::string help = known ? "tacksim " + first + " --help" : "tacksim --help";
   std::fprintf(stderr, "tacksim: %s%s (see %s)\n", e.what(), hint.c_str(), help.c_str());

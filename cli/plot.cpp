@@ -22,10 +22,9 @@ namespace {
 // (PREFIX/bin/tacksim → PREFIX/share/tacksim/tacksim_plot.py), else the source tree's.
 std::string PlotScript() {
   if (const char* env = std::getenv("TACKSIM_PLOT"); env && *env) return env;
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "tacksim" / "tacksim_plot.py";
+  if (const std::string bin = ExecutableDir(); !bin.empty()) {
+    const std::filesystem::path installed = std::filesystem::path(bin).parent_path() / "share" / "tacksim" / "tacksim_plot.py";
+    std::error_code ec;
     if (std::filesystem::is_regular_file(installed, ec)) return installed.string();
   }
   return std::string(TACKSIM_SOURCE_DIR) + "/tools/tacksim_plot.py";
@@ -65,7 +64,7 @@ void RunPlot(const std::vector<std::string>& args) {
   }
   const std::string kind = args.empty() ? std::string() : args[0];
   while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
-  const std::string last = err.substr(err.find_last_of('\n') == std::string::npos ? 0 : err.find_last_of('\n') + 1);
+  const std::string last = err.substr(err.rfind('\n') + 1);  // npos + 1 is 0: the whole text
   if (WIFEXITED(status) && WEXITSTATUS(status) == 2) throw InputError("plot " + kind + ": " + last);
   if (!err.empty() && WIFEXITED(status) && WEXITSTATUS(status) == 0) std::fprintf(stderr, "%s\n", err.c_str());
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)

@@ -64,7 +64,7 @@ void DrawStill(const RenderArgs& a, const render::PoolView& pool, const Recorded
 std::string DrawFrames(const RenderArgs& a, const render::PoolView& pool, const RecordedTrack& track, double t_begin,
                        double t_end) {
   render::PictureOptions p = a.pictures;
-  if (EndsWith(a.out, ".mp4") || EndsWith(a.out, ".avi") || EndsWith(a.out, ".mkv")) p.video = a.out;
+  if (render::LooksLikeVideo(a.out)) p.video = a.out;
   else p.frames = a.out;
   if (!(p.fps > 0.0) || !std::isfinite(p.fps)) throw InputError("--fps: must be > 0");
   const render::RenderOptions o = render::RenderOptionsOf(p, pool);
@@ -87,7 +87,7 @@ std::string DrawFrames(const RenderArgs& a, const render::PoolView& pool, const 
 RecordedTrack ReadTrackToDraw(const std::string& path, const Scene& scene) {
   const std::string text = ReadTextFile(path);
   const std::string format = DetectFormat(text, path, scene.capture);
-  if (format == "plain") return ReadRecordedTrack(path);
+  if (format == "plain") return RecordedTrackFromCsv(text, path);
   const RealLog log = ImportLog(text, path, format, scene.capture, CleaningOptions{});
   RecordedTrack t;
   t.names = {"t", "x", "y", "yaw"};

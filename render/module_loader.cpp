@@ -8,6 +8,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "base/files.h"
 #include "render/module.h"
 
 namespace tacksim::render {
@@ -21,11 +22,9 @@ std::vector<std::string> Candidates() {
     out.emplace_back(env);
     return out;
   }
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    out.push_back((exe.parent_path() / "libtacksim_render.so").string());
-    out.push_back((exe.parent_path().parent_path() / "lib" / "libtacksim_render.so").string());
+  if (const std::string bin = ExecutableDir(); !bin.empty()) {
+    out.push_back((fs::path(bin) / "libtacksim_render.so").string());
+    out.push_back((fs::path(bin).parent_path() / "lib" / "libtacksim_render.so").string());
   }
 #ifdef TACKSIM_RENDER_MODULE_BUILD_PATH
   out.emplace_back(TACKSIM_RENDER_MODULE_BUILD_PATH);

@@ -30,13 +30,21 @@ Size ParseSize(const std::string& s) {
   return {w, h};
 }
 
+// a path's extension in lower case: ".mp4".
+std::string LowerExtension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+// OpenCV's FFmpeg writer puts H.264 or MPEG-4 into whatever the name says; only these hold them.
+bool VideoContainer(const std::string& ext) { return ext == ".mp4" || ext == ".m4v" || ext == ".mov"; }
+
 std::string FramePath(const std::string& dir, long i) {
   char b[32];
   std::snprintf(b, sizeof b, "/frame_%06ld.png", i);
   return dir + b;
 }
-
-}  // namespace
 
 // --size auto: the oblique camera 1280x720; the top camera the pool's own shape (with its
 // blowers' margin) and room for the HUD, 1280 pixels on its long side.
@@ -45,12 +53,19 @@ Size AutoSize(Camera camera, const PoolView& pool) {
   const auto even = [](double v) { return std::max(16, 2 * static_cast<int>(std::lround(0.5 * v))); };
   const double box_w = pool.width_m + 0.9, box_h = pool.length_m + 1.2;
   if (box_w <= box_h) {
-    // a band of 112 px per 720 px of width above the pool: H = box_h·s + 112·(box_w·s)/720.
-    const double s = 1280.0 / (box_h + 112.0 * box_w / 720.0);
+    // the HUD's band above the pool, scaled with the width: H = box_h·s + band·(box_w·s)/720.
+    const double s = 1280.0 / (box_h + kHudBandPx * box_w / 720.0);
     return {even(box_w * s), 1280};
   }
-  const double s = (1280.0 - 330.0) / box_w;  // a column of 330 px beside the pool
+  const double s = (1280.0 - kHudColumnPx) / box_w;  // the HUD's column beside the pool
   return {1280, even(box_h * s)};
+}
+
+}  // namespace
+
+bool LooksLikeVideo(const std::string& path) {
+  const std::string ext = LowerExtension(path);
+  return VideoContainer(ext) || ext == ".avi" || ext == ".mkv" || ext == ".webm";
 }
 
 RenderOptions RenderOptionsOf(const PictureOptions& a, const PoolView& pool) {
@@ -89,10 +104,7 @@ FrameSink::FrameSink(const PictureOptions& a, const RenderOptions& o) : impl_(st
     std::error_code ec;
     const fs::path dir = fs::path(a.video).parent_path();
     if (!dir.empty() && !fs::is_directory(dir, ec)) throw InputError(a.video + ": no such directory " + dir.string());
-    // OpenCV's FFmpeg writer puts H.264 or MPEG-4 into whatever the name says; only these hold them.
-    std::string ext = fs::path(a.video).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (ext != ".mp4" && ext != ".m4v" && ext != ".mov")
+    if (!VideoContainer(LowerExtension(a.video)))
       throw InputError(a.video + ": videos are H.264 (or MPEG-4) in an MP4 container; name the file .mp4 (or .m4v, .mov)");
     impl_->video_path = a.video;
     impl_->video = LoadModule().video(a.video, a.fps, o.width, o.height);

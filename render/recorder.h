@@ -25,6 +25,10 @@ struct PictureOptions {
   bool any() const { return !video.empty() || !frames.empty(); }
 };
 
+/// Whether `path` is named as a video (.mp4, .m4v, .mov, or .avi, .mkv, .webm, which FrameSink
+/// refuses: the writer fills only MP4 containers), case aside.
+bool LooksLikeVideo(const std::string& path);
+
 /// The renderer options of the flags for drawing `pool`; throws InputError naming the flag.
 RenderOptions RenderOptionsOf(const PictureOptions& a, const PoolView& pool);
 

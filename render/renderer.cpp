@@ -151,7 +151,6 @@ std::string Deg(double rad) {
 namespace {
 // the HUD's text scale: 1 for a 720-pixel side, growing with the image.
 double HudScale(const RenderOptions& o) { return std::min(o.width, o.height) / 720.0; }
-constexpr double kHudBandPx = 112, kHudColumnPx = 330;  // at scale 1
 
 // the HUD's lettering at the image's scale.
 struct HudStyle {

@@ -89,9 +89,11 @@ render::BoatFrame FrameOf(const Episode& e) {
   return f;
 }
 
-RecordedTrack ReadRecordedTrack(const std::string& path) {
+RecordedTrack ReadRecordedTrack(const std::string& path) { return RecordedTrackFromCsv(ReadTextFile(path), path); }
+
+RecordedTrack RecordedTrackFromCsv(const std::string& text, const std::string& path) {
   RecordedTrack t;
-  for (CsvRow& row : ReadCsv(ReadTextFile(path), path)) {
+  for (CsvRow& row : ReadCsv(text, path)) {
     std::vector<std::string>& f = row.cells;
     if (t.names.empty()) {
       t.names = f;

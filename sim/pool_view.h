@@ -35,6 +35,8 @@ struct RecordedTrack {
 /// Reads a trajectory CSV; InputError naming the file and line when a t, x, y or yaw cell is not
 /// a number or a column is missing.
 RecordedTrack ReadRecordedTrack(const std::string& path);
+/// The same from the file's text already read (`path` for messages).
+RecordedTrack RecordedTrackFromCsv(const std::string& text, const std::string& path);
 
 /// The boat at `time_s`, interpolated between rows (angles the short way round); `z_default`
 /// when the file has no z.

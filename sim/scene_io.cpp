@@ -437,10 +437,6 @@ class JsonWriter {
   nlohmann::ordered_json* out_;
 };
 
-}  // namespace
-
-namespace {
-
 // the unit a key's name ends in (the house names keys by their unit: speed_mps, latency_s, …).
 std::string UnitOf(const std::string& name) {
   static const std::pair<const char*, const char*> kUnits[] = {
@@ -454,11 +450,6 @@ std::string UnitOf(const std::string& name) {
   return "";
 }
 
-std::string Number(double v) {
-  if (!std::isfinite(v)) return v > 0 ? "inf" : "-inf";
-  return FormatDouble(v);
-}
-
 std::string RangeText(const Range& r) {
   const std::string d = r.Describe();
   return d.rfind("must be ", 0) == 0 ? d.substr(8) : d;
@@ -468,12 +459,11 @@ std::string RangeText(const Range& r) {
 class KeyLister {
  public:
   KeyLister(std::vector<SceneKey>* out, std::string path) : out_(out), path_(std::move(path)) {}
-  void Scalar(const char* name, double& v, const Range& r) { Add(name, "number", UnitOf(name), Number(v), RangeText(r)); }
+  void Scalar(const char* name, double& v, const Range& r) { Add(name, "number", UnitOf(name), FormatDouble(v), RangeText(r)); }
   void Angle(const char* name, double& v_rad, const Range& r_deg) {
     // degrees as written (the radians' round trip leaves 6.000000000000001).
-    const std::string unit = UnitOf(name);  // ° unless the name says °/s
-    Add(name, "angle", unit.empty() || unit == "°" ? "°" : unit, Number(std::round(v_rad * kRadToDeg * 1e9) / 1e9),
-        RangeText(r_deg));
+    const std::string unit = UnitOf(name) == "°/s" ? "°/s" : "°";
+    Add(name, "angle", unit, FormatDouble(std::round(v_rad * kRadToDeg * 1e9) / 1e9), RangeText(r_deg));
   }
   void Integer(const char* name, int& v, const Range& r) { Add(name, "integer", UnitOf(name), std::to_string(v), RangeText(r)); }
   void Bool(const char* name, bool& v) { Add(name, "bool", "", v ? "true" : "false", "true or false"); }
@@ -495,12 +485,12 @@ class KeyLister {
   template <int N>
   void Vector(const char* name, Eigen::Matrix<double, N, 1>& v) {
     std::string d = "[";
-    for (int i = 0; i < N; ++i) d += (i ? ", " : "") + Number(v[i]);
+    for (int i = 0; i < N; ++i) d += (i ? ", " : "") + FormatDouble(v[i]);
     Add(name, "vector of " + std::to_string(N), UnitOf(name), d + "]", "finite");
   }
   void Numbers(const char* name, std::vector<double>& v, const Range& r) {
     std::string d = "[";
-    for (size_t i = 0; i < v.size(); ++i) d += (i ? ", " : "") + Number(v[i]);
+    for (size_t i = 0; i < v.size(); ++i) d += (i ? ", " : "") + FormatDouble(v[i]);
     Add(name, "list of numbers", UnitOf(name), d + "]", "each " + RangeText(r));
   }
   template <class T>

@@ -86,6 +86,11 @@ struct BoatFrame {
 /// behind and above the boat, following it (the sail, rudder and heel seen close).
 enum class Camera { kTop, kOblique, kFollow };
 
+/// The top camera's HUD space at a 720-pixel image side (it grows with the image): a band this
+/// high above the pool, or a column this wide beside it. The renderer lays the view out with it,
+/// `--size auto` leaves room for it.
+constexpr double kHudBandPx = 112, kHudColumnPx = 330;
+
 struct RenderOptions {
   int width = 1280, height = 720;
   Camera camera = Camera::kTop;

@@ -369,27 +369,21 @@ Json CrossValidate(const Problem& p, const FitOptions& o, double seconds, int* e
 // the calibration issue's acceptance figures: medians over the folds of each held-out log's
 // statistics (real, the base scene's sim, the fold's fitted sim), nulls left out.
 Json HeldOutSummary(const Json& folds) {
-  const auto median_of = [&](const std::function<const Json&(const Json&)>& get) {
+  const auto median_of = [&](const std::function<Json(const Json&)>& get) {
     std::vector<double> v;
-    for (const Json& f : folds) {
-      const Json& x = get(f);
-      if (x.is_number()) v.push_back(x.get<double>());
-    }
+    for (const Json& f : folds)
+      if (const Json x = get(f); x.is_number()) v.push_back(x.get<double>());
     return v.empty() ? Json() : Json(Median(v));
   };
   Json out = {{"folds", folds.size()}};
-  for (const char* which : {"held_out_before", "held_out_after"})
-    out["end_position_error_m_median"][which == std::string("held_out_before") ? "sim_before" : "sim_after"] =
-        median_of([&](const Json& f) -> const Json& { return f[which]["logs"][0]["end_position_error_m_median"]; });
+  for (const auto& [fold_key, run] : {std::pair{"held_out_before", "sim_before"}, {"held_out_after", "sim_after"}})
+    out["end_position_error_m_median"][run] =
+        median_of([&](const Json& f) { return f[fold_key]["logs"][0]["end_position_error_m_median"]; });
   if (folds.empty() || !folds[0].contains("held_out_motion")) return out;
   for (const char* stat : {"speed_1s_median_mps", "share_within_45deg_of_upwind", "share_reaching_90deg",
                            "window_heading_rmse_deg_median", "window_position_rmse_m_median"})
     for (const char* run : {"real", "sim_before", "sim_after"}) {
-      const Json v = median_of([&](const Json& f) -> const Json& {
-        static const Json none;
-        const Json& m = f["held_out_motion"][run];
-        return m.contains(stat) ? m[stat] : none;
-      });
+      const Json v = median_of([&](const Json& f) { return f["held_out_motion"][run].value(stat, Json()); });
       if (!v.is_null()) out[stat][run] = v;
     }
   return out;
