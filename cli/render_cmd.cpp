@@ -18,6 +18,7 @@
 #include "sim/policy_bridge.h"
 #include "sim/pool_view.h"
 #include "sim/scene_io.h"
+#include "sim2real/compare.h"
 #include "sim2real/mocap_log.h"
 
 namespace tacksim {
@@ -26,7 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RenderArgs {
-  std::string trajectory, scene, out;
+  std::string trajectory, scene, out, transform, body;
   render::PictureOptions pictures;
 };
 
@@ -82,13 +83,15 @@ std::string DrawFrames(const RenderArgs& a, const render::PoolView& pool, const 
   return sink.Finish();
 }
 
-// the track to draw: a Motive or Vicon take read and cleaned through the scene's capture section
-// (docs/sim-to-real.md), any other file as a t,x,y,yaw CSV.
-RecordedTrack ReadTrackToDraw(const std::string& path, const Scene& scene) {
+// the track to draw: a Motive or Vicon take read and cleaned through --transform or the scene's
+// capture section (docs/sim-to-real.md), any other file as a t,x,y,yaw CSV.
+RecordedTrack ReadTrackToDraw(const RenderArgs& a, const Scene& scene) {
+  const std::string& path = a.trajectory;
   const std::string text = ReadTextFile(path);
-  const std::string format = DetectFormat(text, path, scene.capture);
+  const CaptureParams capture = ResolveCapture(&scene, a.transform, a.body);
+  const std::string format = DetectFormat(text, path, capture);
   if (format == "plain") return RecordedTrackFromCsv(text, path);
-  const RealLog log = ImportLog(text, path, format, scene.capture, CleaningOptions{});
+  const RealLog log = ImportLog(text, path, format, capture, CleaningOptions{});
   RecordedTrack t;
   t.names = {"t", "x", "y", "yaw"};
   for (size_t i = 0; i < t.names.size(); ++i) t.col[t.names[i]] = static_cast<int>(i);
@@ -100,7 +103,7 @@ RecordedTrack ReadTrackToDraw(const std::string& path, const Scene& scene) {
 
 int RunRenderCmd(const RenderArgs& a) {
   const Scene scene = LoadScene(a.scene);
-  const RecordedTrack track = ReadTrackToDraw(a.trajectory, scene);
+  const RecordedTrack track = ReadTrackToDraw(a, scene);
   const Maze maze = BuildMaze(MazeSpecFromScene(scene));
   const render::PoolView pool = MakePoolView(scene, &maze);
   const double t_begin = track.Num(0, "t"), t_end = track.Num(track.rows.size() - 1, "t");
@@ -117,10 +120,13 @@ Command AddRenderCommand(CLI::App& app) {
   CLI::App* rd = app.add_subcommand("render", "draw a recorded trajectory (tacksim's, any t,x,y,yaw CSV, or a Motive or Vicon take)");
   rd->add_option("trajectory", a->trajectory,
                  "trajectory CSV: t,x,y,yaw at least, other columns as tacksim writes them; or a Motive or Vicon take, "
-                 "read through the scene's capture section")
+                 "read through --transform or the scene's capture section")
       ->required();
   rd->add_option("--scene", a->scene, "scene YAML file: the pool to draw it in (and its capture section for takes)")
       ->required();
+  rd->add_option("--transform", a->transform,
+                 "a take's capture-to-pool YAML (the keys of a scene's capture: section; default: the scene's)");
+  rd->add_option("--body", a->body, "the Motive rigid body or Vicon object to draw, by name (default: the first)");
   rd->add_option("--out", a->out, "FILE.mp4 (video), FILE.png (one still with the whole trail) or a new DIR (PNG frames)")
       ->required();
   AddPictureOptions(rd, a->pictures, false);

@@ -2,10 +2,13 @@
 # The main job, end to end on a fresh machine: install what is missing, build, train the paper's
 # scenario 3 (coarse-to-fine Q-learning around the obstacle), sail it closed-loop through the PID
 # in the default testbed (gusty blower wind, seed 0) with a video of it, and draw a still of the run.
+# With --no-build, the job alone on the tree already built in build/ (the documented-commands test).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh
-bash scripts/build.sh >/dev/null
+if [ "${1:-}" != "--no-build" ]; then
+  bash scripts/install-deps.sh
+  bash scripts/build.sh >/dev/null
+fi
 out=${OUT_DIR:-out}
 tacksim=./build/cli/tacksim
 rm -rf "$out/policy.yaml" "$out/train.csv" "$out/train.png" "$out/run" "$out/run.mp4" "$out/still.png" "$out/run.png"

@@ -38,3 +38,14 @@ endif()
 target_link_libraries(cli_tests PRIVATE opencv_core opencv_videoio)
 # the layout itself: every #include of every source file against DESIGN.md §1's table.
 tacksim_test_program(layout_tests GTest::gtest layout/include_rule_test.cpp)
+# the documentation: every command in README.md and docs/ runs as written, after the main command.
+set(tacksim_doc_test_args --source ${PROJECT_SOURCE_DIR} --build ${PROJECT_BINARY_DIR})
+if(TACKSIM_WITH_MPI)
+  list(APPEND tacksim_doc_test_args --with-mpi)
+endif()
+add_test(NAME docs.EveryDocumentedCommandRunsAsWritten
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/doc_commands_test.py ${tacksim_doc_test_args})
+set_tests_properties(docs.EveryDocumentedCommandRunsAsWritten PROPERTIES TIMEOUT 900)
+add_test(NAME docs.TheSampleDataIsWhatTheGeneratorWrites
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/sample_data_test.py
+                 --source ${PROJECT_SOURCE_DIR} --tacksim $<TARGET_FILE:tacksim>)
