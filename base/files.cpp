@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -23,12 +24,28 @@ std::string ExecutableDir() {
   return ec ? std::string() : exe.parent_path().string();
 }
 
-std::string ReadTextFile(const std::string& path, const std::string& referrer) {
+std::string ReadTextFile(const std::string& path, const std::string& referrer, size_t max_bytes) {
+  const std::string who = (referrer.empty() ? path : referrer) + ": ";
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw InputError(who + "cannot read file '" + path + "'");
+  if (!fs::is_regular_file(st)) throw InputError(who + "'" + path + "' is not a regular file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size > max_bytes)
+    throw InputError(who + "'" + path + "' is " + std::to_string(size) + " bytes; the limit is " + std::to_string(max_bytes));
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError((referrer.empty() ? path : referrer) + ": cannot read file '" + path + "'");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  if (!in) throw InputError(who + "cannot read file '" + path + "'");
+  // read at most one byte past the limit: a file that grows while it is read is refused too.
+  std::string text(std::min<std::uintmax_t>(ec ? max_bytes : size, max_bytes) + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<size_t>(in.gcount()));
+  while (in && text.size() <= max_bytes) {
+    char buf[65536];
+    in.read(buf, sizeof buf);
+    text.append(buf, static_cast<size_t>(in.gcount()));
+  }
+  if (text.size() > max_bytes) throw InputError(who + "'" + path + "' is over the limit of " + std::to_string(max_bytes) + " bytes");
+  return text;
 }
 
 void OutputSet::Commit() {

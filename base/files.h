@@ -2,15 +2,25 @@
 // files in and out. Every output is written all-or-nothing: to a temporary name first, renamed
 // into place only when everything is written, so that a failure never leaves a partial file.
 
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace tacksim {
 
-/// The bytes of a text file. InputError "PATH: cannot read file 'PATH'" when it cannot be read;
-/// with a `referrer` (where the path was named, e.g. "x.yaml:3:10: extends"), that stands first.
-std::string ReadTextFile(const std::string& path, const std::string& referrer = "");
+/// Size limits of what tacksim reads (hostile input: a scene naming /dev/zero or a 50 MB file
+/// of keys must be refused, not read until memory runs out).
+inline constexpr size_t kMaxSceneFileBytes = 1 << 20;    ///< a scene, boat or transform YAML: 1 MiB
+inline constexpr size_t kMaxTableFileBytes = 64 << 20;   ///< a Q-table, runs.csv, a manifest: 64 MiB
+inline constexpr size_t kMaxLogFileBytes = 256 << 20;    ///< a motion-capture log or trajectory: 256 MiB
+
+/// The bytes of a text file: a regular file (not a device, FIFO or directory, also behind a
+/// symlink) of at most `max_bytes`. InputError "PATH: cannot read file 'PATH'" when it cannot be
+/// read, "... is not a regular file" or "... is N bytes; the limit is M" otherwise; with a
+/// `referrer` (where the path was named, e.g. "x.yaml:3:10: extends"), that stands first.
+std::string ReadTextFile(const std::string& path, const std::string& referrer = "",
+                         size_t max_bytes = kMaxLogFileBytes);
 
 /// The directory of the running executable (from /proc/self/exe), or "" when it cannot be told:
 /// where an installed tacksim looks for its plot script and render module.

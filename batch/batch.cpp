@@ -71,9 +71,9 @@ void CheckOutput(const BatchOptions& o, const std::string& identity, int begin, 
   }
   if (!fs::exists(batch_path, ec) || !fs::exists(runs_path, ec))
     throw InputError(o.out + ": --resume: no batch.json and runs.csv to continue");
-  if (ReadTextFile(batch_path) != identity)
+  if (ReadTextFile(batch_path, "", kMaxSceneFileBytes) != identity)
     throw InputError(batch_path + ": --resume: written by another batch (scene, policy, seeds or shard differ)");
-  *runs_text = ReadTextFile(runs_path);
+  *runs_text = ReadTextFile(runs_path, "", kMaxTableFileBytes);
   *done = ParseRunsCsv(*runs_text, runs_path);
   for (size_t i = 0; i < done->size(); ++i) {
     const uint64_t want = o.first_seed + static_cast<uint64_t>(begin) + i;
@@ -269,7 +269,7 @@ BatchStats MergeShards(const std::vector<std::string>& dirs, const std::string& 
     const std::string bj = d + "/batch.json";
     nlohmann::ordered_json j;
     try {
-      j = nlohmann::ordered_json::parse(ReadTextFile(bj));
+      j = nlohmann::ordered_json::parse(ReadTextFile(bj, "", kMaxSceneFileBytes));
     } catch (const nlohmann::json::exception& e) {
       throw InputError(bj + ": not a batch.json: " + e.what());
     }
@@ -283,7 +283,7 @@ BatchStats MergeShards(const std::vector<std::string>& dirs, const std::string& 
       throw InputError(bj + ": from another batch than " + dirs.front());
     }
     if (shards.count(sh.k)) throw InputError(bj + ": shard " + std::to_string(sh.k) + " given twice");
-    std::vector<RunRecord> rows = ParseRunsCsv(ReadTextFile(d + "/runs.csv"), d + "/runs.csv");
+    std::vector<RunRecord> rows = ParseRunsCsv(ReadTextFile(d + "/runs.csv", "", kMaxTableFileBytes), d + "/runs.csv");
     const auto [begin, end] = sh.Range(common["seeds"].get<int>());
     if (static_cast<int>(rows.size()) != end - begin)
       throw InputError(d + "/runs.csv: shard " + sh.Text() + " has " + std::to_string(rows.size()) + " of its " +

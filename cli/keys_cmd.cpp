@@ -55,7 +55,7 @@ int RunKeys(const KeysArgs& a) {
     std::printf("%s%s\n", line.c_str(), r.c_str());
   };
   row("key", "type", "unit", "default", "allowed");
-  for (const SceneKey& k : shown) row(k.key, k.type, k.unit, k.default_value, k.range);
+  for (const SceneKey& k : shown) row(k.key, k.type, k.unit, k.default_value, k.range + (k.why.empty() ? "" : ": " + k.why));
   return 0;
 }
 
@@ -63,7 +63,7 @@ int RunKeys(const KeysArgs& a) {
 
 Command AddKeysCommand(CLI::App& app) {
   auto a = std::make_shared<KeysArgs>();
-  CLI::App* k = app.add_subcommand("keys", "every key a scene file and --set accept: type, unit, default, allowed values");
+  CLI::App* k = app.add_subcommand("keys", "every key a scene file and --set accept: type, unit, default, allowed values and why");
   k->add_option("prefix", a->prefix, "only the keys that start with this (boat.sail, wind.blowers[i])");
   k->add_flag("--markdown", a->markdown, "the whole table as Markdown (docs/scene-reference.md)");
   return {k, [a](const MpiContext&) { return RunKeys(*a); }};

@@ -36,7 +36,7 @@ std::string OutcomeBeside(const std::string& trajectory) {
   const fs::path summary = fs::path(trajectory).parent_path() / "summary.json";
   std::error_code ec;
   if (!fs::exists(summary, ec)) return "";
-  const std::string text = ReadTextFile(summary.string());
+  const std::string text = ReadTextFile(summary.string(), "", kMaxSceneFileBytes);
   const size_t k = text.find("\"outcome\": \"");
   if (k == std::string::npos) return "";
   const size_t b = k + 12, e = text.find('"', b);

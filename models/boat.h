@@ -52,25 +52,26 @@ struct BoatParams {
   void Serialize(A& a) {
     a.String("name", name);
     a.Struct("hull", hull);
-    a.Scalar("hull_mass_kg", hull_mass_kg, kPositive);
-    a.Scalar("hull_cog_z_m", hull_cog_z_m, kAnyValue);
+    a.Scalar("hull_mass_kg", hull_mass_kg, Between(0.01, 500.0, kWhyBoatMass));
+    a.Scalar("hull_cog_z_m", hull_cog_z_m, Between(-2.0, 2.0, kWhyOnBoat));
     a.Struct("keel", keel);
-    a.Scalar("keel_x_m", keel_x_m, kAnyValue);
-    a.Scalar("fin_depth_m", fin_depth_m, kPositive);
-    a.Scalar("fin_mass_kg", fin_mass_kg, kNonNegative);
-    a.Scalar("bulb_mass_kg", bulb_mass_kg, kPositive);
-    a.Scalar("bulb_length_m", bulb_length_m, kPositive);
-    a.Scalar("bulb_radius_m", bulb_radius_m, kPositive);
-    a.Scalar("appendage_volume_m3", appendage_volume_m3, kNonNegative);
+    a.Scalar("keel_x_m", keel_x_m, Between(-2.0, 2.0, kWhyOnBoat));
+    a.Scalar("fin_depth_m", fin_depth_m, AboveUpTo(0.0, 3.0, kWhyOnBoat));
+    a.Scalar("fin_mass_kg", fin_mass_kg, Between(0.0, 500.0, kWhyBoatMass));
+    a.Scalar("bulb_mass_kg", bulb_mass_kg, AboveUpTo(0.0, 500.0, kWhyBoatMass));
+    a.Scalar("bulb_length_m", bulb_length_m, AboveUpTo(0.0, 3.0, kWhyOnBoat));
+    a.Scalar("bulb_radius_m", bulb_radius_m, AboveUpTo(0.0, 1.0, kWhyOnBoat));
+    a.Scalar("appendage_volume_m3", appendage_volume_m3, Between(0.0, 1.0, kWhyBoatMass));
     a.Struct("rudder", rudder);
-    a.Vector("rudder_cp_m", rudder_cp_m);
+    a.Vector("rudder_cp_m", rudder_cp_m, Between(-5.0, 5.0, kWhyOnBoat));
     a.Struct("sail", sail);
-    a.Vector("mast_m", mast_m);
-    a.Scalar("sail_ce_height_m", sail_ce_height_m, kPositive);
-    a.Scalar("sail_ce_aft_m", sail_ce_aft_m, kNonNegative);
-    a.Scalar("windage_cda_m2", windage_cda_m2, kNonNegative);
-    a.Vector("windage_center_m", windage_center_m);
-    a.Scalar("inertia_scale", inertia_scale, kPositive);
+    a.Vector("mast_m", mast_m, Between(-5.0, 5.0, kWhyOnBoat));
+    a.Scalar("sail_ce_height_m", sail_ce_height_m, AboveUpTo(0.0, 10.0, kWhyOnBoat));
+    a.Scalar("sail_ce_aft_m", sail_ce_aft_m, Between(0.0, 2.0, kWhyOnBoat));
+    a.Scalar("windage_cda_m2", windage_cda_m2, Between(0.0, 10.0, kWhyBoatMass));
+    a.Vector("windage_center_m", windage_center_m, Between(-5.0, 5.0, kWhyOnBoat));
+    a.Scalar("inertia_scale", inertia_scale,
+             Between(0.01, 100.0, "the inertia experiment's factor on mass and moments (the paper's 0.5-4)"));
   }
 };
 
@@ -94,9 +95,9 @@ struct SailTrimParams {
 
   template <class A>
   void Serialize(A& a) {
-    a.Angle("target_aoa_deg", target_aoa_rad, Range{0.0, 90.0, true, true});
-    a.Angle("sheet_min_deg", sheet_min_rad, Between(0.0, 90.0));
-    a.Angle("sheet_max_deg", sheet_max_rad, Between(0.0, 90.0));
+    a.Angle("target_aoa_deg", target_aoa_rad, Because(Range{0.0, 90.0, true, true}, "an angle of attack short of square"));
+    a.Angle("sheet_min_deg", sheet_min_rad, Between(0.0, 90.0, "the boom's travel from the centreline"));
+    a.Angle("sheet_max_deg", sheet_max_rad, Between(0.0, 90.0, "the boom's travel from the centreline"));
   }
 };
 

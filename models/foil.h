@@ -31,15 +31,15 @@ struct FoilParams {
 
   template <class A>
   void Serialize(A& a) {
-    a.Scalar("area_m2", area_m2, kPositive);
-    a.Scalar("aspect_ratio", aspect_ratio, kPositive);
-    a.Angle("stall_deg", stall_rad, Range{0.0, 90.0, true, true});
-    a.Angle("stall_width_deg", stall_width_rad, kPositive);
-    a.Scalar("cd0", cd0, kNonNegative);
-    a.Scalar("cd90", cd90, kPositive);
-    a.Scalar("efficiency", efficiency, Range{0.0, 1.0, true, false});
-    a.Angle("luff_deg", luff_rad, Range{0.0, 45.0, false, true});
-    a.Scalar("camber", camber, Between(0.0, 0.2));
+    a.Scalar("area_m2", area_m2, AboveUpTo(0.0, 10.0, "a foil of a boat of at most 5 m"));
+    a.Scalar("aspect_ratio", aspect_ratio, Between(0.1, 50.0, "a low fin to a glider's wing"));
+    a.Angle("stall_deg", stall_rad, Because(Range{0.0, 90.0, true, true}, "an angle of attack short of square"));
+    a.Angle("stall_width_deg", stall_width_rad, AboveUpTo(0.0, 90.0, "an angle of attack"));
+    a.Scalar("cd0", cd0, Between(0.0, 1.0, "a foil's profile drag is about 0.01"));
+    a.Scalar("cd90", cd90, AboveUpTo(0.0, 3.0, "a flat plate square to the flow has about 1.2-2"));
+    a.Scalar("efficiency", efficiency, Because(Range{0.0, 1.0, true, false}, "Oswald's span efficiency"));
+    a.Angle("luff_deg", luff_rad, Because(Range{0.0, 45.0, false, true}, "a soft sail luffs within the no-go zone"));
+    a.Scalar("camber", camber, Between(0.0, 0.2, "a sail's draft is 5-15% of its chord"));
   }
 };
 

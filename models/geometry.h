@@ -33,10 +33,10 @@ struct ObstacleParams {
   template <class A>
   void Serialize(A& a) {
     a.Enum("shape", shape, {{ObstacleShape::kBox, "box"}, {ObstacleShape::kCylinder, "cylinder"}});
-    a.Vector("center_m", center_m);
-    a.Vector("size_m", size_m);
-    a.Scalar("radius_m", radius_m, kPositive);
-    a.Angle("yaw_deg", yaw_rad, kAnyValue);
+    a.Vector("center_m", center_m, Between(-1000.0, 1000.0, kWhyInPool));
+    a.Vector("size_m", size_m, Between(0.0, 1000.0, "a box at least 1 cm a side that fits in the pool (checked)"));
+    a.Scalar("radius_m", radius_m, Between(0.01, 100.0, "a cylinder at least 1 cm across that fits in the pool (checked)"));
+    a.Angle("yaw_deg", yaw_rad, Between(-360.0, 360.0, kWhyTurn));
   }
 };
 

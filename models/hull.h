@@ -39,21 +39,22 @@ struct HullParams {
 
   template <class A>
   void Serialize(A& a) {
-    a.Scalar("length_m", length_m, kPositive);
-    a.Scalar("beam_m", beam_m, kPositive);
-    a.Scalar("depth_m", depth_m, kPositive);
-    a.Scalar("wetted_area_m2", wetted_area_m2, kPositive);
-    a.Scalar("form_factor", form_factor, kNonNegative);
-    a.Scalar("wave_coeff", wave_coeff, kNonNegative);
-    a.Scalar("wave_exponent", wave_exponent, kNonNegative);
-    a.Scalar("lateral_area_m2", lateral_area_m2, kNonNegative);
-    a.Scalar("crossflow_cd", crossflow_cd, kNonNegative);
-    a.Scalar("heave_damping_nspm", heave_damping_nspm, kNonNegative);
-    a.Scalar("roll_damping_nms", roll_damping_nms, kNonNegative);
-    a.Scalar("pitch_damping_nms", pitch_damping_nms, kNonNegative);
-    a.Scalar("yaw_damping_nms", yaw_damping_nms, kNonNegative);
-    a.Integer("columns_long", columns_long, Between(2, 400));
-    a.Integer("columns_lat", columns_lat, Between(2, 100));
+    a.Scalar("length_m", length_m, Between(0.1, 5.0, kWhyBoatMass));
+    a.Scalar("beam_m", beam_m, Between(0.02, 2.0, kWhyBoatMass));
+    a.Scalar("depth_m", depth_m, Between(0.005, 1.0, kWhyBoatMass));
+    a.Scalar("wetted_area_m2", wetted_area_m2, AboveUpTo(0.0, 20.0, kWhyBoatMass));
+    a.Scalar("form_factor", form_factor, Between(0.0, 2.0, "1 + k: hulls have 1.1-1.5"));
+    a.Scalar("wave_coeff", wave_coeff, Between(0.0, 100.0, "a fitted wave-resistance coefficient"));
+    a.Scalar("wave_exponent", wave_exponent, Between(0.0, 10.0, "a fitted wave-resistance exponent"));
+    a.Scalar("lateral_area_m2", lateral_area_m2, Between(0.0, 10.0, kWhyBoatMass));
+    a.Scalar("crossflow_cd", crossflow_cd, Between(0.0, 5.0, "a bluff body's drag coefficient is about 1"));
+    const char* damping = "hydrodynamic damping of a boat of at most 500 kg";
+    a.Scalar("heave_damping_nspm", heave_damping_nspm, Between(0.0, 1e4, damping));
+    a.Scalar("roll_damping_nms", roll_damping_nms, Between(0.0, 1e4, damping));
+    a.Scalar("pitch_damping_nms", pitch_damping_nms, Between(0.0, 1e4, damping));
+    a.Scalar("yaw_damping_nms", yaw_damping_nms, Between(0.0, 1e4, damping));
+    a.Integer("columns_long", columns_long, Between(2, 400, "buoyancy columns: cost grows with their number"));
+    a.Integer("columns_lat", columns_lat, Between(2, 100, "buoyancy columns: cost grows with their number"));
   }
 };
 

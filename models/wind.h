@@ -22,12 +22,12 @@ struct BlowerParams {
 
   template <class A>
   void Serialize(A& a) {
-    a.Vector("position_m", p_world);
-    a.Angle("direction_deg", direction_rad, kAnyValue);
-    a.Scalar("speed_mps", speed_mps, kPositive);
-    a.Scalar("diameter_m", diameter_m, kPositive);
-    a.Scalar("core_diameters", core_diameters, kPositive);
-    a.Scalar("spread_rate", spread_rate, kPositive);
+    a.Vector("position_m", p_world, Between(-1000.0, 1000.0, kWhyInPool));
+    a.Angle("direction_deg", direction_rad, Between(-360.0, 360.0, kWhyTurn));
+    a.Scalar("speed_mps", speed_mps, AboveUpTo(0.0, 30.0, "a desk fan to a gale at the outlet"));
+    a.Scalar("diameter_m", diameter_m, Between(0.01, 5.0, "a blower's outlet"));
+    a.Scalar("core_diameters", core_diameters, AboveUpTo(0.0, 50.0, "a free jet's core is about 5-6 diameters"));
+    a.Scalar("spread_rate", spread_rate, AboveUpTo(0.0, 1.0, "a round jet spreads at about 0.1"));
   }
 };
 
@@ -77,13 +77,13 @@ struct GustParams {
   template <class A>
   void Serialize(A& a) {
     a.Bool("enabled", enabled);
-    a.Scalar("sigma_mps", speed_sigma_mps, kNonNegative);
-    a.Scalar("tau_s", speed_tau_s, kPositive);
-    a.Angle("direction_sigma_deg", direction_sigma_rad, Between(0.0, 90.0));
-    a.Scalar("direction_tau_s", direction_tau_s, kPositive);
-    a.Scalar("blower_jitter_frac", blower_jitter_frac, Between(0.0, 0.5));
-    a.Scalar("blower_jitter_tau_s", blower_jitter_tau_s, kPositive);
-    a.Scalar("update_hz", update_hz, kPositive);
+    a.Scalar("sigma_mps", speed_sigma_mps, Between(0.0, 10.0, "gusts of up to a gale's speed"));
+    a.Scalar("tau_s", speed_tau_s, Between(0.01, 3600.0, kWhyTime));
+    a.Angle("direction_sigma_deg", direction_sigma_rad, Between(0.0, 90.0, "a wind that still has a direction"));
+    a.Scalar("direction_tau_s", direction_tau_s, Between(0.01, 3600.0, kWhyTime));
+    a.Scalar("blower_jitter_frac", blower_jitter_frac, Between(0.0, 0.5, "a blower's speed varies by a fraction of itself"));
+    a.Scalar("blower_jitter_tau_s", blower_jitter_tau_s, Between(0.01, 3600.0, kWhyTime));
+    a.Scalar("update_hz", update_hz, Between(0.1, 1000.0, kWhyRate));
   }
 };
 
@@ -102,7 +102,7 @@ struct WindFieldParams {
   template <class A>
   void Serialize(A& a) {
     a.List("blowers", blowers);
-    a.Vector("ambient_mps", ambient_mps);
+    a.Vector("ambient_mps", ambient_mps, Between(-30.0, 30.0, "calm to a gale"));
     a.Struct("gusts", gusts);
   }
 };
@@ -136,8 +136,8 @@ struct CurrentParams {
 
   template <class A>
   void Serialize(A& a) {
-    a.Vector("uniform_mps", uniform_mps);
-    a.Scalar("wind_drift_factor", wind_drift_factor, Between(0.0, 0.1));
+    a.Vector("uniform_mps", uniform_mps, Between(-5.0, 5.0, "a pool's circulation to a tidal stream"));
+    a.Scalar("wind_drift_factor", wind_drift_factor, Between(0.0, 0.1, "wind-driven surface drift is about 3% of the wind"));
   }
 };
 

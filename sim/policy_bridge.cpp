@@ -35,7 +35,7 @@ std::string PolicyLabel(const Scene& s, const std::string& file) {
 
 std::shared_ptr<const Policy> LoadOrTrainPolicy(const Scene& s, const std::string& file) {
   const Maze maze = BuildMaze(MazeSpecFromScene(s));
-  if (!file.empty()) return std::make_shared<const Policy>(PolicyFromYaml(ReadTextFile(file), file, maze));
+  if (!file.empty()) return std::make_shared<const Policy>(PolicyFromYaml(ReadTextFile(file, "", kMaxTableFileBytes), file, maze));
   return std::make_shared<const Policy>(Train(maze, s.policy));
 }
 

@@ -26,11 +26,12 @@ struct PoolParams {
 
   template <class A>
   void Serialize(A& a) {
-    a.Scalar("width_m", width_m, kPositive);
-    a.Scalar("length_m", length_m, kPositive);
+    const char* why = "a tank the boat can turn in to a small lake; larger than the boat (checked)";
+    a.Scalar("width_m", width_m, Between(1.0, 1000.0, why));
+    a.Scalar("length_m", length_m, Between(1.0, 1000.0, why));
     a.Bool("walls", walls);
-    a.Scalar("wall_height_m", wall_height_m, kPositive);
-    a.Scalar("wall_thickness_m", wall_thickness_m, kPositive);
+    a.Scalar("wall_height_m", wall_height_m, Between(0.01, 10.0, "a kerb to a harbour wall"));
+    a.Scalar("wall_thickness_m", wall_thickness_m, Between(0.01, 10.0, "a kerb to a harbour wall"));
   }
 };
 
@@ -45,13 +46,14 @@ struct StartParams {
 
   template <class A>
   void Serialize(A& a) {
-    a.Vector("position_m", position_m);
-    a.Angle("heading_deg", heading_rad, kAnyValue);
-    a.Scalar("speed_mps", speed_mps, Between(-1.0, 5.0));
-    a.Scalar("sway_mps", sway_mps, Between(-2.0, 2.0));
-    a.Angle("yaw_rate_dps", yaw_rate_rps, Between(-360.0, 360.0));
-    a.Angle("heel_deg", heel_rad, Between(-80.0, 80.0));
-    a.Scalar("heave_m", heave_m, Between(-0.05, 0.05));
+    const char* why = "a boat as it is released: pushed off, or a log's first state";
+    a.Vector("position_m", position_m, Between(-1000.0, 1000.0, kWhyInPool));
+    a.Angle("heading_deg", heading_rad, Between(-360.0, 360.0, kWhyTurn));
+    a.Scalar("speed_mps", speed_mps, Between(-1.0, 5.0, why));
+    a.Scalar("sway_mps", sway_mps, Between(-2.0, 2.0, why));
+    a.Angle("yaw_rate_dps", yaw_rate_rps, Between(-360.0, 360.0, why));
+    a.Angle("heel_deg", heel_rad, Between(-80.0, 80.0, "short of capsized"));
+    a.Scalar("heave_m", heave_m, Between(-0.05, 0.05, "a few centimetres off the floating equilibrium"));
   }
 };
 
@@ -61,8 +63,9 @@ struct GoalParams {
 
   template <class A>
   void Serialize(A& a) {
-    a.Vector("position_m", position_m);
-    a.Scalar("radius_m", radius_m, kPositive);
+    a.Vector("position_m", position_m, Between(-1000.0, 1000.0, kWhyInPool));
+    a.Scalar("radius_m", radius_m,
+             Between(0.01, 10.0, "the paper's d_r is 0.2 m; the start must lie outside it (checked)"));
   }
 };
 
@@ -75,10 +78,10 @@ struct MocapParams {
 
   template <class A>
   void Serialize(A& a) {
-    a.Scalar("rate_hz", rate_hz, kPositive);
-    a.Scalar("latency_s", latency_s, Between(0.0, 5.0));
-    a.Scalar("noise_m", noise_m, Between(0.0, 1.0));
-    a.Angle("yaw_noise_deg", yaw_noise_rad, Between(0.0, 45.0));
+    a.Scalar("rate_hz", rate_hz, Between(1.0, 1000.0, "capture systems run at 30-360 Hz; must divide physics.rate_hz"));
+    a.Scalar("latency_s", latency_s, Between(0.0, 5.0, "a capture pipeline's delay, milliseconds to a lagging link"));
+    a.Scalar("noise_m", noise_m, Between(0.0, 1.0, "millimetres for optical capture, a metre for poor GPS"));
+    a.Angle("yaw_noise_deg", yaw_noise_rad, Between(0.0, 45.0, "a heading still worth steering by"));
   }
 };
 
@@ -98,10 +101,11 @@ struct PidParams {
 
   template <class A>
   void Serialize(A& a) {
-    a.Scalar("kp", kp, kNonNegative);
-    a.Scalar("ki", ki, kNonNegative);
-    a.Scalar("kd", kd, kNonNegative);
-    a.Scalar("integral_limit", integral_limit, kNonNegative);
+    const char* why = "rudder radians per radian of error: past 100 any error is full rudder";
+    a.Scalar("kp", kp, Between(0.0, 100.0, why));
+    a.Scalar("ki", ki, Between(0.0, 100.0, why));
+    a.Scalar("kd", kd, Between(0.0, 100.0, why));
+    a.Scalar("integral_limit", integral_limit, Between(0.0, 1000.0, "rad·s: Ki times it reaches full rudder"));
   }
 };
 
@@ -120,12 +124,13 @@ struct TackParams {
   template <class A>
   void Serialize(A& a) {
     a.Bool("enabled", enabled);
-    a.Angle("bear_away_deg", bear_away_rad, Between(0.0, 45.0));
-    a.Scalar("fill_speed_mps", fill_speed_mps, kPositive);
-    a.Scalar("max_s", max_s, kPositive);
-    a.Scalar("sternway_mps", sternway_mps, kNonNegative);
-    a.Angle("ease_deg", ease_rad, Between(0.0, 90.0));
-    a.Scalar("speed_window_s", speed_window_s, kPositive);
+    const char* why = "a helmsman's tack of a small boat";
+    a.Angle("bear_away_deg", bear_away_rad, Between(0.0, 45.0, why));
+    a.Scalar("fill_speed_mps", fill_speed_mps, AboveUpTo(0.0, 5.0, "a speed the boat can reach"));
+    a.Scalar("max_s", max_s, AboveUpTo(0.0, 600.0, why));
+    a.Scalar("sternway_mps", sternway_mps, Between(0.0, 1.0, why));
+    a.Angle("ease_deg", ease_rad, Between(0.0, 90.0, "the sheet's whole travel"));
+    a.Scalar("speed_window_s", speed_window_s, AboveUpTo(0.0, 10.0, "a few mocap samples to a few seconds"));
   }
 };
 
@@ -144,10 +149,10 @@ struct ServoParams {
 
   template <class A>
   void Serialize(A& a) {
-    a.Angle("max_deg", max_rad, Range{0.0, 90.0, true, false});
-    a.Angle("rate_deg_s", rate_rad_s, kPositive);
-    a.Scalar("gain", gain, Between(0.05, 5.0));
-    a.Angle("offset_deg", offset_rad, Between(-45.0, 45.0));
+    a.Angle("max_deg", max_rad, AboveUpTo(0.0, 90.0, "a rudder or boom swings at most square to the hull"));
+    a.Angle("rate_deg_s", rate_rad_s, AboveUpTo(0.0, 10000.0, "hobby servos slew 200-1000 °/s"));
+    a.Scalar("gain", gain, Between(0.05, 5.0, "a servo horn and linkage: driven degrees per commanded degree"));
+    a.Angle("offset_deg", offset_rad, Between(-45.0, 45.0, "a linkage's trim"));
   }
 };
 
@@ -169,15 +174,16 @@ struct ControlParams {
 
   template <class A>
   void Serialize(A& a) {
-    a.Scalar("rate_hz", rate_hz, kPositive);
-    a.Scalar("latency_s", latency_s, Between(0.0, 5.0));
-    a.Angle("upwind_deg", upwind_rad, kAnyValue);
-    a.Angle("no_go_deg", no_go_rad, Between(0.0, 89.0));
-    a.Integer("lookahead_moves", lookahead_moves, Between(1.0, 50.0));
-    a.Angle("tack_margin_deg", tack_margin_rad, Between(0.0, 45.0));
-    a.Scalar("lookout_m", lookout_m, kNonNegative);
-    a.Scalar("clearance_m", clearance_m, kNonNegative);
-    a.Scalar("tack_clearance_m", tack_clearance_m, kNonNegative);
+    a.Scalar("rate_hz", rate_hz, Between(0.1, 1000.0, kWhyRate));
+    a.Scalar("latency_s", latency_s, Between(0.0, 5.0, "radio and servo board, milliseconds to a lagging link"));
+    a.Angle("upwind_deg", upwind_rad, Between(-360.0, 360.0, kWhyTurn));
+    a.Angle("no_go_deg", no_go_rad, Between(0.0, 89.0, "a boat sails at most square to the wind's side"));
+    a.Integer("lookahead_moves", lookahead_moves, Between(1.0, 50.0, "moves of a maze of at most 101 cells a side"));
+    a.Angle("tack_margin_deg", tack_margin_rad, Between(0.0, 45.0, "within the no-go zone's width"));
+    const char* within = "a distance within the largest pool";
+    a.Scalar("lookout_m", lookout_m, Between(0.0, 100.0, within));
+    a.Scalar("clearance_m", clearance_m, Between(0.0, 100.0, within));
+    a.Scalar("tack_clearance_m", tack_clearance_m, Between(0.0, 100.0, within));
     a.Struct("pid", pid);
     a.Struct("tack", tack);
     a.Struct("rudder", rudder);
@@ -196,12 +202,13 @@ struct PhysicsParams {
 
   template <class A>
   void Serialize(A& a) {
-    a.Scalar("rate_hz", rate_hz, Between(10.0, 10000.0));
-    a.Scalar("gravity_mps2", gravity_mps2, kPositive);
-    a.Scalar("air_density_kgm3", air_density_kgm3, kPositive);
-    a.Scalar("water_density_kgm3", water_density_kgm3, kPositive);
-    a.Scalar("water_viscosity_m2ps", water_viscosity_m2ps, kPositive);
-    a.Scalar("max_speed_mps", max_speed_mps, kPositive);
+    a.Scalar("rate_hz", rate_hz, Between(10.0, 10000.0, "the fixed step: fast enough for the boat, few enough steps to run"));
+    a.Scalar("gravity_mps2", gravity_mps2, Between(1.0, 30.0, "the Moon's 1.6 to past Jupiter's; buoyancy needs weight"));
+    a.Scalar("air_density_kgm3", air_density_kgm3, Between(0.1, 10.0, "air from high altitude to pressurised"));
+    a.Scalar("water_density_kgm3", water_density_kgm3, Between(500.0, 2000.0, "fresh water 1000, sea 1025, brine"));
+    a.Scalar("water_viscosity_m2ps", water_viscosity_m2ps,
+             Between(1e-7, 1e-3, "water is 1e-6 at 20 °C; syrup-thick at the top"));
+    a.Scalar("max_speed_mps", max_speed_mps, Between(0.1, 1000.0, "the divergence guard: far above any boat's speed"));
   }
 };
 
@@ -217,9 +224,9 @@ struct ChannelMap {
   template <class A>
   void Serialize(A& a) {
     a.String("column", column);
-    a.Scalar("sign", sign, Between(-1.0, 1.0));
-    a.Scalar("scale", scale, kPositive);
-    a.Angle("offset_deg", offset_rad, Between(-360.0, 360.0));
+    a.Scalar("sign", sign, Between(-1.0, 1.0, "1 or -1 (checked)"));
+    a.Scalar("scale", scale, AboveUpTo(0.0, 1e6, "radians per file unit (0.0174533 for degrees)"));
+    a.Angle("offset_deg", offset_rad, Between(-360.0, 360.0, kWhyTurn));
   }
 };
 
@@ -261,11 +268,11 @@ struct CaptureParams {
     a.Choice("pool_y", pool_y, {"auto", "x", "-x", "y", "-y", "z", "-z"});
     a.Choice("forward", forward, {"x", "-x", "y", "-y", "z", "-z"});
     a.String("body", body);
-    a.Scalar("scale", scale, kNonNegative);
-    a.Angle("rotation_deg", rotation_rad, kAnyValue);
-    a.Vector("offset_m", offset_m);
+    a.Scalar("scale", scale, Between(0.0, 1e6, "metres per file unit, 0: from the file"));
+    a.Angle("rotation_deg", rotation_rad, Between(-360.0, 360.0, kWhyTurn));
+    a.Vector("offset_m", offset_m, Between(-1e6, 1e6, "a capture origin in any room"));
     a.Struct("columns", columns);
-    a.Scalar("time_scale", time_scale, kPositive);
+    a.Scalar("time_scale", time_scale, AboveUpTo(0.0, 1e6, "seconds per unit of t (0.001 for milliseconds)"));
     a.Choice("heading", heading, {"pose", "course"});
     a.Struct("yaw", yaw);
     a.Struct("rudder", rudder);
@@ -282,9 +289,9 @@ struct EpisodeParams {
 
   template <class A>
   void Serialize(A& a) {
-    a.Scalar("timeout_s", timeout_s, Between(0.0, 36000.0));
-    a.Scalar("goal_approach_s", goal_approach_s, Between(0.0, 3600.0));
-    a.Scalar("log_rate_hz", log_rate_hz, kPositive);
+    a.Scalar("timeout_s", timeout_s, AboveUpTo(0.0, 36000.0, "some sim time, at most ten hours"));
+    a.Scalar("goal_approach_s", goal_approach_s, Between(0.0, 3600.0, "at most an hour"));
+    a.Scalar("log_rate_hz", log_rate_hz, Between(1.0, 1000.0, kWhyRate));
   }
 };
 
@@ -293,12 +300,14 @@ struct MazeSection {
   MazeParams& m;
   template <class A>
   void Serialize(A& a) {
-    a.Integer("cols", m.cols, Between(3, 101));
-    a.Integer("rows", m.rows, Between(2, 101));
-    a.Integer("border_cols", m.border_cols, Between(0, 50));
-    a.Numbers("goal_rewards", m.goal_rewards, kAnyValue);
-    a.Integer("max_tacks", m.max_tacks, Between(1, 50));
-    a.Integer("max_tacks_fine", m.max_tacks_fine, Between(1, 50));
+    const char* grid = "a grid a table can learn (the paper's is 11 x 11)";
+    a.Integer("cols", m.cols, Between(3, 101, grid));
+    a.Integer("rows", m.rows, Between(2, 101, grid));
+    a.Integer("border_cols", m.border_cols, Between(0, 50, "fewer than half the columns (checked)"));
+    a.Numbers("goal_rewards", m.goal_rewards,
+              Between(-100.0, 100.0, "the paper's rewards lie in [-1, 1]; bounded ones keep every Q-value finite"));
+    a.Integer("max_tacks", m.max_tacks, Between(1, 50, "tack steps in a row across the maze"));
+    a.Integer("max_tacks_fine", m.max_tacks_fine, Between(1, 50, "tack steps in a row across the maze"));
   }
 };
 
@@ -307,12 +316,12 @@ struct PolicySection {
   template <class A>
   void Serialize(A& a) {
     a.Enum("mode", p.mode, {{PolicyMode::kCoarse, "coarse"}, {PolicyMode::kCoarseToFine, "c2f"}});
-    a.Scalar("alpha", p.alpha, Range{0.0, 1.0, true, false});
-    a.Scalar("gamma", p.gamma, Between(0.0, 1.0));
-    a.Scalar("greedy", p.greedy, Between(0.0, 1.0));
-    a.Integer("episodes", p.episodes, Between(1, 100000000));
-    a.Integer("seed", p.seed, Between(0, 2147483647));
-    a.Integer("max_steps", p.max_steps, Between(1, 1000000));
+    a.Scalar("alpha", p.alpha, AboveUpTo(0.0, 1.0, "a learning rate"));
+    a.Scalar("gamma", p.gamma, Between(0.0, 1.0, "a discount"));
+    a.Scalar("greedy", p.greedy, Between(0.0, 1.0, "a probability"));
+    a.Integer("episodes", p.episodes, Between(1, 100000000, "training takes about 5 µs an episode"));
+    a.Integer("seed", p.seed, Between(0, 2147483647, "a seed"));
+    a.Integer("max_steps", p.max_steps, Between(1, 1000000, "moves per training episode"));
     MazeSection maze{p.maze};
     a.Struct("maze", maze);
   }

@@ -19,6 +19,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// the most elements a list (blowers, obstacles, a maze's goal rewards) may have: a pool has a
+// handful of each; 200,000 obstacles took minutes and gigabytes to refuse nothing.
+constexpr size_t kMaxListLength = 256;
+
 // where a value came from, for messages: "scenes/x.yaml:12:3"; a --set flag has no lines.
 std::string Where(const std::string& file, const YAML::Mark& m) {
   if (m.is_null() || file.rfind("--set ", 0) == 0) return file;
@@ -29,13 +33,68 @@ std::string Where(const std::string& file, const YAML::Mark& m) {
   ThrowInputError(where, key, what);
 }
 
+// the line of the first byte that is not UTF-8 text (or a control character other than tab and
+// line ends), or 0 when there is none: YAML is text, and names go into JSON.
+int FirstLineNotText(const std::string& text) {
+  int line = 1;
+  size_t i = 0;
+  const auto byte = [&](size_t k) { return static_cast<unsigned char>(text[k]); };
+  while (i < text.size()) {
+    const unsigned char c = byte(i);
+    if (c == '\n') ++line;
+    size_t n = 0;  // continuation bytes
+    unsigned char lo = 0x80, hi = 0xBF;  // the second byte's range (no overlong forms, no surrogates)
+    if (c < 0x80) {
+      if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') return line;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      n = 1;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      n = 2;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      n = 3;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return line;
+    }
+    if (n > 0 && i + n >= text.size()) return line;  // cut short
+    for (size_t k = 1; k <= n; ++k) {
+      const unsigned char b = byte(i + k);
+      if (k == 1 ? (b < lo || b > hi) : (b & 0xC0) != 0x80) return line;
+    }
+    i += n + 1;
+  }
+  return 0;
+}
+
+// one YAML document of UTF-8 text. A syntax error names its line, never its text (the file may
+// be anything: a scene names other files).
 YAML::Node ParseYaml(const std::string& text, const std::string& file) {
+  if (const int line = FirstLineNotText(text))
+    Fail(tacksim::Where(file, line, 1), "", "not UTF-8 text (a YAML file is text)");
+  std::vector<YAML::Node> docs;
   try {
-    return YAML::Load(text);
+    docs = YAML::LoadAll(text);
   } catch (const YAML::ParserException& e) {
     Fail(Where(file, e.mark), "", "syntax error: " + e.msg);
   }
+  if (docs.size() > 1) Fail(Where(file, docs[1].Mark()), "", "a second YAML document: a file holds one");
+  return docs.empty() ? YAML::Node() : docs[0];
 }
+
+// a key as error lines show it: a tacksim key is a short name; anything else is not echoed (it
+// may be a line of a file that is not a scene at all).
+std::string Shown(const std::string& key) {
+  const bool plain = !key.empty() && key.size() <= 64 &&
+                     key.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-[]") ==
+                         std::string::npos;
+  return plain ? key : "(a key that is no tacksim name)";
+}
+
+// the plain scalar text of a number, a bool or an integer: a quoted "2.5" is a string.
+bool IsPlain(const YAML::Node& n) { return n.IsScalar() && n.Tag() != "!"; }
 
 // the context of one loading: which file each key path was last set from, and the files being
 // extended (to catch cycles).
@@ -44,8 +103,12 @@ struct LoadContext {
   std::vector<std::string> stack;
 };
 
-// the index of an override layer's "[i]" key.
-size_t IndexOf(const std::string& key) { return std::stoul(key.substr(1, key.size() - 2)); }
+// the index of an override layer's "[i]" key (digits only, by OverrideNode); one past any list's
+// limit when it has more digits than any index can.
+size_t IndexOf(const std::string& key) {
+  const std::string digits = key.substr(1, key.size() - 2);
+  return digits.size() > 6 ? kMaxListLength : std::stoul(digits);
+}
 
 // a struct read together with one key of the same mapping that something else has dealt with
 // (a scene's `extends`, a boat's `file`), so that the key is not taken for an unknown one.
@@ -76,15 +139,17 @@ class YamlReader {
     if (!node_.IsMap()) Fail(Where(file_, node_.Mark()), path_, "must be a mapping");
     std::set<std::string> seen;
     for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
-      if (!seen.insert(k).second) Fail(Where(file_, kv.first.Mark()), Key(k), "duplicate key");
+      if (!kv.first.IsScalar()) Fail(Where(file_, kv.first.Mark()), path_, "a key must be a plain name");
+      const std::string k = kv.first.Scalar();
+      if (!seen.insert(k).second) Fail(Where(file_, kv.first.Mark()), Key(Shown(k)), "duplicate key");
     }
     obj.Serialize(*this);
     for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = kv.first.Scalar();
       if (known_.count(k)) continue;
       const std::string near = ClosestMatch(k, std::vector<std::string>(known_.begin(), known_.end()));
-      Fail(Where(file_, kv.first.Mark()), Key(k), near.empty() ? "unknown key" : "unknown key (did you mean " + near + "?)");
+      Fail(Where(file_, kv.first.Mark()), Key(Shown(k)),
+           near.empty() ? "unknown key" : "unknown key (did you mean " + near + "?)");
     }
   }
 
@@ -103,24 +168,27 @@ class YamlReader {
   void Integer(const char* name, int& v, const Range& r) {
     const YAML::Node n = Child(name);
     if (!n) return;
-    const double x = AsDouble(n, name);
-    if (x != static_cast<double>(static_cast<long long>(x)))
-      Fail(Where(file_, n.Mark()), Key(name), "must be an integer");
+    const std::string& t = n.Scalar();
+    const size_t digits = t.find_first_of("0123456789");
+    if (!IsPlain(n) || t.empty() || digits > 1 || (digits == 1 && t[0] != '-' && t[0] != '+') ||
+        t.find_first_not_of("0123456789", digits) != std::string::npos || t.size() > 12)
+      Fail(Where(file_, n.Mark()), Key(name), "must be an integer (digits, no decimal point)");
+    const double x = std::stod(t);
     if (!r.Contains(x)) Fail(Where(file_, n.Mark()), Key(name), r.Describe());
     v = static_cast<int>(x);
   }
   void Bool(const char* name, bool& v) {
     const YAML::Node n = Child(name);
     if (!n) return;
-    bool b = false;
-    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, b))
+    if (!IsPlain(n) || (n.Scalar() != "true" && n.Scalar() != "false"))
       Fail(Where(file_, n.Mark()), Key(name), "must be true or false");
-    v = b;
+    v = n.Scalar() == "true";
   }
   void String(const char* name, std::string& v) {
     const YAML::Node n = Child(name);
     if (!n) return;
     if (!n.IsScalar()) Fail(Where(file_, n.Mark()), Key(name), "must be a string");
+    if (n.Scalar().size() > 4096) Fail(Where(file_, n.Mark()), Key(name), "is over 4096 characters");
     v = n.Scalar();
   }
   void Choice(const char* name, std::string& v, std::initializer_list<const char*> options) {
@@ -153,7 +221,7 @@ class YamlReader {
     Fail(Where(file_, n.Mark()), Key(name), "must be one of " + list);
   }
   template <int N>
-  void Vector(const char* name, Eigen::Matrix<double, N, 1>& v) {
+  void Vector(const char* name, Eigen::Matrix<double, N, 1>& v, const Range& r) {
     const YAML::Node n = Child(name);
     if (!n) return;
     // an override layer sets one element: {"[i]": value}.
@@ -163,7 +231,9 @@ class YamlReader {
         const size_t i = IndexOf(k);
         if (i >= static_cast<size_t>(N))
           Fail(Where(file_, kv.first.Mark()), Key(name) + k, "no such element (the vector has " + std::to_string(N) + ")");
-        v[static_cast<int>(i)] = AsDouble(kv.second, name);
+        const double x = AsDouble(kv.second, name);
+        if (!r.Contains(x)) Fail(Where(file_, kv.second.Mark()), Key(name) + k, "each element " + r.Describe());
+        v[static_cast<int>(i)] = x;
       }
       return;
     }
@@ -172,7 +242,7 @@ class YamlReader {
     Eigen::Matrix<double, N, 1> out;
     for (int i = 0; i < N; ++i) {
       out[i] = AsDouble(n[i], name);
-      if (!std::isfinite(out[i])) Fail(Where(file_, n[i].Mark()), Key(name), "must be finite");
+      if (!r.Contains(out[i])) Fail(Where(file_, n[i].Mark()), Key(name), "each element " + r.Describe());
     }
     v = out;
   }
@@ -180,6 +250,9 @@ class YamlReader {
     const YAML::Node n = Child(name);
     if (!n) return;
     if (!n.IsSequence() || n.size() == 0) Fail(Where(file_, n.Mark()), Key(name), "must be a list of numbers");
+    if (n.size() > kMaxListLength)
+      Fail(Where(file_, n.Mark()), Key(name),
+           "has " + std::to_string(n.size()) + " elements; the limit is " + std::to_string(kMaxListLength));
     std::vector<double> out;
     for (const YAML::Node& e : n) {
       out.push_back(AsDouble(e, name));
@@ -214,6 +287,9 @@ class YamlReader {
       return;
     }
     if (!n.IsSequence()) Fail(Where(file_, n.Mark()), Key(name), "must be a list");
+    if (n.size() > kMaxListLength)
+      Fail(Where(file_, n.Mark()), Key(name),
+           "has " + std::to_string(n.size()) + " elements; the limit is " + std::to_string(kMaxListLength));
     std::vector<T> out(n.size());
     for (size_t i = 0; i < n.size(); ++i) {
       YamlReader(n[i], file_, dir_, Key(name) + "[" + std::to_string(i) + "]", ctx_, patch_)
@@ -228,10 +304,11 @@ class YamlReader {
     if (!n) return;
     if (!n.IsMap()) Fail(Where(file_, n.Mark()), Key(name), "must be a mapping");
     for (const auto& kv : n) {
-      if (kv.first.as<std::string>() == "file") {
+      if (kv.first.IsScalar() && kv.first.Scalar() == "file") {
         if (!kv.second.IsScalar()) Fail(Where(file_, kv.second.Mark()), Key("boat.file"), "must be a path");
         const std::string path = (fs::path(dir_) / kv.second.Scalar()).lexically_normal().string();
-        const std::string text = ReadTextFile(path, Where(file_, kv.second.Mark()) + ": " + Key(name) + ".file");
+        const std::string text =
+            ReadTextFile(path, Where(file_, kv.second.Mark()) + ": " + Key(name) + ".file", kMaxSceneFileBytes);
         YAML::Node bn = ParseYaml(text, path);
         BoatParams b;
         YamlReader(bn, path, fs::path(path).parent_path().string(), Key(name), ctx_, false).Read(b);
@@ -255,6 +332,7 @@ class YamlReader {
 
   double AsDouble(const YAML::Node& n, const std::string& name) {
     double x = 0.0;
+    if (n.IsScalar() && !IsPlain(n)) Fail(Where(file_, n.Mark()), Key(name), "must be a number, not a quoted string");
     if (!n.IsScalar() || !YAML::convert<double>::decode(n, x))
       Fail(Where(file_, n.Mark()), Key(name), "must be a number");
     if (!std::isfinite(x)) Fail(Where(file_, n.Mark()), Key(name), "must be finite");
@@ -275,13 +353,13 @@ void ApplySceneText(const std::string& text, const std::string& file, const std:
   if (!root.IsMap()) Fail(Where(file, root.Mark()), "", "a scene must be a mapping");
   YAML::Node body(YAML::NodeType::Map);
   for (const auto& kv : root) {
-    if (kv.first.as<std::string>() != "extends") continue;
+    if (!kv.first.IsScalar() || kv.first.Scalar() != "extends") continue;
     if (!kv.second.IsScalar()) Fail(Where(file, kv.second.Mark()), "extends", "must be a path");
     const std::string base = (fs::path(dir) / kv.second.Scalar()).lexically_normal().string();
     for (const std::string& f : ctx->stack) {
       if (f == base) Fail(Where(file, kv.second.Mark()), "extends", "cycle through '" + base + "'");
     }
-    const std::string base_text = ReadTextFile(base, Where(file, kv.second.Mark()) + ": extends");
+    const std::string base_text = ReadTextFile(base, Where(file, kv.second.Mark()) + ": extends", kMaxSceneFileBytes);
     ctx->stack.push_back(base);
     ApplySceneText(base_text, base, fs::path(base).parent_path().string(), ctx, scene);
     ctx->stack.pop_back();
@@ -356,7 +434,7 @@ SceneOverride ParseOverride(const std::string& text) {
 }
 
 Scene LoadScene(const std::string& path, const std::vector<SceneOverride>& overrides) {
-  const std::string text = ReadTextFile(path, "");
+  const std::string text = ReadTextFile(path, "", kMaxSceneFileBytes);
   LoadContext ctx;
   ctx.stack.push_back(fs::path(path).lexically_normal().string());
   Scene scene;
@@ -374,7 +452,7 @@ Scene LoadSceneFromString(const std::string& yaml, const std::string& name,
 }
 
 CaptureParams LoadCaptureFile(const std::string& path) {
-  YAML::Node root = ParseYaml(ReadTextFile(path, ""), path);
+  YAML::Node root = ParseYaml(ReadTextFile(path, "", kMaxSceneFileBytes), path);
   if (!root.IsMap()) Fail(Where(path, root.Mark()), "", "expected a mapping (up, pool_x, pool_y, forward, body, scale, rotation_deg, offset_m)");
   LoadContext ctx;
   CaptureParams c;
@@ -407,7 +485,7 @@ class JsonWriter {
       if (value == v) (*out_)[name] = text;
   }
   template <int N>
-  void Vector(const char* name, Eigen::Matrix<double, N, 1>& v) {
+  void Vector(const char* name, Eigen::Matrix<double, N, 1>& v, const Range&) {
     nlohmann::ordered_json a = nlohmann::ordered_json::array();
     for (int i = 0; i < N; ++i) a.push_back(v[i]);
     (*out_)[name] = a;
@@ -459,13 +537,17 @@ std::string RangeText(const Range& r) {
 class KeyLister {
  public:
   KeyLister(std::vector<SceneKey>* out, std::string path) : out_(out), path_(std::move(path)) {}
-  void Scalar(const char* name, double& v, const Range& r) { Add(name, "number", UnitOf(name), FormatDouble(v), RangeText(r)); }
+  void Scalar(const char* name, double& v, const Range& r) {
+    Add(name, "number", UnitOf(name), FormatDouble(v), RangeText(r), true, r.why);
+  }
   void Angle(const char* name, double& v_rad, const Range& r_deg) {
     // degrees as written (the radians' round trip leaves 6.000000000000001).
     const std::string unit = UnitOf(name) == "°/s" ? "°/s" : "°";
-    Add(name, "angle", unit, FormatDouble(std::round(v_rad * kRadToDeg * 1e9) / 1e9), RangeText(r_deg));
+    Add(name, "angle", unit, FormatDouble(std::round(v_rad * kRadToDeg * 1e9) / 1e9), RangeText(r_deg), true, r_deg.why);
   }
-  void Integer(const char* name, int& v, const Range& r) { Add(name, "integer", UnitOf(name), std::to_string(v), RangeText(r)); }
+  void Integer(const char* name, int& v, const Range& r) {
+    Add(name, "integer", UnitOf(name), std::to_string(v), RangeText(r), true, r.why);
+  }
   void Bool(const char* name, bool& v) { Add(name, "bool", "", v ? "true" : "false", "true or false"); }
   void String(const char* name, std::string& v) { Add(name, "string", "", v.empty() ? "\"\"" : v, ""); }
   void Choice(const char* name, std::string& v, std::initializer_list<const char*> options) {
@@ -483,15 +565,15 @@ class KeyLister {
     Add(name, "choice", "", now, "one of " + list);
   }
   template <int N>
-  void Vector(const char* name, Eigen::Matrix<double, N, 1>& v) {
+  void Vector(const char* name, Eigen::Matrix<double, N, 1>& v, const Range& r) {
     std::string d = "[";
     for (int i = 0; i < N; ++i) d += (i ? ", " : "") + FormatDouble(v[i]);
-    Add(name, "vector of " + std::to_string(N), UnitOf(name), d + "]", "finite");
+    Add(name, "vector of " + std::to_string(N), UnitOf(name), d + "]", "each " + RangeText(r), true, r.why);
   }
   void Numbers(const char* name, std::vector<double>& v, const Range& r) {
     std::string d = "[";
     for (size_t i = 0; i < v.size(); ++i) d += (i ? ", " : "") + FormatDouble(v[i]);
-    Add(name, "list of numbers", UnitOf(name), d + "]", "each " + RangeText(r));
+    Add(name, "list of numbers", UnitOf(name), d + "]", "each " + RangeText(r), true, r.why);
   }
   template <class T>
   void Struct(const char* name, T& obj) {
@@ -513,8 +595,9 @@ class KeyLister {
  private:
   std::string Key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
   void Add(const std::string& name, std::string type, std::string unit, std::string def, std::string range,
-           bool relative = true) {
-    out_->push_back({relative ? Key(name) : name, std::move(type), std::move(unit), std::move(def), std::move(range)});
+           bool relative = true, const char* why = nullptr) {
+    out_->push_back({relative ? Key(name) : name, std::move(type), std::move(unit), std::move(def), std::move(range),
+                     why ? why : ""});
   }
   std::vector<SceneKey>* out_;
   std::string path_;
@@ -524,7 +607,7 @@ class KeyLister {
 
 std::vector<SceneKey> SceneKeys() {
   std::vector<SceneKey> keys = {
-      {"extends", "string", "", "\"\"", "a scene YAML (relative to this one) read first; this file overrides it"}};
+      {"extends", "string", "", "\"\"", "a scene YAML (relative to this one) read first; this file overrides it", ""}};
   Scene s;
   KeyLister lister(&keys, "");
   s.Serialize(lister);
@@ -547,11 +630,11 @@ std::string SceneReferenceMarkdown() {
     const std::string top = cut == std::string::npos ? "the file itself" : "`" + k.key.substr(0, cut) + "`";
     if (top != section) {
       section = top;
-      md += "\n## " + top + "\n\n| key | type | unit | default | allowed |\n|---|---|---|---|---|\n";
+      md += "\n## " + top + "\n\n| key | type | unit | default | allowed | why |\n|---|---|---|---|---|---|\n";
     }
     std::string range = k.range;
     for (size_t p = 0; (p = range.find('|', p)) != std::string::npos; p += 2) range.replace(p, 1, "\\|");
-    md += "| `" + k.key + "` | " + k.type + " | " + k.unit + " | " + k.default_value + " | " + range + " |\n";
+    md += "| `" + k.key + "` | " + k.type + " | " + k.unit + " | " + k.default_value + " | " + range + " | " + k.why + " |\n";
   }
   return md;
 }

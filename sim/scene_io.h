@@ -43,6 +43,7 @@ struct SceneKey {
   std::string unit;           ///< from the key's suffix (m, m/s, °, s, Hz, …), or empty
   std::string default_value;  ///< built in, when no file sets it (a list element's: a new element's)
   std::string range;          ///< what a value must be, or the choices
+  std::string why;            ///< what makes a number's range physical (empty for other types)
 };
 
 /// Every key, in the order of the structs' Serialize lists, with the defaults built into tacksim

@@ -142,7 +142,7 @@ std::string TableRow(const CampaignRun& run, const nlohmann::ordered_json& rep, 
 }  // namespace
 
 Campaign LoadCampaign(const std::string& manifest, const std::string& version) {
-  const std::string text = ReadTextFile(manifest);
+  const std::string text = ReadTextFile(manifest, "", kMaxSceneFileBytes);
   YAML::Node root;
   try {
     root = YAML::Load(text);

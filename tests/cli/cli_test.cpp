@@ -124,7 +124,7 @@ TEST_F(CliTest, BadSceneFilesExit2WithFileLineKeyAndNoOutput) {
       {"extends: SCENES/testbed.yaml\nepisode: {timeout_s: soon}\n", "bad.yaml:2:22: episode.timeout_s: must be a number"},
       {"extends: SCENES/testbed.yaml\nboat: {inertia_scale: .nan}\n", "bad.yaml:2:23: boat.inertia_scale: must be finite"},
       {"extends: SCENES/testbed.yaml\nwind:\n  blowers:\n    - {speed_mps: 3}\n    - {speed_mps: 0}\n",
-       "bad.yaml:5:19: wind.blowers[1].speed_mps: must be > 0"},
+       "bad.yaml:5:19: wind.blowers[1].speed_mps: must be in (0, 30]"},
   };
   for (const auto& c : cases) {
     std::string yaml = c.yaml;

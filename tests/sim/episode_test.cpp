@@ -298,7 +298,7 @@ TEST(EpisodeTest, GustsAreExactOrnsteinUhlenbeckStepsAtTheirRateHeldInBetween) {
 }
 
 TEST(EpisodeTest, RunawayStateEndsAsDivergedAndSaysWhy) {
-  Scene s = Testbed({"physics.max_speed_mps=0.05"});
+  Scene s = Testbed({"physics.max_speed_mps=0.1"});
   Episode e(s, 0, Hold(s.start.heading_rad));
   EXPECT_EQ(e.Run(), Outcome::kDiverged);
   EXPECT_THAT(e.diverged_reason(), HasSubstr("exceeds physics.max_speed_mps at t="));

@@ -87,6 +87,15 @@ TEST(SceneKeysTest, EveryKeyIsListedWithItsTypeUnitDefaultAndRangeAndTheReferenc
   EXPECT_EQ(find("wind.blowers[i].speed_mps").unit, "m/s");
   EXPECT_EQ(find("capture.heading").range, "one of pose, course");
   EXPECT_EQ(find("boat.file").type, "string");
+  // every number has a physical range, bounded on both sides, and says why (issue 15).
+  for (const SceneKey& k : keys) {
+    if (k.type != "number" && k.type != "angle" && k.type != "integer" && k.type.rfind("vector", 0) != 0 &&
+        k.type != "list of numbers")
+      continue;
+    const std::string r = k.range.rfind("each ", 0) == 0 ? k.range.substr(5) : k.range;
+    EXPECT_TRUE(r.rfind("in [", 0) == 0 || r.rfind("in (", 0) == 0) << k.key << ": " << k.range;
+    EXPECT_FALSE(k.why.empty()) << k.key;
+  }
   // every key listed loads through --set (a list element's through [0] of testbed's lists).
   for (const SceneKey& k : keys) {
     if (k.type == "list" || k.key == "boat.file" || k.key == "extends" || k.key.find("obstacles[i]") != std::string::npos)
@@ -132,8 +141,8 @@ TEST(SceneLoaderTest, WrongTypeIsAnError) {
 TEST(SceneLoaderTest, NanAndOutOfRangeAreErrors) {
   EXPECT_EQ(ErrorOf("physics: {gravity_mps2: .nan}\n"), "t.yaml:1:25: physics.gravity_mps2: must be finite");
   EXPECT_EQ(ErrorOf("wind:\n  blowers:\n    - {speed_mps: 3}\n    - {speed_mps: -1}\n"),
-            "t.yaml:4:19: wind.blowers[1].speed_mps: must be > 0");
-  EXPECT_EQ(ErrorOf("boat: {hull: {columns_long: 2.5}}\n"), "t.yaml:1:29: boat.hull.columns_long: must be an integer");
+            "t.yaml:4:19: wind.blowers[1].speed_mps: must be in (0, 30]");
+  EXPECT_EQ(ErrorOf("boat: {hull: {columns_long: 2.5}}\n"), "t.yaml:1:29: boat.hull.columns_long: must be an integer (digits, no decimal point)");
   EXPECT_EQ(ErrorOf("obstacles: [{shape: cone}]\n"), "t.yaml:1:21: obstacles[0].shape: must be one of box, cylinder");
 }
 
@@ -151,9 +160,9 @@ TEST(SceneLoaderTest, ErrorsInsideAnExtendedFileOrBoatFileNameThatFile) {
   std::ofstream(dir / "base.yaml") << "pool:\n  width_m: -3\n";
   std::ofstream(dir / "boat.yaml") << "name: x\nsail: {area_m2: 0}\n";
   EXPECT_THAT(ErrorOf("extends: " + (dir / "base.yaml").string() + "\n"),
-              HasSubstr("base.yaml:2:12: pool.width_m: must be > 0"));
+              HasSubstr("base.yaml:2:12: pool.width_m: must be in [1, 1000]"));
   EXPECT_THAT(ErrorOf("boat: {file: " + (dir / "boat.yaml").string() + "}\n"),
-              HasSubstr("boat.yaml:2:17: boat.sail.area_m2: must be > 0"));
+              HasSubstr("boat.yaml:2:17: boat.sail.area_m2: must be in (0, 10]"));
   EXPECT_THAT(ErrorOf("boat: {file: nope.yaml}\n"), HasSubstr("t.yaml:1:14: boat.file: cannot read file"));
   std::ofstream(dir / "loop.yaml") << "extends: loop.yaml\n";
   EXPECT_THAT(ErrorOf("extends: " + (dir / "loop.yaml").string() + "\n"), HasSubstr("extends: cycle"));
@@ -171,7 +180,7 @@ TEST(SceneLoaderTest, BadSetKeyOrValueNamesTheFlag) {
   };
   EXPECT_EQ(err("boat.inertia_scal=2"),
             "--set boat.inertia_scal=2: boat.inertia_scal: unknown key (did you mean inertia_scale?)");
-  EXPECT_EQ(err("boat.inertia_scale=-2"), "--set boat.inertia_scale=-2: boat.inertia_scale: must be > 0");
+  EXPECT_EQ(err("boat.inertia_scale=-2"), "--set boat.inertia_scale=-2: boat.inertia_scale: must be in [0.01, 100]");
   EXPECT_EQ(err("boat.inertia_scale=big"), "--set boat.inertia_scale=big: boat.inertia_scale: must be a number");
   EXPECT_EQ(err("wind.blowers[9].speed_mps=1"),
             "--set wind.blowers[9].speed_mps=1: wind.blowers[9]: no such element (the list has 8)");
