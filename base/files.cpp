@@ -49,6 +49,7 @@ std::string ReadTextFile(const std::string& path, const std::string& referrer, s
 }
 
 void OutputSet::Commit() {
+  for (const auto& f : files_) RequireOutputPath(f.first);
   std::vector<fs::path> created_dirs, temps;
   const auto cleanup = [&] {
     std::error_code ec;
@@ -96,7 +97,15 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
   o.Commit();
 }
 
+void RequireOutputPath(const std::string& path) {
+  if (path.empty()) throw InputError("--out: an empty path; name a new file or directory");
+  std::error_code ec;
+  const fs::path p = fs::weakly_canonical(fs::absolute(path, ec), ec);
+  if (!ec && p == p.root_path()) throw InputError("--out: " + path + " is the root directory; name a new directory");
+}
+
 StagedDir::StagedDir(std::string target, const std::string& exists_hint) : target_(std::move(target)) {
+  RequireOutputPath(target_);
   std::error_code ec;
   if (fs::exists(target_, ec)) throw InputError(target_ + ": exists; " + exists_hint);
   const fs::path p(target_);

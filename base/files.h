@@ -26,6 +26,9 @@ std::string ReadTextFile(const std::string& path, const std::string& referrer = 
 /// where an installed tacksim looks for its plot script and render module.
 std::string ExecutableDir();
 
+/// InputError when `path` is no place for outputs: empty, or the root directory.
+void RequireOutputPath(const std::string& path);
+
 /// Files written all-or-nothing: each goes to a temporary name first, and only when all are
 /// written are they renamed into place. On failure, whatever was created (temporary files,
 /// directories) is removed and InputError names the path.

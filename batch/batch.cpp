@@ -1,8 +1,12 @@
 #include "batch/batch.h"
 
 #include <algorithm>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <map>
@@ -40,6 +44,7 @@ class RunsWriter {
   RunsWriter(const std::string& path, bool append) : path_(path) {
     f_ = std::fopen(path.c_str(), append ? "ab" : "wb");
     if (!f_) throw InputError(path + ": cannot write file");
+    std::setvbuf(f_, nullptr, _IONBF, 0);  // each row goes out whole in Write, nothing is left buffered
     if (!append) Write(RunsCsvHeader());
   }
   ~RunsWriter() {
@@ -47,9 +52,17 @@ class RunsWriter {
   }
   RunsWriter(const RunsWriter&) = delete;
   RunsWriter& operator=(const RunsWriter&) = delete;
+  /// One whole row, or none: a write that fails (a full disk) is cut back to the rows before it,
+  /// so that runs.csv stays whole rows that --resume continues.
   void Write(const std::string& line) {
-    if (std::fwrite(line.data(), 1, line.size(), f_) != line.size() || std::fflush(f_) != 0)
-      throw std::runtime_error(path_ + ": write failed");
+    const long before = std::ftell(f_);
+    if (std::fwrite(line.data(), 1, line.size(), f_) != line.size() || std::fflush(f_) != 0) {
+      const int err = errno;
+      std::clearerr(f_);
+      if (before >= 0 && ::ftruncate(::fileno(f_), before) == 0) std::fseek(f_, before, SEEK_SET);
+      throw std::runtime_error(path_ + ": cannot write a row (" + std::strerror(err) +
+                               "); the rows before it are kept: --resume continues the batch");
+    }
   }
 
  private:
@@ -185,10 +198,14 @@ std::pair<int, int> Shard::Range(int seeds) const {
 Shard ParseShard(const std::string& s, const std::string& flag) {
   Shard sh;
   if (s.empty()) return sh;
-  int k = 0, n = 0;
-  char tail = 0;
-  if (std::sscanf(s.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 1 || k > n)
-    throw InputError(flag + " " + s + ": expected K/N with 1 <= K <= N");
+  // digits only, at most 6 each: sscanf's %d of 99999999999 is undefined.
+  const size_t slash = s.find('/');
+  const auto number = [](const std::string& t) {
+    return !t.empty() && t.size() <= 6 && t.find_first_not_of("0123456789") == std::string::npos ? std::stoi(t) : 0;
+  };
+  const int k = slash == std::string::npos ? 0 : number(s.substr(0, slash));
+  const int n = slash == std::string::npos ? 0 : number(s.substr(slash + 1));
+  if (n < 1 || k < 1 || k > n) throw InputError(flag + " " + s + ": expected K/N with 1 <= K <= N <= 999999");
   sh.k = k;
   sh.n = n;
   sh.set = true;
@@ -203,6 +220,7 @@ int ResolveJobs(int jobs) {
 
 BatchResult RunBatch(const Scene& scene, const BatchOptions& o, const MpiContext& mpi, const BatchHooks& hooks) {
   if (o.seeds < 1) throw InputError("--seeds: must be >= 1");
+  RequireOutputPath(o.out);
   if (o.shard.set && mpi.size > 1) throw InputError("--shard: not under mpirun (ranks already split the seeds)");
   BatchResult res;
   std::tie(res.begin, res.end) = o.shard.Range(o.seeds);

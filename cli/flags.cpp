@@ -1,8 +1,11 @@
 #include "cli/flags.h"
 
 #include <cmath>
+#include <cstdlib>
 
 #include "base/error.h"
+#include "base/files.h"
+#include "base/format.h"
 #include "sim/scene_io.h"
 
 namespace tacksim {
@@ -44,6 +47,58 @@ void AddPictureOptions(CLI::App* c, render::PictureOptions& p, bool with_outputs
   c->add_option("--aa", p.aa, "anti-aliasing: draw at this many times the size and average down (1-4)")
       ->capture_default_str();
   c->add_flag("--no-grid", p.no_grid, "leave out the maze's cells");
+}
+
+void AddFlagRanges(CLI::App* app) {
+  struct FlagRange {
+    const char* flag;
+    double lo, hi;
+  };
+  static constexpr double kMaxSeed = 9007199254740992.0;  // 2^53: every seed is exact in a double and in JSON
+  static constexpr FlagRange kRanges[] = {
+      {"--seed", 0, kMaxSeed},        {"--first-seed", 0, kMaxSeed},     {"--seeds", 1, 1e9},
+      {"--jobs", 0, 1024},            {"--duration-s", 0, 36000},        {"--heading-deg", -360, 360},
+      {"--episodes", 1, 1e8},         {"--wind-speed", 0.01, 30},        {"--step-deg", 0.1, 180},
+      {"--start-speed", 0, 5},        {"--commands-offset-s", -1e7, 1e7}, {"--window-s", 0, 3600},
+      {"--fit-span-s", 0, 60},        {"--budget-s", 1, 86400},          {"--max-evals", 1, 1e6},
+      {"--cv-max-evals", 0, 1e6},     {"--profile-points", 0, 100},      {"--stats-window-s", 0, 3600},
+      {"--distance-weight", 0, 100},  {"--max-gap-s", 0, 3600},          {"--max-speed-mps", 0.01, 100},
+      {"--max-shift-s", 0, 3600},     {"--fps", 1, 1000},                {"--aa", 1, 4}};
+  for (const FlagRange& r : kRanges) {
+    CLI::Option* o = app->get_option_no_throw(r.flag);
+    if (!o) continue;
+    const std::string text = "must be a number in [" + FormatDouble(r.lo) + ", " + FormatDouble(r.hi) + "]";
+    o->check(CLI::Validator(
+        [r, text](std::string& in) {
+          char* end = nullptr;
+          const double v = std::strtod(in.c_str(), &end);
+          const bool ok = !in.empty() && end && *end == '\0' && std::isfinite(v) && v >= r.lo && v <= r.hi;
+          return ok ? std::string() : text + ", not " + in;
+        },
+        "", "range"));
+  }
+  // every output flag: never empty, never the root directory (files landed in / before anything
+  // checked).
+  for (const char* flag : {"--out", "--log", "--fitted", "--export-csv", "--video", "--frames"}) {
+    if (CLI::Option* o = app->get_option_no_throw(flag))
+      o->check(CLI::Validator(
+          [](std::string& in) {
+            try {
+              RequireOutputPath(in);
+            } catch (const InputError& e) {
+              const std::string m = e.what();
+              return m.substr(m.find(':') + 2);
+            }
+            return std::string();
+          },
+          "", "output path"));
+  }
+}
+
+void AddSearchPathOption(CLI::App* app, std::vector<std::string>* dirs) {
+  if (app->get_name() == "merge" || app->get_name() == "keys") return;  // they read no scene
+  app->add_option("--search-path", *dirs,
+                  "a folder besides the scene's own that its extends: and boat.file may name (repeatable)");
 }
 
 CompareOptions CaptureFlags::Options(const Scene* scene) const {

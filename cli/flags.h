@@ -36,4 +36,13 @@ struct CaptureFlags {
 };
 void AddCaptureOptions(CLI::App* app, CaptureFlags* c);
 
+/// Every number a flag of `app` takes checked against its range, as strictly as a scene file's
+/// keys are (a seed of -1 wrapped to 2^64 - 1; --jobs 2147483647 and --duration-s 1e12 ran out of
+/// memory): one table for every subcommand, a flag out of range exits 2 naming it.
+void AddFlagRanges(CLI::App* app);
+
+/// --search-path DIR (repeatable) on a subcommand that reads scenes: folders besides the scene's
+/// own that its extends: and boat.file may name (main passes them to SetSceneSearchPath).
+void AddSearchPathOption(CLI::App* app, std::vector<std::string>* dirs);
+
 }  // namespace tacksim

@@ -13,6 +13,8 @@
 #include "base/error.h"
 #include "base/suggest.h"
 #include "cli/commands.h"
+#include "cli/flags.h"
+#include "sim/scene_io.h"
 #include "tacksim_version.h"
 
 #ifdef TACKSIM_WITH_MPI
@@ -62,6 +64,11 @@ int Main(int argc, char** argv, const MpiContext& mpi) {
       AddPolarCommand(app), AddBatchCommand(app), AddSweepCommand(app), AddMergeCommand(app),
       AddPlotCommand(app),  AddCompareCommand(app), AddReplayCommand(app), AddValidateCommand(app),
       AddFitCommand(app), AddKeysCommand(app)};
+  std::vector<std::string> search_path;
+  for (const Command& c : commands) {
+    AddFlagRanges(c.app);
+    AddSearchPathOption(c.app, &search_path);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -73,6 +80,7 @@ int Main(int argc, char** argv, const MpiContext& mpi) {
   } catch (const CLI::ParseError& e) {
     return ParseFailure(app, e, argc, argv);
   }
+  SetSceneSearchPath(search_path);
   for (const Command& c : commands) {
     if (!c.app->parsed()) continue;
     // only batch is split across ranks; the others run on rank 0.

@@ -180,7 +180,8 @@ Policy Train(const Maze& m, const PolicyParams& p, std::vector<EpisodeRecord>* l
         for (int i = 0; i < kActionCount; ++i) {
           if (ok[i] && Tied(pol.Q(s, static_cast<Action>(i)), best)) choices[n++] = static_cast<Action>(i);
         }
-      } else {
+      }
+      if (n == 0) {  // exploring, or no value compares as the best (not finite): any allowed move
         for (int i = 0; i < kActionCount; ++i) {
           if (ok[i]) choices[n++] = static_cast<Action>(i);
         }

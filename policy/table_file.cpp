@@ -2,6 +2,7 @@
 
 #include "base/format.h"
 
+#include <cmath>
 #include <yaml-cpp/yaml.h>
 
 #include <set>
@@ -41,7 +42,12 @@ void ReadTable(const YAML::Node& node, const std::string& name, const char* key,
     const int c = row[0].as<int>(), r = row[1].as<int>(), k = row[2].as<int>();
     if (c < 0 || c >= t->cols() || r < 0 || r >= t->rows() || k < 0 || k >= t->counters())
       Fail(name, row, std::string(key) + ".q: state out of range");
-    for (int a = 0; a < kActionCount; ++a) t->at({c, r}, k, static_cast<Action>(a)) = row[3 + a].as<double>();
+    for (int a = 0; a < kActionCount; ++a) {
+      const double v = row[3 + a].as<double>();
+      // a trained value is bounded by the rewards (|r| <= 100) over at most 1e6 steps
+      if (!std::isfinite(v) || std::abs(v) > 1e8) Fail(name, row[3 + a], std::string(key) + ".q: not a Q-value");
+      t->at({c, r}, k, static_cast<Action>(a)) = v;
+    }
   }
 }
 

@@ -1,5 +1,6 @@
 #include "sim/scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -24,22 +25,7 @@ std::pair<std::string, std::string> Scene::Validate() const {
   if (!divides(wind.gusts.update_hz)) return {"wind.gusts.update_hz", rate_msg};
   if (control.trim.sheet_min_rad > control.trim.sheet_max_rad)
     return {"control.trim.sheet_min_deg", "must be <= control.trim.sheet_max_deg"};
-  const auto inside = [&](const Eigen::Vector2d& p) {
-    return !pool.walls || (p.x() > 0.0 && p.x() < pool.width_m && p.y() > 0.0 && p.y() < pool.length_m);
-  };
-  if (!inside(start.position_m)) return {"start.position_m", "must lie inside the pool"};
-  if (!inside(goal.position_m)) return {"goal.position_m", "must lie inside the pool"};
-  for (size_t i = 0; i < obstacles.size(); ++i) {
-    const ObstacleParams& o = obstacles[i];
-    const std::string key = "obstacles[" + std::to_string(i) + "]";
-    if (!inside(o.center_m)) return {key + ".center_m", "must lie inside the pool"};
-    if (!o.cylinder() && (!(o.size_m.x() > 0.0) || !(o.size_m.y() > 0.0)))
-      return {key + ".size_m", "must be > 0"};
-  }
-  for (size_t i = 0; i < wind.blowers.size(); ++i) {
-    if (wind.blowers[i].p_world.z() < 0.0)
-      return {"wind.blowers[" + std::to_string(i) + "].position_m", "must be above the water (z >= 0)"};
-  }
+  if (const auto [key, what] = ValidatePlaces(); !key.empty()) return {key, what};
   if (const auto [key, what] = policy.Validate(); !key.empty()) return {"policy." + key, what};
   if (const auto [key, what] = capture.Validate(); !key.empty()) return {"capture." + key, what};
   // a soft sail's camber blows to leeward on either tack; head to wind it has no side, so the
@@ -54,6 +40,60 @@ std::pair<std::string, std::string> Scene::Validate() const {
   if (can_float_kg <= m.mass_kg) {
     return {"boat.bulb_mass_kg", "the boat sinks: " + std::to_string(m.mass_kg) +
                                      " kg, but the hull displaces at most " + std::to_string(can_float_kg) + " kg"};
+  }
+  return {};
+}
+
+// where things stand: the boat, the goal, the obstacles and the blowers against the pool and
+// each other (issue 15: a goal inside the obstacle, a start on the goal, a box over the whole pool
+// and a blower standing on the boat all loaded and ran).
+std::pair<std::string, std::string> Scene::ValidatePlaces() const {
+  const auto inside = [&](const Eigen::Vector2d& p) {
+    return !pool.walls || (p.x() > 0.0 && p.x() < pool.width_m && p.y() > 0.0 && p.y() < pool.length_m);
+  };
+  const auto metres = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g m", v);
+    return std::string(b);
+  };
+  const double hull = boat.hull.length_m;
+  if (pool.walls && std::min(pool.width_m, pool.length_m) < 2.0 * hull)
+    return {"pool.width_m", "the pool must be at least twice the hull's length (" + metres(2.0 * hull) +
+                                ") each way, for the boat to turn in it"};
+  if (!inside(start.position_m)) return {"start.position_m", "must lie inside the pool"};
+  if (!inside(goal.position_m)) return {"goal.position_m", "must lie inside the pool"};
+  if ((start.position_m - goal.position_m).norm() <= goal.radius_m + 0.5 * hull)
+    return {"goal.position_m", "must lie farther from the start than the goal's radius and half a hull (" +
+                                   metres(goal.radius_m + 0.5 * hull) + ")"};
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    const ObstacleParams& o = obstacles[i];
+    const std::string key = "obstacles[" + std::to_string(i) + "]";
+    if (!inside(o.center_m)) return {key + ".center_m", "must lie inside the pool"};
+    if (!o.cylinder() && (o.size_m.x() < 0.01 || o.size_m.y() < 0.01))
+      return {key + ".size_m", "must be at least 0.01 m a side"};
+    // the footprint's extent along the pool's axes
+    const double c = std::abs(std::cos(o.yaw_rad)), sn = std::abs(std::sin(o.yaw_rad));
+    const Eigen::Vector2d half = o.cylinder() ? Eigen::Vector2d(o.radius_m, o.radius_m)
+                                              : Eigen::Vector2d(0.5 * (c * o.size_m.x() + sn * o.size_m.y()),
+                                                                0.5 * (sn * o.size_m.x() + c * o.size_m.y()));
+    if (pool.walls && (o.center_m.x() - half.x() < 0.0 || o.center_m.x() + half.x() > pool.width_m ||
+                       o.center_m.y() - half.y() < 0.0 || o.center_m.y() + half.y() > pool.length_m))
+      return {key + (o.cylinder() ? ".radius_m" : ".size_m"), "must fit within the pool's walls"};
+    const Footprint f(o);
+    if (f.Distance(start.position_m) < 0.5 * hull)
+      return {"start.position_m", "must lie at least half a hull (" + metres(0.5 * hull) + ") clear of " + key};
+    if (f.Distance(goal.position_m) < goal.radius_m)
+      return {"goal.position_m", "the goal's circle must lie clear of " + key};
+  }
+  for (size_t i = 0; i < wind.blowers.size(); ++i) {
+    const BlowerParams& b = wind.blowers[i];
+    const std::string key = "wind.blowers[" + std::to_string(i) + "].position_m";
+    if (b.p_world.z() < 0.0) return {key, "must be above the water (z >= 0)"};
+    const Eigen::Vector2d p = b.p_world.head<2>();
+    if (pool.walls && (p.x() < -5.0 || p.x() > pool.width_m + 5.0 || p.y() < -5.0 || p.y() > pool.length_m + 5.0))
+      return {key, "must stand within 5 m of the pool"};
+    if ((p - start.position_m).norm() < 0.5 * (hull + b.diameter_m))
+      return {key, "must not stand on the boat's start"};
   }
   return {};
 }

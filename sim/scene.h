@@ -365,6 +365,8 @@ struct Scene {
   /// Checks that involve more than one field. Returns (key path, what is wrong) of the first
   /// problem, or an empty key when the scene is consistent.
   std::pair<std::string, std::string> Validate() const;
+  /// The part of Validate() about where things stand (pool, start, goal, obstacles, blowers).
+  std::pair<std::string, std::string> ValidatePlaces() const;
 
   /// Physics steps per sample of something running at `rate_hz` (rates must divide).
   int StepsPer(double rate_hz) const;

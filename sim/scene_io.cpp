@@ -7,6 +7,7 @@
 #include <openssl/evp.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -101,7 +102,40 @@ bool IsPlain(const YAML::Node& n) { return n.IsScalar() && n.Tag() != "!"; }
 struct LoadContext {
   std::map<std::string, std::string> where_set;
   std::vector<std::string> stack;
+  std::vector<fs::path> roots;  ///< where referenced files may be: the scene's folder, the search path
 };
+
+std::vector<fs::path>& SearchPath() {
+  static std::vector<fs::path> dirs;
+  return dirs;
+}
+
+fs::path Canonical(const fs::path& p) {
+  std::error_code ec;
+  const fs::path c = fs::weakly_canonical(fs::absolute(p, ec), ec);
+  return ec ? p.lexically_normal() : c;
+}
+
+// the roots a scene loaded from `dir` may reach: its folder tree and the search path.
+std::vector<fs::path> RootsFor(const std::string& dir) {
+  std::vector<fs::path> roots = {Canonical(dir.empty() ? "." : dir)};
+  for (const fs::path& d : SearchPath()) roots.push_back(d);
+  return roots;
+}
+
+// a file a scene names (`extends:`, `boat.file`), relative to the naming file's folder, checked
+// to lie under one of the roots; `where` and `key` name the reference in the error.
+std::string ResolveReference(const std::string& dir, const std::string& name, const LoadContext& ctx,
+                             const std::string& where, const std::string& key) {
+  const std::string path = (fs::path(dir) / name).lexically_normal().string();
+  const fs::path real = Canonical(path);
+  for (const fs::path& root : ctx.roots) {
+    const auto [r, p] = std::mismatch(root.begin(), root.end(), real.begin(), real.end());
+    if (r == root.end()) return path;
+  }
+  ThrowInputError(where, key, "'" + name + "' lies outside the scene's folder (" + ctx.roots[0].string() +
+                                  "); --search-path DIR allows another");
+}
 
 // the index of an override layer's "[i]" key (digits only, by OverrideNode); one past any list's
 // limit when it has more digits than any index can.
@@ -306,7 +340,8 @@ class YamlReader {
     for (const auto& kv : n) {
       if (kv.first.IsScalar() && kv.first.Scalar() == "file") {
         if (!kv.second.IsScalar()) Fail(Where(file_, kv.second.Mark()), Key("boat.file"), "must be a path");
-        const std::string path = (fs::path(dir_) / kv.second.Scalar()).lexically_normal().string();
+        const std::string path =
+            ResolveReference(dir_, kv.second.Scalar(), *ctx_, Where(file_, kv.second.Mark()), Key(name) + ".file");
         const std::string text =
             ReadTextFile(path, Where(file_, kv.second.Mark()) + ": " + Key(name) + ".file", kMaxSceneFileBytes);
         YAML::Node bn = ParseYaml(text, path);
@@ -355,7 +390,7 @@ void ApplySceneText(const std::string& text, const std::string& file, const std:
   for (const auto& kv : root) {
     if (!kv.first.IsScalar() || kv.first.Scalar() != "extends") continue;
     if (!kv.second.IsScalar()) Fail(Where(file, kv.second.Mark()), "extends", "must be a path");
-    const std::string base = (fs::path(dir) / kv.second.Scalar()).lexically_normal().string();
+    const std::string base = ResolveReference(dir, kv.second.Scalar(), *ctx, Where(file, kv.second.Mark()), "extends");
     for (const std::string& f : ctx->stack) {
       if (f == base) Fail(Where(file, kv.second.Mark()), "extends", "cycle through '" + base + "'");
     }
@@ -433,9 +468,19 @@ SceneOverride ParseOverride(const std::string& text) {
   return SceneOverride{text.substr(0, eq), text.substr(eq + 1)};
 }
 
+void SetSceneSearchPath(const std::vector<std::string>& dirs) {
+  SearchPath().clear();
+  for (const std::string& d : dirs) {
+    std::error_code ec;
+    if (!fs::is_directory(d, ec)) throw InputError("--search-path " + d + ": not a directory");
+    SearchPath().push_back(Canonical(d));
+  }
+}
+
 Scene LoadScene(const std::string& path, const std::vector<SceneOverride>& overrides) {
   const std::string text = ReadTextFile(path, "", kMaxSceneFileBytes);
   LoadContext ctx;
+  ctx.roots = RootsFor(fs::path(path).parent_path().string());
   ctx.stack.push_back(fs::path(path).lexically_normal().string());
   Scene scene;
   ApplySceneText(text, path, fs::path(path).parent_path().string(), &ctx, &scene);
@@ -446,6 +491,7 @@ Scene LoadSceneFromString(const std::string& yaml, const std::string& name,
                           const std::string& base_dir,
                           const std::vector<SceneOverride>& overrides) {
   LoadContext ctx;
+  ctx.roots = RootsFor(base_dir);
   Scene scene;
   ApplySceneText(yaml, name, base_dir, &ctx, &scene);
   return Finish(std::move(scene), &ctx, name, overrides);

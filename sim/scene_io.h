@@ -20,6 +20,11 @@ SceneOverride ParseOverride(const std::string& text);
 /// ParseOverride of each `--set` value, in order.
 std::vector<SceneOverride> ParseOverrides(const std::vector<std::string>& texts);
 
+/// The folders besides a scene's own that its `extends:` and `boat.file` may name files in
+/// (`--search-path`); for the whole process, as the command line is. A scene's references must
+/// otherwise stay in the folder tree of the file loaded (symlinks resolved).
+void SetSceneSearchPath(const std::vector<std::string>& dirs);
+
 /// Loads `path` (following `extends:` and `boat.file:`), applies `overrides` in order, validates.
 /// Throws InputError on any problem.
 Scene LoadScene(const std::string& path, const std::vector<SceneOverride>& overrides = {});

@@ -130,7 +130,9 @@ TEST_F(CliTest, BadSceneFilesExit2WithFileLineKeyAndNoOutput) {
     std::string yaml = c.yaml;
     yaml.replace(yaml.find("SCENES"), 6, kScenes);
     std::ofstream(dir_ / "bad.yaml") << yaml;
-    ExpectBadInput(Tacksim("hold " + (dir_ / "bad.yaml").string() + " --heading-deg 45 --out " + out.string()), c.message, out);
+    ExpectBadInput(Tacksim("hold " + (dir_ / "bad.yaml").string() + " --search-path " + kScenes + " --heading-deg 45 --out " +
+                           out.string()),
+                   c.message, out);
   }
 }
 

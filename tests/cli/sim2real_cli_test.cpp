@@ -220,7 +220,8 @@ TEST_F(CliTest, AMotiveTakeIsReadThroughTheScenesCaptureSectionAndReplayedFromAS
   take.close();
   cmds.close();
   std::ofstream(dir_ / "pool.yaml") << "extends: " << scene << "\ncapture: {up: y, body: boat}\n";
-  const std::string pool = (dir_ / "pool.yaml").string();
+  // pool.yaml extends a scene in another folder: --search-path allows that folder.
+  const std::string pool = (dir_ / "pool.yaml").string() + " --search-path " + kScenes;
   // render draws the take itself, read through the scene's capture section (issue 19: it refused one).
   const Result still = Tacksim("render " + (dir_ / "take.csv").string() + " --scene " + pool + " --size 320x240 --out " +
                                (dir_ / "take.png").string());

@@ -12,6 +12,7 @@ namespace tacksim {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 namespace fs = std::filesystem;
 
 const std::string kScenes = std::string(TACKSIM_SOURCE_DIR) + "/scenes";
@@ -159,6 +160,7 @@ TEST(SceneLoaderTest, ErrorsInsideAnExtendedFileOrBoatFileNameThatFile) {
   fs::create_directories(dir);
   std::ofstream(dir / "base.yaml") << "pool:\n  width_m: -3\n";
   std::ofstream(dir / "boat.yaml") << "name: x\nsail: {area_m2: 0}\n";
+  SetSceneSearchPath({dir.string()});  // t.yaml stands in scenes/: these files lie outside its folder
   EXPECT_THAT(ErrorOf("extends: " + (dir / "base.yaml").string() + "\n"),
               HasSubstr("base.yaml:2:12: pool.width_m: must be in [1, 1000]"));
   EXPECT_THAT(ErrorOf("boat: {file: " + (dir / "boat.yaml").string() + "}\n"),
@@ -166,6 +168,46 @@ TEST(SceneLoaderTest, ErrorsInsideAnExtendedFileOrBoatFileNameThatFile) {
   EXPECT_THAT(ErrorOf("boat: {file: nope.yaml}\n"), HasSubstr("t.yaml:1:14: boat.file: cannot read file"));
   std::ofstream(dir / "loop.yaml") << "extends: loop.yaml\n";
   EXPECT_THAT(ErrorOf("extends: " + (dir / "loop.yaml").string() + "\n"), HasSubstr("extends: cycle"));
+  SetSceneSearchPath({});
+  fs::remove_all(dir);
+}
+
+TEST(SceneLoaderTest, ReferencesStayInTheScenesFolderTreeUnlessTheSearchPathAllowsAnother) {
+  const fs::path dir = fs::temp_directory_path() / "tacksim_scene_confined";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "mine/boats");
+  fs::create_directories(dir / "other");
+  std::ofstream(dir / "other/base.yaml") << "name: other\n";
+  std::ofstream(dir / "mine/boats/b.yaml") << "name: b\n";
+  fs::create_symlink(dir / "other/base.yaml", dir / "mine/link.yaml");
+  const auto error = [&](const std::string& yaml) {
+    std::ofstream(dir / "mine/s.yaml") << yaml;
+    try {
+      LoadScene((dir / "mine/s.yaml").string());
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error("boat: {file: boats/b.yaml}\n"), "");  // below the scene's folder: fine
+  for (const char* out : {"extends: ../other/base.yaml\n", "extends: link.yaml\n", "extends: /etc/passwd\n",
+                          "boat: {file: ../../../../../../etc/shadow}\n"}) {
+    const std::string e = error(out);
+    EXPECT_THAT(e, HasSubstr("lies outside the scene's folder")) << out;
+    EXPECT_THAT(e, HasSubstr("--search-path")) << out;
+    EXPECT_THAT(e, Not(HasSubstr("root:"))) << out;  // nothing of the file named is echoed
+  }
+  SetSceneSearchPath({(dir / "other").string()});
+  EXPECT_EQ(error("extends: ../other/base.yaml\n"), "");
+  EXPECT_EQ(error("extends: link.yaml\n"), "");
+  EXPECT_THAT(error("extends: /etc/passwd\n"), HasSubstr("lies outside"));
+  SetSceneSearchPath({});
+  // not a regular file, or too big: refused before a byte is read (these hung or ran out of memory).
+  SetSceneSearchPath({"/dev"});
+  EXPECT_THAT(error("extends: /dev/zero\n"), HasSubstr("is not a regular file"));
+  SetSceneSearchPath({});
+  std::ofstream(dir / "mine/big.yaml") << "name: big\n" << std::string(2 << 20, '#') << "\n";
+  EXPECT_THAT(error("extends: big.yaml\n"), HasSubstr("bytes; the limit is 1048576"));
   fs::remove_all(dir);
 }
 

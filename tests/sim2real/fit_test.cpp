@@ -77,7 +77,10 @@ TEST(FitTest, TheBlowerSpeedTheLogsWereMadeWithComesBack) {
   const fs::path out = dir / "out";
   fs::create_directories(out);
   WriteFileAtomically((out / "fitted.yaml").string(), FittedYaml(o, fit, out.string()));
+  // it extends a scene in another folder: the search path allows that folder (as --search-path).
+  SetSceneSearchPath({std::string(TACKSIM_SOURCE_DIR) + "/scenes"});
   const Scene back = LoadScene((out / "fitted.yaml").string());
+  SetSceneSearchPath({});
   ASSERT_EQ(back.wind.blowers.size(), 8u);
   for (const BlowerParams& b : back.wind.blowers) EXPECT_NEAR(b.speed_mps, fitted, 1e-9);
   EXPECT_EQ(back.obstacles.size(), LoadScene(kScene).obstacles.size());  // the rest is the base scene's
