@@ -13,7 +13,7 @@ namespace tacksim {
 /// of keys must be refused, not read until memory runs out).
 inline constexpr size_t kMaxSceneFileBytes = 1 << 20;    ///< a scene, boat or transform YAML: 1 MiB
 inline constexpr size_t kMaxTableFileBytes = 64 << 20;   ///< a Q-table, runs.csv, a manifest: 64 MiB
-inline constexpr size_t kMaxLogFileBytes = 256 << 20;    ///< a motion-capture log or trajectory: 256 MiB
+inline constexpr size_t kMaxLogFileBytes = 128 << 20;    ///< a motion-capture log or trajectory: 128 MiB (about 2 GB to compare)
 
 /// The bytes of a text file: a regular file (not a device, FIFO or directory, also behind a
 /// symlink) of at most `max_bytes`. InputError "PATH: cannot read file 'PATH'" when it cannot be

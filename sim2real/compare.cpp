@@ -106,7 +106,8 @@ nlohmann::ordered_json CompareLogs(const RealLog& real, const std::string& real_
     throw InputError(real_path + ": only " + std::to_string(c.compared) + " of its " + std::to_string(tr.t_s.size()) +
                      " samples (" + FormatFixed(span, 2) + " s of " + FormatFixed(log_span, 2) +
                      " s) overlap the sim's track; a comparison needs at least " + std::to_string(o.min_samples) +
-                     " samples over " + FormatFixed(100.0 * o.min_overlap, 0) + "% of the log");
+                     " samples over " + FormatFixed(100.0 * o.min_overlap, 0) + "% of the log" +
+                     (real.report.rows > real.report.kept ? " (cleaning removed: " + real.report.WhatWasRemoved().substr(2) + ")" : ""));
 
   nlohmann::ordered_json rep = extra;
   nlohmann::ordered_json warnings = nlohmann::ordered_json::array();

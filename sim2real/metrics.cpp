@@ -92,6 +92,14 @@ struct Band {
   long band, offset, m;
   long Lo(long i) const { return band < 0 ? 0 : std::max(0L, i + offset - band); }
   long Hi(long i) const { return band < 0 ? m - 1 : std::min(m - 1, i + offset + band); }
+  /// Sets row i's cells that the recurrence reads to `v`: its band and one cell either side. The
+  /// band moves by at most one column a row, so nothing else of the row before is ever read; a
+  /// whole-row fill made the banded O(n·band) tables O(n·m) again (8 minutes for 2.8M samples).
+  template <class T>
+  void Clear(std::vector<T>& row, long i, T v) const {
+    const long lo = std::max(0L, Lo(i) - 1), hi = std::min(m - 1, Hi(i) + 1);
+    std::fill(row.begin() + lo, row.begin() + hi + 1, v);
+  }
 };
 
 Band MakeBand(size_t n, size_t m, int band, int offset) {
@@ -112,7 +120,7 @@ double DiscreteFrechet(const std::vector<Eigen::Vector2d>& a, const std::vector<
   const Band w = MakeBand(a.size(), b.size(), band, offset);
   std::vector<double> prev(b.size(), kInf), cur(b.size(), kInf);
   for (long i = 0; i < static_cast<long>(a.size()); ++i) {
-    std::fill(cur.begin(), cur.end(), kInf);
+    w.Clear(cur, i, kInf);
     for (long j = w.Lo(i); j <= w.Hi(i); ++j) {
       const double d = (a[static_cast<size_t>(i)] - b[static_cast<size_t>(j)]).norm();
       double reach;
@@ -136,7 +144,7 @@ double DtwMeanDistance(const std::vector<Eigen::Vector2d>& a, const std::vector<
   std::vector<double> pc(b.size(), kInf), cc(b.size(), kInf);
   std::vector<long> pl(b.size(), 0), cl(b.size(), 0);
   for (long i = 0; i < static_cast<long>(a.size()); ++i) {
-    std::fill(cc.begin(), cc.end(), kInf);
+    w.Clear(cc, i, kInf);
     for (long j = w.Lo(i); j <= w.Hi(i); ++j) {
       const size_t u = static_cast<size_t>(j);
       const double d = (a[static_cast<size_t>(i)] - b[u]).norm();

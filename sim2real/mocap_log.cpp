@@ -37,6 +37,7 @@ std::string Lower(std::string s) {
 
 // one row as read, before cleaning: pool-frame pose, or occluded.
 struct Raw {
+  int line = 0;  // in the file, for messages
   double t = 0.0;
   bool occluded = false, zero = false, bad_yaw = false;
   Eigen::Vector2d p = Eigen::Vector2d::Zero();
@@ -168,6 +169,7 @@ std::vector<Raw> ReadMotive(const std::vector<CsvRow>& rows, const std::string& 
     }
     ++rep->rows;
     Raw r;
+    r.line = rows[li].line;
     if (c.size() < 2 || !Number(c[1], &r.t)) throw InputError(at(li) + ": Time (Seconds): not a number");
     double v[7];
     bool all = true;
@@ -251,6 +253,7 @@ std::vector<Raw> ReadVicon(const std::vector<CsvRow>& rows, const std::string& p
     }
     ++rep->rows;
     Raw r;
+    r.line = rows[li].line;
     double frame = 0.0, sub = 0.0;
     if (!Number(c[0], &frame)) throw InputError(at(li) + ": Frame: not a number");
     if (c.size() > 1) Number(c[1], &sub);
@@ -337,6 +340,7 @@ std::vector<Raw> ReadPlain(const std::vector<CsvRow>& rows, const std::string& p
     ++rep->rows;
     const std::string where = Where(path, rows[li].line);
     Raw r;
+    r.line = rows[li].line;
     double t = 0.0, x = 0.0, y = 0.0, yaw = 0.0;
     if (!Cell(c, ti, cf.columns.t, where, &t)) throw InputError(where + ": " + cf.columns.t + ": missing");
     r.t = t * cf.time_scale;
@@ -364,11 +368,24 @@ std::vector<Raw> ReadPlain(const std::vector<CsvRow>& rows, const std::string& p
 std::vector<Raw> Candidates(const std::vector<Raw>& raw, CleaningReport* rep) {
   std::vector<Raw> out;
   for (const Raw& r : raw) {
-    if (r.occluded) ++rep->occluded;
-    else if (r.zero) ++rep->zero;
-    else if (r.bad_yaw) ++rep->out_of_range;
-    else if (!out.empty() && (r.t <= out.back().t || r.p == out.back().p)) ++rep->repeated;
-    else out.push_back(r);
+    // no capture reaches 100 km, and no log is 30 years long: such numbers are not measurements
+    const bool absurd = !std::isfinite(r.t) || std::abs(r.t) > kMaxLogTimeS ||
+                        (!r.occluded && (!r.p.allFinite() || r.p.cwiseAbs().maxCoeff() > kMaxLogPositionM));
+    if (absurd) {
+      ++rep->absurd;
+      if (!rep->first_absurd_line) rep->first_absurd_line = r.line;
+    } else if (r.occluded) {
+      ++rep->occluded;
+    } else if (r.zero) {
+      ++rep->zero;
+    } else if (r.bad_yaw) {
+      ++rep->out_of_range;
+    } else if (!out.empty() && (r.t <= out.back().t || r.p == out.back().p)) {
+      ++rep->repeated;
+      if (r.t < out.back().t && !rep->first_backwards_line) rep->first_backwards_line = r.line;
+    } else {
+      out.push_back(r);
+    }
   }
   return out;
 }
@@ -503,7 +520,7 @@ RealLog ImportLog(const std::string& text, const std::string& path, const std::s
   const bool course = cf.heading == "course";
   std::vector<Raw> kept = DropShortRuns(Consensus(Candidates(raw, &rep), o, !course, &rep), o, &rep);
   rep.kept = static_cast<long>(kept.size());
-  if (kept.empty()) throw InputError(path + ": no usable rows (" + std::to_string(rep.rows) + " read)");
+  if (kept.empty()) throw InputError(path + ": no usable rows (" + std::to_string(rep.rows) + " read" + rep.WhatWasRemoved() + ")");
   if (course) HeadingFromCourse(&kept);
   std::vector<double> intervals;
   for (size_t i = 1; i < kept.size(); ++i) intervals.push_back(kept[i].t - kept[i - 1].t);
@@ -532,6 +549,21 @@ RealLog ImportLog(const std::string& text, const std::string& path, const std::s
   return log;
 }
 
+std::string CleaningReport::WhatWasRemoved() const {
+  std::string s;
+  const std::pair<const char*, long> reasons[] = {{"occluded", occluded}, {"all zero", zero},
+                                                  {"with a heading out of range", out_of_range},
+                                                  {"repeated or back in time", repeated}, {"jumps", jumps},
+                                                  {"in short runs between jumps", jump_runs}};
+  if (absurd)
+    s += "; " + std::to_string(absurd) + " absurd (a time over 1e9 s or a position over 100 km, not finite), the first at line " +
+         std::to_string(first_absurd_line);
+  for (const auto& [what, n] : reasons)
+    if (n) s += "; " + std::to_string(n) + " " + what;
+  if (first_backwards_line) s += "; time goes back at line " + std::to_string(first_backwards_line);
+  return s;
+}
+
 nlohmann::ordered_json CleaningReport::ToJson(const std::vector<LogSegment>& segments, const CleaningOptions& o) const {
   nlohmann::ordered_json segs = nlohmann::ordered_json::array();
   for (const LogSegment& s : segments) segs.push_back({{"t0_s", s.t0_s}, {"t1_s", s.t1_s}, {"samples", s.samples.size()}});
@@ -542,6 +574,7 @@ nlohmann::ordered_json CleaningReport::ToJson(const std::vector<LogSegment>& seg
            {{"occluded", occluded},
             {"all_zero", zero},
             {"heading_out_of_range", out_of_range},
+            {"absurd", absurd},
             {"repeated", repeated},
             {"jumps", jumps},
             {"jump_runs", jump_runs},

@@ -50,6 +50,11 @@ struct LogCommands {
   long skipped = 0;  ///< rows left out: an empty command cell, or a time not after the previous row's
 };
 
+/// Beyond these a log's numbers are not measurements (issue 15: 1e300 coordinates gave an RMSE
+/// of inf, times near 1e300 ran for minutes): such rows are removed as `absurd`.
+inline constexpr double kMaxLogTimeS = 1e9;        // 30 years
+inline constexpr double kMaxLogPositionM = 1e5;    // 100 km
+
 struct CleaningReport {
   std::string format;            ///< motive, vicon or plain
   std::string heading;           ///< pose or course (capture.heading)
@@ -58,6 +63,9 @@ struct CleaningReport {
   long occluded = 0;             ///< rows with empty pose cells (marker occlusion)
   long zero = 0;                 ///< all-zero poses (a tracker's lost frame)
   long out_of_range = 0;         ///< a heading more than a turn from zero: not an angle
+  long absurd = 0;               ///< a time or position no capture makes (over kMaxLogTimeS, kMaxLogPositionM, not finite)
+  int first_absurd_line = 0;     ///< the file's line of the first absurd row (0: none)
+  int first_backwards_line = 0;  ///< the first line whose time is before the previous kept row's (0: none)
   long repeated = 0;             ///< time not after the previous row, or its position repeated exactly (stale)
   long jumps = 0;                ///< far from the median of their neighbours: tracking jumps and glitches
   long jump_runs = 0;            ///< in runs shorter than min_run_s between two steps no boat could make
@@ -71,6 +79,8 @@ struct CleaningReport {
   double source_rate_hz = 0.0;   ///< from the file's metadata, or the median interval
   std::string body;              ///< the rigid body (Motive) or object (Vicon) read
   std::vector<std::string> bodies;  ///< every one the file holds
+  /// "; N occluded; M repeated or back in time; time goes back at line L": the removals, for errors.
+  std::string WhatWasRemoved() const;
   nlohmann::ordered_json ToJson(const std::vector<LogSegment>& segments, const CleaningOptions& o) const;
 };
 

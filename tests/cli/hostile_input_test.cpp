@@ -145,3 +145,47 @@ TEST_F(CliTest, ABatchOnAFullDiskLeavesWholeRowsThatResumeContinues) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace tacksim_cli_test;
+
+// logs that cannot be compared are refused with the file and the row, not reported as an RMSE.
+TEST_F(CliTest, LogsThatCannotBeComparedExit2NamingTheFileAndRow) {
+  const std::string scene = kScenes + "/scenario3_c2f.yaml";
+  ASSERT_EQ(Tacksim("run " + scene + " --duration-s 20 --out " + (dir_ / "sim").string()).status, 0);
+  const auto rows = DataRows(dir_ / "sim/trajectory.csv");
+  const auto write = [&](const std::string& name, auto&& row) {
+    std::ofstream f(dir_ / name);
+    f << "t,x,y,yaw\n";
+    for (size_t i = 0; i < rows.size(); ++i) f << row(i, rows[i]) << "\n";
+  };
+  write("reversed.csv", [&](size_t i, const auto& r) { return std::to_string(20.0 - 0.025 * i) + "," + r[1] + "," + r[2] + "," + r[6]; });
+  write("same_time.csv", [&](size_t, const auto& r) { return "5," + r[1] + "," + r[2] + "," + r[6]; });
+  write("huge_x.csv", [&](size_t, const auto& r) { return r[0] + ",1e300," + r[2] + "," + r[6]; });
+  write("far_future.csv", [&](size_t i, const auto& r) { return std::to_string(1e300 + 1e290 * i) + "," + r[1] + "," + r[2] + "," + r[6]; });
+  std::ofstream(dir_ / "one_row.csv") << "t,x,y,yaw\n0,1.8,0.8,0.78\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"reversed.csv", "time goes back at line 3"},
+      {"same_time.csv", "repeated or back in time"},
+      {"huge_x.csv", "huge_x.csv: no usable rows (801 read; 801 absurd (a time over 1e9 s or a position over 100 km, not finite), the first at line 2)"},
+      {"far_future.csv", "801 absurd"},
+      {"one_row.csv", "one_row.csv: only 1 of its 1 samples"},
+  };
+  for (const auto& [file, message] : cases) {
+    const fs::path out = dir_ / "cmp";
+    ExpectBadInput(Shell("timeout 60 " + kBin + " compare --real " + (dir_ / file).string() + " --sim " +
+                         (dir_ / "sim/trajectory.csv").string() + " --out " + out.string()),
+                   message, out);
+    ExpectBadInput(Shell("timeout 60 " + kBin + " replay " + (dir_ / file).string() + " --scene " + scene + " --out " +
+                         out.string()),
+                   file, out);
+  }
+  // a log over the size limit is refused before it is read (a sparse file: no disk used).
+  ASSERT_EQ(std::system(("truncate -s 200M " + (dir_ / "big.csv").string()).c_str()), 0);
+  ExpectBadInput(Tacksim("compare --real " + (dir_ / "big.csv").string() + " --sim " + (dir_ / "sim/trajectory.csv").string() +
+                         " --out " + (dir_ / "cmp").string()),
+                 "is 209715200 bytes; the limit is 134217728", dir_ / "cmp");
+}
+
+}  // namespace
