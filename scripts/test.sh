@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The whole test suite on a fresh machine: install what is missing, build, run every test.
-# With --sanitize, the same under AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/).
+# The whole test suite on a fresh machine: install what is missing, build, run every test, then a
+# short fixed run of each fuzz harness (scripts/fuzz.sh). With --sanitize, the suite again under
+# AddressSanitizer and UndefinedBehaviorSanitizer (build-asan/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -12,5 +13,8 @@ else
   export BUILD_DIR=build
   bash scripts/build.sh
 fi
-cd "$BUILD_DIR"
-ctest -j "$(nproc)" --output-on-failure
+(cd "$BUILD_DIR" && ctest -j "$(nproc)" --output-on-failure)
+# the fuzz harnesses, a short fixed run each (the plain pass only: they carry their own sanitizers).
+if [ "${1:-}" != "--sanitize" ]; then
+  bash scripts/fuzz.sh
+fi

@@ -70,19 +70,48 @@ int FirstLineNotText(const std::string& text) {
   return 0;
 }
 
+// the line where a second YAML document starts, or 0. Found from the document markers (a line
+// that starts with "---" or "..." and then a space or its end: no scalar may hold one), because
+// yaml-cpp 0.7's LoadAll loops for ever on some malformed input (a lone ",": yaml-cpp pull
+// request #1319, found by the scene fuzzer).
+int SecondDocumentLine(const std::string& text) {
+  bool content = false, ended = false;
+  int line = 0;
+  for (size_t at = 0; at < text.size(); ++line) {
+    size_t end = text.find('\n', at);
+    if (end == std::string::npos) end = text.size();
+    std::string l = text.substr(at, end - at);
+    at = end + 1;
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    const auto marker = [&](const char* m) {
+      return l.compare(0, 3, m) == 0 && (l.size() == 3 || l[3] == ' ' || l[3] == '\t');
+    };
+    const size_t first = l.find_first_not_of(" \t");
+    const bool blank = first == std::string::npos || l[first] == '#' || (first == 0 && l[0] == '%' && !content);
+    if (marker("---")) {
+      if (content || ended) return line + 1;
+      content = l.find_first_not_of(" \t", 3) != std::string::npos && l[l.find_first_not_of(" \t", 3)] != '#';
+    } else if (marker("...")) {
+      ended = true;
+    } else if (!blank) {
+      if (ended) return line + 1;
+      content = true;
+    }
+  }
+  return 0;
+}
+
 // one YAML document of UTF-8 text. A syntax error names its line, never its text (the file may
 // be anything: a scene names other files).
 YAML::Node ParseYaml(const std::string& text, const std::string& file) {
   if (const int line = FirstLineNotText(text))
     Fail(tacksim::Where(file, line, 1), "", "not UTF-8 text (a YAML file is text)");
-  std::vector<YAML::Node> docs;
+  if (const int line = SecondDocumentLine(text)) Fail(tacksim::Where(file, line, 1), "", "a second YAML document: a file holds one");
   try {
-    docs = YAML::LoadAll(text);
+    return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     Fail(Where(file, e.mark), "", "syntax error: " + e.msg);
   }
-  if (docs.size() > 1) Fail(Where(file, docs[1].Mark()), "", "a second YAML document: a file holds one");
-  return docs.empty() ? YAML::Node() : docs[0];
 }
 
 // a key as error lines show it: a tacksim key is a short name; anything else is not echoed (it

@@ -376,9 +376,11 @@ Json HeldOutSummary(const Json& folds) {
     return v.empty() ? Json() : Json(Median(v));
   };
   Json out = {{"folds", folds.size()}};
-  for (const auto& [fold_key, run] : {std::pair{"held_out_before", "sim_before"}, {"held_out_after", "sim_after"}})
+  for (const auto& [fold_key, run] : {std::pair{"held_out_before", "sim_before"}, {"held_out_after", "sim_after"}}) {
+    const char* key = fold_key;  // a structured binding is not captured by a lambda in C++17
     out["end_position_error_m_median"][run] =
-        median_of([&](const Json& f) { return f[fold_key]["logs"][0]["end_position_error_m_median"]; });
+        median_of([&](const Json& f) { return f[key]["logs"][0]["end_position_error_m_median"]; });
+  }
   if (folds.empty() || !folds[0].contains("held_out_motion")) return out;
   for (const char* stat : {"speed_1s_median_mps", "share_within_45deg_of_upwind", "share_reaching_90deg",
                            "window_heading_rmse_deg_median", "window_position_rmse_m_median"})

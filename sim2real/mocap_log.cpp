@@ -297,8 +297,10 @@ bool CommandsOf(const std::vector<CsvRow>& rows, const std::string& path, const 
     ++out->rows;
     const std::string where = Where(path, rows[li].line);
     double t = 0.0, r = 0.0, sh = 0.0;
-    const bool full = Cell(c, ti, cf.columns.t, where, &t) & Cell(c, ri, cf.rudder.column, where, &r) &
-                      Cell(c, si, cf.sheet.column, where, &sh);
+    // every cell read (each checks its number), not only up to the first empty one
+    const bool has_t = Cell(c, ti, cf.columns.t, where, &t), has_r = Cell(c, ri, cf.rudder.column, where, &r),
+               has_sh = Cell(c, si, cf.sheet.column, where, &sh);
+    const bool full = has_t && has_r && has_sh;
     t = t * cf.time_scale + offset_s;
     if (!full || (!out->t_s.empty() && t <= out->t_s.back())) {
       ++out->skipped;
@@ -344,8 +346,9 @@ std::vector<Raw> ReadPlain(const std::vector<CsvRow>& rows, const std::string& p
     double t = 0.0, x = 0.0, y = 0.0, yaw = 0.0;
     if (!Cell(c, ti, cf.columns.t, where, &t)) throw InputError(where + ": " + cf.columns.t + ": missing");
     r.t = t * cf.time_scale;
-    const bool all = Cell(c, xi, cf.columns.x, where, &x) & Cell(c, yi, cf.columns.y, where, &y) &
-                     (!pose_yaw || Cell(c, wi, cf.yaw.column, where, &yaw));
+    const bool has_x = Cell(c, xi, cf.columns.x, where, &x), has_y = Cell(c, yi, cf.columns.y, where, &y),
+               has_yaw = !pose_yaw || Cell(c, wi, cf.yaw.column, where, &yaw);
+    const bool all = has_x && has_y && has_yaw;
     if (!all) {
       r.occluded = true;
       out.push_back(r);

@@ -37,6 +37,8 @@ if(TACKSIM_WITH_MPI)
 endif()
 # the CLI's video tests read the files back.
 target_link_libraries(cli_tests PRIVATE opencv_core opencv_videoio)
+# the fuzz corpora through the harnesses' bodies (fuzz/harnesses.h), without libFuzzer.
+tacksim_test_program(fuzz_tests tacksim_fuzz fuzz/corpus_test.cpp)
 # the layout itself: every #include of every source file against DESIGN.md §1's table.
 tacksim_test_program(layout_tests GTest::gtest layout/include_rule_test.cpp)
 # the documentation: every command in README.md and docs/ runs as written, after the main command.

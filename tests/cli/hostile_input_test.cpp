@@ -81,7 +81,7 @@ TEST_F(CliTest, EveryHostileSceneAndFlagExits2WithOneLineAndLeavesNothing) {
       {"a quoted number", "goal: {radius_m: \"0.2\"}\n", hold, "bad.yaml:2:18: goal.radius_m: must be a number, not a quoted string"},
       {"yes as a bool", "pool: {walls: yes}\n", hold, "bad.yaml:2:15: pool.walls: must be true or false"},
       {"3.0 as an integer", "policy: {episodes: 3.0}\n", train, "bad.yaml:2:20: policy.episodes: must be an integer"},
-      {"a second document", "name: a\n---\nname: b\n", hold, "bad.yaml:4:1: a second YAML document"},
+      {"a second document", "name: a\n---\nname: b\n", hold, "bad.yaml:3:1: a second YAML document"},
       // flags
       {"--seed -1", "", run + " --seed -1", "--seed: must be a number in [0, 9007199254740992], not -1"},
       {"--first-seed -1", "", batch + " --first-seed -1", "--first-seed: must be a number in"},

@@ -18,8 +18,8 @@ What the test changes, so that the suite stays within minutes (printed for every
   run --video / --frames                the first 10 s of the run (--duration-s 10)
   ${SLURM_ARRAY_TASK_ID} ... /K         run once for each task 1..K, as the job array would
   mpirun                                as root and oversubscribed (Open MPI's environment)
-Not run: `bash scripts/demo.sh` (run first, with --no-build) and `bash scripts/test.sh` (the
-suite that runs this test).
+Not run: `bash scripts/demo.sh` (run first, with --no-build), `bash scripts/test.sh` (the suite
+that runs this test) and `bash scripts/fuzz.sh` (which it runs after the suite; 1800: two hours).
 
     doc_commands_test.py --source DIR --build DIR [--with-mpi] [--keep]
 """
@@ -40,6 +40,8 @@ NOT_RUN = {
     "bash scripts/demo.sh": "the main command: run first, on this build (--no-build)",
     "bash scripts/test.sh": "the test suite, which runs this test",
     "bash scripts/test.sh --sanitize": "the test suite, which runs this test",
+    "bash scripts/fuzz.sh": "the fuzz run, which the test command runs after the suite",
+    "bash scripts/fuzz.sh 1800": "the fuzz campaign: two hours",
 }
 PLACEHOLDER = re.compile(r"(^|[\s=(\[])[A-Z][A-Z0-9_]*([./=:\]\s]|$)|…|\.\.\.(?!\w)|\[[A-Z-]")
 TREE = ("scenes", "examples", "tools", "benchmarks", "scripts", "docs")
@@ -141,7 +143,7 @@ def run_doc(doc, cmds, source, root, main_tree, env, with_mpi):
     env = dict(env, PATH=f"{tree / 'build' / 'cli'}:{os.environ.get('PATH', '')}")
     for line, cmd in cmds:
         where = f"{doc.relative_to(source)}:{line}"
-        why = NOT_RUN.get(cmd)
+        why = NOT_RUN.get(cmd.split(" #")[0].strip())
         if why is None and "../shared" in cmd and not (tree.parent / "shared").exists():
             why = "no ../shared here"
         if why is None and cmd.startswith("mpirun") and not (with_mpi and shutil.which("mpirun")):

@@ -26,6 +26,7 @@ const std::map<std::string, std::set<std::string>> kDependsOn = {
     {"sim2real", {"base", "models", "sim", "batch"}},
     {"render", {"base"}},  // and sim/snapshot.h alone, below
     {"python", {"sim", "batch", "sim2real", "render"}},
+    {"fuzz", {"base", "policy", "sim", "batch", "sim2real"}},
     {"cli", {"base", "models", "policy", "sim", "batch", "sim2real", "render"}},
 };
 
@@ -39,6 +40,7 @@ const std::map<std::string, std::set<std::string>> kLibraries = {
     {"sim2real", {"eigen", "json", "yaml-cpp", "nlopt"}},
     {"render", {"eigen", "osmesa", "opencv"}},
     {"python", {"eigen", "json", "pybind11"}},
+    {"fuzz", {"eigen"}},
     {"cli", {"eigen", "json", "cli11", "mpi", "generated"}},
 };
 

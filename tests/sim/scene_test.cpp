@@ -237,5 +237,17 @@ TEST(SceneLoaderTest, MissingFileIsAnInputError) {
   EXPECT_THROW(LoadScene("/nonexistent/scene.yaml"), InputError);
 }
 
+// one document per file, found from the document markers: yaml-cpp 0.7's LoadAll loops for ever
+// on a lone "," (found by the scene fuzzer; fuzz/corpus/scene/yaml_cpp_loadall_loop.yaml).
+TEST(SceneLoaderTest, OneDocumentPerFileIsFoundFromItsMarkersWithoutLoopingOnMalformedInput) {
+  EXPECT_EQ(ErrorOf(",\n"), "t.yaml:1:1: a scene must be a mapping");
+  EXPECT_EQ(ErrorOf("name: a\n---\nname: b\n"), "t.yaml:2:1: a second YAML document: a file holds one");
+  EXPECT_EQ(ErrorOf("name: a\n...\nname: b\n"), "t.yaml:3:1: a second YAML document: a file holds one");
+  EXPECT_EQ(ErrorOf("# a comment\n---\nname: a\n"), "(no error)");
+  EXPECT_EQ(ErrorOf("--- {name: a}\n"), "(no error)");
+  EXPECT_EQ(ErrorOf("%YAML 1.2\n---\nname: a\n...\n"), "(no error)");
+  EXPECT_EQ(ErrorOf("name: '---'\n"), "(no error)");  // a marker only at the start of a line
+}
+
 }  // namespace
 }  // namespace tacksim

@@ -1,0 +1,86 @@
+#include "fuzz/harnesses.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "base/error.h"
+#include "batch/runs.h"
+#include "policy/maze.h"
+#include "policy/qlearning.h"
+#include "policy/table_file.h"
+#include "sim/episode.h"
+#include "sim/policy_bridge.h"
+#include "sim/scene_io.h"
+#include "sim2real/mocap_log.h"
+
+#ifndef TACKSIM_SOURCE_DIR
+#error "TACKSIM_SOURCE_DIR names the source tree (the scenes the fuzzed scenes may extend)"
+#endif
+
+namespace tacksim::fuzz {
+namespace {
+
+const std::string kScenes = std::string(TACKSIM_SOURCE_DIR) + "/scenes";
+
+std::string Text(const uint8_t* data, size_t size) { return std::string(reinterpret_cast<const char*>(data), size); }
+
+}  // namespace
+
+void Scene(const uint8_t* data, size_t size) {
+  const std::string text = Text(data, size);
+  std::vector<SceneOverride> sets;
+  size_t at = 0;
+  while (text.compare(at, 5, "#set ") == 0) {
+    const size_t end = text.find('\n', at);
+    sets.push_back(ParseOverride(text.substr(at + 5, end == std::string::npos ? std::string::npos : end - at - 5)));
+    if (end == std::string::npos) break;
+    at = end + 1;
+  }
+  tacksim::Scene s = LoadSceneFromString(text, "fuzz.yaml", kScenes, sets);
+  (void)SceneSha256(s);
+  (void)SceneToJson(s);
+  const Maze maze = BuildMaze(MazeSpecFromScene(s));
+  PolicyParams p = s.policy;
+  p.episodes = 3;
+  (void)Train(maze, p);
+  s.episode.timeout_s = 0.1;
+  Episode e(s, 0, std::make_unique<HoldHeading>(s.start.heading_rad));
+  e.Run();
+}
+
+void Log(const uint8_t* data, size_t size) {
+  if (size == 0) return;
+  static const char* const kFormats[] = {"auto", "motive", "vicon", "plain"};
+  const std::string text = Text(data + 1, size - 1);
+  const RealLog log = ImportLog(text, "fuzz.csv", kFormats[data[0] % 4], CaptureParams{}, CleaningOptions{});
+  (void)log.report.ToJson(log.segments, CleaningOptions{});
+  LogCommands commands;
+  ReadCommands(text, "fuzz.csv", CaptureParams{}, 0.0, &commands);
+}
+
+void QTable(const uint8_t* data, size_t size) {
+  static const Maze maze = BuildMaze(MazeSpecFromScene(LoadScene(kScenes + "/scenario3_c2f.yaml")));
+  (void)PolicyFromYaml(Text(data, size), "fuzz.yaml", maze);
+}
+
+void RunsCsv(const uint8_t* data, size_t size) { (void)ParseRunsCsv(Text(data, size), "runs.csv"); }
+
+void Guard(void (*f)(const uint8_t*, size_t), const uint8_t* data, size_t size) {
+  try {
+    f(data, size);
+  } catch (const InputError&) {
+    // bad input, refused as it should be
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "not an InputError: %s\n", e.what());
+    std::abort();
+  } catch (...) {
+    std::fprintf(stderr, "not an InputError: an unknown exception\n");
+    std::abort();
+  }
+}
+
+}  // namespace tacksim::fuzz
