@@ -121,6 +121,10 @@ TEST_F(CliTest, AnEmptyOrRootOutIsRefusedBeforeAnythingIsWritten) {
     EXPECT_THAT(root.out, HasSubstr("the root directory")) << command;
   }
   for (const char* f : {"/runs.csv", "/batch.json", "/summary.json", "/trajectory.csv"}) EXPECT_FALSE(fs::exists(f)) << f;
+  // a missing policy is found before the batch's files are begun: the next correct run may use the --out.
+  const std::string out = (dir_ / "b").string();
+  ExpectBadInput(Tacksim("batch " + scene + " --seeds 2 --policy /nope.yaml --out " + out), "/nope.yaml", out);
+  EXPECT_EQ(Tacksim("batch " + scene + " --seeds 2 --out " + out).status, 0);
 }
 
 // a full disk (here a file-size limit, which fails writes as a full disk does): runs.csv keeps
