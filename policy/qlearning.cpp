@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
+
+#include "base/error.h"
 
 namespace tacksim {
 namespace {
@@ -91,6 +94,21 @@ State StateAt(const Maze& m, Vec2 p, int counter) {
 
 State StartState(const Maze& m) { return StateAt(m, m.spec.start_m, 0); }
 
+std::string MazeProblem(const Maze& m) {
+  const State s = StartState(m);
+  const CellInfo& info = s.fine ? m.FineInfo(s.cell) : m.CoarseInfo(s.cell);
+  if (info.terminal) {
+    const char* what = info.kind == CellKind::kBoundary ? "a border column" :
+                       info.kind == CellKind::kObstacle ? "the obstacle's cell" : "the goal row";
+    return std::string("start: lies in ") + what + " of the maze (coarse cell column " + std::to_string(m.start.col) +
+           ", row " + std::to_string(m.start.row) + "), where an episode ends before it begins";
+  }
+  if (m.goal.row != m.coarse.rows - 1)
+    return "goal: must lie in the maze's goal row, its top one (row " + std::to_string(m.coarse.rows - 1) +
+           "; it is in row " + std::to_string(m.goal.row) + ")";
+  return "";
+}
+
 Vec2 StateCentre(const Maze& m, const State& s) {
   return s.fine ? m.fine.Centre(s.cell) : m.coarse.Centre(s.cell);
 }
@@ -159,6 +177,7 @@ Policy MakePolicy(const Maze& m, const PolicyParams& p) {
 }
 
 Policy Train(const Maze& m, const PolicyParams& p, std::vector<EpisodeRecord>* log) {
+  if (const std::string problem = MazeProblem(m); !problem.empty()) throw InputError(problem);
   Policy pol = MakePolicy(m, p);
   TrainRng rng(static_cast<uint64_t>(p.seed));
   std::vector<MazeOutcome> outcomes;

@@ -43,6 +43,10 @@ struct Transition {
 
 /// The start state: the start point's cell (fine if it lies in the block), counter 0.
 State StartState(const Maze& m);
+/// What makes the maze unfit for training, or "": its start must be a cell that does not end an
+/// episode (not a border column, the obstacle's cell or the goal row), and its goal in the goal
+/// (top) row. A start in a border column sent training out of the grid (found by fuzzing).
+std::string MazeProblem(const Maze& m);
 /// The state of a pool position with a given counter (the projection execution uses).
 State StateAt(const Maze& m, Vec2 p_m, int counter);
 /// Max tack steps in the stage of `s`.

@@ -4,6 +4,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "policy/maze.h"
+#include "policy/qlearning.h"
+#include "sim/policy_bridge.h"
+
 
 namespace tacksim {
 
@@ -27,6 +31,10 @@ std::pair<std::string, std::string> Scene::Validate() const {
     return {"control.trim.sheet_min_deg", "must be <= control.trim.sheet_max_deg"};
   if (const auto [key, what] = ValidatePlaces(); !key.empty()) return {key, what};
   if (const auto [key, what] = policy.Validate(); !key.empty()) return {"policy." + key, what};
+  if (const std::string problem = MazeProblem(BuildMaze(MazeSpecFromScene(*this))); !problem.empty()) {
+    const size_t colon = problem.find(':');
+    return {problem.substr(0, colon) + ".position_m", problem.substr(colon + 2)};
+  }
   if (const auto [key, what] = capture.Validate(); !key.empty()) return {"capture." + key, what};
   // a soft sail's camber blows to leeward on either tack; head to wind it has no side, so the
   // lift must fade out there (luff_deg) or it would jump from one tack's to the other's.
