@@ -97,11 +97,16 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
   o.Commit();
 }
 
-void RequireOutputPath(const std::string& path) {
-  if (path.empty()) throw InputError("--out: an empty path; name a new file or directory");
+std::string OutputPathProblem(const std::string& path) {
+  if (path.empty()) return "an empty path; name a new file or directory";
   std::error_code ec;
   const fs::path p = fs::weakly_canonical(fs::absolute(path, ec), ec);
-  if (!ec && p == p.root_path()) throw InputError("--out: " + path + " is the root directory; name a new directory");
+  if (!ec && p == p.root_path()) return path + " is the root directory; name a new directory";
+  return "";
+}
+
+void RequireOutputPath(const std::string& path) {
+  if (const std::string problem = OutputPathProblem(path); !problem.empty()) throw InputError("--out: " + problem);
 }
 
 StagedDir::StagedDir(std::string target, const std::string& exists_hint) : target_(std::move(target)) {

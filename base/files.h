@@ -26,7 +26,9 @@ std::string ReadTextFile(const std::string& path, const std::string& referrer = 
 /// where an installed tacksim looks for its plot script and render module.
 std::string ExecutableDir();
 
-/// InputError when `path` is no place for outputs: empty, or the root directory.
+/// What makes `path` no place for outputs (empty, or the root directory), or "".
+std::string OutputPathProblem(const std::string& path);
+/// InputError "--out: " + OutputPathProblem(path) when there is one.
 void RequireOutputPath(const std::string& path);
 
 /// Files written all-or-nothing: each goes to a temporary name first, and only when all are

@@ -34,11 +34,6 @@ int RunFitCmd(const FitArgs& a) {
   o.sets = ParseOverrides(a.sets);
   for (const std::string& p : a.params) o.params.push_back(ParseFitParameter(p));
   RequireFinite("--window-s", a.window_s, true);
-  RequireFinite("--budget-s", a.budget_s, true);
-  if (a.max_evals < 1) throw InputError("--max-evals: must be >= 1");
-  if (a.jobs < 0) throw InputError("--jobs: must be >= 0 (0: one per core)");
-  RequireFinite("--distance-weight", a.distance_weight, false);
-  if (a.distance_weight < 0.0) throw InputError("--distance-weight: must be >= 0");
   o.distance_weight = a.distance_weight;
   o.replay.window_s = a.window_s;
   o.replay.jobs = a.jobs;
@@ -46,12 +41,10 @@ int RunFitCmd(const FitArgs& a) {
   o.gusts = a.gusts;
   o.budget_s = a.budget_s;
   o.max_evals = a.max_evals;
-  if (a.cv_max_evals < 0) throw InputError("--cv-max-evals: must be >= 0 (0: --max-evals)");
   o.cv_max_evals = a.cv_max_evals;
   o.cross_validate = !a.no_cv;
   o.profile_points = a.profile_points;
-  RequireFinite("--stats-window-s", a.stats_window_s, false);
-  o.stats_window_s = std::max(0.0, a.stats_window_s);
+  o.stats_window_s = a.stats_window_s;
   StagedDir dir(a.out, "choose a new --out");  // refused before the fit's minutes, not after
   const long total =
       a.max_evals + (o.cross_validate ? static_cast<long>(o.CvMaxEvals()) * static_cast<long>(a.logs.size()) : 0L);

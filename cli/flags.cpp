@@ -81,17 +81,7 @@ void AddFlagRanges(CLI::App* app) {
   // checked).
   for (const char* flag : {"--out", "--log", "--fitted", "--export-csv", "--video", "--frames"}) {
     if (CLI::Option* o = app->get_option_no_throw(flag))
-      o->check(CLI::Validator(
-          [](std::string& in) {
-            try {
-              RequireOutputPath(in);
-            } catch (const InputError& e) {
-              const std::string m = e.what();
-              return m.substr(m.find(':') + 2);
-            }
-            return std::string();
-          },
-          "", "output path"));
+      o->check(CLI::Validator([](std::string& in) { return OutputPathProblem(in); }, "", "output path"));
   }
 }
 

@@ -24,10 +24,6 @@ struct PolarArgs {
 };
 
 int RunPolarCmd(const PolarArgs& a) {
-  RequireFinite("--wind-speed", a.wind_speed, true);
-  RequireFinite("--step-deg", a.step_deg, true);
-  if (a.step_deg > 180.0) throw InputError("--step-deg: must be <= 180");
-  if (!(a.start_speed >= 0.0 && a.start_speed <= 5.0)) throw InputError("--start-speed: must be in [0, 5]");
   const Scene scene = LoadSceneWithSets(a.scene, a.sets);
   PolarOptions o;
   o.wind_speed_mps = a.wind_speed;

@@ -67,7 +67,6 @@ std::string DrawFrames(const RenderArgs& a, const render::PoolView& pool, const 
   render::PictureOptions p = a.pictures;
   if (render::LooksLikeVideo(a.out)) p.video = a.out;
   else p.frames = a.out;
-  if (!(p.fps > 0.0) || !std::isfinite(p.fps)) throw InputError("--fps: must be > 0");
   const render::RenderOptions o = render::RenderOptionsOf(p, pool);
   const std::unique_ptr<render::Drawing> r = render::LoadModule().drawing(pool, o);
   render::FrameSink sink(p, o);

@@ -36,8 +36,6 @@ void SayRun(const RunArgs& a, const Episode& e, const ExecutorStats& ex) {
 
 int RunRun(const RunArgs& a) {
   Scene scene = LoadSceneWithSets(a.scene, a.sets);
-  RequireFinite("--duration-s", a.duration_s, false);
-  if (a.duration_s < 0.0) throw InputError("--duration-s: must be > 0 (or 0: the scene's episode.timeout_s)");
   if (a.duration_s > 0.0) scene.episode.timeout_s = a.duration_s;
   const Maze maze = BuildMaze(MazeSpecFromScene(scene));
   // picture flags are checked (and the renderer made) before anything runs.

@@ -90,7 +90,8 @@ int SecondDocumentLine(const std::string& text) {
     const bool blank = first == std::string::npos || l[first] == '#' || (first == 0 && l[0] == '%' && !content);
     if (marker("---")) {
       if (content || ended) return line + 1;
-      content = l.find_first_not_of(" \t", 3) != std::string::npos && l[l.find_first_not_of(" \t", 3)] != '#';
+      const size_t rest = l.find_first_not_of(" \t", 3);  // "--- {a: 1}" starts with content
+      content = rest != std::string::npos && l[rest] != '#';
     } else if (marker("...")) {
       ended = true;
     } else if (!blank) {
@@ -232,9 +233,9 @@ class YamlReader {
     const YAML::Node n = Child(name);
     if (!n) return;
     const std::string& t = n.Scalar();
-    const size_t digits = t.find_first_of("0123456789");
-    if (!IsPlain(n) || t.empty() || digits > 1 || (digits == 1 && t[0] != '-' && t[0] != '+') ||
-        t.find_first_not_of("0123456789", digits) != std::string::npos || t.size() > 12)
+    const size_t digits = !t.empty() && (t[0] == '-' || t[0] == '+') ? 1 : 0;  // after an optional sign
+    if (!IsPlain(n) || t.size() <= digits || t.size() > 12 ||
+        t.find_first_not_of("0123456789", digits) != std::string::npos)
       Fail(Where(file_, n.Mark()), Key(name), "must be an integer (digits, no decimal point)");
     const double x = std::stod(t);
     if (!r.Contains(x)) Fail(Where(file_, n.Mark()), Key(name), r.Describe());
@@ -313,9 +314,7 @@ class YamlReader {
     const YAML::Node n = Child(name);
     if (!n) return;
     if (!n.IsSequence() || n.size() == 0) Fail(Where(file_, n.Mark()), Key(name), "must be a list of numbers");
-    if (n.size() > kMaxListLength)
-      Fail(Where(file_, n.Mark()), Key(name),
-           "has " + std::to_string(n.size()) + " elements; the limit is " + std::to_string(kMaxListLength));
+    CheckLength(n, name);
     std::vector<double> out;
     for (const YAML::Node& e : n) {
       out.push_back(AsDouble(e, name));
@@ -350,9 +349,7 @@ class YamlReader {
       return;
     }
     if (!n.IsSequence()) Fail(Where(file_, n.Mark()), Key(name), "must be a list");
-    if (n.size() > kMaxListLength)
-      Fail(Where(file_, n.Mark()), Key(name),
-           "has " + std::to_string(n.size()) + " elements; the limit is " + std::to_string(kMaxListLength));
+    CheckLength(n, name);
     std::vector<T> out(n.size());
     for (size_t i = 0; i < n.size(); ++i) {
       YamlReader(n[i], file_, dir_, Key(name) + "[" + std::to_string(i) + "]", ctx_, patch_)
@@ -392,6 +389,12 @@ class YamlReader {
     const YAML::Node n = node_[name];
     if (n) ctx_->where_set[Key(name)] = Where(file_, n.Mark());
     return n;
+  }
+
+  void CheckLength(const YAML::Node& n, const char* name) {
+    if (n.size() > kMaxListLength)
+      Fail(Where(file_, n.Mark()), Key(name),
+           "has " + std::to_string(n.size()) + " elements; the limit is " + std::to_string(kMaxListLength));
   }
 
   double AsDouble(const YAML::Node& n, const std::string& name) {
