@@ -11,11 +11,15 @@ option(TACKSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(TACKSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TACKSIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(TACKSIM_FUZZ "Build the libFuzzer harnesses (clang; ASan and UBSan) and only what they need" OFF)
+option(TACKSIM_BUILD_PYTHON "Build the Python module (import tacksim; pybind11, numpy)" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# the static libraries go into the Python module too (a shared object): position-independent
+# code everywhere, which costs the physics step nothing measurable (BENCHMARKS.md, session 10).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # determinism: no fused multiply-add contraction, never -ffast-math (STYLE.md).
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off)
@@ -35,6 +39,10 @@ if(TACKSIM_FUZZ)
   add_link_options(-fsanitize=address,undefined)
   set(TACKSIM_BUILD_TESTS OFF)
   set(TACKSIM_BUILD_BENCHMARKS OFF)
+endif()
+# a Python extension under the sanitizers would need them preloaded into the interpreter.
+if(TACKSIM_SANITIZE OR TACKSIM_FUZZ)
+  set(TACKSIM_BUILD_PYTHON OFF)
 endif()
 # link-time optimisation of the Release build: the physics step calls across models/ and sim/, and
 # inlining there takes 5% off a closed-loop episode (BENCHMARKS.md); the results are the same to the
@@ -88,6 +96,9 @@ add_subdirectory(fuzz)
 if(NOT TACKSIM_FUZZ)  # the harnesses need neither the pictures nor the command
   add_subdirectory(render)
   add_subdirectory(cli)
+  if(TACKSIM_BUILD_PYTHON)
+    add_subdirectory(python)
+  endif()
 endif()
 
 if(TACKSIM_BUILD_TESTS)

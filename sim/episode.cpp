@@ -441,9 +441,16 @@ void Episode::SetDiverged(const std::string& why) {
   diverged_reason_ = why;
 }
 
+void Episode::SenseAhead() {
+  if (done() || sensed_ahead_) return;
+  Sense();
+  sensed_ahead_ = true;
+}
+
 void Episode::Step() {
   if (done()) return;
-  Sense();
+  if (!sensed_ahead_) Sense();
+  sensed_ahead_ = false;
   Control();
   StepGusts();
   if (!ComputeForces()) {

@@ -157,6 +157,16 @@ class Episode {
 
   /// One physics step; does nothing once the episode is done.
   void Step();
+  /// The sensing half of the next Step, run now (once; Step then skips it): motion capture's
+  /// sample due at this step is delivered, so that a caller can see what guidance will be given
+  /// before the step's control runs (Python's maze mode ends its steps there).
+  void SenseAhead();
+  /// Whether the next Step is a control tick (guidance and the PID run in it).
+  bool ControlDue() const { return step_ % model_->control_every == 0; }
+  /// What motion capture delivered last (valid once its first sample has arrived).
+  const SensedPose& sensed() const { return sensed_; }
+  /// The vane's apparent wind angle in the last step, rad (0 from dead ahead, + from port).
+  double awa_rad() const { return awa_rad_; }
   /// Steps until an outcome other than kRunning.
   Outcome Run();
   /// Whether steps append trajectory rows (on by default; batches turn it off).
@@ -192,6 +202,8 @@ class Episode {
   /// Depth of the keel line below the water at the present pose (upright reading), m.
   double Draft() const { return -(state_.p_world.z() - model_->mass.cog_hull.z()); }
   double rudder_rad() const { return rudder_.angle(); }
+  const Servo& rudder_servo() const { return rudder_; }
+  const Servo& sheet_servo() const { return sheet_; }
   double boom_rad() const { return boom_rad_; }
   const GuidanceCommand& command() const { return command_; }
   const Guidance& guidance() const { return *guidance_; }
@@ -226,6 +238,7 @@ class Episode {
 
   // the state of the step
   long step_ = 0;
+  bool sensed_ahead_ = false;  // SenseAhead ran for step_
   BoatState state_;
   ForceBreakdown forces_;
   GustState gusts_;

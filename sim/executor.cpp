@@ -21,8 +21,9 @@ double NoGoProjection(double bearing_rad, double upwind_rad, double no_go_rad, i
   return WrapAngle(upwind_rad + side * no_go_rad);
 }
 
-PolicyExecutor::PolicyExecutor(std::shared_ptr<const Policy> policy, const Scene& scene)
+PolicyExecutor::PolicyExecutor(std::shared_ptr<const Policy> policy, const Scene& scene, Chooser chooser)
     : policy_(std::move(policy)),
+      chooser_(std::move(chooser)),
       upwind_rad_(scene.control.upwind_rad),
       no_go_rad_(scene.control.no_go_rad),
       approach_s_(scene.episode.goal_approach_s),
@@ -32,7 +33,8 @@ PolicyExecutor::PolicyExecutor(std::shared_ptr<const Policy> policy, const Scene
       bear_away_rad_(scene.control.tack.enabled ? scene.control.tack.bear_away_rad : 0.0),
       clearance_m_(scene.control.clearance_m),
       tack_clearance_m_(scene.control.tack_clearance_m),
-      goal_m_{scene.goal.position_m.x(), scene.goal.position_m.y()} {
+      goal_m_{scene.goal.position_m.x(), scene.goal.position_m.y()},
+      tracker_(policy_->maze) {
   for (const ObstacleParams& o : scene.obstacles) footprints_.emplace_back(o);
 }
 
@@ -63,6 +65,7 @@ Vec2 PolicyExecutor::LookAhead(Vec2 p, Action first) const {
   Vec2 target = StateCentre(m, t.next);
   for (int k = 1; k < lookahead_; ++k) {
     if (t.terminal || InfoOf(m, t.next).kind != CellKind::kFree) break;
+    if (chooser_) break;
     t = Step(m, t.next, policy_->Greedy(t.next));
     if (InfoOf(m, t.next).kind == CellKind::kObstacle || InfoOf(m, t.next).kind == CellKind::kBoundary) break;
     const Vec2 c = StateCentre(m, t.next);
@@ -139,16 +142,11 @@ double PolicyExecutor::AvoidingHeading(Vec2 p, double bearing_rad) const {
   return heading;
 }
 
-void PolicyExecutor::Track(Vec2 p) {
-  const Maze& m = policy_->maze;
-  if (!started_) {
-    state_ = StateAt(m, p, 0);
-    started_ = true;
-    stats_.fine_entries += state_.fine;
-    return;
-  }
+State MazeTracker::Next(Vec2 p) const {
+  const Maze& m = *maze_;
+  if (!started_) return StateAt(m, p, 0);
   State now = StateAt(m, p, state_.counter);
-  if (now.fine == state_.fine && now.cell == state_.cell) return;
+  if (now.fine == state_.fine && now.cell == state_.cell) return state_;
   // the move that happened, counted as in training: a move up a row (within a stage, into the
   // block through its bottom edge, out of it through its top edge) clears the counter, any other
   // move is a tack step; the counter is capped at the new stage's maximum.
@@ -162,15 +160,33 @@ void PolicyExecutor::Track(Vec2 p) {
   }
   const int counter = up ? 0 : state_.counter + 1;
   now.counter = std::min(counter, MaxTacks(m, now));
-  stats_.fine_entries += now.fine && !state_.fine;
+  return now;
+}
+
+bool MazeTracker::Update(Vec2 p) {
+  const State next = Next(p);
+  const bool changed = !started_ || !(next == state_);
+  started_ = true;
+  state_ = next;
+  return changed;
+}
+
+void PolicyExecutor::Track(Vec2 p) {
+  const bool first = !tracker_.started();
+  const bool was_fine = state_.fine;
+  if (!tracker_.Update(p)) return;
+  if (first) {
+    stats_.fine_entries += state_.fine;
+    return;
+  }
+  stats_.fine_entries += state_.fine && !was_fine;
   ++stats_.cell_changes;
-  state_ = now;
 }
 
 GuidanceCommand PolicyExecutor::Update(const SensedPose& sensed, double t_s) {
   const Maze& m = policy_->maze;
   const Vec2 p{sensed.p_world.x(), sensed.p_world.y()};
-  if (started_ && state_.fine) stats_.fine_time_s += t_s - last_t_;
+  if (tracker_.started() && state_.fine) stats_.fine_time_s += t_s - last_t_;
   last_t_ = t_s;
   Track(p);
 
@@ -201,7 +217,7 @@ GuidanceCommand PolicyExecutor::Update(const SensedPose& sensed, double t_s) {
     cmd.heading_rad = sensed.yaw_rad;
     return cmd;
   } else {
-    const Action a = policy_->Greedy(state_);
+    const Action a = Move(state_);
     cmd.action = GuidanceActionOf(a);
     target = LookAhead(p, a);
   }

@@ -3,6 +3,7 @@
 // position projects to a maze cell, the table's greedy action names the next cell, and the set
 // heading is the bearing to that cell's centre, moved out of the no-go zone.
 
+#include <functional>
 #include <memory>
 
 #include "policy/qlearning.h"
@@ -28,18 +29,50 @@ struct ExecutorStats {
   int cell_changes = 0;
 };
 
+/// The maze state of a sailing boat: the cell its sensed position projects to, and the tack
+/// counter as training counts it (a move up a row clears it, any other move is a tack step).
+class MazeTracker {
+ public:
+  explicit MazeTracker(const Maze& maze) : maze_(&maze) {}
+  /// The state the boat is in when next seen at `p` (the first sighting: counter 0).
+  State Next(Vec2 p) const;
+  /// Moves to Next(p); true when the state changed (or this is the first sighting).
+  bool Update(Vec2 p);
+  bool started() const { return started_; }
+  const State& state() const { return state_; }
+
+ private:
+  const Maze* maze_;
+  bool started_ = false;
+  State state_;
+};
+
 class PolicyExecutor : public Guidance {
  public:
-  PolicyExecutor(std::shared_ptr<const Policy> policy, const Scene& scene);
+  /// Where the moves come from when not from the table: the move at the present state. With a
+  /// chooser the look-ahead stops at the first move (the moves after it are not chosen yet).
+  using Chooser = std::function<Action(const State& s)>;
+
+  /// Sails the greedy moves of `policy`, or those of `chooser` when given (`policy` then gives
+  /// only the maze: Python's maze action mode).
+  PolicyExecutor(std::shared_ptr<const Policy> policy, const Scene& scene, Chooser chooser = {});
   GuidanceCommand Update(const SensedPose& sensed, double t_s) override;
 
-  const State& state() const { return state_; }
+  const State& state() const { return tracker_.state(); }
+  /// Whether an Update has seen the boat yet (state() is its state from then on).
+  bool started() const { return tracker_.started(); }
+  /// The state the next Update at `sensed` will be in.
+  State NextState(const SensedPose& sensed) const {
+    return tracker_.Next({sensed.p_world.x(), sensed.p_world.y()});
+  }
   const ExecutorStats& stats() const { return stats_; }
 
  private:
   void Track(Vec2 p);
+  Action Move(const State& s) const { return chooser_ ? chooser_(s) : policy_->Greedy(s); }
 
   std::shared_ptr<const Policy> policy_;
+  Chooser chooser_;
   /// The target the boat steers for from `p`: the centre of the next cell of the greedy path, or
   /// of the farthest of the next `lookahead_` whose straight line from `p` crosses no obstacle
   /// cell, so that a staircase of tack and up moves is sailed as one close-hauled leg.
@@ -65,8 +98,8 @@ class PolicyExecutor : public Guidance {
   double tack_margin_rad_, lookout_m_, bear_away_rad_, clearance_m_, tack_clearance_m_;
   std::vector<Footprint> footprints_;
   Vec2 goal_m_;
-  bool started_ = false;
-  State state_;
+  MazeTracker tracker_;
+  const State& state_ = tracker_.state();
   double last_t_ = 0.0;
   double approach_start_s_ = -1.0;
   int last_side_ = 0;

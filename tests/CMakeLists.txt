@@ -52,3 +52,12 @@ set_tests_properties(docs.EveryDocumentedCommandRunsAsWritten PROPERTIES TIMEOUT
 add_test(NAME docs.TheSampleDataIsWhatTheGeneratorWrites
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/sample_data_test.py
                  --source ${PROJECT_SOURCE_DIR} --tacksim $<TARGET_FILE:tacksim>)
+# import tacksim: pytest, one ctest entry per file (tests/python/conftest.py).
+if(TACKSIM_BUILD_PYTHON AND NOT TACKSIM_SANITIZE AND NOT TACKSIM_FUZZ)
+  foreach(part env vec scene)
+    add_test(NAME python.${part}
+             COMMAND ${TACKSIM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${part}.py)
+    set_tests_properties(python.${part} PROPERTIES TIMEOUT 300 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;TACKSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TACKSIM_BINARY=$<TARGET_FILE:tacksim>")
+  endforeach()
+endif()

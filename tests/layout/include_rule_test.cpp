@@ -39,7 +39,7 @@ const std::map<std::string, std::set<std::string>> kLibraries = {
     {"batch", {"eigen", "json", "mpi"}},
     {"sim2real", {"eigen", "json", "yaml-cpp", "nlopt"}},
     {"render", {"eigen", "osmesa", "opencv"}},
-    {"python", {"eigen", "json", "pybind11"}},
+    {"python", {"eigen", "json", "pybind11", "openmp"}},
     {"fuzz", {"eigen"}},
     {"cli", {"eigen", "json", "cli11", "mpi", "generated"}},
 };
@@ -51,7 +51,7 @@ std::string LibraryOf(const std::string& header) {
       {"Eigen/", "eigen"},      {"yaml-cpp/", "yaml-cpp"}, {"nlohmann/", "json"},   {"btBullet", "bullet"},
       {"BulletCollision/", "bullet"}, {"BulletDynamics/", "bullet"}, {"LinearMath/", "bullet"},
       {"GL/", "osmesa"},        {"opencv2/", "opencv"},    {"CLI/", "cli11"},       {"mpi.h", "mpi"},
-      {"openssl/", "openssl"},  {"pybind11/", "pybind11"}, {"nlopt", "nlopt"}};
+      {"openssl/", "openssl"},  {"pybind11/", "pybind11"}, {"nlopt", "nlopt"}, {"omp.h", "openmp"}};
   for (const auto& [prefix, lib] : kPrefixes)
     if (header.rfind(prefix, 0) == 0) return lib;
   return "";

@@ -71,5 +71,41 @@ TEST(DeterminismTest, ASharedModelGivesTheBitsOfAnEpisodesOwn) {
   }
 }
 
+// Python's maze mode senses ahead of a control tick to see the executor's next state, and feeds
+// the executor its moves through a chooser: neither may move a bit of the run.
+TEST(DeterminismTest, SensingAheadAndAChooserLeaveTheRunAsItWas) {
+  Scene s = Scenario3();
+  s.control.lookahead_moves = 1;  // a chooser's look-ahead stops at the first move
+  const auto policy = LoadOrTrainPolicy(s, "");
+  const auto model = MakeSceneModel(s);
+  const uint64_t plain = RunScenario3(model, policy, 4);
+  auto chooser = [&](const State& st) { return policy->Greedy(st); };
+  auto executor = std::make_unique<PolicyExecutor>(policy, s, chooser);
+  const PolicyExecutor* ex = executor.get();
+  Episode e(model, 4, std::move(executor));
+  e.set_logging(false);
+  int changes = 0;
+  while (!e.done()) {
+    bool tick = false;
+    State next;
+    if (e.ControlDue()) {
+      e.SenseAhead();
+      e.SenseAhead();  // idempotent
+      if (e.sensed().valid) {
+        tick = true;
+        next = ex->NextState(e.sensed());
+      }
+    }
+    const State before = ex->state();
+    e.Step();
+    if (tick) {
+      EXPECT_TRUE(ex->state() == next) << "at t=" << e.time_s();
+      changes += !(before == next);
+    }
+  }
+  EXPECT_EQ(FinalStateHash(e), plain);
+  EXPECT_GT(changes, 5);
+}
+
 }  // namespace
 }  // namespace tacksim

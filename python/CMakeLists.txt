@@ -1,0 +1,24 @@
+# import tacksim (DESIGN.md §1, docs/python.md): the environments' C++ side (env.cpp, no Python)
+# and its pybind11 binding, linked with the same static libraries as the tacksim command, built
+# into build/python/tacksim/ beside the package's Python files (PYTHONPATH=build/python).
+# Debian's interpreter, whose numpy and pytest the README installs (-DPython3_EXECUTABLE=… for another).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module REQUIRED)
+find_package(pybind11 CONFIG REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)  # VecEnv's threads (GCC's libgomp keeps them between steps)
+pybind11_add_module(tacksim_python MODULE env.cpp module.cpp)
+set_target_properties(tacksim_python PROPERTIES OUTPUT_NAME _core
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/tacksim)
+target_include_directories(tacksim_python PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(tacksim_python PRIVATE tacksim_batch tacksim_sim tacksim_policy tacksim_models tacksim_base
+                      tacksim_render_loader OpenMP::OpenMP_CXX)
+# where the registered Gymnasium environments find their scenes: this source tree.
+file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/python/tacksim/_paths.py
+     CONTENT "# written by python/CMakeLists.txt\nSCENES = \"${PROJECT_SOURCE_DIR}/scenes\"\n")
+foreach(f __init__.py spaces.py)
+  configure_file(tacksim/${f} ${CMAKE_BINARY_DIR}/python/tacksim/${f} COPYONLY)
+endforeach()
+# the interpreter the tests run the module with (tests/CMakeLists.txt).
+set(TACKSIM_PYTHON ${Python3_EXECUTABLE} CACHE INTERNAL "the Python of the module")

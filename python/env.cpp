@@ -1,0 +1,327 @@
+#include "python/env.h"
+
+#include <omp.h>
+
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <stdexcept>
+
+#include "base/angles.h"
+#include "base/error.h"
+
+namespace tacksim::gym {
+namespace {
+
+/// A heading the outside agent sets before each step.
+class OutsideHeading : public Guidance {
+ public:
+  explicit OutsideHeading(const double* heading_rad) : heading_rad_(heading_rad) {}
+  GuidanceCommand Update(const SensedPose&, double) override {
+    GuidanceCommand c;
+    c.heading_rad = *heading_rad_;
+    return c;
+  }
+
+ private:
+  const double* heading_rad_;
+};
+
+/// fn(i) for i in [0, n) on `threads` OpenMP threads (0: one per core). OpenMP keeps its threads
+/// between calls, so that a vector step of a millisecond or two pays no thread start; each item
+/// writes only its own slots, so the result is the same for any number of threads. The first
+/// exception is rethrown after all items are done.
+template <class Fn>
+void ForEachEnv(size_t n, int threads, const Fn& fn) {
+  std::exception_ptr error;
+  std::mutex mu;
+  const int t = threads > 0 ? threads : omp_get_num_procs();
+  const long count = static_cast<long>(n);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(t)
+  for (long i = 0; i < count; ++i) {
+    try {
+      fn(static_cast<size_t>(i));
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mu);
+      if (!error) error = std::current_exception();
+    }
+  }
+  if (error) std::rethrow_exception(error);
+}
+
+double GoalDistance(const Episode& e) {
+  return (e.state().p_world.head<2>() - e.scene().goal.position_m).norm();
+}
+
+}  // namespace
+
+const char* const kObsNames[kObsSize] = {
+    "x", "y", "yaw", "vx", "vy", "yaw_rate", "awa", "aws", "fine", "col", "row", "counter", "rudder", "sheet"};
+
+ActionMode ParseActionMode(const std::string& name) {
+  if (name == "maze") return ActionMode::kMaze;
+  if (name == "heading") return ActionMode::kHeading;
+  if (name == "rudder_sheet") return ActionMode::kRudderSheet;
+  throw InputError("action '" + name + "': expected maze, heading or rudder_sheet");
+}
+
+const char* ActionModeName(ActionMode m) {
+  switch (m) {
+    case ActionMode::kMaze: return "maze";
+    case ActionMode::kHeading: return "heading";
+    case ActionMode::kRudderSheet: return "rudder_sheet";
+  }
+  return "?";
+}
+
+RewardMode ParseRewardMode(const std::string& name) {
+  if (name == "maze") return RewardMode::kMaze;
+  if (name == "progress") return RewardMode::kProgress;
+  if (name == "none") return RewardMode::kNone;
+  throw InputError("reward '" + name + "': expected maze, progress or a callable");
+}
+
+EnvCore::EnvCore(std::shared_ptr<const SceneModel> model, std::shared_ptr<const Policy> maze_policy, EnvOptions o)
+    : model_(std::move(model)), maze_policy_(std::move(maze_policy)), options_(o), tracker_(maze_policy_->maze) {
+  const double physics_hz = model_->scene.physics.rate_hz;
+  if (o.decision_hz > 0.0) {
+    const double k = physics_hz / o.decision_hz;
+    if (!std::isfinite(k) || k < 1.0 - 1e-9 || std::abs(k - std::round(k)) > 1e-9) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%g", physics_hz);
+      throw InputError("decision_hz: must divide physics.rate_hz (" + std::string(buf) + ") a whole number of times");
+    }
+    steps_per_decision_ = static_cast<int>(std::lround(k));
+  } else if (o.decision_hz < 0.0 || std::isnan(o.decision_hz)) {
+    throw InputError("decision_hz: must be > 0 (or None)");
+  } else {
+    steps_per_decision_ = o.action == ActionMode::kMaze ? 0 : model_->control_every;
+  }
+  Reset(0);
+}
+
+EnvCore::~EnvCore() = default;
+
+double EnvCore::decision_hz() const {
+  return steps_per_decision_ > 0 ? model_->scene.physics.rate_hz / steps_per_decision_ : 0.0;
+}
+
+void EnvCore::Reset(uint64_t seed) {
+  const Scene& scene = model_->scene;
+  seed_ = seed;
+  executor_ = nullptr;
+  move_ = Action::kUp;
+  heading_rad_ = scene.start.heading_rad;
+  std::unique_ptr<Guidance> guidance;
+  if (options_.action == ActionMode::kMaze) {
+    auto ex = std::make_unique<PolicyExecutor>(maze_policy_, scene, [this](const State&) { return move_; });
+    executor_ = ex.get();
+    guidance = std::move(ex);
+  } else {
+    guidance = std::make_unique<OutsideHeading>(&heading_rad_);
+  }
+  episode_ = std::make_unique<Episode>(model_, seed, std::move(guidance));
+  episode_->set_logging(false);
+  if (options_.action == ActionMode::kRudderSheet) {
+    // the servos go where the agent says, from where the episode starts them (trimmed, amidships).
+    rudder_rad_ = episode_->rudder_servo().target();
+    sheet_rad_ = episode_->sheet_servo().target();
+    episode_->set_actuator_source([this](double, double* rudder, double* sheet) {
+      *rudder = rudder_rad_;
+      *sheet = sheet_rad_;
+      return true;
+    });
+  }
+  tracker_ = MazeTracker(maze());
+  const Eigen::Vector2d start = scene.start.position_m;
+  maze_state_ = StateAt(maze(), {start.x(), start.y()}, 0);
+  trail_.assign(1, episode_->state().p_world.head<2>());
+  last_fix_ = SensedFix();
+  for (int i = 3; i < 6; ++i) obs_[i] = 0.0f;
+  Observe();
+}
+
+EnvCore::Fix EnvCore::SensedFix() const {
+  const SensedPose& s = episode_->sensed();
+  if (s.valid) return {s.stamp_s, s.p_world.x(), s.p_world.y(), s.yaw_rad};
+  // before motion capture's first sample: where the boat was put in the water.
+  const StartParams& st = model_->scene.start;
+  return {0.0, st.position_m.x(), st.position_m.y(), st.heading_rad};
+}
+
+void EnvCore::Observe() {
+  const Fix f = SensedFix();
+  const double dt = f.stamp_s - last_fix_.stamp_s;
+  if (dt > 0.0) {
+    obs_[3] = static_cast<float>((f.x - last_fix_.x) / dt);
+    obs_[4] = static_cast<float>((f.y - last_fix_.y) / dt);
+    obs_[5] = static_cast<float>(WrapAngle(f.yaw - last_fix_.yaw) / dt);
+  }
+  last_fix_ = f;
+  const Episode& e = *episode_;
+  obs_[0] = static_cast<float>(f.x);
+  obs_[1] = static_cast<float>(f.y);
+  obs_[2] = static_cast<float>(f.yaw);
+  obs_[6] = static_cast<float>(e.awa_rad());
+  obs_[7] = static_cast<float>((e.wind_at_sail() - e.state().v_world).norm());
+  obs_[8] = maze_state_.fine ? 1.0f : 0.0f;
+  obs_[9] = static_cast<float>(maze_state_.cell.col);
+  obs_[10] = static_cast<float>(maze_state_.cell.row);
+  obs_[11] = static_cast<float>(maze_state_.counter);
+  obs_[12] = static_cast<float>(e.rudder_servo().angle());
+  obs_[13] = static_cast<float>(e.sheet_servo().angle());
+}
+
+bool EnvCore::terminated() const { return done() && outcome() != Outcome::kTimeout; }
+bool EnvCore::truncated() const { return done() && outcome() == Outcome::kTimeout; }
+
+Pose6 EnvCore::pose() const {
+  const BoatState& s = episode_->state();
+  return {{s.p_world.x(), s.p_world.y(), s.p_world.z(), s.roll_rad, s.pitch_rad, s.yaw_rad}};
+}
+
+std::array<bool, kActionCount> EnvCore::allowed() const {
+  return Allowed(maze_state_.counter, MaxTacks(maze(), maze_state_));
+}
+
+double EnvCore::Reward(double goal_distance_before) const {
+  if (options_.reward == RewardMode::kNone) return 0.0;
+  const Episode& e = *episode_;
+  double r = options_.reward == RewardMode::kProgress ? goal_distance_before - GoalDistance(e) : 0.0;
+  // the maze's terminal rewards, paid on the physical outcome.
+  const Maze& m = maze();
+  const auto goal_row_reward = [&](int col) {
+    if (col < 0 || col >= m.coarse.cols) return 0.0;
+    const CellInfo& info = m.CoarseInfo({col, m.goal.row});
+    return info.kind == CellKind::kGoalRow ? info.reward : 0.0;
+  };
+  switch (e.outcome()) {
+    case Outcome::kGoal: r += goal_row_reward(m.goal.col); break;
+    case Outcome::kGoalAdjacent:
+      r += std::max(goal_row_reward(m.goal.col - 1), goal_row_reward(m.goal.col + 1));
+      break;
+    case Outcome::kCollision:
+    case Outcome::kWall: r += -1.0; break;
+    default: break;
+  }
+  return r;
+}
+
+double EnvCore::Step(const double* action) {
+  if (done()) throw std::logic_error("step() after the episode ended: call reset() first");
+  for (int i = 0; i < action_size(); ++i) {
+    if (!std::isfinite(action[i])) throw std::invalid_argument("action is not a finite number");
+  }
+  switch (options_.action) {
+    case ActionMode::kMaze: {
+      const double a = action[0];
+      if (a != 0.0 && a != 1.0 && a != 2.0)
+        throw std::invalid_argument("maze action must be 0 (left), 1 (right) or 2 (up)");
+      move_ = static_cast<Action>(static_cast<int>(a));
+      break;
+    }
+    case ActionMode::kHeading: heading_rad_ = WrapAngle(action[0]); break;
+    case ActionMode::kRudderSheet:
+      rudder_rad_ = action[0];
+      sheet_rad_ = action[1];
+      break;
+  }
+  Episode& e = *episode_;
+  const double d0 = GoalDistance(e);
+  const bool maze = options_.action == ActionMode::kMaze;
+  if (steps_per_decision_ > 0) {
+    for (int k = 0; k < steps_per_decision_ && !e.done(); ++k) {
+      const bool tick = e.ControlDue();
+      e.Step();
+      if (!maze && tick && e.sensed().valid) tracker_.Update({e.sensed().p_world.x(), e.sensed().p_world.y()});
+    }
+  } else {
+    // to the next decision: the first control tick at which the executor will be in another
+    // state than the one decided for. The step stops before that tick's control runs, so that
+    // the next action is the one that tick sails.
+    const State decided = maze_state_;
+    long made = 0;
+    bool decision = false;
+    while (!e.done()) {
+      if (e.ControlDue()) {
+        e.SenseAhead();
+        if (made > 0 && e.sensed().valid) {
+          const State next = executor_->NextState(e.sensed());
+          if (!(next == decided)) {
+            maze_state_ = next;
+            decision = true;
+            break;
+          }
+        }
+      }
+      e.Step();
+      ++made;
+    }
+    if (!decision && executor_->started()) maze_state_ = executor_->state();
+  }
+  if (maze && steps_per_decision_ > 0 && executor_->started()) maze_state_ = executor_->state();
+  if (!maze && tracker_.started()) maze_state_ = tracker_.state();
+  trail_.push_back(e.state().p_world.head<2>());
+  Observe();
+  return Reward(d0);
+}
+
+VecEnvCore::VecEnvCore(std::shared_ptr<const SceneModel> model, std::shared_ptr<const Policy> maze_policy,
+                       EnvOptions o, int num_envs, int threads) {
+  if (num_envs < 1) throw InputError("num_envs: must be >= 1");
+  for (int i = 0; i < num_envs; ++i) envs_.push_back(std::make_unique<EnvCore>(model, maze_policy, o));
+  episodes_.assign(static_cast<size_t>(num_envs), 0);
+  pending_reset_.assign(static_cast<size_t>(num_envs), 0);
+  set_threads(threads);
+}
+
+void VecEnvCore::set_threads(int threads) {
+  if (threads < 0) throw InputError("threads: must be >= 0 (0: one per core)");
+  threads_ = threads;
+}
+
+void VecEnvCore::Reset(uint64_t first, float* obs) {
+  first_seed_ = first;
+  const size_t n = envs_.size();
+  ForEachEnv(n, threads_, [&](size_t i) {
+    envs_[i]->Reset(first + i);
+    episodes_[i] = 1;
+    pending_reset_[i] = 0;
+    std::copy(envs_[i]->obs(), envs_[i]->obs() + kObsSize, obs + i * kObsSize);
+  });
+}
+
+void VecEnvCore::Step(const double* actions, const Out& out) {
+  const size_t n = envs_.size();
+  const int width = envs_[0]->action_size();
+  // the actions are checked before any environment moves.
+  const bool maze = envs_[0]->action_mode() == ActionMode::kMaze;
+  for (size_t i = 0; i < n * static_cast<size_t>(width); ++i) {
+    if (!std::isfinite(actions[i])) throw std::invalid_argument("action is not a finite number");
+    if (maze && actions[i] != 0.0 && actions[i] != 1.0 && actions[i] != 2.0)
+      throw std::invalid_argument("maze action must be 0 (left), 1 (right) or 2 (up)");
+  }
+  ForEachEnv(n, threads_, [&](size_t i) {
+    EnvCore& env = *envs_[i];
+    double reward = 0.0;
+    if (pending_reset_[i]) {
+      env.Reset(first_seed_ + static_cast<uint64_t>(episodes_[i]) * n + i);
+      ++episodes_[i];
+      pending_reset_[i] = 0;
+    } else {
+      reward = env.Step(actions + i * static_cast<size_t>(width));
+      pending_reset_[i] = env.done();
+    }
+    std::copy(env.obs(), env.obs() + kObsSize, out.obs + i * kObsSize);
+    out.reward[i] = reward;
+    out.terminated[i] = env.terminated();
+    out.truncated[i] = env.truncated();
+    out.t[i] = env.time_s();
+    const Pose6 p = env.pose();
+    std::copy(p.v, p.v + 6, out.pose + i * 6);
+    out.outcome[i] = OutcomeCode(env.outcome());
+    out.clearance[i] = env.clearance_m();
+  });
+}
+
+}  // namespace tacksim::gym

@@ -1,0 +1,156 @@
+#pragma once
+// the C++ side of `import tacksim`: one closed-loop episode stepped by an outside agent at its
+// decision rate, with its observation, reward and outcome; and a vector of them stepped on
+// threads. No Python here (python/module.cpp binds it), so the stepping is the library's own:
+// the Episode of tacksim hold and tacksim run, its PID, and for the maze action mode the
+// PolicyExecutor of tacksim run.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "policy/qlearning.h"
+#include "sim/episode.h"
+#include "sim/executor.h"
+#include "sim/scene.h"
+
+namespace tacksim::gym {
+
+/// What an action is: a maze move (left, right, up) for the executor, a heading for the PID, or
+/// the rudder and sheet commands themselves.
+enum class ActionMode { kMaze, kHeading, kRudderSheet };
+/// "maze", "heading" or "rudder_sheet"; InputError otherwise.
+ActionMode ParseActionMode(const std::string& name);
+const char* ActionModeName(ActionMode m);
+
+/// The reward computed in C++: the maze's terminal rewards paid on the physical outcome, the
+/// same plus metres made good toward the goal, or none (0: Python's callable gives it).
+enum class RewardMode { kMaze, kProgress, kNone };
+RewardMode ParseRewardMode(const std::string& name);
+
+struct EnvOptions {
+  ActionMode action = ActionMode::kHeading;
+  /// Steps per second of sim time; 0: the control rate (heading, rudder_sheet) or, for the maze
+  /// mode, one step per decision (a step lasts until the boat is in a new maze state).
+  double decision_hz = 0.0;
+  RewardMode reward = RewardMode::kMaze;
+};
+
+/// The observation, float32 in this order (docs/python.md).
+inline constexpr int kObsSize = 14;
+extern const char* const kObsNames[kObsSize];
+
+/// The true pose x, y, z, roll, pitch, yaw (m, rad).
+struct Pose6 {
+  double v[6];
+};
+
+class EnvCore {
+ public:
+  /// An environment of the scene of `model`; `maze_policy` gives the maze (its tables are used by
+  /// nothing). Throws InputError when the decision rate does not divide the physics rate.
+  EnvCore(std::shared_ptr<const SceneModel> model, std::shared_ptr<const Policy> maze_policy, EnvOptions o);
+  ~EnvCore();
+  EnvCore(const EnvCore&) = delete;
+  EnvCore& operator=(const EnvCore&) = delete;
+
+  /// A fresh episode with all randomness from `seed`.
+  void Reset(uint64_t seed);
+  /// One decision: `action` holds action_size() numbers (maze: the move 0, 1 or 2; heading: rad;
+  /// rudder_sheet: rudder and sheet, rad). Returns the reward. Throws std::logic_error once the
+  /// episode is over and std::invalid_argument for a move that is not 0, 1 or 2 or a number that
+  /// is not finite.
+  double Step(const double* action);
+
+  ActionMode action_mode() const { return options_.action; }
+  int action_size() const { return options_.action == ActionMode::kRudderSheet ? 2 : 1; }
+  const float* obs() const { return obs_; }
+  bool terminated() const;
+  bool truncated() const;
+  bool done() const { return episode_ && episode_->done(); }
+  Outcome outcome() const { return episode_->outcome(); }
+  double time_s() const { return episode_->time_s(); }
+  Pose6 pose() const;
+  double clearance_m() const { return episode_->stats().min_clearance_m; }
+  uint64_t seed() const { return seed_; }
+  /// The maze state the observation shows, and the moves the paper's rules allow in it.
+  const State& maze_state() const { return maze_state_; }
+  std::array<bool, kActionCount> allowed() const;
+  /// Steps per decision (0: to the next maze state).
+  int steps_per_decision() const { return steps_per_decision_; }
+  double decision_hz() const;
+  const Episode& episode() const { return *episode_; }
+  const SceneModel& model() const { return *model_; }
+  const Maze& maze() const { return maze_policy_->maze; }
+  /// The true x, y after every decision of this episode (for pictures).
+  const std::vector<Eigen::Vector2d>& trail() const { return trail_; }
+
+ private:
+  struct Fix {
+    double stamp_s, x, y, yaw;
+  };
+  Fix SensedFix() const;
+  void Observe();
+  double Reward(double goal_distance_before) const;
+
+  std::shared_ptr<const SceneModel> model_;
+  std::shared_ptr<const Policy> maze_policy_;
+  EnvOptions options_;
+  int steps_per_decision_ = 0;
+  uint64_t seed_ = 0;
+  std::unique_ptr<Episode> episode_;
+  const PolicyExecutor* executor_ = nullptr;  // maze mode: the episode's guidance
+  MazeTracker tracker_;                       // other modes: the maze state of the sensed position
+  // what the outside agent sets, read by the episode's guidance and actuator source.
+  Action move_ = Action::kUp;
+  double heading_rad_ = 0.0, rudder_rad_ = 0.0, sheet_rad_ = 0.0;
+  State maze_state_;
+  Fix last_fix_{};
+  float obs_[kObsSize] = {};
+  std::vector<Eigen::Vector2d> trail_;
+};
+
+/// Outcome codes in info and VecEnv arrays: the Outcome's index (0 running … 6 diverged).
+inline int OutcomeCode(Outcome o) { return static_cast<int>(o); }
+
+/// `num_envs` environments stepped together on threads; after an episode ends, the next step of
+/// that environment resets it (its action ignored, reward 0: Gymnasium's next-step autoreset).
+/// Environment i's k-th episode has seed first + k·num_envs + i, so a run is the same for any
+/// number of threads.
+class VecEnvCore {
+ public:
+  VecEnvCore(std::shared_ptr<const SceneModel> model, std::shared_ptr<const Policy> maze_policy, EnvOptions o,
+             int num_envs, int threads);
+  int num_envs() const { return static_cast<int>(envs_.size()); }
+  int threads() const { return threads_; }
+  void set_threads(int threads);
+  const EnvCore& env(int i) const { return *envs_[static_cast<size_t>(i)]; }
+
+  /// Resets every environment (seeds first + i) and writes the observations (num_envs × kObsSize).
+  void Reset(uint64_t first, float* obs);
+  /// One step of every environment: `actions` is num_envs × action_size; writes observations,
+  /// rewards, the end flags, and each environment's time, true pose (6), outcome code and
+  /// clearance after the step.
+  struct Out {
+    float* obs;
+    double* reward;
+    bool* terminated;
+    bool* truncated;
+    double* t;
+    double* pose;
+    int* outcome;
+    double* clearance;
+  };
+  void Step(const double* actions, const Out& out);
+
+ private:
+  std::vector<std::unique_ptr<EnvCore>> envs_;
+  std::vector<long> episodes_;  // episodes begun by each environment
+  std::vector<char> pending_reset_;
+  uint64_t first_seed_ = 0;
+  int threads_ = 1;
+};
+
+}  // namespace tacksim::gym

@@ -1,0 +1,273 @@
+"""tacksim: the indoor testbed's Bullet sailboat as Gymnasium-style environments.
+
+    import tacksim
+    env = tacksim.Env("scenes/testbed.yaml", action="heading")
+    obs, info = env.reset(seed=0)
+    obs, reward, terminated, truncated, info = env.step(0.785)
+
+Env and VecEnv step the same C++ library as the tacksim command (no second implementation);
+docs/python.md has the API reference, the observation's layout and the rewards.
+"""
+
+import math
+import numbers
+import os
+
+import numpy as np
+
+from . import _core
+from ._core import (OBS_NAMES, OUTCOMES, InputError, Policy, Scene, empty_policy, load_policy, set_search_path,
+                    train, wilson)
+
+try:  # Gymnasium is optional: its spaces and base class when present, look-alikes otherwise.
+    import gymnasium as _gym
+    from gymnasium.spaces import Box, Discrete, MultiDiscrete
+except ImportError:
+    _gym = None
+    from .spaces import Box, Discrete, MultiDiscrete
+
+__all__ = ["Env", "VecEnv", "Scene", "Policy", "InputError", "load_scene", "run_batch", "train", "empty_policy",
+           "load_policy", "wilson", "set_search_path", "OBS_NAMES", "OBS_INDEX", "OUTCOMES", "MOVES",
+           "Box", "Discrete", "MultiDiscrete"]
+
+OBS_INDEX = {name: i for i, name in enumerate(OBS_NAMES)}
+MOVES = ("left", "right", "up")
+ACTION_MODES = ("maze", "heading", "rudder_sheet")
+
+
+def _yaml_value(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, numbers.Integral):
+        return str(int(v))
+    if isinstance(v, numbers.Real):
+        if not math.isfinite(v):
+            raise InputError(f"override value {v!r}: not a finite number")
+        return repr(float(v))
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return "[" + ", ".join(_yaml_value(x) for x in v) + "]"
+    return str(v)
+
+
+def _override_texts(overrides):
+    """`--set` texts from a dict {key: value} or a list of "key=value" strings."""
+    if overrides is None:
+        return []
+    if isinstance(overrides, dict):
+        return [f"{k}={_yaml_value(v)}" for k, v in overrides.items()]
+    if isinstance(overrides, str):
+        return [overrides]
+    return [str(o) for o in overrides]
+
+
+def load_scene(path, overrides=None):
+    """Loads a scene file as `tacksim --set` would: `overrides` is a dict {"key.path": value} or
+    a list of "key.path=value" strings. Errors raise InputError (a ValueError) carrying the
+    command's `file:line:col: key: what` text."""
+    return _core.load_scene(os.fspath(path), _override_texts(overrides))
+
+
+def _scene(scene, overrides):
+    if isinstance(scene, Scene):
+        return load_scene(scene.path, overrides) if overrides else scene
+    return load_scene(scene, overrides)
+
+
+def run_batch(scene, seeds, first_seed=0, jobs=0, policy=None, overrides=None, as_dicts=False):
+    """The closed-loop episodes of seeds first_seed … first_seed+seeds−1 sailed by `policy` (a
+    Policy, a table file, or None: the scene's policy trained now), as `tacksim batch` runs them,
+    on `jobs` threads (0: one per core). Returns the runs.csv columns as numpy arrays (or, with
+    as_dicts, one dict per run)."""
+    s = _scene(scene, overrides)
+    if isinstance(policy, (str, os.PathLike)):
+        policy = load_policy(s, os.fspath(policy))
+    cols = _core.run_batch(s, int(seeds), int(first_seed), int(jobs), policy)
+    if not as_dicts:
+        return cols
+    keys = list(cols)
+    return [{k: cols[k][i].item() for k in keys} for i in range(len(cols["seed"]))]
+
+
+def _entropy_seed():
+    return int(np.random.SeedSequence().entropy % (1 << 63))
+
+
+def _reward_name(reward):
+    if callable(reward):
+        return "none"
+    if reward not in ("maze", "progress"):
+        raise InputError(f"reward {reward!r}: expected 'maze', 'progress' or a callable(obs, info)")
+    return reward
+
+
+def _action_space(scene, action, seed=None):
+    if action == "maze":
+        return Discrete(3, seed=seed)
+    if action == "heading":
+        return Box(-math.pi, math.pi, shape=(1,), dtype=np.float64, seed=seed)
+    if action == "rudder_sheet":
+        lim = scene.rudder_max
+        return Box(np.array([-lim, 0.0]), np.array([lim, scene.sheet_max]), dtype=np.float64, seed=seed)
+    raise InputError(f"action {action!r}: expected maze, heading or rudder_sheet")
+
+
+def _observation_space():
+    return Box(-np.inf, np.inf, shape=(len(OBS_NAMES),), dtype=np.float32)
+
+
+_EnvBase = _gym.Env if _gym is not None else object
+
+
+class Env(_EnvBase):
+    """One boat in the pool, stepped by an agent (Gymnasium's Env API).
+
+    scene: a scene file or Scene; action: "maze" (0 left, 1 right, 2 up at the maze's decision
+    points, sailed by tacksim run's executor), "heading" (a heading for the PID, rad) or
+    "rudder_sheet" (the two servo commands, rad); seed: the first episode's seed (later resets
+    without a seed take the next ones); overrides: as load_scene; decision_hz: steps per second of
+    sim time (default: the control rate; for "maze", one step per decision); reward: "maze",
+    "progress" or a callable(obs, info) -> float; render_mode: None or "rgb_array".
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(self, scene, action="heading", seed=None, overrides=None, decision_hz=None, reward="maze",
+                 render_mode=None, render_size=(960, 720), camera="top"):
+        if render_mode not in (None, "rgb_array"):
+            raise InputError(f"render_mode {render_mode!r}: expected None or 'rgb_array'")
+        self.scene = _scene(scene, overrides)
+        self.action_mode = action
+        self.action_space = _action_space(self.scene, action)
+        self.observation_space = _observation_space()
+        self._reward_fn = reward if callable(reward) else None
+        self._core = _core.EnvCore(self.scene, action, 0.0 if decision_hz is None else float(decision_hz),
+                                   _reward_name(reward))
+        self.decision_hz = self._core.decision_hz
+        self.render_mode = render_mode
+        self.render_size = tuple(render_size)
+        self.camera = camera
+        self._next_seed = seed
+        self._started = False
+        self.metadata = dict(self.metadata, render_fps=self.decision_hz or self.scene.control_hz)
+
+    def reset(self, *, seed=None, options=None):
+        """A fresh episode: (observation, info). `seed` (an int) fixes all its randomness; without
+        one, the seed after the last episode's (the constructor's first, or one from entropy)."""
+        if options:
+            raise InputError(f"reset options {sorted(options)}: none are accepted (use overrides)")
+        if _gym is not None:
+            super().reset(seed=seed)
+        if seed is not None:
+            self._next_seed = int(seed)
+        elif self._next_seed is None:
+            self._next_seed = _entropy_seed()
+        episode_seed = self._next_seed
+        self._next_seed += 1
+        self._started = True
+        return self._core.reset(episode_seed)
+
+    def step(self, action):
+        """(observation, reward, terminated, truncated, info) after one decision."""
+        if not self._started:
+            raise RuntimeError("step() before reset()")
+        obs, reward, terminated, truncated, info = self._core.step(action)
+        if self._reward_fn is not None:
+            reward = float(self._reward_fn(obs, info))
+        return obs, reward, terminated, truncated, info
+
+    def render(self):
+        """The pool as an RGB array (height × width × 3, uint8), drawn off-screen; None unless
+        render_mode is "rgb_array"."""
+        if self.render_mode != "rgb_array":
+            return None
+        w, h = self.render_size
+        return self._core.render(int(w), int(h), self.camera)
+
+    def close(self):
+        pass
+
+    @property
+    def unwrapped(self):
+        return self
+
+    def __repr__(self):
+        return f"tacksim.Env({self.scene.path!r}, action={self.action_mode!r})"
+
+
+class VecEnv:
+    """num_envs boats stepped together in C++ threads with the GIL released (Gymnasium's vector
+    API, next-step autoreset): arrays in, arrays out. Environment i's k-th episode has seed
+    seed + k·num_envs + i, whatever `threads` is (None: one per core)."""
+
+    metadata = {"autoreset_mode": "NextStep"}
+
+    def __init__(self, scene, num_envs, threads=None, action="heading", seed=None, overrides=None,
+                 decision_hz=None, reward="maze"):
+        if callable(reward):
+            raise InputError("VecEnv reward: 'maze' or 'progress' (a callable would need Python per step)")
+        self.scene = _scene(scene, overrides)
+        self.num_envs = int(num_envs)
+        self.action_mode = action
+        self.single_action_space = _action_space(self.scene, action)
+        self.single_observation_space = _observation_space()
+        if action == "maze":
+            self.action_space = MultiDiscrete([3] * self.num_envs)
+        else:
+            a = self.single_action_space
+            self.action_space = Box(np.broadcast_to(a.low, (self.num_envs,) + a.shape),
+                                    np.broadcast_to(a.high, (self.num_envs,) + a.shape), dtype=np.float64)
+        self.observation_space = Box(-np.inf, np.inf, shape=(self.num_envs, len(OBS_NAMES)), dtype=np.float32)
+        self._core = _core.VecEnvCore(self.scene, action, 0.0 if decision_hz is None else float(decision_hz),
+                                      _reward_name(reward), self.num_envs, 0 if threads is None else int(threads))
+        self.decision_hz = self._core.decision_hz
+        self._next_seed = seed
+        self._started = False
+
+    @property
+    def threads(self):
+        return self._core.threads
+
+    @threads.setter
+    def threads(self, n):
+        self._core.threads = int(n)
+
+    def reset(self, *, seed=None, options=None):
+        """Resets all: (observations num_envs × 14, info)."""
+        if options:
+            raise InputError(f"reset options {sorted(options)}: none are accepted (use overrides)")
+        if seed is not None:
+            self._next_seed = int(seed)
+        elif self._next_seed is None:
+            self._next_seed = _entropy_seed()
+        first = self._next_seed
+        self._next_seed += 1 << 32  # a later reset without a seed starts a fresh block
+        self._started = True
+        obs = self._core.reset(first)
+        return obs, {"seed": first + np.arange(self.num_envs, dtype=np.uint64)}
+
+    def step(self, actions):
+        """actions: num_envs moves (maze) or num_envs × action_size numbers. Returns observations,
+        rewards, terminated, truncated (arrays) and info: t, pose (num_envs × 6), outcome (codes
+        into tacksim.OUTCOMES), clearance."""
+        if not self._started:
+            raise RuntimeError("step() before reset()")
+        return self._core.step(actions)
+
+    def close(self):
+        pass
+
+    def __repr__(self):
+        return f"tacksim.VecEnv({self.scene.path!r}, num_envs={self.num_envs}, action={self.action_mode!r})"
+
+
+def _register():
+    from gymnasium.envs.registration import register, registry
+    from ._paths import SCENES
+    scene = os.path.join(SCENES, "testbed.yaml")
+    for env_id, action in (("tacksim/Testbed-v0", "heading"), ("tacksim/TestbedMaze-v0", "maze")):
+        if env_id not in registry:
+            register(id=env_id, entry_point="tacksim:Env", kwargs={"scene": scene, "action": action})
+
+
+if _gym is not None:
+    _register()

@@ -1,0 +1,90 @@
+"""tacksim.VecEnv: the same episodes as single environments, for any thread count, with autoreset."""
+
+import math
+
+import numpy as np
+import pytest
+
+import tacksim
+from conftest import TESTBED
+
+SHORT = {"episode.timeout_s": 3}  # episodes end often: autoreset is exercised
+
+
+def test_vec_env_steps_the_same_episodes_as_single_envs():
+    n = 4
+    vec = tacksim.VecEnv(TESTBED, n, threads=2, overrides=SHORT)
+    obs, info = vec.reset(seed=100)
+    assert obs.shape == (n, len(tacksim.OBS_NAMES)) and obs.dtype == np.float32
+    assert info["seed"].tolist() == [100, 101, 102, 103]
+    envs = [tacksim.Env(TESTBED, overrides=SHORT) for _ in range(n)]
+    singles = np.array([e.reset(seed=100 + i)[0] for i, e in enumerate(envs)])
+    assert np.array_equal(obs, singles)
+    rng = np.random.default_rng(0)
+    pending = [False] * n
+    episodes = [1] * n
+    for _ in range(70):  # 7 s: every environment resets twice
+        actions = rng.uniform(-math.pi, math.pi, size=(n, 1))
+        obs, rew, term, trunc, info = vec.step(actions)
+        for i, e in enumerate(envs):
+            if pending[i]:  # next-step autoreset: the action is ignored, the new episode begins
+                o, _ = e.reset(seed=100 + episodes[i] * n + i)
+                episodes[i] += 1
+                r, te, tr, t = 0.0, False, False, 0.0
+                pending[i] = False
+            else:
+                o, r, te, tr, inf = e.step(actions[i])
+                t = inf["t"]
+                pending[i] = te or tr
+                assert info["pose"][i].tolist() == inf["pose"].tolist()
+            assert np.array_equal(obs[i], o) and rew[i] == r and term[i] == te and trunc[i] == tr
+            assert info["t"][i] == t
+    assert min(episodes) >= 3
+
+
+@pytest.mark.parametrize("action", ["heading", "maze"])
+def test_any_thread_count_gives_the_same_arrays(action):
+    def run(threads):
+        vec = tacksim.VecEnv(TESTBED, 8, threads=threads, action=action, overrides=SHORT)
+        obs, _ = vec.reset(seed=3)
+        out = [obs]
+        rng = np.random.default_rng(1)
+        for _ in range(40):
+            a = rng.integers(0, 3, size=8) if action == "maze" else rng.uniform(0, 3, size=(8, 1))
+            obs, rew, term, trunc, info = vec.step(a)
+            out += [obs, rew[:, None], term[:, None], trunc[:, None], info["pose"], info["outcome"][:, None]]
+        return out
+
+    one, two, many = run(1), run(2), run(5)
+    for a, b, c in zip(one, two, many):
+        assert np.array_equal(a, b) and np.array_equal(a, c)
+
+
+def test_the_threads_can_change_between_steps():
+    vec = tacksim.VecEnv(TESTBED, 3, threads=1)
+    assert vec.threads == 1
+    vec.threads = 2
+    assert vec.threads == 2
+    with pytest.raises(tacksim.InputError):
+        vec.threads = -1
+
+
+def test_spaces_and_bad_actions():
+    vec = tacksim.VecEnv(TESTBED, 5, action="maze")
+    assert vec.action_space.shape == (5,) and vec.single_action_space.n == 3
+    assert vec.observation_space.shape == (5, len(tacksim.OBS_NAMES))
+    vec.reset(seed=0)
+    vec.action_space.seed(0)
+    vec.step(vec.action_space.sample())
+    with pytest.raises(ValueError, match="expected 5 x 1"):
+        vec.step(np.zeros(4))
+    with pytest.raises(ValueError, match="maze action"):
+        vec.step(np.array([0, 1, 2, 3, 0]))
+    h = tacksim.VecEnv(TESTBED, 2)
+    h.reset(seed=0)
+    with pytest.raises(ValueError, match="finite"):
+        h.step(np.array([[0.0], [np.inf]]))
+    with pytest.raises(tacksim.InputError):
+        tacksim.VecEnv(TESTBED, 0)
+    with pytest.raises(tacksim.InputError, match="callable"):
+        tacksim.VecEnv(TESTBED, 2, reward=lambda o, i: 0.0)
