@@ -19,7 +19,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # the static libraries go into the Python module too (a shared object): position-independent
 # code everywhere, which costs the physics step nothing measurable (BENCHMARKS.md, session 10).
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT DEFINED CMAKE_POSITION_INDEPENDENT_CODE)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # determinism: no fused multiply-add contraction, never -ffast-math (STYLE.md).
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off)

@@ -70,6 +70,9 @@ class QTable {
   int rows() const { return rows_; }
   int counters() const { return counters_; }
   bool empty() const { return q_.empty(); }
+  /// The values in index order: ((row · cols + col) · counters + counter) · 3 + action.
+  double* data() { return q_.data(); }
+  const double* data() const { return q_.data(); }
 
  private:
   size_t Index(Cell c, int counter, Action a) const {

@@ -1,6 +1,10 @@
 # import tacksim (DESIGN.md §1, docs/python.md): the environments' C++ side (env.cpp, no Python)
 # and its pybind11 binding, linked with the same static libraries as the tacksim command, built
 # into build/python/tacksim/ beside the package's Python files (PYTHONPATH=build/python).
+if(NOT CMAKE_POSITION_INDEPENDENT_CODE)
+  message(FATAL_ERROR "the Python module links the static libraries into a shared object: "
+                      "CMAKE_POSITION_INDEPENDENT_CODE must be ON (or TACKSIM_BUILD_PYTHON OFF)")
+endif()
 # Debian's interpreter, whose numpy and pytest the README installs (-DPython3_EXECUTABLE=… for another).
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)

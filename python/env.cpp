@@ -28,7 +28,9 @@ class OutsideHeading : public Guidance {
 };
 
 /// fn(i) for i in [0, n) on `threads` OpenMP threads (0: one per core). OpenMP keeps its threads
-/// between calls, so that a vector step of a millisecond or two pays no thread start; each item
+/// between calls, so that a vector step of a millisecond or two pays no thread start (starting
+/// them at every step gave 1.3-1.5x on 2 threads). The dynamic schedule lets a core that runs
+/// faster take more environments (a static one measured no better, BENCHMARKS.md). Each item
 /// writes only its own slots, so the result is the same for any number of threads. The first
 /// exception is rethrown after all items are done.
 template <class Fn>
@@ -55,8 +57,9 @@ double GoalDistance(const Episode& e) {
 
 }  // namespace
 
-const char* const kObsNames[kObsSize] = {
-    "x", "y", "yaw", "vx", "vy", "yaw_rate", "awa", "aws", "fine", "col", "row", "counter", "rudder", "sheet"};
+const char* const kObsNames[kObsSize] = {"x",        "y",       "yaw",    "vx",   "vy",
+                                         "yaw_rate", "awa",     "aws",    "fine", "col",
+                                         "row",      "counter", "rudder", "sheet"};
 
 ActionMode ParseActionMode(const std::string& name) {
   if (name == "maze") return ActionMode::kMaze;
@@ -67,9 +70,12 @@ ActionMode ParseActionMode(const std::string& name) {
 
 const char* ActionModeName(ActionMode m) {
   switch (m) {
-    case ActionMode::kMaze: return "maze";
-    case ActionMode::kHeading: return "heading";
-    case ActionMode::kRudderSheet: return "rudder_sheet";
+    case ActionMode::kMaze:
+      return "maze";
+    case ActionMode::kHeading:
+      return "heading";
+    case ActionMode::kRudderSheet:
+      return "rudder_sheet";
   }
   return "?";
 }
@@ -81,15 +87,25 @@ RewardMode ParseRewardMode(const std::string& name) {
   throw InputError("reward '" + name + "': expected maze, progress or a callable");
 }
 
-EnvCore::EnvCore(std::shared_ptr<const SceneModel> model, std::shared_ptr<const Policy> maze_policy, EnvOptions o)
-    : model_(std::move(model)), maze_policy_(std::move(maze_policy)), options_(o), tracker_(maze_policy_->maze) {
+EnvCore::EnvCore(std::shared_ptr<const SceneModel> model, std::shared_ptr<const Policy> maze_policy,
+                 EnvOptions o, std::shared_ptr<const Policy> plan)
+    : model_(std::move(model)),
+      maze_policy_(std::move(maze_policy)),
+      plan_(std::move(plan)),
+      options_(o),
+      tracker_(maze_policy_->maze) {
+  if (plan_ && o.action != ActionMode::kMaze)
+    throw InputError("plan: only the maze action mode has one");
+  if (plan_ && plan_->maze.spec.Hash() != maze().spec.Hash())
+    throw InputError("plan: the table is of another maze than this scene's");
   const double physics_hz = model_->scene.physics.rate_hz;
   if (o.decision_hz > 0.0) {
     const double k = physics_hz / o.decision_hz;
     if (!std::isfinite(k) || k < 1.0 - 1e-9 || std::abs(k - std::round(k)) > 1e-9) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%g", physics_hz);
-      throw InputError("decision_hz: must divide physics.rate_hz (" + std::string(buf) + ") a whole number of times");
+      throw InputError("decision_hz: must divide physics.rate_hz (" + std::string(buf) +
+                       ") a whole number of times");
     }
     steps_per_decision_ = static_cast<int>(std::lround(k));
   } else if (o.decision_hz < 0.0 || std::isnan(o.decision_hz)) {
@@ -114,7 +130,9 @@ void EnvCore::Reset(uint64_t seed) {
   heading_rad_ = scene.start.heading_rad;
   std::unique_ptr<Guidance> guidance;
   if (options_.action == ActionMode::kMaze) {
-    auto ex = std::make_unique<PolicyExecutor>(maze_policy_, scene, [this](const State&) { return move_; });
+    auto ex = std::make_unique<PolicyExecutor>(
+        plan_ ? plan_ : maze_policy_, scene, [this](const State&) { return move_; },
+        plan_ != nullptr);
     executor_ = ex.get();
     guidance = std::move(ex);
   } else {
@@ -187,7 +205,8 @@ std::array<bool, kActionCount> EnvCore::allowed() const {
 double EnvCore::Reward(double goal_distance_before) const {
   if (options_.reward == RewardMode::kNone) return 0.0;
   const Episode& e = *episode_;
-  double r = options_.reward == RewardMode::kProgress ? goal_distance_before - GoalDistance(e) : 0.0;
+  double r =
+      options_.reward == RewardMode::kProgress ? goal_distance_before - GoalDistance(e) : 0.0;
   // the maze's terminal rewards, paid on the physical outcome.
   const Maze& m = maze();
   const auto goal_row_reward = [&](int col) {
@@ -196,13 +215,18 @@ double EnvCore::Reward(double goal_distance_before) const {
     return info.kind == CellKind::kGoalRow ? info.reward : 0.0;
   };
   switch (e.outcome()) {
-    case Outcome::kGoal: r += goal_row_reward(m.goal.col); break;
+    case Outcome::kGoal:
+      r += goal_row_reward(m.goal.col);
+      break;
     case Outcome::kGoalAdjacent:
       r += std::max(goal_row_reward(m.goal.col - 1), goal_row_reward(m.goal.col + 1));
       break;
     case Outcome::kCollision:
-    case Outcome::kWall: r += -1.0; break;
-    default: break;
+    case Outcome::kWall:
+      r += -1.0;
+      break;
+    default:
+      break;
   }
   return r;
 }
@@ -220,7 +244,9 @@ double EnvCore::Step(const double* action) {
       move_ = static_cast<Action>(static_cast<int>(a));
       break;
     }
-    case ActionMode::kHeading: heading_rad_ = WrapAngle(action[0]); break;
+    case ActionMode::kHeading:
+      heading_rad_ = WrapAngle(action[0]);
+      break;
     case ActionMode::kRudderSheet:
       rudder_rad_ = action[0];
       sheet_rad_ = action[1];
@@ -233,7 +259,8 @@ double EnvCore::Step(const double* action) {
     for (int k = 0; k < steps_per_decision_ && !e.done(); ++k) {
       const bool tick = e.ControlDue();
       e.Step();
-      if (!maze && tick && e.sensed().valid) tracker_.Update({e.sensed().p_world.x(), e.sensed().p_world.y()});
+      if (!maze && tick && e.sensed().valid)
+        tracker_.Update({e.sensed().p_world.x(), e.sensed().p_world.y()});
     }
   } else {
     // to the next decision: the first control tick at which the executor will be in another
@@ -266,10 +293,12 @@ double EnvCore::Step(const double* action) {
   return Reward(d0);
 }
 
-VecEnvCore::VecEnvCore(std::shared_ptr<const SceneModel> model, std::shared_ptr<const Policy> maze_policy,
-                       EnvOptions o, int num_envs, int threads) {
+VecEnvCore::VecEnvCore(std::shared_ptr<const SceneModel> model,
+                       std::shared_ptr<const Policy> maze_policy, EnvOptions o, int num_envs,
+                       int threads, std::shared_ptr<const Policy> plan) {
   if (num_envs < 1) throw InputError("num_envs: must be >= 1");
-  for (int i = 0; i < num_envs; ++i) envs_.push_back(std::make_unique<EnvCore>(model, maze_policy, o));
+  for (int i = 0; i < num_envs; ++i)
+    envs_.push_back(std::make_unique<EnvCore>(model, maze_policy, o, plan));
   episodes_.assign(static_cast<size_t>(num_envs), 0);
   pending_reset_.assign(static_cast<size_t>(num_envs), 0);
   set_threads(threads);

@@ -50,8 +50,12 @@ struct Pose6 {
 class EnvCore {
  public:
   /// An environment of the scene of `model`; `maze_policy` gives the maze (its tables are used by
-  /// nothing). Throws InputError when the decision rate does not divide the physics rate.
-  EnvCore(std::shared_ptr<const SceneModel> model, std::shared_ptr<const Policy> maze_policy, EnvOptions o);
+  /// nothing). In the maze mode, `plan` (a table of the same maze, or null) is what the
+  /// executor's look-ahead follows after the agent's move: its greedy moves, read at every control
+  /// tick (so a table being learned is followed as it is now). Throws InputError when the decision
+  /// rate does not divide the physics rate or the plan does not fit.
+  EnvCore(std::shared_ptr<const SceneModel> model, std::shared_ptr<const Policy> maze_policy,
+          EnvOptions o, std::shared_ptr<const Policy> plan = nullptr);
   ~EnvCore();
   EnvCore(const EnvCore&) = delete;
   EnvCore& operator=(const EnvCore&) = delete;
@@ -97,6 +101,7 @@ class EnvCore {
 
   std::shared_ptr<const SceneModel> model_;
   std::shared_ptr<const Policy> maze_policy_;
+  std::shared_ptr<const Policy> plan_;
   EnvOptions options_;
   int steps_per_decision_ = 0;
   uint64_t seed_ = 0;
@@ -121,8 +126,8 @@ inline int OutcomeCode(Outcome o) { return static_cast<int>(o); }
 /// number of threads.
 class VecEnvCore {
  public:
-  VecEnvCore(std::shared_ptr<const SceneModel> model, std::shared_ptr<const Policy> maze_policy, EnvOptions o,
-             int num_envs, int threads);
+  VecEnvCore(std::shared_ptr<const SceneModel> model, std::shared_ptr<const Policy> maze_policy,
+             EnvOptions o, int num_envs, int threads, std::shared_ptr<const Policy> plan = nullptr);
   int num_envs() const { return static_cast<int>(envs_.size()); }
   int threads() const { return threads_; }
   void set_threads(int threads);

@@ -2,6 +2,8 @@
 // GIL released; arrays cross as numpy arrays, never as per-step lists. python/tacksim/__init__.py
 // builds the Gymnasium-style classes on top.
 
+#include "render/module.h"
+
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -17,7 +19,6 @@
 #include "batch/stats.h"
 #include "policy/table_file.h"
 #include "python/env.h"
-#include "render/module.h"
 #include "sim/policy_bridge.h"
 #include "sim/pool_view.h"
 #include "sim/scene_io.h"
@@ -42,11 +43,13 @@ struct PyScene {
 
   PyScene(Scene s, std::string p) : scene(std::move(s)), path(std::move(p)) {
     model = MakeSceneModel(scene);
-    maze_policy = std::make_shared<const Policy>(MakePolicy(BuildMaze(MazeSpecFromScene(scene)), scene.policy));
+    maze_policy = std::make_shared<const Policy>(
+        MakePolicy(BuildMaze(MazeSpecFromScene(scene)), scene.policy));
   }
 };
 
-std::shared_ptr<PyScene> LoadPyScene(const std::string& path, const std::vector<std::string>& overrides) {
+std::shared_ptr<PyScene> LoadPyScene(const std::string& path,
+                                     const std::vector<std::string>& overrides) {
   return std::make_shared<PyScene>(LoadScene(path, ParseOverrides(overrides)), path);
 }
 
@@ -55,21 +58,20 @@ struct PyPolicy {
   std::shared_ptr<Policy> policy;
 };
 
-py::array_t<double> TableArray(const QTable& t) {
-  // indexed [col, row, counter, action], as observations name cells.
-  py::array_t<double> a({t.cols(), t.rows(), t.counters(), kActionCount});
-  auto r = a.mutable_unchecked<4>();
-  for (int c = 0; c < t.cols(); ++c)
-    for (int row = 0; row < t.rows(); ++row)
-      for (int k = 0; k < t.counters(); ++k)
-        for (int x = 0; x < kActionCount; ++x) r(c, row, k, x) = t.at({c, row}, k, static_cast<Action>(x));
-  return a;
+/// The table as a writable numpy view indexed [col, row, counter, action] (as observations name
+/// cells) over the table's own memory; `owner` keeps it alive.
+py::array_t<double> TableView(QTable& t, py::handle owner) {
+  const ssize_t d = sizeof(double), actions = kActionCount;
+  const ssize_t counter = actions * d, col = t.counters() * counter, row = t.cols() * col;
+  return py::array_t<double>({static_cast<ssize_t>(t.cols()), static_cast<ssize_t>(t.rows()),
+                              static_cast<ssize_t>(t.counters()), actions},
+                             {col, row, counter, d}, t.data(), owner);
 }
 
 void SetTable(QTable& t, const py::array_t<double, py::array::forcecast>& a, const char* name) {
   if (t.empty()) throw InputError(std::string(name) + ": this maze has no such table");
-  if (a.ndim() != 4 || a.shape(0) != t.cols() || a.shape(1) != t.rows() || a.shape(2) != t.counters() ||
-      a.shape(3) != kActionCount) {
+  if (a.ndim() != 4 || a.shape(0) != t.cols() || a.shape(1) != t.rows() ||
+      a.shape(2) != t.counters() || a.shape(3) != kActionCount) {
     throw InputError(std::string(name) + ": expected shape (" + std::to_string(t.cols()) + ", " +
                      std::to_string(t.rows()) + ", " + std::to_string(t.counters()) + ", 3)");
   }
@@ -122,7 +124,8 @@ struct PyEnv {
     if (core->action_mode() == tacksim::gym::ActionMode::kMaze) {
       const auto allowed = core->allowed();
       py::array_t<int8_t> mask(kActionCount);
-      for (int i = 0; i < kActionCount; ++i) mask.mutable_data()[i] = allowed[static_cast<size_t>(i)] ? 1 : 0;
+      for (int i = 0; i < kActionCount; ++i)
+        mask.mutable_data()[i] = allowed[static_cast<size_t>(i)] ? 1 : 0;
       info["action_mask"] = mask;
     }
     return info;
@@ -130,15 +133,16 @@ struct PyEnv {
 
   py::tuple Step(const py::array_t<double, py::array::c_style | py::array::forcecast>& action) {
     if (action.size() != core->action_size()) {
-      throw std::invalid_argument("action: expected " + std::to_string(core->action_size()) + " number(s), got " +
-                                  std::to_string(action.size()));
+      throw std::invalid_argument("action: expected " + std::to_string(core->action_size()) +
+                                  " number(s), got " + std::to_string(action.size()));
     }
     double reward;
     {
       py::gil_scoped_release release;
       reward = core->Step(action.data());
     }
-    return py::make_tuple(ObsArray(core->obs()), reward, core->terminated(), core->truncated(), Info());
+    return py::make_tuple(ObsArray(core->obs()), reward, core->terminated(), core->truncated(),
+                          Info());
   }
 
   py::array_t<uint8_t> Render(int w, int h, const std::string& cam) {
@@ -221,7 +225,8 @@ PYBIND11_MODULE(_core, m) {
   }();
   m.attr("OUTCOMES") = [] {
     py::list l;
-    for (int i = 0; i <= static_cast<int>(Outcome::kDiverged); ++i) l.append(OutcomeName(static_cast<Outcome>(i)));
+    for (int i = 0; i <= static_cast<int>(Outcome::kDiverged); ++i)
+      l.append(OutcomeName(static_cast<Outcome>(i)));
     return py::tuple(l);
   }();
 
@@ -234,168 +239,216 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("sha256", [](const PyScene& s) { return SceneSha256(s.scene); })
       .def_property_readonly("physics_hz", [](const PyScene& s) { return s.scene.physics.rate_hz; })
       .def_property_readonly("control_hz", [](const PyScene& s) { return s.scene.control.rate_hz; })
-      .def_property_readonly("timeout_s", [](const PyScene& s) { return s.scene.episode.timeout_s; })
-      .def_property_readonly("max_tacks", [](const PyScene& s) { return s.scene.policy.maze.max_tacks; })
-      .def_property_readonly("max_tacks_fine", [](const PyScene& s) { return s.scene.policy.maze.max_tacks_fine; })
-      .def_property_readonly("rudder_max", [](const PyScene& s) { return s.scene.control.rudder.max_rad; })
-      .def_property_readonly("sheet_max", [](const PyScene& s) { return s.scene.control.sail.max_rad; })
-      .def_property_readonly("maze_shape", [](const PyScene& s) {
-        const Maze& mz = s.maze_policy->maze;
-        return py::make_tuple(mz.coarse.cols, mz.coarse.rows, mz.has_block ? mz.fine.cols : 0,
-                              mz.has_block ? mz.fine.rows : 0);
-      })
-      .def("to_json", [](const PyScene& s) { return SceneToJson(s.scene); },
-           "the fully resolved scene as canonical JSON text");
+      .def_property_readonly("timeout_s",
+                             [](const PyScene& s) { return s.scene.episode.timeout_s; })
+      .def_property_readonly("max_tacks",
+                             [](const PyScene& s) { return s.scene.policy.maze.max_tacks; })
+      .def_property_readonly("max_tacks_fine",
+                             [](const PyScene& s) { return s.scene.policy.maze.max_tacks_fine; })
+      .def_property_readonly("rudder_max",
+                             [](const PyScene& s) { return s.scene.control.rudder.max_rad; })
+      .def_property_readonly("sheet_max",
+                             [](const PyScene& s) { return s.scene.control.sail.max_rad; })
+      .def_property_readonly("maze_shape",
+                             [](const PyScene& s) {
+                               const Maze& mz = s.maze_policy->maze;
+                               return py::make_tuple(mz.coarse.cols, mz.coarse.rows,
+                                                     mz.has_block ? mz.fine.cols : 0,
+                                                     mz.has_block ? mz.fine.rows : 0);
+                             })
+      .def(
+          "to_json", [](const PyScene& s) { return SceneToJson(s.scene); },
+          "the fully resolved scene as canonical JSON text");
 
   m.def("load_scene", &LoadPyScene, arg("path"), arg("overrides") = std::vector<std::string>{});
 
   py::class_<PyPolicy>(m, "Policy")
-      .def_property_readonly("coarse", [](const PyPolicy& p) { return TableArray(p.policy->coarse); },
-                             "Q of the coarse maze, indexed [col, row, counter, action] (a copy)")
-      .def_property_readonly("fine",
-                             [](const PyPolicy& p) -> py::object {
-                               if (p.policy->fine.empty()) return py::none();
-                               return TableArray(p.policy->fine);
-                             },
-                             "Q of the fine block, or None without one (a copy)")
-      .def("set_coarse", [](PyPolicy& p, const py::array_t<double, py::array::forcecast>& a) { SetTable(p.policy->coarse, a, "coarse"); })
-      .def("set_fine", [](PyPolicy& p, const py::array_t<double, py::array::forcecast>& a) { SetTable(p.policy->fine, a, "fine"); })
-      .def("greedy",
-           [](const PyPolicy& p, bool fine, int col, int row, int counter) {
-             const QTable& t = fine ? p.policy->fine : p.policy->coarse;
-             if (t.empty() || col < 0 || row < 0 || col >= t.cols() || row >= t.rows() || counter < 0 ||
-                 counter >= t.counters())
-               throw InputError("greedy: no such state");
-             State s;
-             s.fine = fine;
-             s.cell = {col, row};
-             s.counter = counter;
-             return static_cast<int>(p.policy->Greedy(s));
-           },
-           arg("fine"), arg("col"), arg("row"), arg("counter"),
-           "the table's greedy move (0 left, 1 right, 2 up), ties broken as tacksim run breaks them")
-      .def("save", [](const PyPolicy& p, const std::string& path) { WriteFileAtomically(path, PolicyToYaml(*p.policy)); },
-           arg("path"), "writes the table file tacksim run --policy reads");
+      .def_property_readonly(
+          "coarse",
+          [](py::object self) { return TableView(self.cast<PyPolicy&>().policy->coarse, self); },
+          "Q of the coarse maze, indexed [col, row, counter, action]: a view, writing it "
+          "changes the table (copy() for a snapshot)")
+      .def_property_readonly(
+          "fine",
+          [](py::object self) -> py::object {
+            PyPolicy& p = self.cast<PyPolicy&>();
+            if (p.policy->fine.empty()) return py::none();
+            return TableView(p.policy->fine, self);
+          },
+          "Q of the fine block (a view, as coarse), or None without one")
+      .def("set_coarse",
+           [](PyPolicy& p, const py::array_t<double, py::array::forcecast>& a) {
+             SetTable(p.policy->coarse, a, "coarse");
+           })
+      .def("set_fine",
+           [](PyPolicy& p, const py::array_t<double, py::array::forcecast>& a) {
+             SetTable(p.policy->fine, a, "fine");
+           })
+      .def(
+          "greedy",
+          [](const PyPolicy& p, bool fine, int col, int row, int counter) {
+            const QTable& t = fine ? p.policy->fine : p.policy->coarse;
+            if (t.empty() || col < 0 || row < 0 || col >= t.cols() || row >= t.rows() ||
+                counter < 0 || counter >= t.counters())
+              throw InputError("greedy: no such state");
+            State s;
+            s.fine = fine;
+            s.cell = {col, row};
+            s.counter = counter;
+            return static_cast<int>(p.policy->Greedy(s));
+          },
+          arg("fine"), arg("col"), arg("row"), arg("counter"),
+          "the table's greedy move (0 left, 1 right, 2 up), ties broken as tacksim run breaks them")
+      .def(
+          "save",
+          [](const PyPolicy& p, const std::string& path) {
+            WriteFileAtomically(path, PolicyToYaml(*p.policy));
+          },
+          arg("path"), "writes the table file tacksim run --policy reads");
 
-  m.def("train", [](const PyScene& s) {
+  m.def(
+      "train",
+      [](const PyScene& s) {
+        py::gil_scoped_release release;
+        return PyPolicy{std::make_shared<Policy>(Train(s.maze_policy->maze, s.scene.policy))};
+      },
+      arg("scene"), "the scene's policy trained in the maze, as tacksim train trains it");
+  m.def(
+      "empty_policy",
+      [](const PyScene& s) { return PyPolicy{std::make_shared<Policy>(*s.maze_policy)}; },
+      arg("scene"), "a policy of the scene's maze with every Q zero");
+  m.def(
+      "load_policy",
+      [](const PyScene& s, const std::string& path) {
+        return PyPolicy{std::make_shared<Policy>(
+            PolicyFromYaml(ReadTextFile(path, "", kMaxTableFileBytes), path, s.maze_policy->maze))};
+      },
+      arg("scene"), arg("path"));
+
+  m.def(
+      "run_batch",
+      [](const PyScene& s, int seeds, uint64_t first_seed, int jobs, const PyPolicy* policy) {
+        if (seeds < 1) throw InputError("seeds: must be >= 1");
+        if (jobs < 0) throw InputError("jobs: must be >= 0 (0: one per core)");
+        std::vector<RunRecord> rows;
+        {
           py::gil_scoped_release release;
-          return PyPolicy{std::make_shared<Policy>(Train(s.maze_policy->maze, s.scene.policy))};
-        },
-        arg("scene"), "the scene's policy trained in the maze, as tacksim train trains it");
-  m.def("empty_policy", [](const PyScene& s) { return PyPolicy{std::make_shared<Policy>(*s.maze_policy)}; },
-        arg("scene"), "a policy of the scene's maze with every Q zero");
-  m.def("load_policy",
-        [](const PyScene& s, const std::string& path) {
-          return PyPolicy{std::make_shared<Policy>(
-              PolicyFromYaml(ReadTextFile(path, "", kMaxTableFileBytes), path, s.maze_policy->maze))};
-        },
-        arg("scene"), arg("path"));
+          const std::shared_ptr<const Policy> pol =
+              policy ? std::make_shared<const Policy>(*policy->policy)
+                     : LoadOrTrainPolicy(s.scene, "");
+          std::vector<int> indices(static_cast<size_t>(seeds));
+          for (int i = 0; i < seeds; ++i) indices[static_cast<size_t>(i)] = i;
+          RunSeeds(s.scene, pol, first_seed, indices, jobs,
+                   [&](const RunRecord& r) { rows.push_back(r); });
+        }
+        return RecordsToArrays(rows);
+      },
+      arg("scene"), arg("seeds"), arg("first_seed") = 0, arg("jobs") = 0, arg("policy") = nullptr);
 
-  m.def("run_batch",
-        [](const PyScene& s, int seeds, uint64_t first_seed, int jobs, const PyPolicy* policy) {
-          if (seeds < 1) throw InputError("seeds: must be >= 1");
-          if (jobs < 0) throw InputError("jobs: must be >= 0 (0: one per core)");
-          std::vector<RunRecord> rows;
-          {
-            py::gil_scoped_release release;
-            const std::shared_ptr<const Policy> pol =
-                policy ? std::make_shared<const Policy>(*policy->policy) : LoadOrTrainPolicy(s.scene, "");
-            std::vector<int> indices(static_cast<size_t>(seeds));
-            for (int i = 0; i < seeds; ++i) indices[static_cast<size_t>(i)] = i;
-            RunSeeds(s.scene, pol, first_seed, indices, jobs, [&](const RunRecord& r) { rows.push_back(r); });
-          }
-          return RecordsToArrays(rows);
-        },
-        arg("scene"), arg("seeds"), arg("first_seed") = 0, arg("jobs") = 0, arg("policy") = nullptr);
-
-  m.def("wilson",
-        [](int k, int n) {
-          if (n < 0 || k < 0 || k > n) throw InputError("wilson: need 0 <= k <= n");
-          const Proportion p = Wilson(k, n);
-          return py::make_tuple(p.p, p.lo, p.hi);
-        },
-        arg("k"), arg("n"), "k/n and its Wilson score 95% interval (p, lo, hi)");
+  m.def(
+      "wilson",
+      [](int k, int n) {
+        if (n < 0 || k < 0 || k > n) throw InputError("wilson: need 0 <= k <= n");
+        const Proportion p = Wilson(k, n);
+        return py::make_tuple(p.p, p.lo, p.hi);
+      },
+      arg("k"), arg("n"), "k/n and its Wilson score 95% interval (p, lo, hi)");
 
   py::class_<PyEnv>(m, "EnvCore")
       .def(py::init([](std::shared_ptr<PyScene> s, const std::string& action, double decision_hz,
-                       const std::string& reward) {
+                       const std::string& reward, const PyPolicy* plan) {
              auto e = std::make_unique<PyEnv>();
-             e->core = std::make_unique<EnvCore>(s->model, s->maze_policy, MakeOptions(action, decision_hz, reward));
+             e->core = std::make_unique<EnvCore>(s->model, s->maze_policy,
+                                                 MakeOptions(action, decision_hz, reward),
+                                                 plan ? plan->policy : nullptr);
              e->scene = std::move(s);
              return e;
            }),
-           arg("scene"), arg("action"), arg("decision_hz"), arg("reward"))
-      .def("reset",
-           [](PyEnv& e, uint64_t seed) {
-             {
-               py::gil_scoped_release release;
-               e.core->Reset(seed);
-             }
-             return py::make_tuple(ObsArray(e.core->obs()), e.Info());
-           },
-           arg("seed"))
+           arg("scene"), arg("action"), arg("decision_hz"), arg("reward"), arg("plan") = nullptr)
+      .def(
+          "reset",
+          [](PyEnv& e, uint64_t seed) {
+            {
+              py::gil_scoped_release release;
+              e.core->Reset(seed);
+            }
+            return py::make_tuple(ObsArray(e.core->obs()), e.Info());
+          },
+          arg("seed"))
       .def("step", &PyEnv::Step, arg("action"))
       .def("render", &PyEnv::Render, arg("width"), arg("height"), arg("camera"))
       .def_property_readonly("action_size", [](const PyEnv& e) { return e.core->action_size(); })
-      .def_property_readonly("decision_hz", [](const PyEnv& e) -> py::object {
-        const double hz = e.core->decision_hz();
-        if (hz > 0.0) return py::float_(hz);
-        return py::none();
-      })
+      .def_property_readonly("decision_hz",
+                             [](const PyEnv& e) -> py::object {
+                               const double hz = e.core->decision_hz();
+                               if (hz > 0.0) return py::float_(hz);
+                               return py::none();
+                             })
       .def_property_readonly("done", [](const PyEnv& e) { return e.core->done(); })
-      .def_property_readonly("physics_steps", [](const PyEnv& e) { return e.core->episode().steps(); });
+      .def_property_readonly("physics_steps",
+                             [](const PyEnv& e) { return e.core->episode().steps(); });
 
   py::class_<VecEnvCore>(m, "VecEnvCore")
-      .def(py::init([](const std::shared_ptr<PyScene>& s, const std::string& action, double decision_hz,
-                       const std::string& reward, int num_envs, int threads) {
-             return std::make_unique<VecEnvCore>(s->model, s->maze_policy, MakeOptions(action, decision_hz, reward),
-                                                 num_envs, threads);
+      .def(py::init([](const std::shared_ptr<PyScene>& s, const std::string& action,
+                       double decision_hz, const std::string& reward, int num_envs, int threads,
+                       const PyPolicy* plan) {
+             return std::make_unique<VecEnvCore>(s->model, s->maze_policy,
+                                                 MakeOptions(action, decision_hz, reward), num_envs,
+                                                 threads, plan ? plan->policy : nullptr);
            }),
-           arg("scene"), arg("action"), arg("decision_hz"), arg("reward"), arg("num_envs"), arg("threads"))
+           arg("scene"), arg("action"), arg("decision_hz"), arg("reward"), arg("num_envs"),
+           arg("threads"), arg("plan") = nullptr)
       .def_property_readonly("num_envs", &VecEnvCore::num_envs)
       .def_property("threads", &VecEnvCore::threads, &VecEnvCore::set_threads)
-      .def_property_readonly("action_size", [](const VecEnvCore& v) { return v.env(0).action_size(); })
-      .def_property_readonly("decision_hz", [](const VecEnvCore& v) -> py::object {
-        const double hz = v.env(0).decision_hz();
-        if (hz > 0.0) return py::float_(hz);
-        return py::none();
-      })
-      .def("reset",
-           [](VecEnvCore& v, uint64_t seed) {
-             py::array_t<float> obs({v.num_envs(), kObsSize});
-             float* p = obs.mutable_data();
-             {
-               py::gil_scoped_release release;
-               v.Reset(seed, p);
-             }
-             return obs;
-           },
-           arg("seed"))
-      .def("step",
-           [](VecEnvCore& v, const py::array_t<double, py::array::c_style | py::array::forcecast>& actions) {
-             const long n = v.num_envs(), w = v.env(0).action_size();
-             if (actions.size() != n * w) {
-               throw std::invalid_argument("actions: expected " + std::to_string(n) + " x " + std::to_string(w) +
-                                           " numbers, got " + std::to_string(actions.size()));
-             }
-             py::array_t<float> obs({n, static_cast<long>(kObsSize)});
-             py::array_t<double> reward(n), t(n), clearance(n);
-             py::array_t<bool> term(n), trunc(n);
-             py::array_t<double> pose({n, 6L});
-             py::array_t<int> outcome(n);
-             VecEnvCore::Out out{obs.mutable_data(),  reward.mutable_data(), term.mutable_data(),
-                                 trunc.mutable_data(), t.mutable_data(),      pose.mutable_data(),
-                                 outcome.mutable_data(), clearance.mutable_data()};
-             {
-               py::gil_scoped_release release;
-               v.Step(actions.data(), out);
-             }
-             py::dict info;
-             info["t"] = t;
-             info["pose"] = pose;
-             info["outcome"] = outcome;
-             info["clearance"] = clearance;
-             return py::make_tuple(obs, reward, term, trunc, info);
-           },
-           arg("actions"));
+      .def_property_readonly("action_size",
+                             [](const VecEnvCore& v) { return v.env(0).action_size(); })
+      .def_property_readonly("decision_hz",
+                             [](const VecEnvCore& v) -> py::object {
+                               const double hz = v.env(0).decision_hz();
+                               if (hz > 0.0) return py::float_(hz);
+                               return py::none();
+                             })
+      .def(
+          "reset",
+          [](VecEnvCore& v, uint64_t seed) {
+            py::array_t<float> obs({v.num_envs(), kObsSize});
+            float* p = obs.mutable_data();
+            {
+              py::gil_scoped_release release;
+              v.Reset(seed, p);
+            }
+            return obs;
+          },
+          arg("seed"))
+      .def(
+          "step",
+          [](VecEnvCore& v,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& actions) {
+            const long n = v.num_envs(), w = v.env(0).action_size();
+            if (actions.size() != n * w) {
+              throw std::invalid_argument("actions: expected " + std::to_string(n) + " x " +
+                                          std::to_string(w) + " numbers, got " +
+                                          std::to_string(actions.size()));
+            }
+            py::array_t<float> obs({n, static_cast<long>(kObsSize)});
+            py::array_t<double> reward(n), t(n), clearance(n);
+            py::array_t<bool> term(n), trunc(n);
+            py::array_t<double> pose({n, 6L});
+            py::array_t<int> outcome(n);
+            VecEnvCore::Out out{obs.mutable_data(),     reward.mutable_data(),
+                                term.mutable_data(),    trunc.mutable_data(),
+                                t.mutable_data(),       pose.mutable_data(),
+                                outcome.mutable_data(), clearance.mutable_data()};
+            {
+              py::gil_scoped_release release;
+              v.Step(actions.data(), out);
+            }
+            py::dict info;
+            info["t"] = t;
+            info["pose"] = pose;
+            info["outcome"] = outcome;
+            info["clearance"] = clearance;
+            return py::make_tuple(obs, reward, term, trunc, info);
+          },
+          arg("actions"));
 }

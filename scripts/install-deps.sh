@@ -16,6 +16,8 @@ packages=(
   libbenchmark-dev                       # benchmarks/
   libopenmpi-dev openmpi-bin             # tacksim batch under mpirun (Open MPI), and its test
   python3-matplotlib                     # tools/tacksim_plot.py: heatmaps, learning curves, overlays
+  python3-dev pybind11-dev python3-numpy # python/: import tacksim (the module, its arrays)
+  python3-pytest                         # tests/python/: the module's tests
   clang-14 libclang-rt-14-dev            # scripts/fuzz.sh: libFuzzer harnesses under ASan and UBSan
   libosmesa6-dev                         # render/: off-screen OpenGL in software (no display, no GPU)
   libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev  # PNG frames and H.264 video

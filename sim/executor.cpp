@@ -21,9 +21,10 @@ double NoGoProjection(double bearing_rad, double upwind_rad, double no_go_rad, i
   return WrapAngle(upwind_rad + side * no_go_rad);
 }
 
-PolicyExecutor::PolicyExecutor(std::shared_ptr<const Policy> policy, const Scene& scene, Chooser chooser)
+PolicyExecutor::PolicyExecutor(std::shared_ptr<const Policy> policy, const Scene& scene, Chooser chooser, bool plan)
     : policy_(std::move(policy)),
       chooser_(std::move(chooser)),
+      plan_(plan || !chooser_),
       upwind_rad_(scene.control.upwind_rad),
       no_go_rad_(scene.control.no_go_rad),
       approach_s_(scene.episode.goal_approach_s),
@@ -65,7 +66,7 @@ Vec2 PolicyExecutor::LookAhead(Vec2 p, Action first) const {
   Vec2 target = StateCentre(m, t.next);
   for (int k = 1; k < lookahead_; ++k) {
     if (t.terminal || InfoOf(m, t.next).kind != CellKind::kFree) break;
-    if (chooser_) break;
+    if (!plan_) break;
     t = Step(m, t.next, policy_->Greedy(t.next));
     if (InfoOf(m, t.next).kind == CellKind::kObstacle || InfoOf(m, t.next).kind == CellKind::kBoundary) break;
     const Vec2 c = StateCentre(m, t.next);

@@ -49,13 +49,16 @@ class MazeTracker {
 
 class PolicyExecutor : public Guidance {
  public:
-  /// Where the moves come from when not from the table: the move at the present state. With a
-  /// chooser the look-ahead stops at the first move (the moves after it are not chosen yet).
+  /// Where the move at the present state comes from when not from the table (Python's maze
+  /// action mode: the agent's move).
   using Chooser = std::function<Action(const State& s)>;
 
-  /// Sails the greedy moves of `policy`, or those of `chooser` when given (`policy` then gives
-  /// only the maze: Python's maze action mode).
-  PolicyExecutor(std::shared_ptr<const Policy> policy, const Scene& scene, Chooser chooser = {});
+  /// Sails the greedy moves of `policy`. With a chooser the move at the present state is the
+  /// chooser's, and the look-ahead goes on with the greedy moves of `policy` after it when
+  /// `plan` is true (the agent's own table: tacksim run's way of sailing it), or stops at the
+  /// first move when false (`policy` then gives only the maze).
+  PolicyExecutor(std::shared_ptr<const Policy> policy, const Scene& scene, Chooser chooser = {},
+                 bool plan = false);
   GuidanceCommand Update(const SensedPose& sensed, double t_s) override;
 
   const State& state() const { return tracker_.state(); }
@@ -73,6 +76,7 @@ class PolicyExecutor : public Guidance {
 
   std::shared_ptr<const Policy> policy_;
   Chooser chooser_;
+  bool plan_;
   /// The target the boat steers for from `p`: the centre of the next cell of the greedy path, or
   /// of the farthest of the next `lookahead_` whose straight line from `p` crosses no obstacle
   /// cell, so that a staircase of tack and up moves is sailed as one close-hauled leg.

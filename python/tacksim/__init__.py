@@ -45,7 +45,7 @@ def _yaml_value(v):
             raise InputError(f"override value {v!r}: not a finite number")
         return repr(float(v))
     if isinstance(v, (list, tuple, np.ndarray)):
-        return "[" + ", ".join(_yaml_value(x) for x in v) + "]"
+        raise InputError(f"override value {v!r}: one number a key (a vector's elements as key[i])")
     return str(v)
 
 
@@ -62,7 +62,7 @@ def _override_texts(overrides):
 
 def load_scene(path, overrides=None):
     """Loads a scene file as `tacksim --set` would: `overrides` is a dict {"key.path": value} or
-    a list of "key.path=value" strings. Errors raise InputError (a ValueError) carrying the
+    a list of "key.path=value" strings, one scalar each (a vector's elements as "key[i]"). Errors raise InputError (a ValueError) carrying the
     command's `file:line:col: key: what` text."""
     return _core.load_scene(os.fspath(path), _override_texts(overrides))
 
@@ -126,13 +126,15 @@ class Env(_EnvBase):
     "rudder_sheet" (the two servo commands, rad); seed: the first episode's seed (later resets
     without a seed take the next ones); overrides: as load_scene; decision_hz: steps per second of
     sim time (default: the control rate; for "maze", one step per decision); reward: "maze",
-    "progress" or a callable(obs, info) -> float; render_mode: None or "rgb_array".
+    "progress" or a callable(obs, info) -> float; plan (maze mode): a Policy whose greedy moves the
+    executor's look-ahead follows after the agent's move, as tacksim run sails a table (None: one
+    move at a time); render_mode: None or "rgb_array".
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
     def __init__(self, scene, action="heading", seed=None, overrides=None, decision_hz=None, reward="maze",
-                 render_mode=None, render_size=(960, 720), camera="top"):
+                 plan=None, render_mode=None, render_size=(960, 720), camera="top"):
         if render_mode not in (None, "rgb_array"):
             raise InputError(f"render_mode {render_mode!r}: expected None or 'rgb_array'")
         self.scene = _scene(scene, overrides)
@@ -141,7 +143,7 @@ class Env(_EnvBase):
         self.observation_space = _observation_space()
         self._reward_fn = reward if callable(reward) else None
         self._core = _core.EnvCore(self.scene, action, 0.0 if decision_hz is None else float(decision_hz),
-                                   _reward_name(reward))
+                                   _reward_name(reward), plan)
         self.decision_hz = self._core.decision_hz
         self.render_mode = render_mode
         self.render_size = tuple(render_size)
@@ -202,7 +204,7 @@ class VecEnv:
     metadata = {"autoreset_mode": "NextStep"}
 
     def __init__(self, scene, num_envs, threads=None, action="heading", seed=None, overrides=None,
-                 decision_hz=None, reward="maze"):
+                 decision_hz=None, reward="maze", plan=None):
         if callable(reward):
             raise InputError("VecEnv reward: 'maze' or 'progress' (a callable would need Python per step)")
         self.scene = _scene(scene, overrides)
@@ -218,7 +220,8 @@ class VecEnv:
                                     np.broadcast_to(a.high, (self.num_envs,) + a.shape), dtype=np.float64)
         self.observation_space = Box(-np.inf, np.inf, shape=(self.num_envs, len(OBS_NAMES)), dtype=np.float32)
         self._core = _core.VecEnvCore(self.scene, action, 0.0 if decision_hz is None else float(decision_hz),
-                                      _reward_name(reward), self.num_envs, 0 if threads is None else int(threads))
+                                      _reward_name(reward), self.num_envs, 0 if threads is None else int(threads),
+                                      plan)
         self.decision_hz = self._core.decision_hz
         self._next_seed = seed
         self._started = False

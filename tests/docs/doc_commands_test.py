@@ -18,6 +18,10 @@ What the test changes, so that the suite stays within minutes (printed for every
   run --video / --frames                the first 10 s of the run (--duration-s 10)
   ${SLURM_ARRAY_TASK_ID} ... /K         run once for each task 1..K, as the job array would
   mpirun                                as root and oversubscribed (Open MPI's environment)
+  q_learning_in_physics.py              --episodes 64 --eval-seeds 10 (its defaults: 4000, 200)
+  bench_python.py                       one short round (--rounds 1 --steps 200 --vec-steps 10 --batch-seeds 2)
+Python commands run with PYTHONPATH=build/python, as docs/python.md says; those that use the module
+are not run when the build has none (the sanitizer build).
 Not run: `bash scripts/demo.sh` (run first, with --no-build), `bash scripts/test.sh` (the suite
 that runs this test) and `bash scripts/fuzz.sh` (which it runs after the suite; 1800: two hours).
 
@@ -43,6 +47,7 @@ NOT_RUN = {
     "bash scripts/fuzz.sh": "the fuzz run, which the test command runs after the suite",
     "bash scripts/fuzz.sh 1800": "the fuzz campaign: two hours",
 }
+USES_MODULE = ("import tacksim", "q_learning_in_physics.py", "bench_python.py")
 PLACEHOLDER = re.compile(r"(^|[\s=(\[])[A-Z][A-Z0-9_]*([./=:\]\s]|$)|…|\.\.\.(?!\w)|\[[A-Z-]")
 TREE = ("scenes", "examples", "tools", "benchmarks", "scripts", "docs")
 
@@ -97,6 +102,11 @@ def shortened(cmd):
         c = c.split(" #")[0].rstrip() + " --profile-points 0"
     if re.search(r"tacksim\s+run\s", c) and re.search(r"\s--(video|frames)\s", c) and "--duration-s" not in c:
         c = c.split(" #")[0].rstrip() + " --duration-s 10"
+    if "q_learning_in_physics.py" in c and "--episodes" not in c:
+        c = c.split(" #")[0].rstrip() + " --episodes 64 --eval-seeds 10"
+    if "bench_python.py" in c:
+        c = re.sub(r"\s--rounds\s+\d+", "", c.split(" #")[0].rstrip()) + \
+            " --rounds 1 --steps 200 --vec-steps 10 --batch-seeds 2"
     m = re.search(r"inertia_delay\.sh(\s+(\d+))?", c)
     if m:
         seeds = min(int(m.group(2)), 10) if m.group(2) else 10
@@ -140,12 +150,16 @@ def run_doc(doc, cmds, source, root, main_tree, env, with_mpi):
     shutil.copytree(main_tree, tree, symlinks=True)
     if (main_tree.parent / "shared").exists():
         (tree.parent / "shared").symlink_to((main_tree.parent / "shared").resolve())
-    env = dict(env, PATH=f"{tree / 'build' / 'cli'}:{os.environ.get('PATH', '')}")
+    env = dict(env, PATH=f"{tree / 'build' / 'cli'}:{os.environ.get('PATH', '')}",
+               PYTHONPATH=str(tree / "build" / "python"), PYTHONDONTWRITEBYTECODE="1")
+    has_module = (tree / "build" / "python" / "tacksim").is_dir()
     for line, cmd in cmds:
         where = f"{doc.relative_to(source)}:{line}"
         why = NOT_RUN.get(cmd.split(" #")[0].strip())
         if why is None and "../shared" in cmd and not (tree.parent / "shared").exists():
             why = "no ../shared here"
+        if why is None and any(u in cmd for u in USES_MODULE) and not has_module:
+            why = "built without the Python module"
         if why is None and cmd.startswith("mpirun") and not (with_mpi and shutil.which("mpirun")):
             why = "built without MPI, or no mpirun"
         if why:

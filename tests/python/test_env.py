@@ -29,28 +29,52 @@ def test_heading_env_ends_where_tacksim_hold_ends_bit_for_bit(tmp_path):
     assert info["pose"].tolist() == want  # exact: the same library, the same steps
 
 
-def test_maze_env_sails_as_tacksim_run_sails_its_table(tmp_path):
-    # one move at a time (the look-ahead needs moves not yet chosen): against tacksim run with
-    # control.lookahead_moves=1, the table's greedy moves sail the same run to the bit.
-    scene = tacksim.load_scene(TESTBED, {"control.lookahead_moves": 1})
-    policy = tacksim.train(scene)
-    table = tmp_path / "q.yaml"
-    policy.save(str(table))
-    env = tacksim.Env(scene, action="maze")
-    obs, info = env.reset(seed=3)
+def sail_table(env, policy, seed):
+    obs, info = env.reset(seed=seed)
     moves = 0
     while True:
         fine, col, row, counter = (int(v) for v in obs[8:12])
         obs, reward, terminated, truncated, info = env.step(policy.greedy(bool(fine), col, row, counter))
         moves += 1
         if terminated or truncated:
-            break
-    tacksim_cli("run", TESTBED, "--policy", str(table), "--seed", "3", "--set", "control.lookahead_moves=1",
+            return info, moves
+
+
+@pytest.mark.parametrize("lookahead,plan", [(3, True), (1, False)])
+def test_maze_env_sails_as_tacksim_run_sails_its_table(tmp_path, lookahead, plan):
+    # the table's greedy moves, given by the agent at each decision, sail tacksim run's run to the
+    # bit: with the table as the plan the look-ahead follows it as tacksim run's does; without a
+    # plan the executor goes one move at a time, which is tacksim run with one move of look-ahead.
+    scene = tacksim.load_scene(TESTBED, {"control.lookahead_moves": lookahead})
+    policy = tacksim.train(scene)
+    table = tmp_path / "q.yaml"
+    policy.save(str(table))
+    env = tacksim.Env(scene, action="maze", plan=policy if plan else None)
+    info, moves = sail_table(env, policy, 3)
+    tacksim_cli("run", TESTBED, "--policy", str(table), "--seed", "3", "--set", f"control.lookahead_moves={lookahead}",
                 "--out", str(tmp_path / "run"))
     row = last_row(tmp_path / "run" / "trajectory.csv")
     assert info["pose"].tolist() == [float(row[k]) for k in ("x", "y", "z", "roll", "pitch", "yaw")]
     assert info["outcome"] == tacksim_json(tmp_path / "run" / "summary.json")["outcome"]
     assert moves > 5
+
+
+def test_the_plan_is_the_table_as_it_is_now():
+    # the executor reads the plan at every control tick: writing the table's view changes the run.
+    scene = tacksim.load_scene(TESTBED)
+    policy = tacksim.train(scene)
+    env = tacksim.Env(scene, action="maze", plan=policy)
+    before, _ = sail_table(env, policy, 5)
+    again, _ = sail_table(env, policy, 5)
+    assert again["pose"].tolist() == before["pose"].tolist()
+    policy.coarse[:] = 0.0  # in place: the plan becomes the tie-break rule
+    after, _ = sail_table(env, policy, 5)
+    assert after["pose"].tolist() != before["pose"].tolist()
+    with pytest.raises(tacksim.InputError, match="only the maze action mode"):
+        tacksim.Env(scene, action="heading", plan=policy)
+    other = tacksim.train(tacksim.load_scene(TESTBED, {"obstacles[0].center_m[0]": 3.0}))
+    with pytest.raises(tacksim.InputError, match="another maze"):
+        tacksim.Env(scene, action="maze", plan=other)
 
 
 def tacksim_json(path):

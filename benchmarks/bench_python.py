@@ -1,0 +1,103 @@
+#!/usr/bin/env python3
+"""The speed of `import tacksim` (BENCHMARKS.md): one Env.step of 0.1 s from Python, the same 0.1 s
+inside C++ (a one-environment VecEnv step, no Python objects per environment), and VecEnv's
+environment-steps per second on 1 and 2 threads, alternated in one process (1, 2, 1 threads: the
+ratio is to the mean of the two one-thread figures around it). Beside it, the same ratio of a
+plain C++ batch (run_batch, whole episodes per thread, no step-by-step synchronisation): what the
+machine's two cores give at that moment, for the vector's ratio to be read against.
+
+    PYTHONPATH=build/python python3 benchmarks/bench_python.py [--rounds 5]
+"""
+
+import argparse
+import math
+import os
+import statistics
+import sys
+import time
+
+import numpy as np
+
+import tacksim
+
+SOURCE = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+TESTBED = os.path.join(SOURCE, "scenes", "testbed.yaml")
+# long episodes for the per-step figures (no reset inside the timing); the vector benchmark keeps
+# the scene as it is, walls and autoresets included.
+OPEN_WATER = {"pool.walls": False, "episode.timeout_s": 36000}
+
+
+def env_step_us(action, steps):
+    env = tacksim.Env(TESTBED, action=action, overrides=OPEN_WATER)
+    env.reset(seed=0)
+    a = math.pi / 2 if action == "heading" else [0.1, 0.6]
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        env.step(a)
+    return (time.perf_counter() - t0) / steps * 1e6
+
+
+def core_step_us(steps):
+    vec = tacksim.VecEnv(TESTBED, 1, threads=1, overrides=OPEN_WATER)
+    vec.reset(seed=0)
+    a = np.full((1, 1), math.pi / 2)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        vec.step(a)
+    return (time.perf_counter() - t0) / steps * 1e6
+
+
+def vec_rate(num_envs, threads, steps):
+    vec = tacksim.VecEnv(TESTBED, num_envs, threads=threads, seed=0)
+    vec.reset(seed=0)
+    rng = np.random.default_rng(0)
+    actions = rng.uniform(0.0, math.pi, size=(steps, num_envs, 1))
+    t0 = time.perf_counter()
+    for k in range(steps):
+        vec.step(actions[k])
+    return num_envs * steps / (time.perf_counter() - t0)
+
+
+def batch_rate(jobs, seeds):
+    t0 = time.perf_counter()
+    tacksim.run_batch(TESTBED, seeds, first_seed=0, jobs=jobs)
+    return seeds / (time.perf_counter() - t0)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--steps", type=int, default=3000, help="Env steps per round")
+    ap.add_argument("--vec-steps", type=int, default=200, help="VecEnv steps per round")
+    ap.add_argument("--num-envs", type=int, default=64)
+    ap.add_argument("--batch-seeds", type=int, default=24, help="episodes of the C++ batch reference")
+    args = ap.parse_args()
+    rows = {"Env.step heading (0.1 s)": [], "Env.step rudder_sheet (0.1 s)": [], "C++ step (0.1 s)": [],
+            "VecEnv 1 thread (env-steps/s)": [], "VecEnv 2 threads (env-steps/s)": [], "ratio 2/1": [],
+            "C++ batch ratio 2/1 (reference)": []}
+    for r in range(args.rounds):
+        rows["Env.step heading (0.1 s)"].append(env_step_us("heading", args.steps))
+        rows["Env.step rudder_sheet (0.1 s)"].append(env_step_us("rudder_sheet", args.steps))
+        rows["C++ step (0.1 s)"].append(core_step_us(args.steps))
+        one = vec_rate(args.num_envs, 1, args.vec_steps)
+        two = vec_rate(args.num_envs, 2, args.vec_steps)
+        one = (one + vec_rate(args.num_envs, 1, args.vec_steps)) / 2
+        rows["VecEnv 1 thread (env-steps/s)"].append(one)
+        rows["VecEnv 2 threads (env-steps/s)"].append(two)
+        rows["ratio 2/1"].append(two / one)
+        b1 = batch_rate(1, args.batch_seeds)
+        b2 = batch_rate(2, args.batch_seeds)
+        b1 = (b1 + batch_rate(1, args.batch_seeds)) / 2
+        rows["C++ batch ratio 2/1 (reference)"].append(b2 / b1)
+        print(f"round {r + 1}/{args.rounds}: Env.step {rows['Env.step heading (0.1 s)'][-1]:.1f} us, "
+              f"VecEnv {one:,.0f} -> {two:,.0f} env-steps/s ({two / one:.2f}x), batch {b2 / b1:.2f}x", file=sys.stderr)
+    print(f"| figure | median of {args.rounds} | min | max |")
+    print("|---|---|---|---|")
+    for name, v in rows.items():
+        unit = " us" if "(0.1 s)" in name else ("x" if "ratio" in name else "")
+        fmt = (lambda x: f"{x:.1f}{unit}") if unit == " us" else ((lambda x: f"{x:.2f}x") if unit == "x" else (lambda x: f"{x:,.0f}"))
+        print(f"| {name} | {fmt(statistics.median(v))} | {fmt(min(v))} | {fmt(max(v))} |")
+
+
+if __name__ == "__main__":
+    main()
