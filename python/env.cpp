@@ -320,6 +320,17 @@ void VecEnvCore::Reset(uint64_t first, float* obs) {
   });
 }
 
+void VecEnvCore::ResetNext(float* obs, uint64_t* seeds) {
+  const size_t n = envs_.size();
+  ForEachEnv(n, threads_, [&](size_t i) {
+    seeds[i] = first_seed_ + static_cast<uint64_t>(episodes_[i]) * n + i;
+    envs_[i]->Reset(seeds[i]);
+    ++episodes_[i];
+    pending_reset_[i] = 0;
+    std::copy(envs_[i]->obs(), envs_[i]->obs() + kObsSize, obs + i * kObsSize);
+  });
+}
+
 void VecEnvCore::Step(const double* actions, const Out& out) {
   const size_t n = envs_.size();
   const int width = envs_[0]->action_size();

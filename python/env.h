@@ -135,6 +135,10 @@ class VecEnvCore {
 
   /// Resets every environment (seeds first + i) and writes the observations (num_envs × kObsSize).
   void Reset(uint64_t first, float* obs);
+  /// Resets every environment to its next episode of the sequence (the seed an autoreset would
+  /// have given it) and writes the observations; each environment's episode seeds returned in
+  /// `seeds`.
+  void ResetNext(float* obs, uint64_t* seeds);
   /// One step of every environment: `actions` is num_envs × action_size; writes observations,
   /// rewards, the end flags, and each environment's time, true pose (6), outcome code and
   /// clearance after the step.

@@ -114,6 +114,8 @@ struct PyEnv {
   int width = 0, height = 0;
   std::string camera;
 
+  void Close() { drawing.reset(); }
+
   py::dict Info() const {
     py::dict info;
     info["t"] = core->time_s();
@@ -377,6 +379,8 @@ PYBIND11_MODULE(_core, m) {
           arg("seed"))
       .def("step", &PyEnv::Step, arg("action"))
       .def("render", &PyEnv::Render, arg("width"), arg("height"), arg("camera"))
+      .def("close", &PyEnv::Close,
+           "frees the drawing (its OSMesa context); render() makes a new one")
       .def_property_readonly("action_size", [](const PyEnv& e) { return e.core->action_size(); })
       .def_property_readonly("decision_hz",
                              [](const PyEnv& e) -> py::object {
@@ -420,6 +424,19 @@ PYBIND11_MODULE(_core, m) {
             return obs;
           },
           arg("seed"))
+      .def("reset_next",
+           [](VecEnvCore& v) {
+             py::array_t<float> obs(
+                 {static_cast<ssize_t>(v.num_envs()), static_cast<ssize_t>(kObsSize)});
+             py::array_t<uint64_t> seeds(v.num_envs());
+             float* o = obs.mutable_data();
+             uint64_t* s = seeds.mutable_data();
+             {
+               py::gil_scoped_release release;
+               v.ResetNext(o, s);
+             }
+             return py::make_tuple(obs, seeds);
+           })
       .def(
           "step",
           [](VecEnvCore& v,

@@ -186,7 +186,7 @@ class Env(_EnvBase):
         return self._core.render(int(w), int(h), self.camera)
 
     def close(self):
-        pass
+        self._core.close()
 
     @property
     def unwrapped(self):
@@ -223,7 +223,7 @@ class VecEnv:
                                       _reward_name(reward), self.num_envs, 0 if threads is None else int(threads),
                                       plan)
         self.decision_hz = self._core.decision_hz
-        self._next_seed = seed
+        self._seed = seed
         self._started = False
 
     @property
@@ -235,18 +235,20 @@ class VecEnv:
         self._core.threads = int(n)
 
     def reset(self, *, seed=None, options=None):
-        """Resets all: (observations num_envs × 14, info)."""
+        """Resets all: (observations num_envs × 14, {"seed": each environment's episode seed}).
+        With a seed s, environment i starts at s + i; without one, each environment goes on to
+        the next episode of its sequence (the seed its autoreset would have taken); the first
+        time without one, the constructor's seed or one from entropy."""
         if options:
             raise InputError(f"reset options {sorted(options)}: none are accepted (use overrides)")
-        if seed is not None:
-            self._next_seed = int(seed)
-        elif self._next_seed is None:
-            self._next_seed = _entropy_seed()
-        first = self._next_seed
-        self._next_seed += 1 << 32  # a later reset without a seed starts a fresh block
+        if seed is None and self._started:
+            obs, seeds = self._core.reset_next()
+            return obs, {"seed": seeds}
+        if seed is None:
+            seed = self._seed if self._seed is not None else _entropy_seed()
         self._started = True
-        obs = self._core.reset(first)
-        return obs, {"seed": first + np.arange(self.num_envs, dtype=np.uint64)}
+        obs = self._core.reset(int(seed))
+        return obs, {"seed": int(seed) + np.arange(self.num_envs, dtype=np.uint64)}
 
     def step(self, actions):
         """actions: num_envs moves (maze) or num_envs × action_size numbers. Returns observations,

@@ -245,6 +245,8 @@ def test_render_draws_the_pool_off_screen():
     # the water is blue: more blue than red over the picture
     assert img[..., 2].mean() > img[..., 0].mean()
     assert tacksim.Env(TESTBED).render() is None
+    env.close()  # frees the drawing; a later render makes another
+    assert np.array_equal(env.render(), img)
 
 
 def rss_kib():

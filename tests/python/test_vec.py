@@ -88,3 +88,16 @@ def test_spaces_and_bad_actions():
         tacksim.VecEnv(TESTBED, 0)
     with pytest.raises(tacksim.InputError, match="callable"):
         tacksim.VecEnv(TESTBED, 2, reward=lambda o, i: 0.0)
+
+
+def test_a_reset_without_a_seed_goes_on_with_each_environment_s_sequence():
+    vec = tacksim.VecEnv(TESTBED, 3, seed=10, overrides=SHORT)
+    obs, info = vec.reset()
+    assert info["seed"].tolist() == [10, 11, 12]
+    obs, info = vec.reset()
+    assert info["seed"].tolist() == [13, 14, 15]
+    assert np.array_equal(obs[1], tacksim.Env(TESTBED, overrides=SHORT).reset(seed=14)[0])
+    for _ in range(31):  # 3.1 s: each environment's episode ends (3 s) and the next step resets it
+        vec.step(np.zeros((3, 1)))
+    assert vec.reset()[1]["seed"].tolist() == [19, 20, 21]
+    assert vec.reset(seed=0)[1]["seed"].tolist() == [0, 1, 2]
