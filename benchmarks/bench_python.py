@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
 """The speed of `import tacksim` (BENCHMARKS.md): one Env.step of 0.1 s from Python, the same 0.1 s
 inside C++ (a one-environment VecEnv step, no Python objects per environment), and VecEnv's
-environment-steps per second on 1 and 2 threads, alternated in one process (1, 2, 1 threads: the
-ratio is to the mean of the two one-thread figures around it). Beside it, the same ratio of a
-plain C++ batch (run_batch, whole episodes per thread, no step-by-step synchronisation): what the
-machine's two cores give at that moment, for the vector's ratio to be read against.
+environment-steps per second on 1 and 2 threads. This machine's speed drifts by tens of percent
+within a minute, so the thread counts alternate finely: one VecEnv switches between 1 and 2
+threads every 5 steps and each count's time is summed. Beside it, the same ratio of a plain C++
+batch (run_batch, whole episodes per thread, no step-by-step synchronisation), alternating jobs
+every 4 episodes: what the machine's two cores give at that moment, to read the vector's against.
 
     PYTHONPATH=build/python python3 benchmarks/bench_python.py [--rounds 5]
 """
@@ -47,31 +48,46 @@ def core_step_us(steps):
     return (time.perf_counter() - t0) / steps * 1e6
 
 
-def vec_rate(num_envs, threads, steps):
-    vec = tacksim.VecEnv(TESTBED, num_envs, threads=threads, seed=0)
+def vec_rates(num_envs, blocks, per_block=5):
+    """(1-thread, 2-thread) env-steps/s of one VecEnv switching between them every few steps."""
+    vec = tacksim.VecEnv(TESTBED, num_envs, threads=1, seed=0)
     vec.reset(seed=0)
     rng = np.random.default_rng(0)
-    actions = rng.uniform(0.0, math.pi, size=(steps, num_envs, 1))
-    t0 = time.perf_counter()
-    for k in range(steps):
-        vec.step(actions[k])
-    return num_envs * steps / (time.perf_counter() - t0)
+    spent, steps = {1: 0.0, 2: 0.0}, {1: 0, 2: 0}
+    for b in range(blocks):
+        threads = 1 + b % 2
+        vec.threads = threads
+        actions = rng.uniform(0.0, math.pi, size=(per_block, num_envs, 1))
+        t0 = time.perf_counter()
+        for a in actions:
+            vec.step(a)
+        spent[threads] += time.perf_counter() - t0
+        steps[threads] += per_block
+    return tuple(num_envs * steps[t] / spent[t] for t in (1, 2))
 
 
-def batch_rate(jobs, seeds):
-    t0 = time.perf_counter()
-    tacksim.run_batch(TESTBED, seeds, first_seed=0, jobs=jobs)
-    return seeds / (time.perf_counter() - t0)
+def batch_ratio(scene, policy, blocks, per_block=4):
+    """episodes/s on 2 jobs over 1 of run_batch, alternating every few episodes."""
+    spent, runs = {1: 0.0, 2: 0.0}, {1: 0, 2: 0}
+    for b in range(blocks):
+        jobs = 1 + b % 2
+        t0 = time.perf_counter()
+        tacksim.run_batch(scene, per_block, first_seed=b // 2 * per_block, jobs=jobs, policy=policy)
+        spent[jobs] += time.perf_counter() - t0
+        runs[jobs] += per_block
+    return (runs[2] / spent[2]) / (runs[1] / spent[1])
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--steps", type=int, default=3000, help="Env steps per round")
-    ap.add_argument("--vec-steps", type=int, default=200, help="VecEnv steps per round")
+    ap.add_argument("--vec-steps", type=int, default=1000, help="VecEnv steps per round (half on each count)")
     ap.add_argument("--num-envs", type=int, default=64)
-    ap.add_argument("--batch-seeds", type=int, default=24, help="episodes of the C++ batch reference")
+    ap.add_argument("--batch-seeds", type=int, default=160, help="episodes of the C++ batch reference per round")
     args = ap.parse_args()
+    scene = tacksim.load_scene(TESTBED)
+    policy = tacksim.train(scene)
     rows = {"Env.step heading (0.1 s)": [], "Env.step rudder_sheet (0.1 s)": [], "C++ step (0.1 s)": [],
             "VecEnv 1 thread (env-steps/s)": [], "VecEnv 2 threads (env-steps/s)": [], "ratio 2/1": [],
             "C++ batch ratio 2/1 (reference)": []}
@@ -79,18 +95,14 @@ def main():
         rows["Env.step heading (0.1 s)"].append(env_step_us("heading", args.steps))
         rows["Env.step rudder_sheet (0.1 s)"].append(env_step_us("rudder_sheet", args.steps))
         rows["C++ step (0.1 s)"].append(core_step_us(args.steps))
-        one = vec_rate(args.num_envs, 1, args.vec_steps)
-        two = vec_rate(args.num_envs, 2, args.vec_steps)
-        one = (one + vec_rate(args.num_envs, 1, args.vec_steps)) / 2
+        one, two = vec_rates(args.num_envs, max(2, args.vec_steps // 5))
         rows["VecEnv 1 thread (env-steps/s)"].append(one)
         rows["VecEnv 2 threads (env-steps/s)"].append(two)
         rows["ratio 2/1"].append(two / one)
-        b1 = batch_rate(1, args.batch_seeds)
-        b2 = batch_rate(2, args.batch_seeds)
-        b1 = (b1 + batch_rate(1, args.batch_seeds)) / 2
-        rows["C++ batch ratio 2/1 (reference)"].append(b2 / b1)
+        b = batch_ratio(scene, policy, max(2, args.batch_seeds // 4))
+        rows["C++ batch ratio 2/1 (reference)"].append(b)
         print(f"round {r + 1}/{args.rounds}: Env.step {rows['Env.step heading (0.1 s)'][-1]:.1f} us, "
-              f"VecEnv {one:,.0f} -> {two:,.0f} env-steps/s ({two / one:.2f}x), batch {b2 / b1:.2f}x", file=sys.stderr)
+              f"VecEnv {one:,.0f} -> {two:,.0f} env-steps/s ({two / one:.2f}x), batch {b:.2f}x", file=sys.stderr)
     print(f"| figure | median of {args.rounds} | min | max |")
     print("|---|---|---|---|")
     for name, v in rows.items():

@@ -30,7 +30,7 @@ class OutsideHeading : public Guidance {
 /// fn(i) for i in [0, n) on `threads` OpenMP threads (0: one per core). OpenMP keeps its threads
 /// between calls, so that a vector step of a millisecond or two pays no thread start (starting
 /// them at every step gave 1.3-1.5x on 2 threads). The dynamic schedule lets a core that runs
-/// faster take more environments (a static one measured no better, BENCHMARKS.md). Each item
+/// faster take more environments (a static one measured worse, BENCHMARKS.md). Each item
 /// writes only its own slots, so the result is the same for any number of threads. The first
 /// exception is rethrown after all items are done.
 template <class Fn>

@@ -19,7 +19,7 @@ What the test changes, so that the suite stays within minutes (printed for every
   ${SLURM_ARRAY_TASK_ID} ... /K         run once for each task 1..K, as the job array would
   mpirun                                as root and oversubscribed (Open MPI's environment)
   q_learning_in_physics.py              --episodes 64 --eval-seeds 10 (its defaults: 4000, 200)
-  bench_python.py                       one short round (--rounds 1 --steps 200 --vec-steps 10 --batch-seeds 2)
+  bench_python.py                       one short round (--rounds 1 --steps 200 --vec-steps 10 --batch-seeds 8)
 Python commands run with PYTHONPATH=build/python, as docs/python.md says; those that use the module
 are not run when the build has none (the sanitizer build).
 Not run: `bash scripts/demo.sh` (run first, with --no-build), `bash scripts/test.sh` (the suite
@@ -106,7 +106,7 @@ def shortened(cmd):
         c = c.split(" #")[0].rstrip() + " --episodes 64 --eval-seeds 10"
     if "bench_python.py" in c:
         c = re.sub(r"\s--rounds\s+\d+", "", c.split(" #")[0].rstrip()) + \
-            " --rounds 1 --steps 200 --vec-steps 10 --batch-seeds 2"
+            " --rounds 1 --steps 200 --vec-steps 10 --batch-seeds 8"
     m = re.search(r"inertia_delay\.sh(\s+(\d+))?", c)
     if m:
         seeds = min(int(m.group(2)), 10) if m.group(2) else 10
