@@ -32,7 +32,6 @@ __all__ = ["Env", "VecEnv", "Scene", "Policy", "InputError", "load_scene", "run_
 
 OBS_INDEX = {name: i for i, name in enumerate(OBS_NAMES)}
 MOVES = ("left", "right", "up")
-ACTION_MODES = ("maze", "heading", "rudder_sheet")
 
 
 def _yaml_value(v):
