@@ -45,7 +45,7 @@ Transition Arrive(const Maze& m, const State& from, const State& next, bool vert
   // the move's length along its axis, in coarse cells.
   const Vec2 a = StateCentre(m, from), b = StateCentre(m, next);
   t.length = vertical ? std::abs(b.y - a.y) / m.coarse.cell_h_m : std::abs(b.x - a.x) / m.coarse.cell_w_m;
-  const CellInfo& info = next.fine ? m.FineInfo(next.cell) : m.CoarseInfo(next.cell);
+  const CellInfo& info = InfoOf(m, next);
   t.reward = info.reward;
   t.terminal = info.terminal;
   t.outcome = OutcomeOfCell(m, info, next.fine ? m.CoarseOfFine(next.cell) : next.cell);
@@ -96,7 +96,7 @@ State StartState(const Maze& m) { return StateAt(m, m.spec.start_m, 0); }
 
 std::string MazeProblem(const Maze& m) {
   const State s = StartState(m);
-  const CellInfo& info = s.fine ? m.FineInfo(s.cell) : m.CoarseInfo(s.cell);
+  const CellInfo& info = InfoOf(m, s);
   if (info.terminal) {
     const char* what = info.kind == CellKind::kBoundary ? "a border column" :
                        info.kind == CellKind::kObstacle ? "the obstacle's cell" : "the goal row";

@@ -49,6 +49,10 @@ State StartState(const Maze& m);
 std::string MazeProblem(const Maze& m);
 /// The state of a pool position with a given counter (the projection execution uses).
 State StateAt(const Maze& m, Vec2 p_m, int counter);
+/// The cell of a state, in its stage's grid.
+inline const CellInfo& InfoOf(const Maze& m, const State& s) {
+  return s.fine ? m.FineInfo(s.cell) : m.CoarseInfo(s.cell);
+}
 /// Max tack steps in the stage of `s`.
 int MaxTacks(const Maze& m, const State& s);
 

@@ -68,18 +68,6 @@ ActionMode ParseActionMode(const std::string& name) {
   throw InputError("action '" + name + "': expected maze, heading or rudder_sheet");
 }
 
-const char* ActionModeName(ActionMode m) {
-  switch (m) {
-    case ActionMode::kMaze:
-      return "maze";
-    case ActionMode::kHeading:
-      return "heading";
-    case ActionMode::kRudderSheet:
-      return "rudder_sheet";
-  }
-  return "?";
-}
-
 RewardMode ParseRewardMode(const std::string& name) {
   if (name == "maze") return RewardMode::kMaze;
   if (name == "progress") return RewardMode::kProgress;
@@ -98,17 +86,11 @@ EnvCore::EnvCore(std::shared_ptr<const SceneModel> model, std::shared_ptr<const 
     throw InputError("plan: only the maze action mode has one");
   if (plan_ && plan_->maze.spec.Hash() != maze().spec.Hash())
     throw InputError("plan: the table is of another maze than this scene's");
-  const double physics_hz = model_->scene.physics.rate_hz;
   if (o.decision_hz > 0.0) {
-    const double k = physics_hz / o.decision_hz;
-    if (!std::isfinite(k) || k < 1.0 - 1e-9 || std::abs(k - std::round(k)) > 1e-9) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%g", physics_hz);
-      throw InputError("decision_hz: must divide physics.rate_hz (" + std::string(buf) +
-                       ") a whole number of times");
-    }
-    steps_per_decision_ = static_cast<int>(std::lround(k));
-  } else if (o.decision_hz < 0.0 || std::isnan(o.decision_hz)) {
+    const std::string problem = model_->scene.RateProblem(o.decision_hz);
+    if (!problem.empty()) throw InputError("decision_hz: " + problem);
+    steps_per_decision_ = model_->scene.StepsPer(o.decision_hz);
+  } else if (o.decision_hz != 0.0) {
     throw InputError("decision_hz: must be > 0 (or None)");
   } else {
     steps_per_decision_ = o.action == ActionMode::kMaze ? 0 : model_->control_every;
@@ -231,19 +213,22 @@ double EnvCore::Reward(double goal_distance_before) const {
   return r;
 }
 
-double EnvCore::Step(const double* action) {
-  if (done()) throw std::logic_error("step() after the episode ended: call reset() first");
+void EnvCore::CheckAction(const double* action) const {
   for (int i = 0; i < action_size(); ++i) {
     if (!std::isfinite(action[i])) throw std::invalid_argument("action is not a finite number");
   }
+  const double a = action[0];
+  if (options_.action == ActionMode::kMaze && a != 0.0 && a != 1.0 && a != 2.0)
+    throw std::invalid_argument("maze action must be 0 (left), 1 (right) or 2 (up)");
+}
+
+double EnvCore::Step(const double* action) {
+  if (done()) throw std::logic_error("step() after the episode ended: call reset() first");
+  CheckAction(action);
   switch (options_.action) {
-    case ActionMode::kMaze: {
-      const double a = action[0];
-      if (a != 0.0 && a != 1.0 && a != 2.0)
-        throw std::invalid_argument("maze action must be 0 (left), 1 (right) or 2 (up)");
-      move_ = static_cast<Action>(static_cast<int>(a));
+    case ActionMode::kMaze:
+      move_ = static_cast<Action>(static_cast<int>(action[0]));
       break;
-    }
     case ActionMode::kHeading:
       heading_rad_ = WrapAngle(action[0]);
       break;
@@ -255,6 +240,7 @@ double EnvCore::Step(const double* action) {
   Episode& e = *episode_;
   const double d0 = GoalDistance(e);
   const bool maze = options_.action == ActionMode::kMaze;
+  bool decision = false;  // the step ended at a decision: maze_state_ is the state it is about
   if (steps_per_decision_ > 0) {
     for (int k = 0; k < steps_per_decision_ && !e.done(); ++k) {
       const bool tick = e.ControlDue();
@@ -268,7 +254,6 @@ double EnvCore::Step(const double* action) {
     // the next action is the one that tick sails.
     const State decided = maze_state_;
     long made = 0;
-    bool decision = false;
     while (!e.done()) {
       if (e.ControlDue()) {
         e.SenseAhead();
@@ -284,9 +269,8 @@ double EnvCore::Step(const double* action) {
       e.Step();
       ++made;
     }
-    if (!decision && executor_->started()) maze_state_ = executor_->state();
   }
-  if (maze && steps_per_decision_ > 0 && executor_->started()) maze_state_ = executor_->state();
+  if (!decision && maze && executor_->started()) maze_state_ = executor_->state();
   if (!maze && tracker_.started()) maze_state_ = tracker_.state();
   trail_.push_back(e.state().p_world.head<2>());
   Observe();
@@ -309,47 +293,40 @@ void VecEnvCore::set_threads(int threads) {
   threads_ = threads;
 }
 
+uint64_t VecEnvCore::ResetToNext(size_t i) {
+  const uint64_t seed = first_seed_ + static_cast<uint64_t>(episodes_[i]) * envs_.size() + i;
+  envs_[i]->Reset(seed);
+  ++episodes_[i];
+  pending_reset_[i] = 0;
+  return seed;
+}
+
 void VecEnvCore::Reset(uint64_t first, float* obs) {
   first_seed_ = first;
-  const size_t n = envs_.size();
-  ForEachEnv(n, threads_, [&](size_t i) {
-    envs_[i]->Reset(first + i);
-    episodes_[i] = 1;
-    pending_reset_[i] = 0;
-    std::copy(envs_[i]->obs(), envs_[i]->obs() + kObsSize, obs + i * kObsSize);
-  });
+  std::fill(episodes_.begin(), episodes_.end(), 0);
+  ResetNext(obs, nullptr);
 }
 
 void VecEnvCore::ResetNext(float* obs, uint64_t* seeds) {
-  const size_t n = envs_.size();
-  ForEachEnv(n, threads_, [&](size_t i) {
-    seeds[i] = first_seed_ + static_cast<uint64_t>(episodes_[i]) * n + i;
-    envs_[i]->Reset(seeds[i]);
-    ++episodes_[i];
-    pending_reset_[i] = 0;
+  ForEachEnv(envs_.size(), threads_, [&](size_t i) {
+    const uint64_t seed = ResetToNext(i);
+    if (seeds) seeds[i] = seed;
     std::copy(envs_[i]->obs(), envs_[i]->obs() + kObsSize, obs + i * kObsSize);
   });
 }
 
 void VecEnvCore::Step(const double* actions, const Out& out) {
   const size_t n = envs_.size();
-  const int width = envs_[0]->action_size();
+  const size_t width = static_cast<size_t>(envs_[0]->action_size());
   // the actions are checked before any environment moves.
-  const bool maze = envs_[0]->action_mode() == ActionMode::kMaze;
-  for (size_t i = 0; i < n * static_cast<size_t>(width); ++i) {
-    if (!std::isfinite(actions[i])) throw std::invalid_argument("action is not a finite number");
-    if (maze && actions[i] != 0.0 && actions[i] != 1.0 && actions[i] != 2.0)
-      throw std::invalid_argument("maze action must be 0 (left), 1 (right) or 2 (up)");
-  }
+  for (size_t i = 0; i < n; ++i) envs_[i]->CheckAction(actions + i * width);
   ForEachEnv(n, threads_, [&](size_t i) {
     EnvCore& env = *envs_[i];
     double reward = 0.0;
     if (pending_reset_[i]) {
-      env.Reset(first_seed_ + static_cast<uint64_t>(episodes_[i]) * n + i);
-      ++episodes_[i];
-      pending_reset_[i] = 0;
+      ResetToNext(i);
     } else {
-      reward = env.Step(actions + i * static_cast<size_t>(width));
+      reward = env.Step(actions + i * width);
       pending_reset_[i] = env.done();
     }
     std::copy(env.obs(), env.obs() + kObsSize, out.obs + i * kObsSize);

@@ -23,7 +23,6 @@ namespace tacksim::gym {
 enum class ActionMode { kMaze, kHeading, kRudderSheet };
 /// "maze", "heading" or "rudder_sheet"; InputError otherwise.
 ActionMode ParseActionMode(const std::string& name);
-const char* ActionModeName(ActionMode m);
 
 /// The reward computed in C++: the maze's terminal rewards paid on the physical outcome, the
 /// same plus metres made good toward the goal, or none (0: Python's callable gives it).
@@ -67,6 +66,8 @@ class EnvCore {
   /// episode is over and std::invalid_argument for a move that is not 0, 1 or 2 or a number that
   /// is not finite.
   double Step(const double* action);
+  /// Throws std::invalid_argument as Step does for a bad action, without stepping.
+  void CheckAction(const double* action) const;
 
   ActionMode action_mode() const { return options_.action; }
   int action_size() const { return options_.action == ActionMode::kRudderSheet ? 2 : 1; }
@@ -82,11 +83,9 @@ class EnvCore {
   /// The maze state the observation shows, and the moves the paper's rules allow in it.
   const State& maze_state() const { return maze_state_; }
   std::array<bool, kActionCount> allowed() const;
-  /// Steps per decision (0: to the next maze state).
-  int steps_per_decision() const { return steps_per_decision_; }
+  /// Steps per second of sim time; 0 for the maze mode's steps to the next decision.
   double decision_hz() const;
   const Episode& episode() const { return *episode_; }
-  const SceneModel& model() const { return *model_; }
   const Maze& maze() const { return maze_policy_->maze; }
   /// The true x, y after every decision of this episode (for pictures).
   const std::vector<Eigen::Vector2d>& trail() const { return trail_; }
@@ -103,7 +102,7 @@ class EnvCore {
   std::shared_ptr<const Policy> maze_policy_;
   std::shared_ptr<const Policy> plan_;
   EnvOptions options_;
-  int steps_per_decision_ = 0;
+  int steps_per_decision_ = 0;  // physics steps a step; 0: to the next maze state
   uint64_t seed_ = 0;
   std::unique_ptr<Episode> episode_;
   const PolicyExecutor* executor_ = nullptr;  // maze mode: the episode's guidance
@@ -137,7 +136,7 @@ class VecEnvCore {
   void Reset(uint64_t first, float* obs);
   /// Resets every environment to its next episode of the sequence (the seed an autoreset would
   /// have given it) and writes the observations; each environment's episode seeds returned in
-  /// `seeds`.
+  /// `seeds` (when not null).
   void ResetNext(float* obs, uint64_t* seeds);
   /// One step of every environment: `actions` is num_envs × action_size; writes observations,
   /// rewards, the end flags, and each environment's time, true pose (6), outcome code and
@@ -155,6 +154,9 @@ class VecEnvCore {
   void Step(const double* actions, const Out& out);
 
  private:
+  /// Begins environment i's next episode of its sequence; returns its seed.
+  uint64_t ResetToNext(size_t i);
+
   std::vector<std::unique_ptr<EnvCore>> envs_;
   std::vector<long> episodes_;  // episodes begun by each environment
   std::vector<char> pending_reset_;

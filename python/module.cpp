@@ -76,14 +76,20 @@ void SetTable(QTable& t, const py::array_t<double, py::array::forcecast>& a, con
                      std::to_string(t.rows()) + ", " + std::to_string(t.counters()) + ", 3)");
   }
   auto r = a.unchecked<4>();
-  for (int c = 0; c < t.cols(); ++c)
-    for (int row = 0; row < t.rows(); ++row)
-      for (int k = 0; k < t.counters(); ++k)
-        for (int x = 0; x < kActionCount; ++x) {
-          const double q = r(c, row, k, x);
-          if (!std::isfinite(q)) throw InputError(std::string(name) + ": Q values must be finite");
-          t.at({c, row}, k, static_cast<Action>(x)) = q;
-        }
+  const auto each = [&](auto&& f) {
+    for (int c = 0; c < t.cols(); ++c)
+      for (int row = 0; row < t.rows(); ++row)
+        for (int k = 0; k < t.counters(); ++k)
+          for (int x = 0; x < kActionCount; ++x) f(c, row, k, x);
+  };
+  // checked whole before anything is written: a refused array leaves the table as it was.
+  each([&](int c, int row, int k, int x) {
+    if (!std::isfinite(r(c, row, k, x)))
+      throw InputError(std::string(name) + ": Q values must be finite");
+  });
+  each([&](int c, int row, int k, int x) {
+    t.at({c, row}, k, static_cast<Action>(x)) = r(c, row, k, x);
+  });
 }
 
 EnvOptions MakeOptions(const std::string& action, double decision_hz, const std::string& reward) {

@@ -41,10 +41,6 @@ PolicyExecutor::PolicyExecutor(std::shared_ptr<const Policy> policy, const Scene
 
 namespace {
 
-const CellInfo& InfoOf(const Maze& m, const State& s) {
-  return s.fine ? m.FineInfo(s.cell) : m.CoarseInfo(s.cell);
-}
-
 /// True when no point of the segment a–b (sampled every 10 cm) lies in an obstacle cell, coarse
 /// or fine; the fine cells are already grown by the boat's half-beam.
 bool ClearSight(const Maze& m, Vec2 a, Vec2 b) {
@@ -196,7 +192,7 @@ GuidanceCommand PolicyExecutor::Update(const SensedPose& sensed, double t_s) {
   cmd.cell_col = state_.cell.col;
   cmd.cell_row = state_.cell.row;
   const Cell coarse = state_.fine ? m.CoarseOfFine(state_.cell) : state_.cell;
-  const CellInfo& info = state_.fine ? m.FineInfo(state_.cell) : m.CoarseInfo(state_.cell);
+  const CellInfo& info = InfoOf(m, state_);
   Vec2 target;
   if (info.kind == CellKind::kGoalRow) {
     // the maze is over: make for the goal point itself; near the goal, for a limited time.

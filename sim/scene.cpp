@@ -15,18 +15,21 @@ int Scene::StepsPer(double rate_hz) const {
   return static_cast<int>(std::lround(physics.rate_hz / rate_hz));
 }
 
-std::pair<std::string, std::string> Scene::Validate() const {
-  const auto divides = [&](double rate_hz) {
-    const double k = physics.rate_hz / rate_hz;
-    return k >= 1.0 - 1e-9 && std::abs(k - std::round(k)) < 1e-9;
-  };
+std::string Scene::RateProblem(double rate_hz) const {
+  const double k = physics.rate_hz / rate_hz;
+  if (k >= 1.0 - 1e-9 && std::abs(k - std::round(k)) < 1e-9) return "";
   char rate[32];
   std::snprintf(rate, sizeof rate, "%g", physics.rate_hz);
-  const std::string rate_msg = "must divide physics.rate_hz (" + std::string(rate) + ") a whole number of times";
-  if (!divides(control.rate_hz)) return {"control.rate_hz", rate_msg};
-  if (!divides(sensors.mocap.rate_hz)) return {"sensors.mocap.rate_hz", rate_msg};
-  if (!divides(episode.log_rate_hz)) return {"episode.log_rate_hz", rate_msg};
-  if (!divides(wind.gusts.update_hz)) return {"wind.gusts.update_hz", rate_msg};
+  return "must divide physics.rate_hz (" + std::string(rate) + ") a whole number of times";
+}
+
+std::pair<std::string, std::string> Scene::Validate() const {
+  for (const auto& [key, rate_hz] : {std::pair<const char*, double>{"control.rate_hz", control.rate_hz},
+                                     {"sensors.mocap.rate_hz", sensors.mocap.rate_hz},
+                                     {"episode.log_rate_hz", episode.log_rate_hz},
+                                     {"wind.gusts.update_hz", wind.gusts.update_hz}}) {
+    if (std::string problem = RateProblem(rate_hz); !problem.empty()) return {key, problem};
+  }
   if (control.trim.sheet_min_rad > control.trim.sheet_max_rad)
     return {"control.trim.sheet_min_deg", "must be <= control.trim.sheet_max_deg"};
   if (const auto [key, what] = ValidatePlaces(); !key.empty()) return {key, what};

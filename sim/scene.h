@@ -368,6 +368,9 @@ struct Scene {
   /// The part of Validate() about where things stand (pool, start, goal, obstacles, blowers).
   std::pair<std::string, std::string> ValidatePlaces() const;
 
+  /// What is wrong with a rate of `rate_hz` for something stepped with the physics ("must divide
+  /// physics.rate_hz (240) a whole number of times"), or "" when it divides.
+  std::string RateProblem(double rate_hz) const;
   /// Physics steps per sample of something running at `rate_hz` (rates must divide).
   int StepsPer(double rate_hz) const;
 };

@@ -61,8 +61,9 @@ def _override_texts(overrides):
 
 def load_scene(path, overrides=None):
     """Loads a scene file as `tacksim --set` would: `overrides` is a dict {"key.path": value} or
-    a list of "key.path=value" strings, one scalar each (a vector's elements as "key[i]"). Errors raise InputError (a ValueError) carrying the
-    command's `file:line:col: key: what` text."""
+    a list of "key.path=value" strings, one scalar each (a vector's elements as "key[i]").
+    Errors raise InputError (a ValueError) carrying the command's `file:line:col: key: what`
+    text."""
     return _core.load_scene(os.fspath(path), _override_texts(overrides))
 
 
@@ -85,6 +86,15 @@ def run_batch(scene, seeds, first_seed=0, jobs=0, policy=None, overrides=None, a
         return cols
     keys = list(cols)
     return [{k: cols[k][i].item() for k in keys} for i in range(len(cols["seed"]))]
+
+
+def _hz(decision_hz):
+    return 0.0 if decision_hz is None else float(decision_hz)
+
+
+def _refuse_options(options):
+    if options:
+        raise InputError(f"reset options {sorted(options)}: none are accepted (use overrides)")
 
 
 def _entropy_seed():
@@ -141,8 +151,7 @@ class Env(_EnvBase):
         self.action_space = _action_space(self.scene, action)
         self.observation_space = _observation_space()
         self._reward_fn = reward if callable(reward) else None
-        self._core = _core.EnvCore(self.scene, action, 0.0 if decision_hz is None else float(decision_hz),
-                                   _reward_name(reward), plan)
+        self._core = _core.EnvCore(self.scene, action, _hz(decision_hz), _reward_name(reward), plan)
         self.decision_hz = self._core.decision_hz
         self.render_mode = render_mode
         self.render_size = tuple(render_size)
@@ -154,8 +163,7 @@ class Env(_EnvBase):
     def reset(self, *, seed=None, options=None):
         """A fresh episode: (observation, info). `seed` (an int) fixes all its randomness; without
         one, the seed after the last episode's (the constructor's first, or one from entropy)."""
-        if options:
-            raise InputError(f"reset options {sorted(options)}: none are accepted (use overrides)")
+        _refuse_options(options)
         if _gym is not None:
             super().reset(seed=seed)
         if seed is not None:
@@ -218,9 +226,8 @@ class VecEnv:
             self.action_space = Box(np.broadcast_to(a.low, (self.num_envs,) + a.shape),
                                     np.broadcast_to(a.high, (self.num_envs,) + a.shape), dtype=np.float64)
         self.observation_space = Box(-np.inf, np.inf, shape=(self.num_envs, len(OBS_NAMES)), dtype=np.float32)
-        self._core = _core.VecEnvCore(self.scene, action, 0.0 if decision_hz is None else float(decision_hz),
-                                      _reward_name(reward), self.num_envs, 0 if threads is None else int(threads),
-                                      plan)
+        self._core = _core.VecEnvCore(self.scene, action, _hz(decision_hz), _reward_name(reward), self.num_envs,
+                                      0 if threads is None else int(threads), plan)
         self.decision_hz = self._core.decision_hz
         self._seed = seed
         self._started = False
@@ -238,8 +245,7 @@ class VecEnv:
         With a seed s, environment i starts at s + i; without one, each environment goes on to
         the next episode of its sequence (the seed its autoreset would have taken); the first
         time without one, the constructor's seed or one from entropy."""
-        if options:
-            raise InputError(f"reset options {sorted(options)}: none are accepted (use overrides)")
+        _refuse_options(options)
         if seed is None and self._started:
             obs, seeds = self._core.reset_next()
             return obs, {"seed": seeds}

@@ -34,7 +34,7 @@ void ExpectCleanPathToTheGoalRow(const Trained& t) {
               t.path.outcome == MazeOutcome::kTopEdge)
       << MazeOutcomeName(t.path.outcome);
   for (const State& s : t.path.states) {
-    const CellInfo& info = s.fine ? t.maze.FineInfo(s.cell) : t.maze.CoarseInfo(s.cell);
+    const CellInfo& info = InfoOf(t.maze, s);
     EXPECT_GE(info.reward, 0.0);
   }
 }
