@@ -15,6 +15,7 @@ CXX=clang++-14 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTACKSIM_
 cmake --build "$dir" -j "$(nproc)" --target fuzz_scene fuzz_log fuzz_qtable fuzz_runs_csv >/dev/null
 seconds=${1:-0}
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
+export ASAN_OPTIONS="intercept_tls_get_addr=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"  # as scripts/test.sh says
 for h in scene log qtable runs_csv; do
   work="$dir/corpus/$h" crashes="$dir/crashes/$h"
   mkdir -p "$work" "$crashes"

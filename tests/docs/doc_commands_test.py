@@ -168,7 +168,8 @@ def run_doc(doc, cmds, source, root, main_tree, env, with_mpi):
         short = shortened(cmd)
         cmd_env = env
         if cmd.startswith("mpirun"):  # Open MPI's own allocations are not ours to report
-            cmd_env = dict(env, ASAN_OPTIONS="detect_leaks=0")
+            cmd_env = dict(env, ASAN_OPTIONS=":".join(
+                o for o in (env.get("ASAN_OPTIONS"), "detect_leaks=0") if o))
         for prefix, c in expanded(short):
             p, dt = run(prefix + c, tree, cmd_env)
             note = "" if short == cmd else f"  [shortened: {short}]"
