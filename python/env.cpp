@@ -2,10 +2,13 @@
 
 #include <omp.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
+#include <vector>
 
 #include "base/angles.h"
 #include "base/error.h"
@@ -29,23 +32,52 @@ class OutsideHeading : public Guidance {
 
 /// fn(i) for i in [0, n) on `threads` OpenMP threads (0: one per core). OpenMP keeps its threads
 /// between calls, so that a vector step of a millisecond or two pays no thread start (starting
-/// them at every step gave 1.3-1.5x on 2 threads). The dynamic schedule lets a core that runs
-/// faster take more environments (a static one measured worse, BENCHMARKS.md). Each item
-/// writes only its own slots, so the result is the same for any number of threads. The first
-/// exception is rethrown after all items are done.
+/// them at every step gave 1.3-1.5x on 2 threads). Each thread owns a fixed contiguous share of
+/// the environments and steps it front to back, so an environment stays in one core's cache from
+/// step to step; a thread done with its share takes the others' remaining environments from their
+/// back end, so a slowed core hands work over. Against OpenMP's dynamic schedule (any thread
+/// takes the next environment: half of them change core every step) that is 4-11% more
+/// environment-steps a second on 2 threads in one process, and a static one (no hand-over) was
+/// worse than either (BENCHMARKS.md, session 11). Each item writes only its own slots, so the
+/// result is the same for any number of threads. When items throw, the lowest index's exception is
+/// rethrown after all are done.
 template <class Fn>
 void ForEachEnv(size_t n, int threads, const Fn& fn) {
-  std::exception_ptr error;
-  std::mutex mu;
   const int t = threads > 0 ? threads : omp_get_num_procs();
-  const long count = static_cast<long>(n);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(t)
-  for (long i = 0; i < count; ++i) {
-    try {
-      fn(static_cast<size_t>(i));
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mu);
-      if (!error) error = std::current_exception();
+  // share k is [front, back) packed as front << 32 | back; its owner takes the front, others the
+  // back, each claim one compare-and-swap. One cache line each, so owners do not contend.
+  struct alignas(64) Share {
+    std::atomic<uint64_t> range;
+  };
+  std::vector<Share> shares(static_cast<size_t>(t));
+  for (size_t k = 0; k < shares.size(); ++k)
+    shares[k].range.store((uint64_t{n * k / shares.size()} << 32) | (n * (k + 1) / shares.size()),
+                          std::memory_order_relaxed);
+  std::exception_ptr error;
+  size_t error_at = n;
+  std::mutex mu;
+#pragma omp parallel num_threads(t)
+  {
+    // visit every share, own first: all are done even when OpenMP gives fewer than t threads.
+    const size_t me = static_cast<size_t>(omp_get_thread_num());
+    for (size_t v = 0; v < shares.size(); ++v) {
+      std::atomic<uint64_t>& range = shares[(me + v) % shares.size()].range;
+      const bool own = v == 0;
+      uint64_t cur = range.load(std::memory_order_relaxed);
+      for (;;) {
+        const uint64_t front = cur >> 32, back = cur & 0xffffffffu;
+        if (front >= back) break;
+        const uint64_t next = own ? ((front + 1) << 32) | back : (front << 32) | (back - 1);
+        if (!range.compare_exchange_weak(cur, next, std::memory_order_relaxed)) continue;
+        const size_t i = own ? front : back - 1;
+        try {
+          fn(i);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(mu);
+          if (i < error_at) error = std::current_exception(), error_at = i;
+        }
+        cur = range.load(std::memory_order_relaxed);
+      }
     }
   }
   if (error) std::rethrow_exception(error);

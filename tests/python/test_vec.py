@@ -55,9 +55,10 @@ def test_any_thread_count_gives_the_same_arrays(action):
             out += [obs, rew[:, None], term[:, None], trunc[:, None], info["pose"], info["outcome"][:, None]]
         return out
 
-    one, two, many = run(1), run(2), run(5)
-    for a, b, c in zip(one, two, many):
-        assert np.array_equal(a, b) and np.array_equal(a, c)
+    # 5 threads share 8 environments unevenly; 11 leave some threads without a share of their own.
+    one, two, five, eleven = run(1), run(2), run(5), run(11)
+    for a, b, c, d in zip(one, two, five, eleven):
+        assert np.array_equal(a, b) and np.array_equal(a, c) and np.array_equal(a, d)
 
 
 def test_the_threads_can_change_between_steps():
