@@ -26,14 +26,22 @@ std::string ReadTextFile(const std::string& path, const std::string& referrer = 
 /// where an installed tacksim looks for its plot script and render module.
 std::string ExecutableDir();
 
-/// What makes `path` no place for outputs (empty, or the root directory), or "".
+/// What makes `path` no place for outputs (empty, the root directory, a device, a FIFO or a
+/// socket, also behind a symlink), or "".
 std::string OutputPathProblem(const std::string& path);
 /// InputError "--out: " + OutputPathProblem(path) when there is one.
 void RequireOutputPath(const std::string& path);
 
-/// Files written all-or-nothing: each goes to a temporary name first, and only when all are
-/// written are they renamed into place. On failure, whatever was created (temporary files,
-/// directories) is removed and InputError names the path.
+/// What makes `name` (read from a file: a campaign's run name) no single folder or file name, or
+/// "": empty, "." or "..", a '/' or '\\', a control character, over `max_length` bytes.
+std::string NameProblem(const std::string& name, size_t max_length);
+
+/// Files written all-or-nothing: each goes to a temporary name first (base/temps.h), and only
+/// when all are written are they renamed into place. A target that exists and is not a regular
+/// file (a device, a FIFO, a socket, a symlink, a directory) is refused before anything is
+/// written: tacksim replaces only regular files. On failure, whatever was created (temporary
+/// files, directories) is removed and InputError names the path and, for a failed write, the
+/// system's reason ("No space left on device").
 class OutputSet {
  public:
   void Add(std::string path, std::string content) { files_.emplace_back(std::move(path), std::move(content)); }
@@ -46,9 +54,39 @@ class OutputSet {
 /// One file, all-or-nothing (an OutputSet of one).
 void WriteFileAtomically(const std::string& path, const std::string& content);
 
+/// A file written inside a directory this process is building (a StagedDir's path()), which
+/// the directory's commit makes visible: created new (never through a symlink), errors named
+/// as OutputSet's.
+void WriteNewFile(const std::string& path, const std::string& content);
+
+/// The name of the lock file that marks an output directory as taken.
+inline constexpr const char* kLockFileName = ".tacksim.lock";
+
+/// An output directory held by this process for its run: made when missing, and taken under a
+/// lock (flock on DIR/.tacksim.lock, which holds the taker's process id) so that a second
+/// tacksim writing into it is refused at once: InputError "DIR: in use by another tacksim run
+/// (process N); …". Released when destroyed: the lock file removed, and the directories it made
+/// too when nothing was written into them. A path that exists and is not a directory is refused.
+class OutputDir {
+ public:
+  explicit OutputDir(std::string dir);
+  ~OutputDir();
+  OutputDir(const OutputDir&) = delete;
+  OutputDir& operator=(const OutputDir&) = delete;
+  const std::string& path() const { return dir_; }
+
+ private:
+  std::string dir_;
+  int fd_ = -1;
+  std::vector<std::string> made_;  // the directories made, outermost first
+};
+
 /// A new directory built under a temporary name beside its target (`.NAME.tmpPID`) and renamed
-/// onto it by Commit(); destroyed uncommitted, the temporary tree is removed. A target that
-/// exists is refused: InputError "TARGET: exists; " + `exists_hint`.
+/// onto it by Commit(); destroyed uncommitted, the temporary tree is removed. The target is
+/// reserved at once (made empty, with its lock file), so that a second writer is refused before
+/// either has worked: "TARGET: in use by another tacksim run (process N)"; a target that exists
+/// otherwise is refused: InputError "TARGET: exists; " + `exists_hint`. A reservation that a
+/// killed run left (the lock file alone, its process gone) is taken over, and said so.
 class StagedDir {
  public:
   StagedDir(std::string target, const std::string& exists_hint);
@@ -62,7 +100,9 @@ class StagedDir {
   void Commit();
 
  private:
+  void Release();
   std::string target_, temp_;
+  int lock_fd_ = -1;
 };
 
 }  // namespace tacksim

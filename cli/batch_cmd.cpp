@@ -83,6 +83,7 @@ std::vector<std::string> SweptKeys(const std::vector<SweepAxis>& axes) {
 
 int RunSweepCmd(const SweepArgs& a) {
   if (a.sets.empty()) throw InputError("--set: at least one KEY=V1,V2,... to sweep");
+  const OutputDir out_dir(a.out);
   SweepOptions o{a.seeds, a.first_seed, ResolveJobs(a.jobs), a.policy};
   std::vector<SweepAxis> axes;
   for (const std::string& s : a.sets) axes.push_back(ParseSweepAxis(s));

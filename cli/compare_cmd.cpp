@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 
+#include "base/files.h"
 #include "cli/commands.h"
 #include "cli/flags.h"
 #include "cli/plot.h"
@@ -20,6 +21,7 @@ struct CompareArgs {
 };
 
 int RunCompareCmd(const CompareArgs& a) {
+  const OutputDir out_dir(a.out);
   std::optional<Scene> scene;
   if (!a.scene.empty()) scene = LoadScene(a.scene);
   const Scene* s = scene ? &*scene : nullptr;

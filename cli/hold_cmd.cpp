@@ -24,6 +24,7 @@ struct HoldArgs {
 int RunHold(const HoldArgs& a) {
   RequireFinite("--heading-deg", a.heading_deg, false);
   RequireFinite("--duration-s", a.duration_s, true);
+  const OutputDir out_dir(a.out);
   Scene scene = LoadSceneWithSets(a.scene, a.sets);
   scene.episode.timeout_s = a.duration_s;
   const double heading = WrapAngle(a.heading_deg * kDegToRad);

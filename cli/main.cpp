@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "base/error.h"
+#include "base/temps.h"
 #include "base/suggest.h"
 #include "cli/commands.h"
 #include "cli/flags.h"
@@ -104,6 +105,8 @@ int Fail(const MpiContext& mpi, int code) {
 }  // namespace tacksim
 
 int main(int argc, char** argv) {
+  // first, before MPI or any thread starts: SIGINT and SIGTERM remove this run's temporary files.
+  tacksim::RemoveTempsOnSignal();
   tacksim::MpiContext mpi;
 #ifdef TACKSIM_WITH_MPI
   // under mpirun (or any launcher that sets the Open MPI or PMI environment) join the job;

@@ -1,5 +1,6 @@
 #include "cli/plot.h"
 
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,6 +14,7 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "base/temps.h"
 #include "sim/scene_io.h"
 
 namespace tacksim {
@@ -33,6 +35,9 @@ std::string PlotScript() {
 }  // namespace
 
 void RunPlot(const std::vector<std::string>& args) {
+  // the script's temporary picture of an earlier run that was killed goes first.
+  for (size_t i = 0; i + 1 < args.size(); ++i)
+    if (args[i] == "--out") RemoveStaleTemps(args[i + 1]);
   // spawned with an argument vector, no shell: any path or label (quotes, spaces) goes through as is.
   std::vector<std::string> words = {"/usr/bin/python3", PlotScript()};
   words.insert(words.end(), args.begin(), args.end());
@@ -46,8 +51,16 @@ void RunPlot(const std::vector<std::string>& args) {
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, pipe_fd[1], STDERR_FILENO);
   posix_spawn_file_actions_addclose(&actions, pipe_fd[0]);
+  // the child takes SIGINT and SIGTERM as usual (this process blocks them for its signal thread).
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, argv[0], &actions, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&actions);
   close(pipe_fd[1]);
   std::string err;
@@ -75,16 +88,26 @@ void RunPlot(const std::vector<std::string>& args) {
 
 void RunPlotOnPool(const Scene& scene, std::vector<std::string> args, const std::string& out_png) {
   // the script draws the pool from the resolved scene as JSON, in a file beside the picture.
-  const std::string json = out_png + ".scene" + std::to_string(::getpid()) + ".json";
-  WriteFileAtomically(json, SceneToJson(scene));
+  // the script draws the pool from the resolved scene as JSON, in a temporary file beside the picture.
+  const std::string json = TempPathFor(out_png + ".scene.json");
+  RemoveStaleTemps(out_png + ".scene.json");
+  const int fd = CreateTempFile(json, out_png);
+  try {
+    WriteAll(fd, SceneToJson(scene), out_png);
+    CloseChecked(fd, out_png);
+  } catch (...) {
+    ::close(fd);
+    DiscardTemp(json);
+    throw;
+  }
   args.insert(args.end(), {"--scene-json", json, "--out", out_png});
   try {
     RunPlot(args);
   } catch (...) {
-    std::remove(json.c_str());
+    DiscardTemp(json);
     throw;
   }
-  std::remove(json.c_str());
+  DiscardTemp(json);
 }
 
 void DrawComparison(const std::string& dir, const std::string& sim_trajectory, const Scene* scene) {

@@ -58,7 +58,7 @@ void DrawStill(const RenderArgs& a, const render::PoolView& pool, const Recorded
   render::BoatFrame f = FrameAt(track, t_end, 0.0);
   f.fine = false;
   f.outcome = OutcomeBeside(a.trajectory);
-  render::LoadModule().write_png(a.out, r->Draw(f, trail));
+  WriteFileAtomically(a.out, render::LoadModule().encode_png(r->Draw(f, trail)));
 }
 
 // a video or PNG frames at --fps over the track's time.

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "base/error.h"
+#include "base/files.h"
 #include "cli/commands.h"
 #include "cli/flags.h"
 #include "cli/plot.h"
@@ -26,6 +27,7 @@ struct ReplayArgs {
 };
 
 int RunReplayCmd(const ReplayArgs& a) {
+  const OutputDir out_dir(a.out);
   // one scene, with its --set, for the replay, the log's capture and the comparison alike.
   const Scene scene = LoadSceneWithSets(a.scene, a.sets);
   ReplayOptions o;

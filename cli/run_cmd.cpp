@@ -35,6 +35,7 @@ void SayRun(const RunArgs& a, const Episode& e, const ExecutorStats& ex) {
 }
 
 int RunRun(const RunArgs& a) {
+  const OutputDir out_dir(a.out);  // taken first: a second run into it is refused before either works
   Scene scene = LoadSceneWithSets(a.scene, a.sets);
   if (a.duration_s > 0.0) scene.episode.timeout_s = a.duration_s;
   const Maze maze = BuildMaze(MazeSpecFromScene(scene));

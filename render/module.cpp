@@ -50,7 +50,7 @@ const Module kModule{
     [](const std::string& path, double fps, int width, int height) -> std::unique_ptr<Video> {
       return std::make_unique<ModuleVideo>(path, fps, width, height);
     },
-    [](const std::string& path, const Image& image) { WritePng(path, MatOf(image)); },
+    [](const Image& image) { return EncodePng(MatOf(image)); },
 };
 
 }  // namespace

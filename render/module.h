@@ -38,15 +38,17 @@ class Video {
   virtual std::string codec() const = 0;
 };
 
-inline constexpr int kModuleAbi = 1;
+inline constexpr int kModuleAbi = 2;
 
 /// What libtacksim_render.so offers. Errors are thrown as std::runtime_error (or
 /// std::invalid_argument), as by the classes behind them.
 struct Module {
   int abi = kModuleAbi;
   std::unique_ptr<Drawing> (*drawing)(const PoolView& pool, const RenderOptions& options) = nullptr;
+  /// A video written to `path` as it comes (the caller's temporary name; it renames it when whole).
   std::unique_ptr<Video> (*video)(const std::string& path, double fps, int width, int height) = nullptr;
-  void (*write_png)(const std::string& path, const Image& image) = nullptr;
+  /// A PNG file's bytes (the caller writes them).
+  std::string (*encode_png)(const Image& image) = nullptr;
 };
 
 /// The module, loaded on the first call: $TACKSIM_RENDER_MODULE if set, else

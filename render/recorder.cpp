@@ -1,15 +1,21 @@
 #include "render/recorder.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include "base/error.h"
 #include "base/files.h"
 #include "base/format.h"
+#include "base/temps.h"
 
 namespace tacksim::render {
 namespace {
@@ -86,10 +92,65 @@ RenderOptions RenderOptionsOf(const PictureOptions& a, const PoolView& pool) {
   return o;
 }
 
+namespace {
+
+// what makes a finished MP4 file incomplete, or "": its top-level boxes must cover the file
+// exactly and hold ftyp, mdat and moov (which the encoder writes last: a disk that fills while
+// it encodes leaves it out or cut).
+std::string Mp4Problem(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0);
+  bool ftyp = false, mdat = false, moov = false;
+  std::streamoff at = 0;
+  while (in && at < size) {
+    unsigned char h[16];
+    if (size - at < 8 || !in.read(reinterpret_cast<char*>(h), 8)) return "a box header is cut short";
+    uint64_t box = (uint64_t{h[0]} << 24) | (uint64_t{h[1]} << 16) | (uint64_t{h[2]} << 8) | h[3];
+    const std::string type(reinterpret_cast<const char*>(h + 4), 4);
+    if (box == 1) {
+      if (size - at < 16 || !in.read(reinterpret_cast<char*>(h + 8), 8)) return "a box header is cut short";
+      box = 0;
+      for (int i = 8; i < 16; ++i) box = (box << 8) | h[i];
+    } else if (box == 0) {
+      box = static_cast<uint64_t>(size - at);
+    }
+    if (box < 8 || box > static_cast<uint64_t>(size - at)) return "the " + type + " box runs past the end of the file";
+    ftyp |= type == "ftyp", mdat |= type == "mdat", moov |= type == "moov";
+    at += static_cast<std::streamoff>(box);
+    in.seekg(at);
+  }
+  if (!ftyp || !mdat || !moov) return "no index (moov box): the encoder stopped before the end";
+  return "";
+}
+
+// why a file of a megabyte cannot be written beside `target` (errno's text), or "".
+std::string SpaceProblem(const std::string& target) {
+  const std::string probe = TempPathFor(target + ".space");
+  std::string why;
+  try {
+    const int fd = CreateTempFile(probe, target);
+    try {
+      WriteAll(fd, std::string(size_t{1} << 20, '\0'), target);
+      CloseChecked(fd, target);
+    } catch (...) {
+      ::close(fd);
+      throw;
+    }
+  } catch (const InputError& e) {
+    why = e.what();
+  }
+  DiscardTemp(probe);
+  return why;
+}
+
+}  // namespace
+
 struct FrameSink::Impl {
   double fps;
   int width, height;
-  std::string video_path;
+  std::string video_path, video_temp;
   std::unique_ptr<StagedDir> frames;
   std::unique_ptr<Video> video;
   long count = 0;
@@ -99,23 +160,44 @@ FrameSink::FrameSink(const PictureOptions& a, const RenderOptions& o) : impl_(st
   impl_->fps = a.fps;
   impl_->width = o.width;
   impl_->height = o.height;
-  if (!a.frames.empty()) impl_->frames = std::make_unique<StagedDir>(a.frames, "--frames needs a new directory");
   if (!a.video.empty()) {
     std::error_code ec;
     const fs::path dir = fs::path(a.video).parent_path();
     if (!dir.empty() && !fs::is_directory(dir, ec)) throw InputError(a.video + ": no such directory " + dir.string());
     if (!VideoContainer(LowerExtension(a.video)))
       throw InputError(a.video + ": videos are H.264 (or MPEG-4) in an MP4 container; name the file .mp4 (or .m4v, .mov)");
+    if (const std::string what = NotARegularFile(a.video); !what.empty())
+      throw InputError(a.video + ": is " + what + ", not a regular file; tacksim replaces only regular files");
+    RemoveStaleTemps(a.video);
     impl_->video_path = a.video;
-    impl_->video = LoadModule().video(a.video, a.fps, o.width, o.height);
+    impl_->video_temp = TempPathFor(a.video);
+    // the temporary made here (registered, so that a signal removes it) and a megabyte written to
+    // it: a full disk is named now, with its reason, not as an encoder that cannot open.
+    const int fd = CreateTempFile(impl_->video_temp, a.video);
+    try {
+      WriteAll(fd, std::string(size_t{1} << 20, '\0'), a.video);
+      if (::ftruncate(fd, 0) != 0) throw InputError(a.video + ": cannot write file: " + std::strerror(errno));
+      CloseChecked(fd, a.video);
+      impl_->video = LoadModule().video(impl_->video_temp, a.fps, o.width, o.height);
+    } catch (...) {
+      ::close(fd);  // EBADF when already closed
+      DiscardTemp(impl_->video_temp);
+      throw;
+    }
+  }
+  if (!a.frames.empty()) impl_->frames = std::make_unique<StagedDir>(a.frames, "--frames needs a new directory");
+}
+
+FrameSink::~FrameSink() {
+  if (impl_->video) {
+    impl_->video.reset();  // the encoder's thread stopped before its file goes
+    DiscardTemp(impl_->video_temp);
   }
 }
 
-FrameSink::~FrameSink() = default;
-
 void FrameSink::Write(const Image& img) {
   if (impl_->video) impl_->video->Write(img);
-  if (impl_->frames) LoadModule().write_png(FramePath(impl_->frames->path(), impl_->count), img);
+  if (impl_->frames) WriteNewFile(FramePath(impl_->frames->path(), impl_->count), LoadModule().encode_png(img));
   ++impl_->count;
 }
 
@@ -124,8 +206,15 @@ std::string FrameSink::Finish() {
   const std::string dims = std::to_string(impl_->width) + "x" + std::to_string(impl_->height);
   if (impl_->video) {
     impl_->video->Close();
+    if (const std::string problem = Mp4Problem(impl_->video_temp); !problem.empty()) {
+      const std::string space = SpaceProblem(impl_->video_path);
+      throw InputError(space.empty() ? impl_->video_path + ": the video was not written whole: " + problem : space);
+    }
+    const std::string codec = impl_->video->codec();
+    impl_->video.reset();
+    CommitTempFile(impl_->video_temp, impl_->video_path);
     msg += "video " + impl_->video_path + ": " + std::to_string(impl_->count) + " frames " + dims + " at " +
-           FormatDouble(impl_->fps) + " fps (" + impl_->video->codec() + ")\n";
+           FormatDouble(impl_->fps) + " fps (" + codec + ")\n";
   }
   if (impl_->frames) {
     impl_->frames->Commit();

@@ -585,21 +585,16 @@ cv::Mat Renderer::Draw(const BoatFrame& f, const std::vector<Eigen::Vector2d>& t
   return bgr;
 }
 
-void WritePng(const std::string& path, const cv::Mat& image) {
-  const std::filesystem::path p(path);
-  const std::string temp = (p.parent_path() / ("." + p.filename().string() + ".tmp" + std::to_string(::getpid()) + ".png")).string();
+std::string EncodePng(const cv::Mat& image) {
+  std::vector<uchar> bytes;
   bool ok = false;
   try {
-    ok = cv::imwrite(temp, image);
+    ok = cv::imencode(".png", image, bytes);
   } catch (const cv::Exception&) {
     ok = false;
   }
-  std::error_code ec;
-  if (ok) std::filesystem::rename(temp, path, ec);
-  if (!ok || ec) {
-    std::filesystem::remove(temp, ec);
-    throw std::runtime_error(path + ": cannot write image");
-  }
+  if (!ok) throw std::runtime_error("cannot encode a PNG image");
+  return std::string(bytes.begin(), bytes.end());
 }
 
 // encoding runs on its own thread behind a short queue, so that drawing the next frame and
@@ -648,32 +643,21 @@ struct VideoSink::Impl {
 
 VideoSink::VideoSink(const std::string& path, double fps, int width, int height)
     : impl_(std::make_unique<Impl>()), path_(path), width_(width), height_(height) {
-  const std::filesystem::path p(path);
-  temp_ = (p.parent_path() / ("." + p.stem().string() + ".tmp" + std::to_string(::getpid()) + p.extension().string())).string();
   // TACKSIM_VIDEO_NO_H264=1 takes the fallback on purpose (its test; builds whose FFmpeg lacks x264).
   const char* no_h264 = std::getenv("TACKSIM_VIDEO_NO_H264");
   const bool try_h264 = !(no_h264 && std::string(no_h264) == "1");
-  if (try_h264 && impl_->writer.open(temp_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, {width, height})) {
+  if (try_h264 && impl_->writer.open(path_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, {width, height})) {
     codec_ = "h264";
   } else {
-    std::fprintf(stderr, "warning: %s: H.264 (avc1) is not available to OpenCV here; writing MPEG-4 (mp4v)\n", path.c_str());
-    if (!impl_->writer.open(temp_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, {width, height})) {
-      std::error_code ec;
-      std::filesystem::remove(temp_, ec);
-      throw std::runtime_error(path + ": cannot open a video writer (H.264 or MPEG-4)");
-    }
+    if (!impl_->writer.open(path_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, {width, height}))
+      throw std::runtime_error(path_ + ": cannot open a video writer (H.264 or MPEG-4)");
+    std::fprintf(stderr, "warning: H.264 (avc1) is not available to OpenCV here; writing MPEG-4 (mp4v)\n");
     codec_ = "mpeg4";
   }
   impl_->Start();
 }
 
-VideoSink::~VideoSink() {
-  impl_->Stop();
-  if (!temp_.empty()) {
-    std::error_code ec;
-    std::filesystem::remove(temp_, ec);
-  }
-}
+VideoSink::~VideoSink() { impl_->Stop(); }
 
 void VideoSink::Write(const cv::Mat& frame) {
   if (frame.cols != width_ || frame.rows != height_ || frame.type() != CV_8UC3)
@@ -683,16 +667,6 @@ void VideoSink::Write(const cv::Mat& frame) {
   ++frames_;
 }
 
-void VideoSink::Close() {
-  impl_->Stop();
-  std::error_code ec;
-  std::filesystem::rename(temp_, path_, ec);
-  if (ec) {
-    std::filesystem::remove(temp_, ec);
-    temp_.clear();
-    throw std::runtime_error(path_ + ": cannot write video");
-  }
-  temp_.clear();
-}
+void VideoSink::Close() { impl_->Stop(); }
 
 }  // namespace tacksim::render

@@ -54,13 +54,14 @@ class Renderer {
   std::unique_ptr<Gl> gl_;
 };
 
-/// Writes an image atomically (temporary file, then rename); throws std::runtime_error.
-void WritePng(const std::string& path, const cv::Mat& image);
+/// The PNG file of an image, in memory (written by the caller, through base/files.h's writer, so
+/// that a write error is named as every other output's); throws std::runtime_error.
+std::string EncodePng(const cv::Mat& image);
 
 /// An H.264 (avc1) video, or MPEG-4 (mp4v) with a warning on stderr when this OpenCV cannot
-/// write H.264. Written to a temporary file and renamed by Close(); destroyed unclosed, it
-/// removes the temporary file. Frames of the wrong size are refused (VideoWriter would drop them
-/// silently).
+/// write H.264, written to `path` as it comes (the caller names a temporary and renames it when
+/// whole). Close() finishes the file. Frames of the wrong size are refused (VideoWriter would
+/// drop them silently).
 class VideoSink {
  public:
   VideoSink(const std::string& path, double fps, int width, int height);
@@ -75,7 +76,7 @@ class VideoSink {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  std::string path_, temp_, codec_;
+  std::string path_, codec_;
   int width_, height_;
   long frames_ = 0;
 };

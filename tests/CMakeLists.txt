@@ -13,7 +13,7 @@ function(tacksim_test_program name library)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-tacksim_test_program(base_tests tacksim_base base/base_test.cpp)
+tacksim_test_program(base_tests tacksim_base base/base_test.cpp base/outputs_test.cpp)
 tacksim_test_program(models_tests tacksim_models
   models/foil_test.cpp models/hull_test.cpp models/hydrostatics_test.cpp models/wind_test.cpp
   models/boat_test.cpp models/geometry_test.cpp)

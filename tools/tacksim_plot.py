@@ -19,6 +19,8 @@ import csv
 import json
 import math
 import os
+import signal
+import stat
 import sys
 
 import matplotlib
@@ -35,10 +37,21 @@ def read_csv(path):
 
 
 def save(fig, out):
-    tmp = out + ".tmp.png"
-    fig.savefig(tmp, dpi=130, bbox_inches="tight")
-    plt.close(fig)
-    os.replace(tmp, out)
+    """Writes the figure all-or-nothing, under tacksim's temporary name (.NAME.tmpPID.png, which a
+    later tacksim run removes if this process is killed), and never over anything but a file."""
+    if os.path.lexists(out) and not stat.S_ISREG(os.lstat(out).st_mode):
+        bad_input(f"{out}: is not a regular file; tacksim replaces only regular files")
+    head, name = os.path.split(out)
+    tmp = os.path.join(head, f".{name}.tmp{os.getpid()}{os.path.splitext(name)[1]}")
+    try:
+        fig.savefig(tmp, dpi=130, bbox_inches="tight", format="png")
+        os.replace(tmp, out)
+    except OSError as e:
+        bad_input(f"{out}: cannot write file: {e.strerror}")
+    finally:
+        plt.close(fig)
+        if os.path.lexists(tmp):
+            os.unlink(tmp)
 
 
 def bad_input(message):
@@ -346,4 +359,6 @@ def main():
 
 
 if __name__ == "__main__":
+    # SIGTERM unwinds like Ctrl-C, so that save() removes its temporary file.
+    signal.signal(signal.SIGTERM, lambda sig, frame: sys.exit(128 + sig))
     main()

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -74,10 +75,17 @@ TEST_F(FilesTest, AFailedOutputSetLeavesNothingBehind) {
 }
 
 TEST_F(FilesTest, AStagedDirAppearsOnlyOnCommitAndIsGoneWhenDropped) {
+  // while it is built, the target is only reserved: empty but for its lock.
+  const auto entries = [&](const std::string& d) {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(d)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  };
   {
     StagedDir d(Path("out"), "choose another");
     std::ofstream(d.path() + "/f.txt") << "x";
-    EXPECT_FALSE(fs::exists(Path("out")));
+    EXPECT_EQ(entries(Path("out")), std::vector<std::string>{kLockFileName});
   }
   EXPECT_FALSE(fs::exists(Path("out")));
   EXPECT_TRUE(fs::is_empty(dir_));
@@ -85,6 +93,8 @@ TEST_F(FilesTest, AStagedDirAppearsOnlyOnCommitAndIsGoneWhenDropped) {
   std::ofstream(d.path() + "/f.txt") << "x";
   d.Commit();
   EXPECT_EQ(ReadTextFile(Path("out/f.txt")), "x");
+  EXPECT_EQ(entries(Path("out")), std::vector<std::string>{"f.txt"});  // no lock, no reservation left
+  EXPECT_EQ(entries(dir_.string()), std::vector<std::string>{"out"});  // no temporary beside it
   try {
     StagedDir again(Path("out"), "choose another");
     FAIL() << "an existing directory was taken";
