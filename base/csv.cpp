@@ -85,4 +85,13 @@ std::vector<std::string> CsvCells(const std::string& line) {
   return cells;
 }
 
+std::string CsvField(const std::string& cell) {
+  const bool plain = cell.find_first_of(",\"\r\n") == std::string::npos &&
+                     (cell.empty() || (cell.front() != ' ' && cell.back() != ' ' && cell.front() != '\t' && cell.back() != '\t'));
+  if (plain) return cell;
+  std::string q = "\"";
+  for (const char c : cell) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
 }  // namespace tacksim

@@ -23,4 +23,8 @@ std::vector<CsvRow> ReadCsv(const std::string& text, const std::string& path);
 /// The cells of one line (a record without line breaks), as ReadCsv reads them.
 std::vector<std::string> CsvCells(const std::string& line);
 
+/// `cell` as a CSV field that ReadCsv reads back to it: quoted (quotes doubled) when it holds a
+/// comma, a quote, a line break or surrounding spaces.
+std::string CsvField(const std::string& cell);
+
 }  // namespace tacksim

@@ -1,5 +1,6 @@
 #include "base/format.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +20,22 @@ std::string FormatFixed(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
   return buf;
+}
+
+std::string Quoted(std::string_view value) {
+  std::string out = "'";
+  size_t chars = 0, i = 0;
+  for (; i < value.size() && chars < kMaxQuoted; ++chars) {
+    const unsigned char c = static_cast<unsigned char>(value[i]);
+    // one UTF-8 character whole (its continuation bytes with it), or a '?' for a control byte.
+    size_t n = c < 0x80 ? 1 : c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : c >= 0xC0 ? 2 : 1;
+    n = std::min(n, value.size() - i);
+    if (c < 0x20 || c == 0x7F || (c >= 0x80 && c < 0xC0)) out += '?';
+    else out.append(value.data() + i, n);
+    i += (c >= 0x80 && c < 0xC0) ? 1 : n;
+  }
+  if (i < value.size()) out += "...";
+  return out + "'";
 }
 
 }  // namespace tacksim

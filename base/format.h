@@ -1,7 +1,9 @@
 #pragma once
 // numbers as text in output files.
 
+#include <cstddef>
 #include <string>
+#include <string_view>
 
 namespace tacksim {
 
@@ -11,5 +13,13 @@ std::string FormatDouble(double v);
 
 /// `digits` decimals ("%.*f"); empty for a value that is not finite.
 std::string FormatFixed(double v, int digits);
+
+/// The most characters of a value read from a file that an error line quotes.
+inline constexpr size_t kMaxQuoted = 40;
+
+/// A value read from a file, as an error line quotes it: in single quotes, cut to kMaxQuoted
+/// characters (then "..."), a control character shown as '?'. A 10 MB field or a line of a
+/// password file gives a short line, never the field.
+std::string Quoted(std::string_view value);
 
 }  // namespace tacksim

@@ -20,6 +20,7 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "base/format.h"
 #include "sim/scene_io.h"
 
 #ifdef TACKSIM_WITH_MPI
@@ -205,7 +206,7 @@ Shard ParseShard(const std::string& s, const std::string& flag) {
   };
   const int k = slash == std::string::npos ? 0 : number(s.substr(0, slash));
   const int n = slash == std::string::npos ? 0 : number(s.substr(slash + 1));
-  if (n < 1 || k < 1 || k > n) throw InputError(flag + " " + s + ": expected K/N with 1 <= K <= N <= 999999");
+  if (n < 1 || k < 1 || k > n) throw InputError(flag + " " + (s.size() <= kMaxQuoted ? s : Quoted(s)) + ": expected K/N with 1 <= K <= N <= 999999");
   sh.k = k;
   sh.n = n;
   sh.set = true;
@@ -239,6 +240,9 @@ BatchResult RunBatch(const Scene& scene, const BatchOptions& o, const MpiContext
   // rank 0 owns the files: checked first, then the policy, then the files begun.
   std::vector<RunRecord> done;
   std::string runs_text;
+  // rank 0 takes the directory: a second batch into it is refused at once, not interleaved.
+  std::unique_ptr<OutputDir> out_dir;
+  if (mpi.rank == 0) out_dir = std::make_unique<OutputDir>(o.out);
   if (mpi.rank == 0) CheckOutput(o, identity, res.begin, res.end, &done, &runs_text);
   if (o.policy_file.empty() && mpi.rank == 0 && hooks.training) hooks.training(scene);
   const std::shared_ptr<const Policy> policy = LoadOrTrainPolicy(scene, o.policy_file);
@@ -280,6 +284,7 @@ BatchResult RunBatch(const Scene& scene, const BatchOptions& o, const MpiContext
 
 BatchStats MergeShards(const std::vector<std::string>& dirs, const std::string& out, BatchIdentity* id) {
   if (dirs.empty()) throw InputError("merge: name the shard directories");
+  const OutputDir out_dir(out);
   nlohmann::ordered_json common;
   std::map<int, std::vector<RunRecord>> shards;
   int n_shards = 0;
@@ -288,10 +293,20 @@ BatchStats MergeShards(const std::vector<std::string>& dirs, const std::string& 
     nlohmann::ordered_json j;
     try {
       j = nlohmann::ordered_json::parse(ReadTextFile(bj, "", kMaxSceneFileBytes));
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(bj + ": not a batch.json: " + e.what());
+    } catch (const nlohmann::json::parse_error& e) {
+      // nlohmann's message quotes what it read: the byte alone is said.
+      throw InputError(bj + ": not a batch.json (not JSON at byte " + std::to_string(e.byte) + ")");
     }
+    if (!j.is_object()) throw InputError(bj + ": not a batch.json (not a JSON object)");
+    for (const char* k : {"scene_name", "scene_sha256", "maze_hash", "policy", "tacksim_version"})
+      if (!j.contains(k) || !j[k].is_string()) throw InputError(bj + ": " + k + ": missing, or not a string");
+    if (!j.contains("seeds") || !j["seeds"].is_number_integer() || j["seeds"].get<long long>() < 1 ||
+        j["seeds"].get<long long>() > 1000000000)
+      throw InputError(bj + ": seeds: missing, or not an integer in [1, 1e9]");
+    if (!j.contains("first_seed") || !j["first_seed"].is_number_unsigned())
+      throw InputError(bj + ": first_seed: missing, or not an unsigned integer");
     if (!j.contains("shard")) throw InputError(bj + ": not a shard (written without --shard)");
+    if (!j["shard"].is_string()) throw InputError(bj + ": shard: not a string K/N");
     const Shard sh = ParseShard(j["shard"].get<std::string>(), bj + ": shard");
     j.erase("shard");
     if (common.is_null()) {

@@ -50,14 +50,14 @@ Outcome OutcomeFromName(const std::string& s) {
                     Outcome::kDiverged}) {
     if (s == OutcomeName(o)) return o;
   }
-  throw InputError("unknown outcome '" + s + "'");
+  throw InputError("unknown outcome " + Quoted(s));
 }
 
 double ToDouble(const std::string& s) {
   if (s == "inf") return kInf;
   double v = 0.0;
   const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || p != s.data() + s.size()) throw InputError("not a number: '" + s + "'");
+  if (ec != std::errc() || p != s.data() + s.size()) throw InputError("not a number: " + Quoted(s));
   return v;
 }
 
@@ -65,7 +65,7 @@ template <class T>
 T ToInteger(const std::string& s) {
   T v = 0;
   const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || p != s.data() + s.size()) throw InputError("not an integer: '" + s + "'");
+  if (ec != std::errc() || p != s.data() + s.size()) throw InputError("not an integer: " + Quoted(s));
   return v;
 }
 

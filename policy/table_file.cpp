@@ -94,11 +94,11 @@ Policy PolicyFromYaml(const std::string& text, const std::string& name, const Ma
     if (!root.IsMap() || root["format"].as<std::string>("") != "tacksim-qtable")
       Fail(name, root, "not a tacksim Q-table (format: tacksim-qtable)");
     if (root["version"].as<int>(-1) != kPolicyFormatVersion)
-      Fail(name, root["version"], "format version " + root["version"].as<std::string>("?") + ", this tacksim reads " +
+      Fail(name, root["version"], "format version " + Quoted(root["version"].as<std::string>("?")) + ", this tacksim reads " +
                                       std::to_string(kPolicyFormatVersion));
     const std::string hash = root["maze_hash"].as<std::string>("");
     if (hash != m.spec.Hash())
-      Fail(name, root["maze_hash"], "trained for another scene (maze hash " + hash + ", this scene's is " +
+      Fail(name, root["maze_hash"], "trained for another scene (maze hash " + Quoted(hash) + ", this scene's is " +
                                         m.spec.Hash() + "): retrain it with tacksim train");
     PolicyParams pp;
     pp.mode = m.has_block ? PolicyMode::kCoarseToFine : PolicyMode::kCoarse;

@@ -6,6 +6,7 @@
 
 #include "base/csv.h"
 #include "base/error.h"
+#include "base/format.h"
 #include "base/files.h"
 #include "models/wind.h"
 
@@ -108,7 +109,7 @@ RecordedTrack RecordedTrackFromCsv(const std::string& text, const std::string& p
       char* end = nullptr;
       std::strtod(v.c_str(), &end);
       if (v.empty() || *end != '\0')
-        throw InputError(Where(path, row.line) + ": " + need + ": not a number: '" + v + "'");
+        throw InputError(Where(path, row.line) + ": " + need + ": not a number: " + Quoted(v));
     }
     t.rows.push_back(std::move(f));
   }

@@ -9,6 +9,7 @@
 
 #include "base/csv.h"
 #include "base/error.h"
+#include "base/format.h"
 #include "base/quantile.h"
 #include "models/param.h"
 
@@ -26,7 +27,7 @@ bool Number(const std::string& s, double* v) {
 // something else.
 bool Cell(const std::vector<std::string>& c, size_t i, const std::string& name, const std::string& where, double* v) {
   if (i >= c.size() || c[i].empty()) return false;
-  if (!Number(c[i], v)) throw InputError(where + ": " + name + ": not a number: '" + c[i] + "'");
+  if (!Number(c[i], v)) throw InputError(where + ": " + name + ": not a number: " + Quoted(c[i]));
   return true;
 }
 
@@ -90,8 +91,9 @@ std::string Choose(const std::vector<std::string>& bodies, const std::string& wa
       return b;
   }
   std::string list;
-  for (const std::string& b : bodies) list += (list.empty() ? "" : ", ") + b;
-  throw InputError(where + ": body '" + wanted + "' not in the file (it has " + list + ")");
+  for (size_t i = 0; i < bodies.size() && i < 5; ++i) list += (list.empty() ? "" : ", ") + Quoted(bodies[i]);
+  if (bodies.size() > 5) list += " and " + std::to_string(bodies.size() - 5) + " more";
+  throw InputError(where + ": body " + Quoted(wanted) + " not in the file (it has " + list + ")");
 }
 
 Eigen::Matrix3d Euler(const std::string& order, const Eigen::Vector3d& deg_xyz) {
@@ -118,7 +120,7 @@ std::vector<Raw> ReadMotive(const std::vector<CsvRow>& rows, const std::string& 
     if (units.rfind("millimet", 0) == 0) scale = 0.001;
     else if (units.rfind("centimet", 0) == 0) scale = 0.01;
     else if (units.rfind("met", 0) == 0) scale = 1.0;
-    else throw InputError(at(0) + ": Length Units '" + units + "': expected Meters, Centimeters or Millimeters");
+    else throw InputError(at(0) + ": Length Units " + Quoted(units) + ": expected Meters, Centimeters or Millimeters");
   }
   double rate = 0.0;
   if (meta.count("Export Frame Rate")) Number(meta["Export Frame Rate"], &rate);
@@ -126,7 +128,7 @@ std::vector<Raw> ReadMotive(const std::vector<CsvRow>& rows, const std::string& 
   const GroundMap g = MapOf(cf, true);
   const bool quat = Lower(rot_type) == "quaternion";
   if (!quat && (rot_type.size() != 3 || rot_type.find_first_not_of("XYZ") != std::string::npos))
-    throw InputError(at(0) + ": Rotation Type '" + rot_type + "': expected Quaternion or an Euler order such as XYZ");
+    throw InputError(at(0) + ": Rotation Type " + Quoted(rot_type) + ": expected Quaternion or an Euler order such as XYZ");
   // the column header: "Frame,Time (Seconds),X,Y,..."; above it the Type, Name and ID rows and the
   // row that says Rotation or Position.
   const auto is_header = [](const std::vector<std::string>& c) {
@@ -150,7 +152,7 @@ std::vector<Raw> ReadMotive(const std::vector<CsvRow>& rows, const std::string& 
     if (rigid(k) && std::find(rep->bodies.begin(), rep->bodies.end(), names[k]) == rep->bodies.end())
       rep->bodies.push_back(names[k]);
   if (rep->bodies.empty() && !cf.body.empty())
-    throw InputError(name_row + ": body '" + cf.body + "': the file names no rigid body");
+    throw InputError(name_row + ": body " + Quoted(cf.body) + ": the file names no rigid body");
   rep->body = Choose(rep->bodies, cf.body, name_row);
   std::vector<int> rot, pos;
   for (size_t k = 2; k < axes.size() && k < kinds.size(); ++k) {
@@ -237,11 +239,11 @@ std::vector<Raw> ReadVicon(const std::vector<CsvRow>& rows, const std::string& p
   };
   const std::string au = unit("RX"), lu = unit("TX");
   const double ang = au == "rad" ? 1.0 : au == "deg" || au.empty() ? kDegToRad : 0.0;
-  if (ang == 0.0) throw InputError(at(h + 1) + ": angle unit '" + au + "': expected deg or rad");
+  if (ang == 0.0) throw InputError(at(h + 1) + ": angle unit " + Quoted(au) + ": expected deg or rad");
   double scale = cf.scale;
   if (scale <= 0.0) {
     scale = lu == "mm" || lu.empty() ? 0.001 : lu == "cm" ? 0.01 : lu == "m" ? 1.0 : 0.0;
-    if (scale == 0.0) throw InputError(at(h + 1) + ": length unit '" + lu + "': expected mm, cm or m");
+    if (scale == 0.0) throw InputError(at(h + 1) + ": length unit " + Quoted(lu) + ": expected mm, cm or m");
   }
   const GroundMap g = MapOf(cf, false);
   std::vector<Raw> out;

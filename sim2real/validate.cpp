@@ -9,80 +9,102 @@
 #include <limits>
 #include <map>
 
+#include "base/csv.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "base/format.h"
 #include "base/quantile.h"
 #include "sim/scene_io.h"
+#include "sim/yaml_reader.h"
 
 namespace tacksim {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Where(const std::string& path, const YAML::Node& n) {
-  return tacksim::Where(path, n.Mark().line + 1, n.Mark().column + 1);
-}
-
 std::string Resolve(const fs::path& base, const std::string& p) {
   if (p.empty() || fs::path(p).is_absolute()) return p;
   return (base / p).lexically_normal().string();
 }
 
-// a run's or the defaults' keys, as the manifest names them (paths still unresolved to values).
-struct RunKeys {
-  std::string name, real, sim, scene, transform, body, commands;
-  ReplayOptions replay;
-  bool shift_given = false;  // a replay searches no shift unless the manifest asks
+// the most runs a manifest may list: a day's campaign is tens; each run is a replay.
+constexpr size_t kMaxRuns = 1000;
+// a run's name is a folder under runs/: one path component of at most this many characters.
+constexpr size_t kMaxRunName = 64;
+
+// what a manifest's defaults: may set, and a run too (a run's own keys override the defaults).
+struct ManifestDefaults {
+  std::string scene, transform, body, format = "auto";
+  uint64_t seed = 0;
+  double commands_offset_s = 0.0, max_gap_s = 0.0, max_speed_mps = 3.0;
+  double max_shift_s = -1.0;  // below its range: not given (a compared run then searches, a replay does not)
+  template <class A>
+  void Serialize(A& a) {
+    a.String("scene", scene);
+    a.String("transform", transform);
+    a.String("body", body);
+    a.Choice("format", format, {"auto", "motive", "vicon", "plain"});
+    a.Seed("seed", seed);
+    a.Scalar("commands_offset_s", commands_offset_s,
+             Between(-1e7, 1e7, "a servo log's clock against the capture's: seconds to days, as --commands-offset-s"));
+    a.Scalar("max_gap_s", max_gap_s, Between(0.0, 3600.0, "0: the log's own rule; a gap up to an hour"));
+    a.Scalar("max_speed_mps", max_speed_mps, Between(0.01, 100.0, "the fastest the tracked body may move"));
+    a.Scalar("max_shift_s", max_shift_s, Between(0.0, 3600.0, "a clock shift searched within this"));
+  }
 };
 
-void ApplyKeys(const std::string& manifest, const fs::path& base, const YAML::Node& m, bool run, RunKeys* k) {
-  CleaningOptions& cl = k->replay.compare.reading.cleaning;
-  for (const auto& kv : m) {
-    const std::string key = kv.first.as<std::string>();
-    const YAML::Node& v = kv.second;
-    try {
-      if (run && key == "name") k->name = v.as<std::string>();
-      else if (run && key == "real") k->real = Resolve(base, v.as<std::string>());
-      else if (run && key == "sim") k->sim = Resolve(base, v.as<std::string>());
-      else if (key == "scene") k->scene = Resolve(base, v.as<std::string>());
-      else if (key == "transform") k->transform = Resolve(base, v.as<std::string>());
-      else if (key == "body") k->body = v.as<std::string>();
-      else if (key == "seed") k->replay.seed = v.as<uint64_t>();
-      else if (run && key == "commands") k->replay.commands = Resolve(base, v.as<std::string>());
-      else if (key == "commands_offset_s") k->replay.commands_offset_s = v.as<double>();
-      else if (key == "format") k->replay.compare.reading.format = v.as<std::string>();
-      else if (key == "max_gap_s") cl.max_gap_s = v.as<double>();
-      else if (key == "max_speed_mps") cl.max_speed_mps = v.as<double>();
-      else if (key == "max_shift_s") k->replay.compare.max_shift_s = v.as<double>(), k->shift_given = true;
-      else throw InputError(Where(manifest, kv.first) + ": " + key + ": unknown key");
-    } catch (const YAML::BadConversion&) {
-      throw InputError(Where(manifest, v) + ": " + key + ": wrong type");
-    }
+// one run of runs:.
+struct ManifestRun {
+  std::string name, real, sim, commands;
+  ManifestDefaults d;
+  template <class A>
+  void Serialize(A& a) {
+    a.String("name", name);
+    a.String("real", real);
+    a.String("sim", sim);
+    a.String("commands", commands);
+    d.Serialize(a);
   }
-}
+};
 
-// the run's values: its scene loaded (once per file), its capture transform resolved.
-CampaignRun Resolved(const std::string& manifest, const YAML::Node& r, RunKeys k,
+// the manifest's root: defaults: and runs: (read by hand, each run over a copy of the defaults).
+struct ManifestRoot {
+  ManifestDefaults defaults;
+  template <class A>
+  void Serialize(A& a) {
+    a.Struct("defaults", defaults);
+    a.Known("runs");  // read below, run by run
+  }
+};
+
+// the run's values: its paths resolved against the manifest's folder, its scene loaded (once
+// per file), its capture transform resolved. `where` is the run's place in the manifest.
+CampaignRun Resolved(const std::string& where, const fs::path& base, const ManifestRun& k, const std::string& version,
                      std::map<std::string, std::shared_ptr<const Scene>>* scenes) {
-  if (k.real.empty()) throw InputError(Where(manifest, r) + ": a run needs real (and sim, or a scene to replay in)");
-  if (k.sim.empty() && k.scene.empty())
-    throw InputError(Where(manifest, r) + ": a run without sim is replayed, and needs a scene");
-  if (!k.replay.commands.empty() && !k.sim.empty())
-    throw InputError(Where(manifest, r) + ": commands drive a replay; this run names its sim run");
+  if (k.real.empty()) throw InputError(where + ": a run needs real (and sim, or a scene to replay in)");
+  if (k.sim.empty() && k.d.scene.empty()) throw InputError(where + ": a run without sim is replayed, and needs a scene");
+  if (!k.commands.empty() && !k.sim.empty())
+    throw InputError(where + ": commands drive a replay; this run names its sim run");
   CampaignRun run;
   run.name = k.name;
-  run.real = k.real;
-  run.sim = k.sim;
-  if (!k.scene.empty()) {
-    auto& s = (*scenes)[k.scene];
-    if (!s) s = std::make_shared<const Scene>(LoadScene(k.scene));
+  run.real = Resolve(base, k.real);
+  run.sim = Resolve(base, k.sim);
+  if (!k.d.scene.empty()) {
+    auto& s = (*scenes)[Resolve(base, k.d.scene)];
+    if (!s) s = std::make_shared<const Scene>(LoadScene(Resolve(base, k.d.scene)));
     run.scene = s;
   }
-  run.replay = k.replay;
+  ReplayOptions& r = run.replay;
+  r.version = version;
+  r.seed = k.d.seed;
+  r.commands = Resolve(base, k.commands);
+  r.commands_offset_s = k.d.commands_offset_s;
+  r.compare.reading.format = k.d.format;
+  r.compare.reading.cleaning.max_gap_s = k.d.max_gap_s;
+  r.compare.reading.cleaning.max_speed_mps = k.d.max_speed_mps;
   // a compared run searches the shift, a replayed one runs on the log's clock, unless the manifest says.
-  if (!k.shift_given) run.replay.compare.max_shift_s = run.sim.empty() ? 0.0 : CompareOptions{}.max_shift_s;
-  run.replay.compare.reading.capture = ResolveCapture(run.scene.get(), k.transform, k.body);
+  r.compare.max_shift_s = k.d.max_shift_s >= 0.0 ? k.d.max_shift_s : run.sim.empty() ? 0.0 : CompareOptions{}.max_shift_s;
+  r.compare.reading.capture = ResolveCapture(run.scene.get(), Resolve(base, k.d.transform), k.d.body);
   return run;
 }
 
@@ -123,7 +145,7 @@ std::string TableRow(const CampaignRun& run, const nlohmann::ordered_json& rep, 
   const auto& cl = rep["real"]["cleaning"];
   double removed = 0.0;
   for (const auto& kv : cl["removed"].items()) removed += kv.value().get<double>();
-  std::string row = run.name + "," + run.real;
+  std::string row = CsvField(run.name) + "," + CsvField(run.real);
   for (const char* k : {"time_shift_s", "overlap_s", "position_rmse_m", "heading_rmse_deg", "frechet_m", "dtw_mean_m",
                         "final_position_error_m"})
     row += "," + Cell(Get(m, {k}));
@@ -142,38 +164,33 @@ std::string TableRow(const CampaignRun& run, const nlohmann::ordered_json& rep, 
 }  // namespace
 
 Campaign LoadCampaign(const std::string& manifest, const std::string& version) {
-  const std::string text = ReadTextFile(manifest, "", kMaxSceneFileBytes);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    ThrowInputError(tacksim::Where(manifest, e.mark.line + 1, e.mark.column + 1), "", e.msg);
-  }
-  if (!root.IsMap() || !root["runs"] || !root["runs"].IsSequence() || root["runs"].size() == 0)
-    throw InputError(manifest + ":1:1: expected 'runs:', a list of {name, real, sim, ...}");
+  const YAML::Node root = yaml::ParseYaml(ReadTextFile(manifest, "", kMaxSceneFileBytes), manifest);
+  yaml::LoadContext ctx;
   const fs::path base = fs::path(manifest).parent_path();
-  RunKeys defaults;
-  defaults.replay.version = version;
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    if (key == "defaults") {
-      if (!kv.second.IsMap()) throw InputError(Where(manifest, kv.second) + ": defaults: expected a mapping");
-      ApplyKeys(manifest, base, kv.second, false, &defaults);
-    } else if (key != "runs") {
-      throw InputError(Where(manifest, kv.first) + ": " + key + ": unknown key (defaults, runs)");
-    }
-  }
+  ManifestRoot m;
+  yaml::YamlReader(root, manifest, base.string(), "", &ctx, false).Read(m);
+  const YAML::Node runs = root["runs"];
+  if (!runs || !runs.IsSequence() || runs.size() == 0)
+    throw InputError(yaml::Where(manifest, runs ? runs.Mark() : root.Mark()) + ": runs: expected a list of {name, real, sim, ...}");
+  if (runs.size() > kMaxRuns)
+    throw InputError(yaml::Where(manifest, runs.Mark()) + ": runs: has " + std::to_string(runs.size()) +
+                     " runs; the limit is " + std::to_string(kMaxRuns));
   Campaign c;
   c.manifest = manifest;
   std::map<std::string, std::shared_ptr<const Scene>> scenes;
-  for (const YAML::Node& r : root["runs"]) {
-    if (!r.IsMap()) throw InputError(Where(manifest, r) + ": a run is a mapping {name, real, sim, ...}");
-    RunKeys k = defaults;
-    k.name = "run" + std::to_string(c.runs.size() + 1);
-    ApplyKeys(manifest, base, r, true, &k);
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const std::string key = "runs[" + std::to_string(i) + "]";
+    ManifestRun k;
+    k.d = m.defaults;
+    k.name = "run" + std::to_string(i + 1);
+    yaml::YamlReader(runs[i], manifest, base.string(), key, &ctx, false).Read(k);
+    // the name is a folder under runs/: never a path that leaves it.
+    const std::string at = ctx.where_set.count(key + ".name") ? ctx.where_set[key + ".name"] : yaml::Where(manifest, runs[i].Mark());
+    if (const std::string problem = NameProblem(k.name, kMaxRunName); !problem.empty())
+      throw InputError(at + ": " + key + ".name: " + problem);
     for (const CampaignRun& o : c.runs)
-      if (o.name == k.name) throw InputError(Where(manifest, r) + ": name " + k.name + " given twice");
-    c.runs.push_back(Resolved(manifest, r, k, &scenes));
+      if (o.name == k.name) throw InputError(at + ": " + key + ".name: " + Quoted(k.name) + " is given twice");
+    c.runs.push_back(Resolved(yaml::Where(manifest, runs[i].Mark()), base, k, version, &scenes));
   }
   return c;
 }

@@ -310,7 +310,7 @@ TEST(MocapLogTest, AMotiveRigidBodyIsReadByNameAndTheFirstByDefault) {
     ImportLog(text, "m.csv", "auto", c, CleaningOptions{});
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "m.csv:4: body 'ghost' not in the file (it has wand, boat)");
+    EXPECT_STREQ(e.what(), "m.csv:4: body 'ghost' not in the file (it has 'wand', 'boat')");
   }
 }
 
