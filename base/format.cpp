@@ -22,6 +22,16 @@ std::string FormatFixed(double v, int digits) {
   return buf;
 }
 
+bool ParseDecimal(std::string_view text, double* v) {
+  if (!text.empty() && text[0] == '+') text.remove_prefix(1);
+  if (text.empty() || text.find_first_not_of("0123456789.eE-+") != std::string_view::npos) return false;
+  double x = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), x, std::chars_format::general);
+  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(x)) return false;
+  *v = x;
+  return true;
+}
+
 std::string Quoted(std::string_view value) {
   std::string out = "'";
   size_t chars = 0, i = 0;

@@ -14,6 +14,11 @@ std::string FormatDouble(double v);
 /// `digits` decimals ("%.*f"); empty for a value that is not finite.
 std::string FormatFixed(double v, int digits);
 
+/// `text` read as a finite decimal number (a sign, digits, a point, an exponent; no hex, inf,
+/// nan, spaces or NUL bytes) into `*v`; whether it was one, whole. How tacksim reads a number
+/// from any file or flag.
+bool ParseDecimal(std::string_view text, double* v);
+
 /// The most characters of a value read from a file that an error line quotes.
 inline constexpr size_t kMaxQuoted = 40;
 

@@ -3,7 +3,9 @@
 #include <cstdio>
 #include <memory>
 
+#include "base/error.h"
 #include "base/files.h"
+#include "base/format.h"
 #include "cli/commands.h"
 #include "cli/flags.h"
 #include "sim/episode.h"
@@ -26,6 +28,10 @@ int RunHold(const HoldArgs& a) {
   RequireFinite("--duration-s", a.duration_s, true);
   const OutputDir out_dir(a.out);
   Scene scene = LoadSceneWithSets(a.scene, a.sets);
+  if (a.duration_s < 1.0 / scene.physics.rate_hz)
+    throw InputError("--duration-s " + FormatDouble(a.duration_s) + ": must be at least one physics step (" +
+                     FormatDouble(1.0 / scene.physics.rate_hz) + " s at physics.rate_hz " +
+                     FormatDouble(scene.physics.rate_hz) + ")");
   scene.episode.timeout_s = a.duration_s;
   const double heading = WrapAngle(a.heading_deg * kDegToRad);
   scene.start.heading_rad = heading;  // start on the held heading

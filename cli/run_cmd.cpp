@@ -37,6 +37,9 @@ void SayRun(const RunArgs& a, const Episode& e, const ExecutorStats& ex) {
 int RunRun(const RunArgs& a) {
   const OutputDir out_dir(a.out);  // taken first: a second run into it is refused before either works
   Scene scene = LoadSceneWithSets(a.scene, a.sets);
+  if (a.duration_s > 0.0 && a.duration_s < 1.0 / scene.physics.rate_hz)
+    throw InputError("--duration-s " + FormatDouble(a.duration_s) + ": must be 0 (the scene's timeout) or at least one "
+                     "physics step (" + FormatDouble(1.0 / scene.physics.rate_hz) + " s)");
   if (a.duration_s > 0.0) scene.episode.timeout_s = a.duration_s;
   const Maze maze = BuildMaze(MazeSpecFromScene(scene));
   // picture flags are checked (and the renderer made) before anything runs.

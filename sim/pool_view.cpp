@@ -106,9 +106,8 @@ RecordedTrack RecordedTrackFromCsv(const std::string& text, const std::string& p
     if (f.size() < t.names.size()) f.resize(t.names.size());
     for (const char* need : {"t", "x", "y", "yaw"}) {
       const std::string& v = f[static_cast<size_t>(t.col[need])];
-      char* end = nullptr;
-      std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0')
+      double unused = 0.0;
+      if (!ParseDecimal(v, &unused))
         throw InputError(Where(path, row.line) + ": " + need + ": not a number: " + Quoted(v));
     }
     t.rows.push_back(std::move(f));
@@ -122,9 +121,8 @@ double RecordedTrack::Num(size_t row, const char* name) const {
   if (it == col.end()) return render::kUnknown;
   const std::string& v = rows[row][static_cast<size_t>(it->second)];
   if (v.empty()) return render::kUnknown;
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  return *end == '\0' ? d : render::kUnknown;
+  double d = 0.0;
+  return ParseDecimal(v, &d) ? d : render::kUnknown;
 }
 
 std::string RecordedTrack::Str(size_t row, const char* name) const {

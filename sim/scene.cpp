@@ -73,6 +73,11 @@ std::pair<std::string, std::string> Scene::ValidatePlaces() const {
                                 ") each way, for the boat to turn in it"};
   if (!inside(start.position_m)) return {"start.position_m", "must lie inside the pool"};
   if (!inside(goal.position_m)) return {"goal.position_m", "must lie inside the pool"};
+  // the goal's whole circle, so that the boat can sail into all of it (a circle through the wall
+  // counts a wall contact as a goal).
+  if (pool.walls && (goal.position_m.x() - goal.radius_m <= 0.0 || goal.position_m.x() + goal.radius_m >= pool.width_m ||
+                     goal.position_m.y() - goal.radius_m <= 0.0 || goal.position_m.y() + goal.radius_m >= pool.length_m))
+    return {"goal.radius_m", "the goal's circle must lie inside the pool's walls"};
   if ((start.position_m - goal.position_m).norm() <= goal.radius_m + 0.5 * hull)
     return {"goal.position_m", "must lie farther from the start than the goal's radius and half a hull (" +
                                    metres(goal.radius_m + 0.5 * hull) + ")"};

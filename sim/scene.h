@@ -150,7 +150,7 @@ struct ServoParams {
   template <class A>
   void Serialize(A& a) {
     a.Angle("max_deg", max_rad, AboveUpTo(0.0, 90.0, "a rudder or boom swings at most square to the hull"));
-    a.Angle("rate_deg_s", rate_rad_s, AboveUpTo(0.0, 10000.0, "hobby servos slew 200-1000 °/s"));
+    a.Angle("rate_deg_s", rate_rad_s, Between(1.0, 10000.0, "hobby servos slew 200-1000 °/s, sail winches tens; under 1 °/s nothing turns in a run"));
     a.Scalar("gain", gain, Between(0.05, 5.0, "a servo horn and linkage: driven degrees per commanded degree"));
     a.Angle("offset_deg", offset_rad, Between(-45.0, 45.0, "a linkage's trim"));
   }

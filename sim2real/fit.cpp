@@ -6,6 +6,8 @@
 #include <exception>
 #include <filesystem>
 #include <functional>
+#include <limits>
+#include <set>
 #include <memory>
 
 #include <nlopt.hpp>
@@ -46,7 +48,10 @@ const Json* At(const Json& j, const std::vector<std::string>& path, size_t upto)
   for (size_t i = 0; i < upto && p; ++i) {
     const std::string& k = path[i];
     if (k.front() == '[') {
-      const size_t n = std::stoul(k.substr(1, k.size() - 2));
+      // an index of digits, at most six (no list is longer); anything else names no element.
+      const std::string digits = k.substr(1, k.size() - 2);
+      const bool index = !digits.empty() && digits.size() <= 6 && digits.find_first_not_of("0123456789") == std::string::npos;
+      const size_t n = index ? std::stoul(digits) : std::numeric_limits<size_t>::max();
       p = p->is_array() && n < p->size() ? &(*p)[n] : nullptr;
     } else {
       p = p->is_object() && p->contains(k) ? &(*p)[k] : nullptr;
@@ -90,17 +95,38 @@ std::vector<SceneOverride> FitOverrides(const FitOptions& o, const std::vector<s
   return s;
 }
 
+// a deadline passed during an evaluation: some of its windows were not run.
+struct OutOfTime {};
+
+using Clock = std::chrono::steady_clock;
+
 class Problem {
  public:
-  explicit Problem(const FitOptions& o) : o_(o) {
+  Problem(const FitOptions& o, Clock::time_point deadline) : o_(o) {
     if (o.logs.empty()) throw InputError("fit: no logs");
     if (o.params.empty()) throw InputError("fit: no --param to fit");
+    if (o.params.size() > kMaxFitParameters)
+      throw InputError("--param: " + std::to_string(o.params.size()) + " parameters; the limit is " +
+                       std::to_string(kMaxFitParameters));
     if (!(o.replay.window_s > 0.0)) throw InputError("--window-s: must be > 0");
     const Scene base = LoadScene(o.scene, FitOverrides(o, {}, {}));
     base_ = nlohmann::ordered_json::parse(SceneToJson(base));
+    std::set<std::string> seen;
     for (const FitParameter& p : o.params) {
+      if (!seen.insert(p.key).second) throw InputError("--param " + p.key + ": given twice");
       reads_capture_ |= p.key.rfind("capture.", 0) == 0;
       keys_.push_back(Expand(p, base_));
+      // each bound is a value the scene takes: checked as a scene's number is, before any work.
+      for (const double bound : {p.low, p.high}) {
+        std::vector<SceneOverride> s = FitOverrides(o, {}, {});
+        for (const std::string& k : keys_.back()) s.push_back({k, FormatDouble(bound)});
+        try {
+          LoadScene(o.scene, s);
+        } catch (const InputError& e) {
+          throw InputError("--param " + p.key + "=" + FormatDouble(p.low) + ":" + FormatDouble(p.high) + ": " +
+                           FormatDouble(bound) + " is no value of the scene's: " + e.what());
+        }
+      }
       double mean = 0.0;
       for (const std::string& k : keys_.back()) {
         const std::vector<std::string> path = PathOf(k);
@@ -114,6 +140,9 @@ class Problem {
       logs_.push_back(LoadLog(path, r));
       if (logs_.back().commands.t_s.empty())
         throw InputError(path + ": no recorded rudder and sheet commands to replay (capture.rudder, capture.sheet)");
+      if (Clock::now() > deadline)
+        throw InputError("fit: --budget-s " + FormatDouble(o.budget_s) + " ran out while reading the logs (" +
+                         std::to_string(logs_.size()) + " of " + std::to_string(o.logs.size()) + " read)");
     }
   }
 
@@ -123,7 +152,11 @@ class Problem {
 
   std::vector<SceneOverride> Sets(const std::vector<double>& x) const { return FitOverrides(o_, keys_, x); }
 
-  FitEvaluation Evaluate(const std::vector<double>& x, const std::vector<size_t>& which) const {
+  /// Throws OutOfTime when `deadline` passes before every window has run.
+  FitEvaluation Evaluate(const std::vector<double>& x, const std::vector<size_t>& which,
+                         Clock::time_point deadline) const {
+    ReplayOptions ro = o_.replay;
+    ro.deadline = deadline;
     const Scene scene = LoadScene(o_.scene, Sets(x));
     FitEvaluation ev;
     double total = 0.0;
@@ -135,11 +168,12 @@ class Problem {
         r.compare.reading.capture = scene.capture;
         again = std::make_unique<LoadedLog>(LoadLog(o_.logs[li], r));
       }
-      const std::vector<WindowResult> ws = ReplayWindows(again ? *again : logs_[li], scene, o_.replay);
+      const std::vector<WindowResult> ws = ReplayWindows(again ? *again : logs_[li], scene, ro);
       double sum = 0.0;
       long n = 0;
       std::vector<double> ep, eh;
       for (const WindowResult& w : ws) {
+        if (w.status == kOutOfTime) throw OutOfTime{};
         if (w.status != "ok") continue;
         const double cost = w.end_position_error_m / o_.position_scale_m + w.end_heading_error_rad / o_.heading_scale_rad +
                             o_.distance_weight * std::abs(w.sim_distance_m - w.real_distance_m) / o_.position_scale_m;
@@ -171,9 +205,11 @@ class Problem {
   // the motion statistics of the logs `which` over windows of stats_window_s: the real samples
   // and the sim's track at their times (and the logged rudder at them, in both).
   // Returned as JSON, the sim's with the medians of its windows' heading and position RMSE.
-  std::pair<Json, Json> Motion(const std::vector<double>& x, const std::vector<size_t>& which) const {
+  std::pair<Json, Json> Motion(const std::vector<double>& x, const std::vector<size_t>& which,
+                               Clock::time_point deadline) const {
     const Scene scene = LoadScene(o_.scene, Sets(x));
     ReplayOptions r = o_.replay;
+    r.deadline = deadline;
     r.window_s = o_.stats_window_s;
     r.window_trajectories = true;
     r.compare.reading.capture = scene.capture;
@@ -186,6 +222,7 @@ class Problem {
       std::unique_ptr<LoadedLog> again;
       if (reads_capture_) again = std::make_unique<LoadedLog>(LoadLog(o_.logs[li], r));
       for (const WindowResult& w : ReplayWindows(again ? *again : base, scene, r)) {
+        if (w.status == kOutOfTime) throw OutOfTime{};
         if (w.status != "ok") continue;
         heading_rmse.push_back(w.heading_rmse_rad * kRadToDeg);
         position_rmse.push_back(w.position_rmse_m);
@@ -243,8 +280,9 @@ struct Run {
   std::vector<double> x;
   double objective = 0.0;
   int evaluations = 0;
-  std::string stop;  // NLopt's reason
+  std::string stop;  // NLopt's reason, or "time budget"
   Json history = Json::array();
+  FitEvaluation first, best;  // at the start point (the optimiser's first call) and at x
 };
 
 std::string StopReason(nlopt::result r) {
@@ -258,8 +296,9 @@ std::string StopReason(nlopt::result r) {
   }
 }
 
-// the objective as NLopt calls it: the variables in [0, 1] scaled onto the bounds; an exception
-// stops the optimiser and is rethrown after it.
+// the objective as NLopt calls it: the variables in [0, 1] scaled onto the bounds (the start's
+// own u maps back to the start exactly); an exception stops the optimiser and is rethrown after
+// it, and a deadline that passes during a call stops it as its time budget.
 struct Objective {
   const Problem& p;
   const FitOptions& o;
@@ -267,12 +306,16 @@ struct Objective {
   const std::string& stage;
   int* evaluations;
   const FitProgress& progress;
+  Clock::time_point deadline;
+  std::vector<double> u0;
   nlopt::opt* opt = nullptr;
   Run run;
   std::exception_ptr error;
+  bool out_of_time = false;
   double best = kInf;
 
   std::vector<double> X(const std::vector<double>& u) const {
+    if (u == u0) return p.start();
     std::vector<double> x(u.size());
     for (size_t i = 0; i < u.size(); ++i) x[i] = o.params[i].low + u[i] * (o.params[i].high - o.params[i].low);
     return x;
@@ -280,38 +323,44 @@ struct Objective {
   static double Call(const std::vector<double>& u, std::vector<double>&, void* data) {
     Objective& c = *static_cast<Objective*>(data);
     try {
+      if (Clock::now() > c.deadline) throw OutOfTime{};
       const std::vector<double> x = c.X(u);
-      const double f = c.p.Evaluate(x, c.which).objective;
+      const FitEvaluation ev = c.p.Evaluate(x, c.which, c.deadline);
+      const double f = ev.objective;
+      if (c.run.history.empty()) c.run.first = ev;
+      if (f < c.best || c.run.history.empty()) c.run.best = ev, c.run.x = x;
       c.best = std::min(c.best, f);
       c.run.history.push_back({{"evaluation", c.run.history.size() + 1}, {"objective", f}, {"x", x}});
       ++*c.evaluations;
       if (c.progress) c.progress(*c.evaluations, c.stage, c.best);
       return f;
+    } catch (const OutOfTime&) {
+      c.out_of_time = true;
     } catch (...) {
       c.error = std::current_exception();
-      c.opt->force_stop();
-      return kInf;
     }
+    c.opt->force_stop();
+    return kInf;
   }
 };
 
-// one optimisation on the logs `which`, from the start, within `seconds` and `max_evals`.
-Run Optimise(const Problem& p, const FitOptions& o, const std::vector<size_t>& which, double seconds, int max_evals,
-             const std::string& stage, int* evaluations, const FitProgress& progress) {
+// one optimisation on the logs `which`, from the start, until `deadline` and within `max_evals`.
+// Its run holds no evaluation when the deadline passed during the first.
+Run Optimise(const Problem& p, const FitOptions& o, const std::vector<size_t>& which, Clock::time_point deadline,
+             int max_evals, const std::string& stage, int* evaluations, const FitProgress& progress) {
   const size_t n = o.params.size();
   nlopt::opt opt(nlopt::LN_SBPLX, static_cast<unsigned>(n));
   opt.set_lower_bounds(0.0);
   opt.set_upper_bounds(1.0);
   opt.set_maxeval(max_evals);
-  opt.set_maxtime(std::max(1.0, seconds));
   opt.set_xtol_abs(1e-3);
   opt.set_ftol_abs(1e-4);
   opt.set_initial_step(0.15);
-  Objective obj{p, o, which, stage, evaluations, progress, &opt, Run{}, nullptr, kInf};
-  opt.set_min_objective(&Objective::Call, &obj);
   std::vector<double> u(n);
   for (size_t i = 0; i < n; ++i)
     u[i] = (p.start()[i] - o.params[i].low) / std::max(1e-300, o.params[i].high - o.params[i].low);
+  Objective obj{p, o, which, stage, evaluations, progress, deadline, u, &opt, Run{}, nullptr, false, kInf};
+  opt.set_min_objective(&Objective::Call, &obj);
   double f = 0.0;
   nlopt::result r = nlopt::FAILURE;
   try {
@@ -321,12 +370,11 @@ Run Optimise(const Problem& p, const FitOptions& o, const std::vector<size_t>& w
     r = nlopt::ROUNDOFF_LIMITED;
   }
   if (obj.error) std::rethrow_exception(obj.error);
-  // the best point NLopt saw (it returns it in u).
+  // the best point evaluated (NLopt's, which it returns in u, is the same point).
   Run run = std::move(obj.run);
-  run.x = obj.X(u);
-  run.objective = f;
+  run.objective = run.history.empty() ? kInf : run.best.objective;
   run.evaluations = static_cast<int>(run.history.size());
-  run.stop = StopReason(r);
+  run.stop = obj.out_of_time ? "time budget" : StopReason(r);
   return run;
 }
 
@@ -340,35 +388,52 @@ Json EvaluationJson(const FitEvaluation& e, const std::vector<std::string>& logs
   return {{"objective", e.objective}, {"windows", e.windows}, {"logs", per}};
 }
 
-// leave-one-log-out: each fold fits on all logs but one, from the same start, within its share of
-// `seconds`, and is measured on the one left out.
-Json CrossValidate(const Problem& p, const FitOptions& o, double seconds, int* evaluations, const FitProgress& progress) {
+// the time left until `end`, in seconds.
+double Left(Clock::time_point end) { return std::chrono::duration<double>(end - Clock::now()).count(); }
+
+// leave-one-log-out: each fold fits on all logs but one, from the same start, within an equal
+// share of the time until `deadline`, and is measured on the one left out. A fold the deadline
+// cuts is reported as such.
+Json CrossValidate(const Problem& p, const FitOptions& o, Clock::time_point deadline, int* evaluations,
+                   const FitProgress& progress) {
   Json folds = Json::array();
-  const double each = seconds / static_cast<double>(p.logs());
   for (size_t k = 0; k < p.logs(); ++k) {
+    const Clock::time_point fold_end =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                           std::max(0.0, Left(deadline)) / static_cast<double>(p.logs() - k)));
     std::vector<size_t> train;
     for (size_t i = 0; i < p.logs(); ++i)
       if (i != k) train.push_back(i);
-    const Run r = Optimise(p, o, train, std::max(1.0, each), o.CvMaxEvals(), "fold " + std::to_string(k + 1), evaluations, progress);
-    const FitEvaluation held_before = p.Evaluate(p.start(), {k}), held_after = p.Evaluate(r.x, {k});
-    Json fold = {{"held_out", o.logs[k]},
-                 {"fitted", r.x},
-                 {"evaluations", r.evaluations},
-                 {"train_objective", r.objective},
-                 {"held_out_before", EvaluationJson(held_before, o.logs, {k})},
-                 {"held_out_after", EvaluationJson(held_after, o.logs, {k})}};
-    if (o.stats_window_s > 0.0) {
-      const auto [real, before_k] = p.Motion(p.start(), {k});
-      fold["held_out_motion"] = {{"real", real}, {"sim_before", before_k}, {"sim_after", p.Motion(r.x, {k}).second}};
+    try {
+      const Run r = Optimise(p, o, train, fold_end, o.CvMaxEvals(), "fold " + std::to_string(k + 1), evaluations, progress);
+      if (r.history.empty()) throw OutOfTime{};
+      const FitEvaluation held_before = p.Evaluate(p.start(), {k}, deadline),
+                          held_after = p.Evaluate(r.x, {k}, deadline);
+      Json fold = {{"held_out", o.logs[k]},
+                   {"fitted", r.x},
+                   {"evaluations", r.evaluations},
+                   {"stop", r.stop},
+                   {"train_objective", r.objective},
+                   {"held_out_before", EvaluationJson(held_before, o.logs, {k})},
+                   {"held_out_after", EvaluationJson(held_after, o.logs, {k})}};
+      if (o.stats_window_s > 0.0) {
+        const auto [real, before_k] = p.Motion(p.start(), {k}, deadline);
+        fold["held_out_motion"] = {{"real", real}, {"sim_before", before_k}, {"sim_after", p.Motion(r.x, {k}, deadline).second}};
+      }
+      folds.push_back(fold);
+    } catch (const OutOfTime&) {
+      folds.push_back({{"held_out", o.logs[k]}, {"skipped", "out of time (--budget-s)"}});
     }
-    folds.push_back(fold);
   }
   return folds;
 }
 
 // the calibration issue's acceptance figures: medians over the folds of each held-out log's
-// statistics (real, the base scene's sim, the fold's fitted sim), nulls left out.
-Json HeldOutSummary(const Json& folds) {
+// statistics (real, the base scene's sim, the fold's fitted sim), nulls and skipped folds left out.
+Json HeldOutSummary(const Json& all_folds) {
+  Json folds = Json::array();
+  for (const Json& f : all_folds)
+    if (!f.contains("skipped")) folds.push_back(f);
   const auto median_of = [&](const std::function<Json(const Json&)>& get) {
     std::vector<double> v;
     for (const Json& f : folds)
@@ -391,20 +456,26 @@ Json HeldOutSummary(const Json& folds) {
   return out;
 }
 
-// each parameter's profile: the objective across its bounds, the others at `x`.
-Json Profiles(const Problem& p, const FitOptions& o, const std::vector<double>& x_fit, int* evaluations) {
+// each parameter's profile: the objective across its bounds, the others at `x`; cut short (and
+// said so) when the deadline passes.
+Json Profiles(const Problem& p, const FitOptions& o, const std::vector<double>& x_fit, Clock::time_point deadline,
+              int* evaluations) {
   std::vector<size_t> all(p.logs());
   for (size_t i = 0; i < all.size(); ++i) all[i] = i;
   Json profiles = Json::array();
-  for (size_t i = 0; i < o.params.size() && o.profile_points > 1; ++i) {
-    Json pts = Json::array();
-    for (int k = 0; k < o.profile_points; ++k) {
-      std::vector<double> x = x_fit;
-      x[i] = o.params[i].low + (o.params[i].high - o.params[i].low) * k / (o.profile_points - 1);
-      pts.push_back({{"value", x[i]}, {"objective", p.Evaluate(x, all).objective}});
-      ++*evaluations;
+  try {
+    for (size_t i = 0; i < o.params.size() && o.profile_points > 1; ++i) {
+      Json pts = Json::array();
+      for (int k = 0; k < o.profile_points; ++k) {
+        std::vector<double> x = x_fit;
+        x[i] = o.params[i].low + (o.params[i].high - o.params[i].low) * k / (o.profile_points - 1);
+        pts.push_back({{"value", x[i]}, {"objective", p.Evaluate(x, all, deadline).objective}});
+        ++*evaluations;
+      }
+      profiles.push_back({{"key", o.params[i].key}, {"others_at", "the fit"}, {"points", pts}});
     }
-    profiles.push_back({{"key", o.params[i].key}, {"others_at", "the fit"}, {"points", pts}});
+  } catch (const OutOfTime&) {
+    profiles.push_back({{"skipped", "the remaining profiles: out of time (--budget-s)"}});
   }
   return profiles;
 }
@@ -417,31 +488,36 @@ FitParameter ParseFitParameter(const std::string& text, const std::string& flag)
   if (eq == std::string::npos || eq == 0 || colon == std::string::npos)
     throw InputError(flag + " " + text + ": expected KEY=LOW:HIGH (e.g. wind.blowers[*].speed_mps=1.5:4)");
   p.key = text.substr(0, eq);
-  try {
-    size_t used = 0;
-    p.low = std::stod(text.substr(eq + 1, colon - eq - 1), &used);
-    if (used != colon - eq - 1) throw std::invalid_argument("low");
-    p.high = std::stod(text.substr(colon + 1), &used);
-    if (used != text.size() - colon - 1) throw std::invalid_argument("high");
-  } catch (const std::exception&) {
-    throw InputError(flag + " " + text + ": LOW and HIGH must be numbers");
-  }
-  if (!std::isfinite(p.low) || !std::isfinite(p.high) || !(p.low < p.high))
-    throw InputError(flag + " " + text + ": needs finite LOW < HIGH");
+  // decimal numbers only, as a scene's (no hex, no inf or nan, no spaces).
+  if (!ParseDecimal(text.substr(eq + 1, colon - eq - 1), &p.low) || !ParseDecimal(text.substr(colon + 1), &p.high))
+    throw InputError(flag + " " + text + ": LOW and HIGH must be decimal numbers");
+  if (!(p.low < p.high)) throw InputError(flag + " " + text + ": needs LOW < HIGH");
   return p;
 }
 
 Json Fit(const FitOptions& o, const FitProgress& progress) {
-  const auto t_start = std::chrono::steady_clock::now();
-  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
-  const Problem p(o);
+  // the budget holds from the first read: reading and cleaning the logs count.
+  const Clock::time_point t_start = Clock::now();
+  const auto at = [&](double share) {
+    return t_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(share * o.budget_s));
+  };
+  const Clock::time_point deadline = at(1.0);
+  const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t_start).count(); };
+  const Problem p(o, deadline);
   std::vector<size_t> all(p.logs());
   for (size_t i = 0; i < all.size(); ++i) all[i] = i;
   int evaluations = 0;
-  // the budget: 40% to the fit on all logs, the rest shared by the folds.
+  // the budget: the fit on all logs until 40% of it (80% without folds), the folds until 85%,
+  // the motion statistics and profiles in what is left.
   const bool cv = o.cross_validate && p.logs() > 1;
-  const Run main = Optimise(p, o, all, cv ? 0.4 * o.budget_s : o.budget_s, o.max_evals, "fit", &evaluations, progress);
-  const FitEvaluation before = p.Evaluate(p.start(), all), after = p.Evaluate(main.x, all);
+  const Run main = Optimise(p, o, all, at(cv ? 0.4 : 0.8), o.max_evals, "fit", &evaluations, progress);
+  if (main.history.empty())
+    throw InputError("fit: --budget-s " + FormatDouble(o.budget_s) + " ran out before the first evaluation (at the start "
+                     "point) had replayed every window of the logs; give it more time or shorter logs");
+  const FitEvaluation& before = main.first;
+  const FitEvaluation& after = main.best;
+  Json out_of_time = Json::array();
+  if (main.stop == "time budget") out_of_time.push_back("fit");
 
   Json params = Json::array();
   for (size_t i = 0; i < o.params.size(); ++i)
@@ -470,18 +546,26 @@ Json Fit(const FitOptions& o, const FitProgress& progress) {
   fit["after"] = EvaluationJson(after, o.logs, all);
   fit["history"] = main.history;
   if (o.stats_window_s > 0.0) {
-    const auto [real, sim_before] = p.Motion(p.start(), all);
-    fit["motion"] = {{"window_s", o.stats_window_s},
-                     {"real", real},
-                     {"sim_before", sim_before},
-                     {"sim_after", p.Motion(main.x, all).second}};
+    try {
+      const auto [real, sim_before] = p.Motion(p.start(), all, deadline);
+      fit["motion"] = {{"window_s", o.stats_window_s},
+                       {"real", real},
+                       {"sim_before", sim_before},
+                       {"sim_after", p.Motion(main.x, all, deadline).second}};
+    } catch (const OutOfTime&) {
+      fit["motion"] = {{"window_s", o.stats_window_s}, {"skipped", "out of time (--budget-s)"}};
+      out_of_time.push_back("motion");
+    }
   }
-
-  fit["cross_validation"] = cv ? CrossValidate(p, o, o.budget_s - elapsed(), &evaluations, progress) : Json::array();
+  fit["cross_validation"] = cv ? CrossValidate(p, o, at(0.85), &evaluations, progress) : Json::array();
+  for (const Json& f : fit["cross_validation"])
+    if (f.contains("skipped")) out_of_time.push_back("fold " + f["held_out"].get<std::string>());
   if (cv) fit["held_out_summary"] = HeldOutSummary(fit["cross_validation"]);
-  fit["profiles"] = Profiles(p, o, main.x, &evaluations);
+  fit["profiles"] = Profiles(p, o, main.x, deadline, &evaluations);
+  if (!fit["profiles"].empty() && fit["profiles"].back().contains("skipped")) out_of_time.push_back("profiles");
   fit["evaluations"] = evaluations;
   fit["wall_s"] = elapsed();
+  fit["budget"] = {{"budget_s", o.budget_s}, {"cut_short", out_of_time}};
   return fit;
 }
 

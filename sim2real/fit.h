@@ -21,7 +21,10 @@ struct FitParameter {
   double low = 0.0, high = 0.0;
 };
 
-/// "KEY=LOW:HIGH"; InputError naming `flag` otherwise.
+/// The most parameters one fit takes: each costs its share of the evaluations and a profile.
+inline constexpr size_t kMaxFitParameters = 32;
+
+/// "KEY=LOW:HIGH" with decimal LOW < HIGH; InputError naming `flag` otherwise.
 FitParameter ParseFitParameter(const std::string& text, const std::string& flag = "--param");
 
 struct FitOptions {
@@ -37,7 +40,7 @@ struct FitOptions {
   /// alone). The end point mixes speed and heading; a sim that errs in heading errs less when slow,
   /// so the end point alone rewards a sluggish boat. The distance sailed is speed alone.
   double distance_weight = 0.0;
-  double budget_s = 300.0;                 ///< wall time of the whole fit (all folds share it)
+  double budget_s = 300.0;                 ///< wall time of the whole fit from its first read (folds and profiles too)
   int max_evals = 200;                     ///< of the fit on all logs
   int cv_max_evals = 0;                    ///< of each leave-one-log-out fold (0: max_evals)
   int CvMaxEvals() const { return cv_max_evals > 0 ? cv_max_evals : max_evals; }

@@ -16,12 +16,7 @@
 namespace tacksim {
 namespace {
 
-bool Number(const std::string& s, double* v) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  *v = std::strtod(s.c_str(), &end);
-  return *end == '\0' && std::isfinite(*v);
-}
+bool Number(const std::string& s, double* v) { return ParseDecimal(s, v); }
 
 // the cell of column `name` as a number: false when it is empty or missing, InputError when it is
 // something else.

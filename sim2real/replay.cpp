@@ -1,6 +1,7 @@
 #include "sim2real/replay.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -359,13 +360,24 @@ std::vector<WindowResult> ReplayWindows(const LoadedLog& log, const Scene& scene
   if (!(o.window_s > 0.0)) throw InputError("--window-s: must be > 0");
   const int n = static_cast<int>(std::floor((log.log.t1_s() - log.log.t0_s()) / o.window_s + 1e-9));
   std::vector<WindowResult> ws(static_cast<size_t>(std::max(0, n)));
-  ParallelFor(ws.size(), o.jobs, [&](size_t i) { ws[i] = RunWindow(log, scene, o, static_cast<int>(i)); });
+  ParallelFor(ws.size(), o.jobs, [&](size_t i) {
+    if (std::chrono::steady_clock::now() > o.deadline) {
+      ws[i].index = static_cast<int>(i);
+      ws[i].status = kOutOfTime;
+      return;
+    }
+    ws[i] = RunWindow(log, scene, o, static_cast<int>(i));
+  });
   return ws;
 }
 
 ReplayResult ReplayToDir(const std::string& real_path, const Scene& scene, const ReplayOptions& o,
                          const std::string& out) {
   const LoadedLog log = LoadLog(real_path, o);
+  // a policy where the recorded commands sail the boat would be read and then ignored: refused.
+  if (!o.policy.empty() && !log.commands.t_s.empty())
+    throw InputError("--policy " + o.policy + ": " + real_path +
+                     " has recorded rudder and sheet commands, and they drive the replay; no policy is used");
   if (o.window_s > 0.0) return Windowed(log, scene, o, out);
   double t0 = 0.0;
   const FittedStart start = FirstStart(log, o, &t0);

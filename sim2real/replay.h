@@ -4,6 +4,7 @@
 // then compared with the log — whole, or in consecutive windows each started afresh from the log
 // (multiple shooting), which is what a calibration minimises.
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -50,7 +51,12 @@ struct ReplayOptions {
   double window_s = 0.0;           ///< > 0: replay in consecutive windows of this length
   int jobs = 0;                    ///< threads for the windows (0: one per core)
   bool window_trajectories = false;  ///< write each window's sim track (windows/NNNN.csv)
+  /// A window not begun by then is not run (status kOutOfTime): how `fit` keeps its --budget-s.
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
 };
+
+/// The status of a window that ReplayOptions::deadline kept from running.
+inline constexpr const char* kOutOfTime = "not run: out of time";
 
 /// One window of a windowed replay.
 struct WindowResult {

@@ -330,7 +330,7 @@ TEST_F(CliTest, FitFitsAParameterOfTheSimsOwnLogAndRefusesBadParameters) {
                  "--param wind.nothing: not a numeric key of the scene", dir_ / "b1");
   ExpectBadInput(Tacksim("fit " + log + " --scene " + scene + " --param 'wind.blowers[*].speed_mps=4:1' --out " +
                          (dir_ / "b2").string()),
-                 "needs finite LOW < HIGH", dir_ / "b2");
+                 "needs LOW < HIGH", dir_ / "b2");
 }
 
 }  // namespace
