@@ -44,7 +44,7 @@ class RunsWriter {
  public:
   RunsWriter(const std::string& path, bool append) : path_(path) {
     f_ = std::fopen(path.c_str(), append ? "ab" : "wb");
-    if (!f_) throw InputError(path + ": cannot write file");
+    if (!f_) throw InputError(path + ": cannot write file: " + std::strerror(errno));
     std::setvbuf(f_, nullptr, _IONBF, 0);  // each row goes out whole in Write, nothing is left buffered
     if (!append) Write(RunsCsvHeader());
   }
@@ -61,8 +61,8 @@ class RunsWriter {
       const int err = errno;
       std::clearerr(f_);
       if (before >= 0 && ::ftruncate(::fileno(f_), before) == 0) std::fseek(f_, before, SEEK_SET);
-      throw std::runtime_error(path_ + ": cannot write a row (" + std::strerror(err) +
-                               "); the rows before it are kept: --resume continues the batch");
+      throw InputError(path_ + ": cannot write a row: " + std::strerror(err) +
+                       "; the rows before it are kept: --resume continues the batch");
     }
   }
 
@@ -79,7 +79,7 @@ void CheckOutput(const BatchOptions& o, const std::string& identity, int begin, 
   const std::string runs_path = o.out + "/runs.csv", batch_path = o.out + "/batch.json";
   std::error_code ec;
   if (!o.resume) {
-    if (fs::exists(runs_path, ec))
+    if (fs::exists(fs::symlink_status(runs_path, ec)))  // a dangling symlink too: fopen would follow it
       throw InputError(runs_path + ": exists; continue it with --resume, or choose another --out");
     return;
   }

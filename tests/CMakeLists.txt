@@ -30,7 +30,7 @@ tacksim_test_program(sim2real_tests tacksim_sim2real
 tacksim_test_program(render_tests tacksim_render render/render_test.cpp)
 target_link_libraries(render_tests PRIVATE opencv_imgproc tacksim_render_loader)
 tacksim_test_program(cli_tests nlohmann_json::nlohmann_json cli/cli_test.cpp cli/sim2real_cli_test.cpp
-  cli/hostile_input_test.cpp)
+  cli/hostile_input_test.cpp cli/outputs_cli_test.cpp)
 add_dependencies(cli_tests tacksim)
 if(TACKSIM_WITH_MPI)
   target_compile_definitions(cli_tests PRIVATE TACKSIM_WITH_MPI)

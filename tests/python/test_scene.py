@@ -2,6 +2,7 @@
 
 import json
 import os
+import stat
 
 import numpy as np
 import pytest
@@ -89,3 +90,19 @@ def test_wilson_interval():
     assert tacksim.wilson(0, 0)[0] == 0.0
     with pytest.raises(tacksim.InputError):
         tacksim.wilson(3, 2)
+
+
+def test_policy_save_never_replaces_a_fifo_or_a_symlink(tmp_path):
+    # issue 26: Policy.save went through the writer that replaced whatever stood at the path.
+    policy = tacksim.train(tacksim.load_scene(TESTBED))
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    with pytest.raises(tacksim.InputError, match="is a FIFO"):
+        policy.save(str(fifo))
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
+    (tmp_path / "real.yaml").write_text("keep")
+    (tmp_path / "link.yaml").symlink_to(tmp_path / "real.yaml")
+    with pytest.raises(tacksim.InputError, match="is a symbolic link"):
+        policy.save(str(tmp_path / "link.yaml"))
+    assert (tmp_path / "real.yaml").read_text() == "keep"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fifo", "link.yaml", "real.yaml"]
