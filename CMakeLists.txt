@@ -94,10 +94,10 @@ add_subdirectory(policy)
 add_subdirectory(sim)
 add_subdirectory(batch)
 add_subdirectory(sim2real)
+add_subdirectory(render)
+add_subdirectory(cli)  # the command-line fuzzer parses with it
 add_subdirectory(fuzz)
-if(NOT TACKSIM_FUZZ)  # the harnesses need neither the pictures nor the command
-  add_subdirectory(render)
-  add_subdirectory(cli)
+if(NOT TACKSIM_FUZZ)  # the harnesses need no Python
   if(TACKSIM_BUILD_PYTHON)
     add_subdirectory(python)
   endif()

@@ -22,6 +22,12 @@ std::string FormatFixed(double v, int digits) {
   return buf;
 }
 
+std::string OneLine(std::string_view text) {
+  std::string out;
+  for (const char c : text.substr(0, kMaxErrorLine)) out += static_cast<unsigned char>(c) < 0x20 || c == 0x7F ? '?' : c;
+  return text.size() > kMaxErrorLine ? out + "..." : out;
+}
+
 bool ParseDecimal(std::string_view text, double* v) {
   if (!text.empty() && text[0] == '+') text.remove_prefix(1);
   if (text.empty() || text.find_first_not_of("0123456789.eE-+") != std::string_view::npos) return false;

@@ -27,4 +27,11 @@ inline constexpr size_t kMaxQuoted = 40;
 /// password file gives a short line, never the field.
 std::string Quoted(std::string_view value);
 
+/// The most characters of an error line (a path or an argument may be anything).
+inline constexpr size_t kMaxErrorLine = 600;
+
+/// `text` as one line of an error: each control character (a line break in an argument or a
+/// path) shown as '?', cut to kMaxErrorLine characters (then "...").
+std::string OneLine(std::string_view text);
+
 }  // namespace tacksim

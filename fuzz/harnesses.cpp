@@ -1,6 +1,9 @@
 #include "fuzz/harnesses.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <sstream>
+#include <stdexcept>
 #include <cstdlib>
 #include <exception>
 #include <memory>
@@ -16,6 +19,8 @@
 #include "sim/policy_bridge.h"
 #include "sim/scene_io.h"
 #include "sim2real/mocap_log.h"
+#include "sim2real/validate.h"
+#include "cli/app.h"
 
 #ifndef TACKSIM_SOURCE_DIR
 #error "TACKSIM_SOURCE_DIR names the source tree (the scenes the fuzzed scenes may extend)"
@@ -25,6 +30,7 @@ namespace tacksim::fuzz {
 namespace {
 
 const std::string kScenes = std::string(TACKSIM_SOURCE_DIR) + "/scenes";
+const std::string kExamples = std::string(TACKSIM_SOURCE_DIR) + "/examples/data";
 
 std::string Text(const uint8_t* data, size_t size) { return std::string(reinterpret_cast<const char*>(data), size); }
 
@@ -68,6 +74,37 @@ void QTable(const uint8_t* data, size_t size) {
 }
 
 void RunsCsv(const uint8_t* data, size_t size) { (void)ParseRunsCsv(Text(data, size), "runs.csv"); }
+
+void Manifest(const uint8_t* data, size_t size) {
+  (void)LoadCampaignFromString(Text(data, size), "fuzz.yaml", kExamples, "fuzz");
+}
+
+void CommandLine(const uint8_t* data, size_t size) {
+  std::vector<std::string> words = {"tacksim"};
+  std::string cur;
+  for (size_t i = 0; i < size && words.size() <= 64; ++i) {
+    if (data[i] != 0) {
+      cur += static_cast<char>(data[i]);
+      continue;
+    }
+    words.push_back(cur);
+    cur.clear();
+  }
+  if (words.size() <= 64) words.push_back(cur);
+  std::vector<const char*> argv;
+  for (const std::string& w : words) argv.push_back(w.c_str());
+  const std::unique_ptr<tacksim::CommandLine> cl = MakeCommandLine();
+  std::ostringstream out, err;
+  const int status = ParseCommandLine(*cl, static_cast<int>(argv.size()), argv.data(), out, err);
+  // a refusal is one line naming what is wrong; help and version print and succeed.
+  if (status == 2) {
+    const std::string e = err.str();
+    if (e.empty() || e.back() != '\n' || std::count(e.begin(), e.end(), '\n') != 1)
+      throw std::logic_error("a parse error of not one line: " + e.substr(0, 200));
+    throw InputError(e);
+  }
+  if (status > 0) throw std::logic_error("parse status " + std::to_string(status));
+}
 
 void Guard(void (*f)(const uint8_t*, size_t), const uint8_t* data, size_t size) {
   try {

@@ -26,6 +26,14 @@ void QTable(const uint8_t* data, size_t size);
 /// A batch's runs.csv.
 void RunsCsv(const uint8_t* data, size_t size);
 
+/// A validation campaign's manifest, resolved against examples/data/ (its scenes loaded, its
+/// transforms read; nothing replayed).
+void Manifest(const uint8_t* data, size_t size);
+
+/// A command line: the input split at NUL bytes into at most 64 arguments after "tacksim", parsed
+/// by the command's own parser with every flag check; nothing runs. A parse error is bad input.
+void CommandLine(const uint8_t* data, size_t size);
+
 /// Runs `f` on the bytes, aborting on anything but an InputError (what libFuzzer reports).
 void Guard(void (*f)(const uint8_t*, size_t), const uint8_t* data, size_t size);
 

@@ -12,18 +12,19 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 dir=${FUZZ_BUILD_DIR:-build-fuzz}
 CXX=clang++-14 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTACKSIM_FUZZ=ON -DTACKSIM_WERROR=ON >/dev/null
-cmake --build "$dir" -j "$(nproc)" --target fuzz_scene fuzz_log fuzz_qtable fuzz_runs_csv >/dev/null
+cmake --build "$dir" -j "$(nproc)" --target fuzz_scene fuzz_log fuzz_qtable fuzz_runs_csv fuzz_manifest fuzz_command_line >/dev/null
 seconds=${1:-0}
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 export ASAN_OPTIONS="intercept_tls_get_addr=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"  # as scripts/test.sh says
-for h in scene log qtable runs_csv; do
+for h in scene log qtable runs_csv manifest command_line; do
   work="$dir/corpus/$h" crashes="$dir/crashes/$h"
   mkdir -p "$work" "$crashes"
   seeds=("fuzz/corpus/$h")
   if [ "$h" = scene ]; then seeds+=(scenes); fi
-  if [ "$h" = log ]; then seeds+=(examples/data); fi
+  if [ "$h" = log ] || [ "$h" = manifest ]; then seeds+=(examples/data); fi
   runs=${FUZZ_RUNS:-4000}
   if [ "$h" = qtable ]; then runs=$((runs * 3 / 8)); fi  # a table is 25 kB of YAML: ten times slower an input
+  if [ "$h" = manifest ]; then runs=$((runs / 4)); fi    # a manifest loads its scenes
   if [ "$seconds" -gt 0 ]; then limit=(-max_total_time="$seconds"); else limit=(-runs="$runs" -seed=1); fi
   log="$dir/fuzz_$h.log"
   if ! "$dir/fuzz/fuzz_$h" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \

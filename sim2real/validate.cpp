@@ -164,9 +164,15 @@ std::string TableRow(const CampaignRun& run, const nlohmann::ordered_json& rep, 
 }  // namespace
 
 Campaign LoadCampaign(const std::string& manifest, const std::string& version) {
-  const YAML::Node root = yaml::ParseYaml(ReadTextFile(manifest, "", kMaxSceneFileBytes), manifest);
+  return LoadCampaignFromString(ReadTextFile(manifest, "", kMaxSceneFileBytes), manifest,
+                                fs::path(manifest).parent_path().string(), version);
+}
+
+Campaign LoadCampaignFromString(const std::string& text, const std::string& manifest, const std::string& base_dir,
+                                const std::string& version) {
+  const YAML::Node root = yaml::ParseYaml(text, manifest);
   yaml::LoadContext ctx;
-  const fs::path base = fs::path(manifest).parent_path();
+  const fs::path base(base_dir);
   ManifestRoot m;
   yaml::YamlReader(root, manifest, base.string(), "", &ctx, false).Read(m);
   const YAML::Node runs = root["runs"];

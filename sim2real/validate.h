@@ -30,6 +30,11 @@ struct Campaign {
 /// InputError naming the file, line and key of anything wrong.
 Campaign LoadCampaign(const std::string& manifest_path, const std::string& version);
 
+/// LoadCampaign of YAML text (for the fuzzer and tests): `name` stands for the file in messages,
+/// relative paths resolve against `base_dir`.
+Campaign LoadCampaignFromString(const std::string& yaml, const std::string& name, const std::string& base_dir,
+                                const std::string& version);
+
 /// What the pictures of a campaign need: where each run's files went.
 struct CampaignHooks {
   /// After a run's comparison is written into `dir`.

@@ -44,7 +44,9 @@ TEST(FuzzCorpusTest, EveryCorpusFileIsReadOrRefusedAsBadInputAndTheSeedsAreRead)
   const std::vector<Harness> harnesses = {{"scene", tacksim::fuzz::Scene, {"scenes"}},
                                           {"log", tacksim::fuzz::Log, {}},
                                           {"qtable", tacksim::fuzz::QTable, {}},
-                                          {"runs_csv", tacksim::fuzz::RunsCsv, {}}};
+                                          {"runs_csv", tacksim::fuzz::RunsCsv, {}},
+                                          {"manifest", tacksim::fuzz::Manifest, {}},
+                                          {"command_line", tacksim::fuzz::CommandLine, {}}};
   for (const Harness& h : harnesses) {
     std::vector<std::string> dirs = h.seeds;
     dirs.push_back("fuzz/corpus/" + std::string(h.name));

@@ -26,7 +26,7 @@ const std::map<std::string, std::set<std::string>> kDependsOn = {
     {"sim2real", {"base", "models", "sim", "batch"}},
     {"render", {"base"}},  // and sim/snapshot.h alone, below
     {"python", {"sim", "batch", "sim2real", "render"}},
-    {"fuzz", {"base", "policy", "sim", "batch", "sim2real"}},
+    {"fuzz", {"base", "policy", "sim", "batch", "sim2real", "cli"}},
     {"cli", {"base", "models", "policy", "sim", "batch", "sim2real", "render"}},
 };
 
