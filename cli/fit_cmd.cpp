@@ -82,14 +82,16 @@ Command AddFitCommand(CLI::App& app) {
   f->add_option("--scene", a->scene, "the base scene; fitted.yaml extends it")->required();
   f->add_option("--param", a->params,
                 "KEY=LOW:HIGH, a scene key as --set names it ([*]: every element of a list), e.g. "
-                "wind.blowers[*].speed_mps=1.5:4 (repeatable)")
+                "wind.blowers[*].speed_mps=1.5:4 (repeatable, at most " + std::to_string(kMaxFitParameters) +
+                    "; LOW and HIGH decimal numbers the key takes)")
       ->required();
   AddSetOption(f, &a->sets);
   f->add_option("--window-s", a->window_s, "replay windows of this length")->capture_default_str();
   f->add_option("--distance-weight", a->distance_weight,
                 "add this x |distance sailed in the window, sim - real| / 1 m to each window's cost (0: end point only)")
       ->capture_default_str();
-  f->add_option("--budget-s", a->budget_s, "wall time of the whole fit, cross-validation included")
+  f->add_option("--budget-s", a->budget_s, "wall time of the whole fit from its first read: reading the logs, cross-validation and profiles "
+                "included (a stage it cuts short is named in fit.json's budget)")
       ->capture_default_str();
   f->add_option("--max-evals", a->max_evals, "objective evaluations of the fit on all logs")->capture_default_str();
   f->add_option("--cv-max-evals", a->cv_max_evals, "objective evaluations of each leave-one-log-out fold (0: --max-evals)")

@@ -41,7 +41,9 @@ Command AddValidateCommand(CLI::App& app) {
   auto a = std::make_shared<ValidateArgs>();
   CLI::App* va = app.add_subcommand("validate", "a campaign: every real run of a manifest against its sim run");
   va->add_option("manifest", a->manifest,
-                 "manifest YAML: defaults {scene, format, transform, ...}, runs [{name, real, sim, ...}]")
+                 "manifest YAML: defaults {scene, format, transform, ...}, runs [{name, real, sim, ...}]: at most " +
+                     std::to_string(kMaxCampaignRuns) + " runs, each name one folder name of at most " +
+                     std::to_string(kMaxRunNameLength) + " characters (docs/sim-to-real.md)")
       ->required();
   AddNoPlotFlag(va, &a->plot, "leave out the pictures");
   va->add_option("--out", a->out, "a new output directory (validation.csv, summary.json, campaign.png, runs/NAME/)")

@@ -175,9 +175,7 @@ class Problem {
       for (const WindowResult& w : ws) {
         if (w.status == kOutOfTime) throw OutOfTime{};
         if (w.status != "ok") continue;
-        const double cost = w.end_position_error_m / o_.position_scale_m + w.end_heading_error_rad / o_.heading_scale_rad +
-                            o_.distance_weight * std::abs(w.sim_distance_m - w.real_distance_m) / o_.position_scale_m;
-        sum += cost;
+        sum += WindowCost(w, o_);
         ++n;
         ep.push_back(w.end_position_error_m);
         eh.push_back(w.end_heading_error_rad);
@@ -314,12 +312,7 @@ struct Objective {
   bool out_of_time = false;
   double best = kInf;
 
-  std::vector<double> X(const std::vector<double>& u) const {
-    if (u == u0) return p.start();
-    std::vector<double> x(u.size());
-    for (size_t i = 0; i < u.size(); ++i) x[i] = o.params[i].low + u[i] * (o.params[i].high - o.params[i].low);
-    return x;
-  }
+  std::vector<double> X(const std::vector<double>& u) const { return u == u0 ? p.start() : ScaledToBounds(u, o.params); }
   static double Call(const std::vector<double>& u, std::vector<double>&, void* data) {
     Objective& c = *static_cast<Objective*>(data);
     try {
@@ -481,6 +474,17 @@ Json Profiles(const Problem& p, const FitOptions& o, const std::vector<double>& 
 }
 
 }  // namespace
+
+double WindowCost(const WindowResult& w, const FitOptions& o) {
+  return w.end_position_error_m / o.position_scale_m + w.end_heading_error_rad / o.heading_scale_rad +
+         o.distance_weight * std::abs(w.sim_distance_m - w.real_distance_m) / o.position_scale_m;
+}
+
+std::vector<double> ScaledToBounds(const std::vector<double>& u, const std::vector<FitParameter>& params) {
+  std::vector<double> x(u.size());
+  for (size_t i = 0; i < u.size(); ++i) x[i] = params[i].low + u[i] * (params[i].high - params[i].low);
+  return x;
+}
 
 FitParameter ParseFitParameter(const std::string& text, const std::string& flag) {
   const size_t eq = text.find('='), colon = text.find(':', eq == std::string::npos ? 0 : eq);

@@ -58,6 +58,13 @@ struct FitEvaluation {
   long windows = 0;
 };
 
+/// One window's cost in the objective: end position error / position_scale_m + end heading error /
+/// heading_scale_rad + distance_weight × |distance sailed, sim − real| / position_scale_m.
+double WindowCost(const WindowResult& w, const FitOptions& o);
+
+/// The parameters at the optimiser's variables `u` in [0, 1]: low + u (high − low) each.
+std::vector<double> ScaledToBounds(const std::vector<double>& u, const std::vector<FitParameter>& params);
+
 /// Progress: after each evaluation (its number, the stage, the best objective so far).
 using FitProgress = std::function<void(int evaluation, const std::string& stage, double best)>;
 

@@ -27,11 +27,6 @@ std::string Resolve(const fs::path& base, const std::string& p) {
   return (base / p).lexically_normal().string();
 }
 
-// the most runs a manifest may list: a day's campaign is tens; each run is a replay.
-constexpr size_t kMaxRuns = 1000;
-// a run's name is a folder under runs/: one path component of at most this many characters.
-constexpr size_t kMaxRunName = 64;
-
 // what a manifest's defaults: may set, and a run too (a run's own keys override the defaults).
 struct ManifestDefaults {
   std::string scene, transform, body, format = "auto";
@@ -178,9 +173,9 @@ Campaign LoadCampaignFromString(const std::string& text, const std::string& mani
   const YAML::Node runs = root["runs"];
   if (!runs || !runs.IsSequence() || runs.size() == 0)
     throw InputError(yaml::Where(manifest, runs ? runs.Mark() : root.Mark()) + ": runs: expected a list of {name, real, sim, ...}");
-  if (runs.size() > kMaxRuns)
+  if (runs.size() > kMaxCampaignRuns)
     throw InputError(yaml::Where(manifest, runs.Mark()) + ": runs: has " + std::to_string(runs.size()) +
-                     " runs; the limit is " + std::to_string(kMaxRuns));
+                     " runs; the limit is " + std::to_string(kMaxCampaignRuns));
   Campaign c;
   c.manifest = manifest;
   std::map<std::string, std::shared_ptr<const Scene>> scenes;
@@ -192,7 +187,7 @@ Campaign LoadCampaignFromString(const std::string& text, const std::string& mani
     yaml::YamlReader(runs[i], manifest, base.string(), key, &ctx, false).Read(k);
     // the name is a folder under runs/: never a path that leaves it.
     const std::string at = ctx.where_set.count(key + ".name") ? ctx.where_set[key + ".name"] : yaml::Where(manifest, runs[i].Mark());
-    if (const std::string problem = NameProblem(k.name, kMaxRunName); !problem.empty())
+    if (const std::string problem = NameProblem(k.name, kMaxRunNameLength); !problem.empty())
       throw InputError(at + ": " + key + ".name: " + problem);
     for (const CampaignRun& o : c.runs)
       if (o.name == k.name) throw InputError(at + ": " + key + ".name: " + Quoted(k.name) + " is given twice");

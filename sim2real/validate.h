@@ -13,6 +13,11 @@
 
 namespace tacksim {
 
+/// The most runs a manifest may list: a day's campaign is tens, and each run is a replay.
+inline constexpr size_t kMaxCampaignRuns = 1000;
+/// A run's name is its folder under runs/: one path component of at most this many characters.
+inline constexpr size_t kMaxRunNameLength = 64;
+
 /// One run of a manifest, its paths resolved against the manifest's folder and its scene loaded.
 struct CampaignRun {
   std::string name, real, sim;          ///< sim empty: replayed in `scene`

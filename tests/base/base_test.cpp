@@ -9,6 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "base/angles.h"
 #include "base/csv.h"
@@ -125,6 +128,29 @@ TEST(FormatTest, ShortestTextReadsBackToTheSameDouble) {
   EXPECT_EQ(FormatFixed(kInf, 3), "");
 }
 
+TEST(FormatTest, AQuotedValueIsCutToFortyCharactersAndShowsControlCharactersAsQuestionMarks) {
+  EXPECT_EQ(Quoted("abc"), "'abc'");
+  EXPECT_EQ(Quoted(std::string(40, 'x')), "'" + std::string(40, 'x') + "'");
+  EXPECT_EQ(Quoted(std::string(41, 'x')), "'" + std::string(40, 'x') + "...'");
+  EXPECT_EQ(Quoted(std::string("a\nb\0c", 5)), "'a?b?c'");
+  // a character of several bytes counts once and is never cut inside.
+  EXPECT_EQ(Quoted(std::string(39, 'x') + "\xC3\xA9\xC3\xA9"), "'" + std::string(39, 'x') + "\xC3\xA9...'");
+  EXPECT_EQ(OneLine("two\nlines"), "two?lines");
+  EXPECT_EQ(OneLine(std::string(700, 'y')), std::string(kMaxErrorLine, 'y') + "...");
+}
+
+TEST(FormatTest, ADecimalNumberIsReadWholeAndNothingElseIs) {
+  double v = 0.0;
+  for (const auto& [text, want] : std::vector<std::pair<const char*, double>>{
+           {"1.5", 1.5}, {"-0.25", -0.25}, {"+2", 2.0}, {"1e-3", 1e-3}, {".5", 0.5}, {"3E2", 300.0}}) {
+    EXPECT_TRUE(ParseDecimal(text, &v)) << text;
+    EXPECT_EQ(v, want) << text;
+  }
+  for (const char* bad : {"", "0x1p3", "inf", "-inf", "nan", " 1", "1 ", "1.5x", "1e999", "--1", "+"})
+    EXPECT_FALSE(ParseDecimal(bad, &v)) << bad;
+  EXPECT_FALSE(ParseDecimal(std::string("1\0" "5", 3), &v));  // a NUL inside
+}
+
 TEST(AngleTest, WrapAngleLandsInTheHalfOpenCircle) {
   constexpr double kTol = 1e-12;  // a few ulps of 2π
   EXPECT_NEAR(WrapAngle(3.0 * kPi), kPi, kTol);
@@ -154,6 +180,16 @@ TEST(CsvTest, QuotedFieldsKeepCommasQuotesSpacesAndLineBreaks) {
   EXPECT_EQ(rows[1].cells, (std::vector<std::string>{"a", "say \"hi\"", " padded ", "two\nlines", ""}));
   EXPECT_EQ(rows[2].line, 4);  // the quoted line break counts
   EXPECT_EQ(CsvCells("1,\"x,y\",3"), (std::vector<std::string>{"1", "x,y", "3"}));
+}
+
+TEST(CsvTest, AFieldIsQuotedOnlyWhenItMustBeAndReadsBackAsItWas) {
+  EXPECT_EQ(CsvField("take_01"), "take_01");
+  EXPECT_EQ(CsvField(""), "");
+  for (const std::string& cell : {std::string("a,b"), std::string("say \"hi\""), std::string(" padded "),
+                                  std::string("two\nlines")}) {
+    EXPECT_EQ(CsvField(cell).front(), '"') << cell;
+    EXPECT_EQ(ReadCsv(CsvField(cell) + ",x\n", "f.csv")[0].cells[0], cell);
+  }
 }
 
 TEST(CsvTest, AnUnterminatedQuoteIsNamedWithTheLineItOpensOn) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <deque>
 #include <set>
+#include <tuple>
+#include <vector>
 
 #include "policy/table_file.h"
 #include "tests/policy/fixtures.h"
@@ -102,6 +104,40 @@ TEST(QLearningTest, AlphaBelowOneConvergesTowardTheSameOptimum) {
   pp.alpha = 0.3;
   const Policy p = Train(m, pp);
   EXPECT_NEAR(p.Q({false, {1, 0}, 0}, Action::kRight), std::pow(0.9, 4), 1e-6);
+}
+
+TEST(CoarseToFineTest, AHalfMoveIsDiscountedByTheSquareRootOfGammaAndTrainingReachesThatOptimum) {
+  // α = 1 and heavy exploration: every reachable value ends at value iteration's, whose moves in
+  // the fine block (half a coarse cell) are discounted by γ^0.5 and across its edge by theirs.
+  const Maze m = BuildMaze(Testbed());
+  const Policy p = Train(m, Params(Testbed(), 20000, 0.3, 3));
+  const double g = p.params.gamma;
+  Policy vi = MakePolicy(m, p.params);
+  std::vector<std::tuple<State, Action, Transition>> moves;
+  ForEachReachable(m, [&](const State& s, Action a, const Transition& t) { moves.emplace_back(s, a, t); });
+  for (int sweep = 0; sweep < 200; ++sweep)
+    for (const auto& [s, a, t] : moves) vi.Q(s, a) = t.reward + (t.terminal ? 0.0 : std::pow(g, t.length) * vi.Value(t.next));
+  int half = 0, unvisited = 0;
+  for (const auto& [s, a, t] : moves) {
+    // a pair training never tried keeps its initial 0 (a few of the fine block's corners).
+    if (p.Q(s, a) == 0.0 && vi.Q(s, a) != 0.0) {
+      ++unvisited;
+      continue;
+    }
+    EXPECT_NEAR(p.Q(s, a), vi.Q(s, a), 1e-12) << s.fine << " " << s.cell.col << "," << s.cell.row << " k" << s.counter;
+    if (s.fine && t.next.fine && !t.terminal) {
+      ++half;
+      EXPECT_NEAR(t.length, 0.5, 1e-12);  // from the cells' centres: a few roundings
+    }
+  }
+  EXPECT_LT(unvisited, static_cast<int>(moves.size()) / 20) << unvisited << " of " << moves.size();
+  EXPECT_GT(half, 50);
+  // one pinned by hand: a fine cell's up whose next move is the best with value V.
+  for (const auto& [s, a, t] : moves)
+    if (s.fine && t.next.fine && !t.terminal && t.reward == 0.0) {
+      EXPECT_NEAR(p.Q(s, a), std::sqrt(g) * p.Value(t.next), 1e-12);
+      break;
+    }
 }
 
 TEST(CoarseToFineTest, EnteringTheBlockFollowsTheDirectionOfApproach) {

@@ -274,3 +274,29 @@ def test_gymnasium_env_checker_passes():
     for action in ("heading", "maze", "rudder_sheet"):
         check_env(tacksim.Env(TESTBED, action=action), skip_render_check=True)
     assert gym.make("tacksim/Testbed-v0") is not None
+
+
+def test_a_timeout_is_truncated_and_a_wall_is_terminated():
+    # Gymnasium's split: the clock running out is truncation, an outcome of the boat's own (the
+    # wall here) is termination; never both.
+    env = tacksim.Env(TESTBED, action="heading", overrides={"episode.timeout_s": 2.0})
+    env.reset(seed=0)
+    while True:
+        _, _, terminated, truncated, info = env.step(math.pi / 2)
+        if terminated or truncated:
+            break
+    assert info["outcome"] == "timeout" and truncated and not terminated
+    env = tacksim.Env(TESTBED, action="heading")
+    env.reset(seed=0)
+    while True:
+        _, _, terminated, truncated, info = env.step(math.pi / 4)
+        if terminated or truncated:
+            break
+    assert info["outcome"] == "wall" and terminated and not truncated
+    vec = tacksim.VecEnv(TESTBED, 2, action="heading", overrides={"episode.timeout_s": 2.0})
+    vec.reset(seed=0)
+    for _ in range(100):
+        _, _, terminated, truncated, info = vec.step(np.full(2, math.pi / 2))
+        if truncated.any() or terminated.any():
+            break
+    assert truncated.all() and not terminated.any()

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "sim/policy_bridge.h"
 #include "sim/scene_io.h"
@@ -174,6 +175,32 @@ TEST(ExecutorTest, HandsOverCoarseToFineToCoarseAtTheBlocksEdgesCountingLikeTrai
   ex.Update(centre(false, 3, 4), 0.4);
   EXPECT_EQ(ex.state(), (State{false, {3, 4}, 2}));
   EXPECT_NEAR(ex.stats().fine_time_s, 0.2, 1e-9);
+}
+
+TEST(ExecutorTest, TheTackCounterStopsAtTheStagesMaximumHoweverManyTacksTheBoatMakes) {
+  // the boat crosses columns back and forth in one row, seven tack steps: the counter counts to
+  // the coarse maximum (4) and stays there, as training's state space has no counter beyond it;
+  // then an up clears it, and in the fine block the maximum is 2.
+  const Scene s = Scenario3();
+  const Maze maze = BuildMaze(MazeSpecFromScene(s));
+  MazeTracker t(maze);
+  const auto at = [&](bool fine, int c, int r) { return fine ? maze.fine.Centre({c, r}) : maze.coarse.Centre({c, r}); };
+  t.Update(at(false, 2, 1));
+  std::vector<int> counters;
+  for (int i = 0; i < 7; ++i) {
+    t.Update(at(false, i % 2 ? 2 : 3, 1));
+    counters.push_back(t.state().counter);
+  }
+  EXPECT_EQ(counters, (std::vector<int>{1, 2, 3, 4, 4, 4, 4}));
+  t.Update(at(false, 3, 2));
+  EXPECT_EQ(t.state(), (State{false, {3, 2}, 0}));
+  t.Update(at(true, 1, 0));  // into the block: fine, cleared
+  counters.clear();
+  for (int i = 0; i < 4; ++i) {
+    t.Update(at(true, i % 2 ? 1 : 2, 0));
+    counters.push_back(t.state().counter);
+  }
+  EXPECT_EQ(counters, (std::vector<int>{1, 2, 2, 2}));
 }
 
 TEST(ExecutorTest, InTheGoalRowNearTheGoalItMakesForTheGoalThenEndsGoalAdjacent) {

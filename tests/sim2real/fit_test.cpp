@@ -9,6 +9,7 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "base/format.h"
 #include "sim/episode.h"
 #include "sim/output.h"
 
@@ -85,6 +86,101 @@ TEST(FitTest, TheBlowerSpeedTheLogsWereMadeWithComesBack) {
   for (const BlowerParams& b : back.wind.blowers) EXPECT_NEAR(b.speed_mps, fitted, 1e-9);
   EXPECT_EQ(back.obstacles.size(), LoadScene(kScene).obstacles.size());  // the rest is the base scene's
   EXPECT_NEAR(back.pool.wall_height_m, 0.35, 1e-12);
+  fs::remove_all(dir);
+}
+
+TEST(FitScaleTest, TheOptimisersVariablesMapOntoTheBoundsAndAWindowCostsItsErrorsOverTheirScales) {
+  const std::vector<FitParameter> params = {{"a", 1.0, 3.0}, {"b", -2.0, 6.0}};
+  EXPECT_EQ(ScaledToBounds({0.0, 0.0}, params), (std::vector<double>{1.0, -2.0}));  // u = 0 is low
+  EXPECT_EQ(ScaledToBounds({1.0, 1.0}, params), (std::vector<double>{3.0, 6.0}));   // u = 1 is high
+  EXPECT_EQ(ScaledToBounds({0.25, 0.75}, params), (std::vector<double>{1.5, 4.0}));  // exact in binary
+  FitOptions o;
+  o.position_scale_m = 0.5;
+  o.heading_scale_rad = 0.25;
+  WindowResult w;
+  w.end_position_error_m = 0.75;
+  w.end_heading_error_rad = 0.125;
+  w.sim_distance_m = 3.0;
+  w.real_distance_m = 2.0;
+  EXPECT_EQ(WindowCost(w, o), 0.75 / 0.5 + 0.125 / 0.25);  // 2: the distance is not weighed by default
+  o.distance_weight = 2.0;
+  EXPECT_EQ(WindowCost(w, o), 2.0 + 2.0 * 1.0 / 0.5);
+}
+
+// the sim's own run in blowers of `speed` m/s, gusts off, holding `heading_deg`: a "real" log.
+std::string SimLog(const fs::path& dir, double speed, double heading_deg) {
+  Scene s = LoadScene(kScene, {{"wind.gusts.enabled", "false"}});
+  for (BlowerParams& b : s.wind.blowers) b.speed_mps = speed;
+  s.episode.timeout_s = 30.0;
+  s.start.heading_rad = heading_deg * kDegToRad;
+  Episode e(s, 1, std::make_unique<HoldHeading>(s.start.heading_rad));
+  e.Run();
+  const std::string log = (dir / ("log_" + FormatDouble(speed) + ".csv")).string();
+  WriteFileAtomically(log, TrajectoryCsv(e.trajectory()));
+  return log;
+}
+
+// the objective as the issue defines it, computed here from the windows' own errors: the mean
+// over every window that ran of end position error / 1 m + end heading error / 45°.
+double ObjectiveOf(const FitOptions& o, const std::vector<std::string>& logs, double blower_speed) {
+  std::vector<SceneOverride> sets = {{"wind.gusts.enabled", "false"}};
+  for (int i = 0; i < 8; ++i) sets.push_back({"wind.blowers[" + std::to_string(i) + "].speed_mps", FormatDouble(blower_speed)});
+  const Scene scene = LoadScene(kScene, sets);
+  ReplayOptions r = o.replay;
+  r.compare.reading.capture = scene.capture;
+  double sum = 0.0;
+  long n = 0;
+  for (const std::string& log : logs)
+    for (const WindowResult& w : ReplayWindows(LoadLog(log, r), scene, r)) {
+      if (w.status != "ok") continue;
+      sum += w.end_position_error_m / 1.0 + w.end_heading_error_rad / (kPi / 4.0);
+      ++n;
+    }
+  return sum / static_cast<double>(n);
+}
+
+TEST(FitTest, TheFirstEvaluationIsAtTheStartAndEachFoldFitsTheOtherLogAndIsScoredOnItsOwn) {
+  const fs::path dir = fs::temp_directory_path() / "tacksim_fit_folds_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // two logs of two truths: blowers at 2 m/s and at 3.5 m/s (the scene has 2.5).
+  FitOptions o;
+  o.scene = kScene;
+  o.logs = {SimLog(dir, 2.0, 60.0), SimLog(dir, 3.5, 120.0)};
+  o.params = {ParseFitParameter("wind.blowers[*].speed_mps=1.5:4")};
+  o.replay.window_s = 4.0;
+  o.max_evals = 40;
+  o.budget_s = 120.0;
+  o.profile_points = 0;
+  o.stats_window_s = 0.0;
+  const nlohmann::ordered_json fit = Fit(o);
+  // the first evaluation is at the start (the scene's 2.5), and "before" is that evaluation,
+  // whose objective is the windows' mean cost over both scales.
+  EXPECT_EQ(fit["history"][0]["x"][0].get<double>(), 2.5);
+  EXPECT_EQ(fit["before"]["objective"].get<double>(), fit["history"][0]["objective"].get<double>());
+  constexpr double kTol = 1e-12;  // the same windows summed in the same order
+  EXPECT_NEAR(fit["before"]["objective"].get<double>(), ObjectiveOf(o, o.logs, 2.5), kTol);
+  // "after" is the best evaluation's.
+  double best = kInf;
+  for (const auto& h : fit["history"]) best = std::min(best, h["objective"].get<double>());
+  EXPECT_EQ(fit["after"]["objective"].get<double>(), best);
+  // each fold trains on the other log alone: its fitted speed is the other log's truth, and its
+  // held-out figure is its own log's, at that speed.
+  ASSERT_EQ(fit["cross_validation"].size(), 2u);
+  const double truth[2] = {2.0, 3.5};
+  for (size_t k = 0; k < 2; ++k) {
+    const auto& fold = fit["cross_validation"][k];
+    EXPECT_EQ(fold["held_out"].get<std::string>(), o.logs[k]);
+    const double fitted = fold["fitted"][0].get<double>();
+    // within a quarter of the two truths' distance (a window's floor of replay error leaves the
+    // objective flat near its optimum); a fold that also saw its own log lands between them.
+    EXPECT_NEAR(fitted, truth[1 - k], 0.25 * (3.5 - 2.0)) << "fold " << k << fold.dump();
+    EXPECT_EQ(fold["held_out_after"]["logs"][0]["log"].get<std::string>(), o.logs[k]);
+    EXPECT_NEAR(fold["held_out_after"]["objective"].get<double>(), ObjectiveOf(o, {o.logs[k]}, fitted), kTol);
+    EXPECT_NEAR(fold["held_out_before"]["objective"].get<double>(), ObjectiveOf(o, {o.logs[k]}, 2.5), kTol);
+    // the other log's truth is far from this log's: worse here than the scene's 2.5.
+    EXPECT_GT(fold["held_out_after"]["objective"].get<double>(), fold["held_out_before"]["objective"].get<double>());
+  }
   fs::remove_all(dir);
 }
 

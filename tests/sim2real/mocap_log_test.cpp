@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "base/csv.h"
+#include "base/format.h"
 #include "sim2real/compare.h"
 #include "sim2real/metrics.h"
 #include "sim/episode.h"
@@ -444,6 +445,26 @@ TEST(RealLogTest, ANearZeroPoseBeforeTrackingStartsAndAJumpRunAreOutvoted) {
   EXPECT_NEAR(s.front().p_m.x(), 1.0, 1e-9);  // the first real pose, not the pool's corner
   for (const LogSample& q : s) EXPECT_LT(q.p_m.y(), 7.0) << q.t_s;
   EXPECT_EQ(log.report.steps, 0);
+}
+
+// the Hampel vote counted by hand: a boat creeping 1 mm a sample at 10 Hz (never a repeated pose),
+// and five samples (as many as the neighbours on each side that vote) 4 m away. A sample is held
+// to the upper middle of its ten neighbours' positions: those whose ten hold five of the run
+// (samples 9 and 15, beside it) are outvoted with the run itself; those with four (8 and 16)
+// keep their place.
+TEST(RealLogTest, TheHampelVoteOfTenNeighboursRemovesTheRunAndTheTwoSamplesBesideItExactly) {
+  std::string text = "t,x,y,yaw\n";
+  for (int i = 0; i < 30; ++i)
+    text += FormatDouble(0.1 * i) + "," + FormatDouble((i >= 10 && i <= 14 ? 5.0 : 1.0) + 0.001 * i) + ",1,0\n";
+  const RealLog log = ImportLog(text, "h.csv", "plain", CaptureParams{}, CleaningOptions{});
+  EXPECT_EQ(log.report.jumps, 7);
+  EXPECT_EQ(log.report.jump_runs, 0);
+  std::vector<int> kept;
+  for (const LogSample& q : log.Samples()) kept.push_back(static_cast<int>(std::lround(q.t_s * 10.0)));
+  std::vector<int> want;
+  for (int i = 0; i < 30; ++i)
+    if (i < 9 || i > 15) want.push_back(i);
+  EXPECT_EQ(kept, want);
 }
 
 TEST(RealLogTest, AMotiveTakeWithAQuotedCommaInItsNotesIsReadWhole) {

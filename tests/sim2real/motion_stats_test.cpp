@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "base/angles.h"
 
@@ -57,6 +59,49 @@ TEST(MotionStatsTest, SpeedUpwindShareTurnRateAndHardRudderTurnsOfKnownTracks) {
   EXPECT_NEAR(speeds, 1.0, 1e-12);
   EXPECT_NEAR(turns, 1.0, 1e-12);
   EXPECT_GT(s.turn_histogram[2] + s.turn_histogram[3], 0.3);
+}
+
+// a 12 s track at 10 Hz with hard rudder from 1 s, turning at `rate_rps` from then on.
+void AddTurn(MotionStatsPool* pool, double rate_rps) {
+  Track t;
+  std::vector<double> rudder;
+  for (int i = 0; i <= 120; ++i) {
+    const double ti = 0.1 * i;
+    t.t_s.push_back(ti);
+    t.p_m.emplace_back(0.04 * i, 5.0);
+    t.yaw_rad.push_back(WrapAngle(std::max(0.0, ti - 1.0) * rate_rps));
+    rudder.push_back(i >= 10 ? 0.6 : 0.0);
+  }
+  pool->Add(t, rudder);
+}
+
+TEST(MotionStatsTest, AHardRudderTurnCountsWhenItReaches90DegreesWithinEightSeconds) {
+  // 90° at 7.1 s after the onset (and 101° at 8 s): counted, by both the 90° and the 8 s.
+  MotionStatsPool reaching(0.5 * kPi);
+  AddTurn(&reaching, 0.5 * kPi / 7.1);
+  EXPECT_EQ(reaching.Stats().hard_onsets, 1);
+  EXPECT_EQ(reaching.Stats().onsets_reaching_90, 1);
+  // 90° at 8.3 s: too late.
+  MotionStatsPool late(0.5 * kPi);
+  AddTurn(&late, 0.5 * kPi / 8.3);
+  EXPECT_EQ(late.Stats().hard_onsets, 1);
+  EXPECT_EQ(late.Stats().onsets_reaching_90, 0);
+}
+
+TEST(MotionStatsTest, ASpeedBeyondTheLastBinFallsInIt) {
+  // 2 m/s (the last bin opens at 23 × 0.05 = 1.15 m/s) and 0.125 m/s (bin 2, 0.10–0.15).
+  for (const auto& [speed, bin] : {std::pair{2.0, MotionStats::kSpeedBins - 1}, std::pair{0.125, 2}}) {
+    MotionStatsPool pool(0.5 * kPi);
+    Track t;
+    for (int i = 0; i <= 50; ++i) {
+      t.t_s.push_back(0.1 * i);
+      t.p_m.emplace_back(speed * 0.1 * i, 1.0);
+      t.yaw_rad.push_back(0.0);
+    }
+    pool.Add(t, std::vector<double>(t.t_s.size(), 0.0));
+    const MotionStats s = pool.Stats();
+    EXPECT_NEAR(s.speed_histogram[static_cast<size_t>(bin)], 1.0, 1e-12) << speed;
+  }
 }
 
 }  // namespace

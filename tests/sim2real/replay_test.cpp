@@ -7,11 +7,16 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
 #include <tuple>
+#include <vector>
 
 #include "base/angles.h"
 #include "base/error.h"
 #include "base/files.h"
+#include "base/format.h"
 #include "sim/episode.h"
 #include "sim/output.h"
 #include "sim/scene_io.h"
@@ -185,6 +190,127 @@ TEST(RunToTimeoutTest, AReplayedBoatThatHitsTheWallGoesOnAndTheContactIsRecorded
   ASSERT_FALSE(goes_on.contacts().empty());
   EXPECT_EQ(goes_on.contacts()[0].kind, Outcome::kWall);
   EXPECT_NEAR(goes_on.contacts()[0].t_s, hit, 1e-9);
+}
+
+}  // namespace
+}  // namespace tacksim
+
+namespace tacksim {
+namespace {
+
+TEST(CommandsAtTest, BetweenRowsTheCommandIsInterpolatedAndBeyondThemHeld) {
+  LogCommands c;
+  c.t_s = {0.0, 0.125, 0.25};
+  c.rudder_rad = {0.0, 0.25, 0.75};
+  c.sheet_rad = {1.0, 1.0, 0.5};
+  size_t cursor = 0;
+  double r = 0.0, sh = 0.0;
+  // halfway between rows, at the rows, before and after them; in increasing time, then back.
+  const std::vector<std::tuple<double, double, double>> want = {
+      {-1.0, 0.0, 1.0},  {0.0, 0.0, 1.0},    {0.0625, 0.125, 1.0}, {0.125, 0.25, 1.0},
+      {0.1875, 0.5, 0.75}, {0.25, 0.75, 0.5}, {10.0, 0.75, 0.5},    {0.0625, 0.125, 1.0}};
+  for (const auto& [t, rudder, sheet] : want) {
+    CommandsAt(c, t, &cursor, &r, &sh);
+    EXPECT_EQ(r, rudder) << "t = " << t;  // exact: halves and quarters
+    EXPECT_EQ(sh, sheet) << "t = " << t;
+  }
+}
+
+// a log sampled at exact times k/8 s from the sim's own zigzag on a broad reach in open water (3 m/s of wind; rudder ±0.4 rad every 1.5 s,
+// and walls off), with its poses between 11.2 s and 13.5 s taken out (the commands kept): window 3
+// (12–16 s) has nothing to fit its start on before 13.5 s, a half period of the zigzag late.
+class WindowTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("tacksim_window_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    scene_ = LoadScene(kScenes + "/open_water.yaml", {{"wind.ambient_mps[1]", "-3"},
+                                                          {"sensors.mocap.noise_m", "0"}, {"sensors.mocap.yaw_noise_deg", "0"}});
+    Scene s = scene_;
+    s.episode.timeout_s = 16.0;
+    s.start.heading_rad = -0.6;  // a broad reach (the wind blows toward -y), under way
+    s.start.speed_mps = 0.5;
+    Episode e(s, 1, std::make_unique<HoldHeading>(s.start.heading_rad));
+    e.set_actuator_source([](double t, double* rudder, double* sheet) {
+      *rudder = static_cast<long>(std::floor(t / 1.5)) % 2 ? -0.4 : 0.4;
+      *sheet = 1.2;
+      return true;
+    });
+    e.Run();
+    const std::string csv = TrajectoryCsv(e.trajectory());
+    // every fifth row (40 Hz to 8 Hz), its time written exactly as k/8 s.
+    std::istringstream in(csv);
+    std::string line, out;
+    std::getline(in, line);
+    out = line + "\n";
+    for (long row = 0; std::getline(in, line); ++row) {
+      if (row % 5) continue;
+      const double t = static_cast<double>(row / 5) / 8.0;
+      std::vector<std::string> cells;
+      for (size_t a = 0, b; a <= line.size(); a = b + 1) {
+        b = std::min(line.find(',', a), line.size());
+        cells.push_back(line.substr(a, b - a));
+      }
+      cells[0] = FormatDouble(t);
+      // in the gap the capture lost the boat (x, y, yaw empty); the commands were still logged.
+      if (t > 11.2 && t < 13.5) cells[1] = cells[2] = cells[6] = "";
+      else times_.push_back(t);
+      for (size_t c = 0; c < cells.size(); ++c) out += (c ? "," : "") + cells[c];
+      out += "\n";
+    }
+    log_ = (dir_ / "log.csv").string();
+    WriteFileAtomically(log_, out);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::vector<WindowResult> Windows() {
+    ReplayOptions o;
+    o.seed = 1;
+    o.window_s = 4.0;
+    o.compare.reading.capture = scene_.capture;
+    return ReplayWindows(LoadLog(log_, o), scene_, o);
+  }
+  // the log's samples in [a, b].
+  long SamplesIn(double a, double b) const {
+    return std::count_if(times_.begin(), times_.end(), [&](double t) { return t >= a && t <= b; });
+  }
+
+  fs::path dir_;
+  Scene scene_;
+  std::string log_;
+  std::vector<double> times_;
+};
+
+TEST_F(WindowTest, AWindowComparesEverySampleFromItsStartToItsEnd) {
+  const std::vector<WindowResult> ws = Windows();
+  ASSERT_GE(ws.size(), 3u);
+  // window 1 starts on a sample (4 s) and ends on one (8 s): 33 samples, both ends counted.
+  EXPECT_EQ(ws[1].status, "ok");
+  EXPECT_EQ(ws[1].start_s, 4.0);
+  EXPECT_EQ(ws[1].samples, 33);
+  EXPECT_EQ(ws[1].samples, SamplesIn(4.0, 8.0));
+  // window 3 starts at the first sample after the gap (the start's fit needs four within 0.625 s).
+  ASSERT_EQ(ws.size(), 4u);
+  EXPECT_EQ(ws[3].status, "ok");
+  EXPECT_EQ(ws[3].start_s, 13.5);
+  EXPECT_EQ(ws[3].samples, SamplesIn(13.5, 16.0));
+}
+
+TEST_F(WindowTest, AWindowThatStartsLateTakesItsCommandsFromItsOwnStart) {
+  const std::vector<WindowResult> ws = Windows();
+  ASSERT_EQ(ws.size(), 4u);
+  ASSERT_EQ(ws[3].status, "ok");
+  ASSERT_EQ(ws[3].start_s, 13.5);  // the gap moved the start by 1.5 s: a half period of the zigzag
+  // the boat replays its own zigzag: on the right clock within 0.5° and 2 cm (the start's fit and
+  // the servo's lag on the logged rudder); clocked from the window's nominal start, 1.5 s early and
+  // so with the opposite rudder, it errs by 6° and 16 cm.
+  constexpr double kHeadingTolRad = 2.0 * kDegToRad;
+  constexpr double kPositionTolM = 0.05;
+  for (int k = 1; k <= 3; k += 2) {
+    EXPECT_LT(ws[k].heading_rmse_rad, kHeadingTolRad) << "window " << k;
+    EXPECT_LT(ws[k].end_position_error_m, kPositionTolM) << "window " << k;
+  }
 }
 
 }  // namespace
