@@ -29,8 +29,12 @@ std::string OneLine(std::string_view text) {
 }
 
 bool ParseDecimal(std::string_view text, double* v) {
-  if (!text.empty() && text[0] == '+') text.remove_prefix(1);
-  if (text.empty() || text.find_first_not_of("0123456789.eE-+") != std::string_view::npos) return false;
+  // from_chars reads what strtod reads but hex (chars_format::general), a leading '+' and spaces;
+  // inf and nan it reads too, and they are refused as not finite.
+  if (!text.empty() && text[0] == '+') {
+    text.remove_prefix(1);
+    if (!text.empty() && text[0] == '-') return false;
+  }
   double x = 0.0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), x, std::chars_format::general);
   if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(x)) return false;

@@ -16,6 +16,8 @@ src="$work/src" build="$work/build"
 rm -rf "$src"
 mkdir -p "$src" "$build"
 git ls-files -z --cached --others --exclude-standard | tar --null -T - -cf - | tar -xf - -C "$src"
+# the real logs' tests read ../shared beside the source tree: the same folder, linked, never copied.
+if [ -d ../shared ] && [ ! -e "$work/shared" ]; then ln -s "$(cd .. && pwd)/shared" "$work/shared"; fi
 cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INTERPROCEDURAL_OPTIMIZATION=OFF \
   -DTACKSIM_BUILD_BENCHMARKS=OFF >/dev/null
 echo "mutate: building the unmutated tree in $build" >&2
@@ -47,7 +49,7 @@ def ctest(regex=None):
     if regex:
         cmd += ["-R", regex]
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    failed = re.findall(r"^\s*\d+ - (\S+) \(", p.stdout, re.M)
+    failed = re.findall(r"^\s*\d+ - (\S+) \((?!Skipped|Disabled)", p.stdout, re.M)
     if regex and "No tests were found" in p.stdout:
         return None, []
     return p.returncode, failed

@@ -146,7 +146,7 @@ TEST(FormatTest, ADecimalNumberIsReadWholeAndNothingElseIs) {
     EXPECT_TRUE(ParseDecimal(text, &v)) << text;
     EXPECT_EQ(v, want) << text;
   }
-  for (const char* bad : {"", "0x1p3", "inf", "-inf", "nan", " 1", "1 ", "1.5x", "1e999", "--1", "+"})
+  for (const char* bad : {"", "0x1p3", "inf", "-inf", "+inf", "nan", "infinity", " 1", "1 ", "1.5x", "1e999", "--1", "+-1", "+"})
     EXPECT_FALSE(ParseDecimal(bad, &v)) << bad;
   EXPECT_FALSE(ParseDecimal(std::string("1\0" "5", 3), &v));  // a NUL inside
 }
