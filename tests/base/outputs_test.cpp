@@ -179,33 +179,45 @@ TEST_F(OutputsTest, TemporariesAndAReservationThatADeadProcessLeftAreRemovedByTh
 }
 
 // a child that stages outputs, tells the parent, and waits to be signalled.
-pid_t StageAndWait(const std::string& dir, int ready_fd) {
+pid_t StageAndWait(const std::string& dir, int p[2]) {
   const pid_t pid = fork();
-  if (pid != 0) return pid;
-  RemoveTempsOnSignal();
-  StagedDir staged(dir + "/out", "new");
-  WriteNewFile(staged.path() + "/half.csv", "t,x\n");
-  OutputDir taken(dir + "/taken");
-  const std::string temp = TempPathFor(dir + "/video.mp4");
-  const int fd = CreateTempFile(temp, dir + "/video.mp4");
-  WriteAll(fd, "partial", dir + "/video.mp4");
-  if (write(ready_fd, "r", 1) != 1) _exit(3);
-  for (;;) pause();
+  if (pid != 0) {
+    close(p[1]);  // the child's end alone: a child that fails closes it, and the parent's read ends
+    return pid;
+  }
+  close(p[0]);
+  try {
+    RemoveTempsOnSignal();
+    StagedDir staged(dir + "/out", "new");
+    WriteNewFile(staged.path() + "/half.csv", "t,x\n");
+    OutputDir taken(dir + "/taken");
+    const std::string temp = TempPathFor(dir + "/video.mp4");
+    const int fd = CreateTempFile(temp, dir + "/video.mp4");
+    WriteAll(fd, "partial", dir + "/video.mp4");
+    if (write(p[1], "r", 1) != 1) _exit(3);
+    for (;;) pause();
+  } catch (...) {
+    _exit(4);
+  }
 }
 
 TEST_F(OutputsTest, SigtermAndSigintRemoveEveryTemporaryAndExitWith128PlusTheSignal) {
   for (const int sig : {SIGTERM, SIGINT}) {
     int p[2];
     ASSERT_EQ(pipe(p), 0);
-    const pid_t child = StageAndWait(dir_.string(), p[1]);
+    const pid_t child = StageAndWait(dir_.string(), p);
     char c = 0;
-    ASSERT_EQ(read(p[0], &c, 1), 1);
+    const ssize_t got = read(p[0], &c, 1);
+    close(p[0]);
+    if (got != 1) {
+      kill(child, SIGKILL);
+      waitpid(child, nullptr, 0);
+      FAIL() << "the child could not stage its outputs";
+    }
     EXPECT_FALSE(Entries().empty());  // the reservation, the taken directory, the temporaries
     kill(child, sig);
     int status = 0;
     waitpid(child, &status, 0);
-    close(p[0]);
-    close(p[1]);
     ASSERT_TRUE(WIFEXITED(status)) << sig;
     EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
     EXPECT_TRUE(Entries().empty()) << "left behind: " << Entries()[0];
