@@ -7,7 +7,9 @@
 
 #include "base/error.h"
 #include "base/files.h"
+#include "base/format.h"
 #include "base/progress.h"
+#include "base/suggest.h"
 #include "cli/commands.h"
 #include "cli/flags.h"
 #include "cli/plot.h"
@@ -19,12 +21,12 @@ namespace {
 namespace fs = std::filesystem;
 
 struct FitArgs {
-  std::vector<std::string> logs, params, sets;
+  std::vector<std::string> logs, params, sets, weights;
   std::string scene, out, fitted;
-  double window_s = 5.0, budget_s = 300.0, stats_window_s = 20.0, distance_weight = 0.0;
+  double window_s = 5.0, budget_s = 300.0, stats_window_s = 20.0, distance_weight = -1.0, shoot_s = 2.0;
   int max_evals = 200, cv_max_evals = 0, jobs = 0, profile_points = 5;
   uint64_t seed = 0;
-  bool gusts = false, no_cv = false, plot = true;
+  bool gusts = false, no_cv = false, plot = true, no_offsets = false;
 };
 
 int RunFitCmd(const FitArgs& a) {
@@ -34,7 +36,29 @@ int RunFitCmd(const FitArgs& a) {
   o.sets = ParseOverrides(a.sets);
   for (const std::string& p : a.params) o.params.push_back(ParseFitParameter(p));
   RequireFinite("--window-s", a.window_s, true);
-  o.distance_weight = a.distance_weight;
+  for (const std::string& w : a.weights) {
+    const size_t eq = w.find('=');
+    const std::string term = w.substr(0, eq);
+    bool known = false;
+    std::vector<std::string> names;
+    for (const FitTerm& t : FitTerms()) known |= term == t.name, names.push_back(t.name);
+    double v = 0.0;
+    if (eq == std::string::npos || !known) {
+      const std::string near = ClosestMatch(term, names);
+      throw InputError("--weight " + w + ": expected TERM=WEIGHT with a term of the objective" +
+                       (near.empty() ? std::string(" (tacksim fit --help lists them)") : " (did you mean " + near + "?)"));
+    }
+    if (!ParseDecimal(w.substr(eq + 1), &v) || v < 0.0 || v > 100.0)
+      throw InputError("--weight " + w + ": the weight must be a number in [0, 100]");
+    if (o.weights.count(term)) throw InputError("--weight " + term + ": given twice");
+    o.weights[term] = v;
+  }
+  if (a.distance_weight >= 0.0) {
+    if (o.weights.count("distance")) throw InputError("--distance-weight: --weight distance=W says it already");
+    o.weights["distance"] = a.distance_weight;
+  }
+  o.replay.shoot_s = a.shoot_s;
+  o.replay.compare.reading.cleaning.offsets = !a.no_offsets;
   o.replay.window_s = a.window_s;
   o.replay.jobs = a.jobs;
   o.replay.seed = a.seed;
@@ -87,8 +111,15 @@ Command AddFitCommand(CLI::App& app) {
       ->required();
   AddSetOption(f, &a->sets);
   f->add_option("--window-s", a->window_s, "replay windows of this length")->capture_default_str();
-  f->add_option("--distance-weight", a->distance_weight,
-                "add this x |distance sailed in the window, sim - real| / 1 m to each window's cost (0: end point only)")
+  std::string terms;
+  for (const FitTerm& t : FitTerms())
+    terms += std::string("\n    ") + t.name + " (" + FormatDouble(t.default_weight) + "): " + t.what;
+  f->add_option("--weight", a->weights,
+                "TERM=WEIGHT, a term of the objective and its weight (repeatable); the terms, with their default "
+                "weights (docs/calibration.md):" + terms);
+  f->add_option("--distance-weight", a->distance_weight, "the same as --weight distance=W");
+  f->add_option("--shoot-s", a->shoot_s,
+                "each window's first this many seconds measure surge, yaw rate and heel (multiple shooting)")
       ->capture_default_str();
   f->add_option("--budget-s", a->budget_s, "wall time of the whole fit from its first read: reading the logs, cross-validation and profiles "
                 "included (a stage it cuts short is named in fit.json's budget)")
@@ -105,6 +136,9 @@ Command AddFitCommand(CLI::App& app) {
       ->capture_default_str();
   f->add_flag("--gusts", a->gusts, "keep the scene's gusts (default: off, so that evaluations differ only by the parameters)");
   f->add_flag("--no-cv", a->no_cv, "skip the leave-one-log-out folds");
+  f->add_flag("--no-offsets", a->no_offsets,
+              "keep the logs' compass and heel as they are (default: each one's offset estimated from both tacks and "
+              "removed, as replay does)");
   AddNoPlotFlag(f, &a->plot, "leave out fit.png (objective history, profiles, motion real against sim)");
   f->add_option("--out", a->out, "output directory (new): fitted.yaml, fit.json")->required();
   f->add_option("--fitted", a->fitted,

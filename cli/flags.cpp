@@ -62,7 +62,7 @@ void AddFlagRanges(CLI::App* app) {
       {"--start-speed", 0, 5},        {"--commands-offset-s", -1e7, 1e7}, {"--window-s", 0, 3600},
       {"--fit-span-s", 0, 60},        {"--budget-s", 1, 86400},          {"--max-evals", 1, 1e6},
       {"--cv-max-evals", 0, 1e6},     {"--profile-points", 0, 100},      {"--stats-window-s", 0, 3600},
-      {"--distance-weight", 0, 100},  {"--max-gap-s", 0, 3600},          {"--max-speed-mps", 0.01, 100},
+      {"--distance-weight", 0, 100},  {"--shoot-s", 0.5, 60},  {"--max-gap-s", 0, 3600},          {"--max-speed-mps", 0.01, 100},
       {"--max-shift-s", 0, 3600},     {"--fps", 1, 1000},                {"--aa", 1, 4}};
   for (const FlagRange& r : kRanges) {
     CLI::Option* o = app->get_option_no_throw(r.flag);
@@ -97,6 +97,8 @@ CompareOptions CaptureFlags::Options(const Scene* scene) const {
   o.reading.capture = ResolveCapture(scene, transform, body);
   o.reading.cleaning.max_gap_s = max_gap_s;
   o.reading.cleaning.max_speed_mps = max_speed_mps;
+  o.reading.cleaning.offsets = !no_offsets;
+  if (scene) o.reading.cleaning.upwind_rad = scene->control.upwind_rad;
   o.max_shift_s = max_shift_s;
   return o;
 }
@@ -114,6 +116,9 @@ void AddCaptureOptions(CLI::App* app, CaptureFlags* c) {
                   "between steps) than this allows is a tracking jump")
       ->capture_default_str();
   app->add_option("--max-shift-s", c->max_shift_s, "a time shift is searched within this (0: none)")->capture_default_str();
+  app->add_flag("--no-offsets", c->no_offsets,
+                "keep a plain log's compass and heel as they are (by default each one's offset is estimated from "
+                "both tacks and removed: the course over ground on fast straight stretches, the heel on reaches)");
 }
 
 }  // namespace tacksim

@@ -30,6 +30,7 @@ void AddPictureOptions(CLI::App* c, render::PictureOptions& p, bool with_outputs
 struct CaptureFlags {
   std::string format = "auto", transform, body;
   double max_gap_s = 0.0, max_speed_mps = 3.0, max_shift_s = 5.0;
+  bool no_offsets = false;
   /// The comparison's options, the capture resolved against `scene` (may be null); the library
   /// checks the cleaning values.
   CompareOptions Options(const Scene* scene) const;

@@ -40,6 +40,10 @@ struct BoatParams {
   Eigen::Vector3d windage_center_m{-0.03, 0.0, 0.2};  ///< where windage acts, m
 
   double inertia_scale = 1.0;      ///< multiplies the inertia tensor (not the mass), > 0
+  /// The water the hull and fins carry with them when they accelerate (added mass, Newman 1977,
+  /// Marine Hydrodynamics §4.13), as fractions of the boat's mass (surge, sway) and of its yaw
+  /// inertia (yaw): the hydrodynamic inertia the rigid body lacks. 0: none.
+  double added_mass_surge = 0.0, added_mass_sway = 0.0, added_inertia_yaw = 0.0;
 
   /// Centre of pressure of the keel fin (40% of its span down), hull frame, m.
   Eigen::Vector3d KeelCp() const { return {keel_x_m, 0.0, -0.4 * fin_depth_m}; }
@@ -72,6 +76,10 @@ struct BoatParams {
     a.Vector("windage_center_m", windage_center_m, Between(-5.0, 5.0, kWhyOnBoat));
     a.Scalar("inertia_scale", inertia_scale,
              Between(0.01, 100.0, "the inertia experiment's factor on mass and moments (the paper's 0.5-4)"));
+    const char* why_added = "a slender hull carries 2-10% of its mass in surge; a keel boat about its mass in sway and yaw";
+    a.Scalar("added_mass_surge", added_mass_surge, Between(0.0, 1.0, why_added));
+    a.Scalar("added_mass_sway", added_mass_sway, Between(0.0, 3.0, why_added));
+    a.Scalar("added_inertia_yaw", added_inertia_yaw, Between(0.0, 3.0, why_added));
   }
 };
 

@@ -41,6 +41,9 @@ FoilCoefficients Coeffs(const FoilParams& p, double a, double s, double c) {
   out.cl = (1.0 - sigma) * cl_att + sigma * cl_fp;
   // profile and induced drag belong to attached flow; a separated plate's drag is all in cd90.
   out.cd = (1.0 - sigma) * (p.cd0 + cd_induced) + sigma * p.cd90 * s * s;
+  // a luffing soft sail flogs: the drag of a flag (Hoerner 1965, Fluid-Dynamic Drag, §3-25:
+  // 0.05-0.2 of its area), in full where the attached lift has faded out.
+  if (p.luff_cd > 0.0) out.cd += (1.0 - sigma) * (1.0 - luff) * p.luff_cd;
   out.stalled = sigma;
   return out;
 }

@@ -22,6 +22,8 @@ struct FoilParams {
   double luff_rad = 0.0;          ///< soft sails: within this angle of either attached direction (0°,
                                   ///< 180°) the sail luffs and its
                                   ///< attached lift fades to zero (0: a rigid foil), [0, 45°)
+  double luff_cd = 0.0;           ///< soft sails: the drag coefficient a luffing (flogging) sail adds,
+                                  ///< in full where it luffs wholly, fading with the luff (0: none)
   double camber = 0.0;            ///< soft sails: depth / chord of the sail's curve, which the wind
                                   ///< blows to leeward on either tack; shifts the attached lift
                                   ///< by the zero-lift angle 2·camber (rad), [0, 0.2]
@@ -40,6 +42,7 @@ struct FoilParams {
     a.Scalar("efficiency", efficiency, Because(Range{0.0, 1.0, true, false}, "Oswald's span efficiency"));
     a.Angle("luff_deg", luff_rad, Because(Range{0.0, 45.0, false, true}, "a soft sail luffs within the no-go zone"));
     a.Scalar("camber", camber, Between(0.0, 0.2, "a sail's draft is 5-15% of its chord"));
+    a.Scalar("luff_cd", luff_cd, Between(0.0, 1.0, "a flag's flutter drag is 0.05-0.2 of its area (Hoerner 1965)"));
   }
 };
 

@@ -5,12 +5,6 @@
 
 namespace tacksim {
 
-double JetCentrelineSpeed(const BlowerParams& b, double x_m) {
-  if (x_m < 0.0) return 0.0;
-  const double x_core = b.core_diameters * b.diameter_m;
-  return x_m <= x_core ? b.speed_mps : b.speed_mps * x_core / x_m;
-}
-
 namespace {
 
 // one round jet from `origin` along `axis` (unit, horizontal).

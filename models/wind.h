@@ -38,9 +38,6 @@ struct BlowerParams {
 Eigen::Vector3d JetVelocity(const BlowerParams& b, double speed_scale,
                             const Eigen::Vector3d& p_world);
 
-/// Centreline speed of blower `b` at distance `x_m` downstream of the nozzle, m/s.
-double JetCentrelineSpeed(const BlowerParams& b, double x_m);
-
 /// Ornstein–Uhlenbeck process dx = −(x − μ)/τ·dt + σ·√(2/τ)·dW, with stationary standard
 /// deviation σ and correlation time τ.
 struct OuParams {

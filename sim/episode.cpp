@@ -167,6 +167,9 @@ SceneModel::SceneModel(Scene s)
   r_hull = b.HullCentre() - cog;
   r_windage = b.windage_center_m - cog;
   r_masthead = b.mast_m + Eigen::Vector3d(0, 0, b.sail_ce_height_m) - cog;
+  added_mass = b.added_mass_surge > 0.0 || b.added_mass_sway > 0.0 || b.added_inertia_yaw > 0.0;
+  added_mass_factors = Eigen::Vector3d(1.0 / (1.0 + b.added_mass_surge), 1.0 / (1.0 + b.added_mass_sway),
+                                       1.0 / (1.0 + b.added_inertia_yaw));
 
   // float height upright in calm water: ρ·V(z) = m, V falls as z rises (bisection).
   double lo = -2.0 - b.hull.depth_m, hi = 2.0 + b.hull.depth_m;
@@ -458,7 +461,18 @@ void Episode::Step() {
     return;
   }
   // one Bullet step of exactly dt with this step's forces; Bullet clears them afterwards.
-  const Wrench total = forces_.Total();
+  Wrench total = forces_.Total();
+  if (model_->added_mass) {
+    // added mass: (m + m_a)·a = F along surge and sway, (I + I_a)·ṙ = N in yaw, and Bullet's body
+    // has m and I, so it is given F·m/(m + m_a) and N·I/(I + I_a). The water's weight and
+    // buoyancy are not the water's inertia: the hydrostatic wrench goes as it is. (The Munk
+    // moment and the other cross terms of a rotating frame are left out.)
+    const Wrench& h = forces_[kHydrostatics];
+    const Eigen::Vector3d& k = model_->added_mass_factors;
+    total.force.x() = h.force.x() + (total.force.x() - h.force.x()) * k.x();
+    total.force.y() = h.force.y() + (total.force.y() - h.force.y()) * k.y();
+    total.torque.z() = h.torque.z() + (total.torque.z() - h.torque.z()) * k.z();
+  }
   btRigidBody* body = bullet_->boat.get();
   body->applyCentralForce(ToBt(state_.R_world_body * total.force));
   body->applyTorque(ToBt(state_.R_world_body * total.torque));

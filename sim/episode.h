@@ -133,6 +133,10 @@ struct SceneModel {
   HullColumns columns;
   double z_equilibrium_m = 0.0;  ///< CoG height floating upright in calm water
   Eigen::Vector3d r_keel, r_rudder, r_hull, r_masthead, r_windage;  ///< body frame, from the CoG
+  /// Added mass as what of the surge and sway forces and the yaw moment the rigid body feels:
+  /// m / (m + m_a) and I / (I + I_a); all 1 without added mass (and then not applied at all).
+  Eigen::Vector3d added_mass_factors = Eigen::Vector3d::Ones();
+  bool added_mass = false;
   std::vector<Eigen::Vector2d> outline_body;
   double outline_reach_m = 0.0;  ///< farthest outline point from the CoG
   std::vector<Footprint> footprints;

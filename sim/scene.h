@@ -260,6 +260,7 @@ struct CaptureParams {
   ChannelMap yaw{"yaw"};        ///< a plain log's heading, CCW from the capture's x (before the rotation)
   ChannelMap rudder{"rudder"};  ///< recorded rudder command (tacksim's sign: positive turns CCW)
   ChannelMap sheet{"sheet"};    ///< recorded sheet command (the boom's limit from the centreline)
+  ChannelMap roll{"roll"};      ///< a plain log's heel (tacksim's sign: positive heels to starboard); optional
 
   template <class A>
   void Serialize(A& a) {
@@ -277,6 +278,7 @@ struct CaptureParams {
     a.Struct("yaw", yaw);
     a.Struct("rudder", rudder);
     a.Struct("sheet", sheet);
+    a.Struct("roll", roll);
   }
   /// (key, what is wrong) of the first inconsistency, or an empty key.
   std::pair<std::string, std::string> Validate() const;

@@ -80,6 +80,7 @@ Track TrackOf(const std::vector<LogSample>& samples) {
     t.t_s.push_back(q.t_s);
     t.p_m.push_back(q.p_m);
     t.yaw_rad.push_back(q.yaw_rad);
+    t.roll_rad.push_back(q.roll_rad);
   }
   return t;
 }

@@ -22,6 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // "a.b[3].c" → {"a", "b", "[3]", "c"}.
 std::vector<std::string> PathOf(const std::string& key) {
@@ -136,6 +137,7 @@ class Problem {
     }
     ReplayOptions r = o.replay;
     r.compare.reading.capture = base.capture;
+    r.compare.reading.cleaning.upwind_rad = base.control.upwind_rad;
     for (const std::string& path : o.logs) {
       logs_.push_back(LoadLog(path, r));
       if (logs_.back().commands.t_s.empty())
@@ -158,8 +160,11 @@ class Problem {
     ReplayOptions ro = o_.replay;
     ro.deadline = deadline;
     const Scene scene = LoadScene(o_.scene, Sets(x));
+    const std::vector<FitTerm>& terms = FitTerms();
+    const size_t nw = WindowTermCount();
     FitEvaluation ev;
-    double total = 0.0;
+    std::vector<double> sum(nw, 0.0);
+    std::vector<long> count(nw, 0);
     for (size_t li : which) {
       // a fitted capture key (a command's scale, say) changes how the log reads: read it again.
       std::unique_ptr<LoadedLog> again;
@@ -169,26 +174,76 @@ class Problem {
         again = std::make_unique<LoadedLog>(LoadLog(o_.logs[li], r));
       }
       const std::vector<WindowResult> ws = ReplayWindows(again ? *again : logs_[li], scene, ro);
-      double sum = 0.0;
+      std::vector<double> log_sum(nw, 0.0);
+      std::vector<long> log_count(nw, 0);
       long n = 0;
       std::vector<double> ep, eh;
       for (const WindowResult& w : ws) {
         if (w.status == kOutOfTime) throw OutOfTime{};
         if (w.status != "ok") continue;
-        sum += WindowCost(w, o_);
+        const std::vector<double> t = WindowTerms(w);
+        for (size_t k = 0; k < nw; ++k)
+          if (std::isfinite(t[k])) log_sum[k] += t[k], ++log_count[k];
         ++n;
         ep.push_back(w.end_position_error_m);
         eh.push_back(w.end_heading_error_rad);
       }
-      ev.per_log.push_back(n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN());
+      // the log's cost: its window terms' means, weighted.
+      double cost = 0.0;
+      for (size_t k = 0; k < nw; ++k) {
+        if (log_count[k]) cost += o_.Weight(terms[k].name) * log_sum[k] / static_cast<double>(log_count[k]);
+        sum[k] += log_sum[k];
+        count[k] += log_count[k];
+      }
+      ev.per_log.push_back(n ? cost : std::numeric_limits<double>::quiet_NaN());
       ev.end_position_m.push_back(Median(ep));
       ev.end_heading_rad.push_back(Median(eh));
-      total += sum;
       ev.windows += n;
     }
     if (ev.windows == 0) throw InputError("fit: no window of the logs could be replayed");
-    ev.objective = total / static_cast<double>(ev.windows);
+    ev.terms.assign(terms.size(), std::numeric_limits<double>::quiet_NaN());
+    for (size_t k = 0; k < nw; ++k)
+      if (count[k]) ev.terms[k] = sum[k] / static_cast<double>(count[k]);
+    // the distribution terms: the motion statistics of the sim's long windows against the real
+    // boat's, pooled over the logs.
+    if (NeedsDistribution()) {
+      const auto [real, sim] = MotionStatsOf(scene, which, deadline);
+      const std::vector<double> d = DistributionTerms(real, sim);
+      for (size_t k = 0; k < d.size(); ++k) ev.terms[nw + k] = d[k];
+    }
+    for (size_t k = 0; k < terms.size(); ++k)
+      if (std::isfinite(ev.terms[k])) ev.objective += o_.Weight(terms[k].name) * ev.terms[k];
     return ev;
+  }
+
+  // whether any distribution term has a weight (and there are long windows to measure it on).
+  bool NeedsDistribution() const {
+    if (o_.stats_window_s <= 0.0) return false;
+    const std::vector<FitTerm>& terms = FitTerms();
+    for (size_t k = WindowTermCount(); k < terms.size(); ++k)
+      if (o_.Weight(terms[k].name) != 0.0) return true;
+    return false;
+  }
+
+  static size_t WindowTermCount() {
+    size_t n = 0;
+    for (const FitTerm& t : FitTerms()) n += t.window;
+    return n;
+  }
+
+  // |sim − real| / scale of each distribution statistic (NaN where either is not known).
+  static std::vector<double> DistributionTerms(const MotionStats& r, const MotionStats& s) {
+    const double real[] = {r.speed_median_mps, r.speed_p25_mps, r.slow_share, r.upwind_share,
+                           r.hard_onsets ? static_cast<double>(r.onsets_reaching_90) / r.hard_onsets : kNaN,
+                           r.reach_heel_rad, r.irons_duration_median_s, r.irons_speed_median_mps};
+    const double sim[] = {s.speed_median_mps, s.speed_p25_mps, s.slow_share, s.upwind_share,
+                          s.hard_onsets ? static_cast<double>(s.onsets_reaching_90) / s.hard_onsets : kNaN,
+                          s.reach_heel_rad, s.irons_duration_median_s, s.irons_speed_median_mps};
+    const std::vector<FitTerm>& terms = FitTerms();
+    std::vector<double> out;
+    for (size_t k = 0; k < std::size(real); ++k)
+      out.push_back(std::abs(sim[k] - real[k]) / terms[WindowTermCount() + k].scale);
+    return out;
   }
 
   static constexpr size_t kExamples = 4;
@@ -206,24 +261,48 @@ class Problem {
   std::pair<Json, Json> Motion(const std::vector<double>& x, const std::vector<size_t>& which,
                                Clock::time_point deadline) const {
     const Scene scene = LoadScene(o_.scene, Sets(x));
+    MotionStatsPool real(scene.control.upwind_rad), sim(scene.control.upwind_rad);
+    std::vector<double> heading_rmse, position_rmse;
+    Json real_examples = Json::array(), sim_examples = Json::array();  // a window of each of the first logs
+    LongWindows(scene, which, deadline, &real, &sim, &heading_rmse, &position_rmse, &real_examples, &sim_examples);
+    Json real_json = real.Stats().ToJson(), sim_json = sim.Stats().ToJson();
+    real_json["examples"] = real_examples;
+    sim_json["examples"] = sim_examples;
+    sim_json["window_heading_rmse_deg_median"] = heading_rmse.empty() ? Json() : Json(Median(heading_rmse));
+    sim_json["window_position_rmse_m_median"] = position_rmse.empty() ? Json() : Json(Median(position_rmse));
+    return {real_json, sim_json};
+  }
+
+  // the motion statistics of the logs `which`, real and sim, for the distribution terms.
+  std::pair<MotionStats, MotionStats> MotionStatsOf(const Scene& scene, const std::vector<size_t>& which,
+                                                    Clock::time_point deadline) const {
+    MotionStatsPool real(scene.control.upwind_rad), sim(scene.control.upwind_rad);
+    LongWindows(scene, which, deadline, &real, &sim, nullptr, nullptr, nullptr, nullptr);
+    return {real.Stats(), sim.Stats()};
+  }
+
+ private:
+  // the long windows (stats_window_s) of the logs `which` replayed in `scene`: the real samples
+  // and the sim's track at their times (and the logged rudder at them, in both) into the pools;
+  // optionally each window's heading and position RMSE and a window of each of the first logs.
+  void LongWindows(const Scene& scene, const std::vector<size_t>& which, Clock::time_point deadline,
+                   MotionStatsPool* real, MotionStatsPool* sim, std::vector<double>* heading_rmse,
+                   std::vector<double>* position_rmse, Json* real_examples, Json* sim_examples) const {
     ReplayOptions r = o_.replay;
     r.deadline = deadline;
     r.window_s = o_.stats_window_s;
     r.window_trajectories = true;
     r.compare.reading.capture = scene.capture;
-    MotionStatsPool real(scene.control.upwind_rad), sim(scene.control.upwind_rad);
-    std::vector<double> heading_rmse, position_rmse;
-    Json real_examples = Json::array(), sim_examples = Json::array();  // a window of each of the first logs
     for (size_t li : which) {
-      bool example = real_examples.size() < kExamples;
+      bool example = real_examples && real_examples->size() < kExamples;
       const LoadedLog& base = logs_[li];
       std::unique_ptr<LoadedLog> again;
       if (reads_capture_) again = std::make_unique<LoadedLog>(LoadLog(o_.logs[li], r));
       for (const WindowResult& w : ReplayWindows(again ? *again : base, scene, r)) {
         if (w.status == kOutOfTime) throw OutOfTime{};
         if (w.status != "ok") continue;
-        heading_rmse.push_back(w.heading_rmse_rad * kRadToDeg);
-        position_rmse.push_back(w.position_rmse_m);
+        if (heading_rmse) heading_rmse->push_back(w.heading_rmse_rad * kRadToDeg);
+        if (position_rmse) position_rmse->push_back(w.position_rmse_m);
         Track rt;
         std::vector<double> rudder;
         size_t cursor = 0;
@@ -232,6 +311,7 @@ class Problem {
           rt.t_s.push_back(q.t_s);
           rt.p_m.push_back(q.p_m);
           rt.yaw_rad.push_back(q.yaw_rad);
+          rt.roll_rad.push_back(q.roll_rad);
           double r_rad = 0.0, sheet_rad = 0.0;
           CommandsAt(base.commands, q.t_s, &cursor, &r_rad, &sheet_rad);
           rudder.push_back(r_rad);
@@ -244,28 +324,22 @@ class Problem {
           sim_at.t_s.push_back(rt.t_s[i]);
           sim_at.p_m.push_back(at.p_m[i]);
           sim_at.yaw_rad.push_back(at.yaw_rad[i]);
+          sim_at.roll_rad.push_back(at.roll_rad[i]);
           sim_rudder.push_back(rudder[i]);
         }
         if (rt.t_s.empty() || sim_at.t_s.empty()) continue;
-        real.Add(rt, rudder);
-        sim.Add(sim_at, sim_rudder);
+        real->Add(rt, rudder);
+        sim->Add(sim_at, sim_rudder);
         if (example) {
           const std::string log = fs::path(o_.logs[li]).filename().string();
-          real_examples.push_back(ExampleJson(log, w.start_s, rt));
-          sim_examples.push_back(ExampleJson(log, w.start_s, sim_at));
+          real_examples->push_back(ExampleJson(log, w.start_s, rt));
+          sim_examples->push_back(ExampleJson(log, w.start_s, sim_at));
           example = false;
         }
       }
     }
-    Json real_json = real.Stats().ToJson(), sim_json = sim.Stats().ToJson();
-    real_json["examples"] = real_examples;
-    sim_json["examples"] = sim_examples;
-    sim_json["window_heading_rmse_deg_median"] = heading_rmse.empty() ? Json() : Json(Median(heading_rmse));
-    sim_json["window_position_rmse_m_median"] = position_rmse.empty() ? Json() : Json(Median(position_rmse));
-    return {real_json, sim_json};
   }
 
- private:
   const FitOptions& o_;
   Json base_;
   std::vector<std::vector<std::string>> keys_;
@@ -378,7 +452,10 @@ Json EvaluationJson(const FitEvaluation& e, const std::vector<std::string>& logs
                    {"cost", e.per_log[k]},
                    {"end_position_error_m_median", e.end_position_m[k]},
                    {"end_heading_error_deg_median", e.end_heading_rad[k] * kRadToDeg}});
-  return {{"objective", e.objective}, {"windows", e.windows}, {"logs", per}};
+  Json terms = Json::object();
+  for (size_t k = 0; k < FitTerms().size() && k < e.terms.size(); ++k)
+    terms[FitTerms()[k].name] = std::isfinite(e.terms[k]) ? Json(e.terms[k]) : Json();
+  return {{"objective", e.objective}, {"terms", terms}, {"windows", e.windows}, {"logs", per}};
 }
 
 // the time left until `end`, in seconds.
@@ -475,9 +552,49 @@ Json Profiles(const Problem& p, const FitOptions& o, const std::vector<double>& 
 
 }  // namespace
 
-double WindowCost(const WindowResult& w, const FitOptions& o) {
-  return w.end_position_error_m / o.position_scale_m + w.end_heading_error_rad / o.heading_scale_rad +
-         o.distance_weight * std::abs(w.sim_distance_m - w.real_distance_m) / o.position_scale_m;
+const std::vector<FitTerm>& FitTerms() {
+  static const std::vector<FitTerm> terms = {
+      // window terms: each window's errors, from the log's own state at its start.
+      {"end_position", true, 1.0, 1.0,
+       "position error at the window's last sample, per metre (the pool is 8 m; a window of 5 s sails 2 m)"},
+      {"end_heading", true, 45.0 * kDegToRad, 1.0, "heading error at the window's last sample, per 45° (the no-go zone's half)"},
+      {"distance", true, 1.0, 0.0,
+       "|distance sailed, sim - real| over the window, per metre (the end point mixes speed and heading: this is speed alone)"},
+      {"surge", true, 0.05, 1.0,
+       "surge speed over the window's first shoot_s at the real samples, per 0.05 m/s: positions to 0.01 m updated at "
+       "about 2 Hz give about that over the 1 s it is taken across"},
+      {"yaw_rate", true, 5.0 * kDegToRad, 1.0,
+       "yaw rate over the first shoot_s, per 5 °/s: the compass's 0.01 rad steps and its lag over 1 s"},
+      {"heel", true, 2.0 * kDegToRad, 1.0,
+       "heel over the first shoot_s, per 2°: the heel sensor's scatter between neighbouring samples on a steady reach"},
+      // distribution terms: the motion statistics of the long windows, sim against real.
+      {"speed_median", false, 0.05, 1.0, "median 1 s speed, per 0.05 m/s"},
+      {"speed_p25", false, 0.05, 1.0, "lower quartile of the 1 s speed, per 0.05 m/s (the slow tail)"},
+      {"slow_share", false, 0.05, 1.0, "share of time below 0.15 m/s, per 5 points"},
+      {"upwind_share", false, 0.05, 1.0, "share of time within 45° of upwind, per 5 points"},
+      {"turns_90", false, 0.10, 1.0, "share of hard-rudder onsets turning 90° within 8 s, per 10 points (tens of onsets a log)"},
+      {"reach_heel", false, 1.0 * kDegToRad, 1.0, "mean heel to leeward on reaches, per 1°"},
+      {"irons_duration", false, 1.0, 1.0, "median stay within 30° of upwind, per second"},
+      {"irons_speed", false, 0.05, 1.0, "median 1 s speed carried through those stays, per 0.05 m/s"},
+  };
+  return terms;
+}
+
+double FitOptions::Weight(const std::string& term) const {
+  const auto it = weights.find(term);
+  if (it != weights.end()) return it->second;
+  for (const FitTerm& t : FitTerms())
+    if (term == t.name) return t.default_weight;
+  return 0.0;
+}
+
+std::vector<double> WindowTerms(const WindowResult& w) {
+  const std::vector<FitTerm>& t = FitTerms();
+  std::vector<double> v = {w.end_position_error_m / t[0].scale, w.end_heading_error_rad / t[1].scale,
+                           std::abs(w.sim_distance_m - w.real_distance_m) / t[2].scale, kNaN, kNaN, kNaN};
+  if (w.shoot.motion_samples) v[3] = w.shoot.surge_mps / t[3].scale, v[4] = w.shoot.yaw_rate_rps / t[4].scale;
+  if (w.shoot.heel_samples) v[5] = w.shoot.heel_rad / t[5].scale;
+  return v;
 }
 
 std::vector<double> ScaledToBounds(const std::vector<double>& u, const std::vector<FitParameter>& params) {
@@ -534,15 +651,21 @@ Json Fit(const FitOptions& o, const FitProgress& progress) {
   Json fit;
   fit["scene"] = o.scene;
   fit["logs"] = o.logs;
-  fit["objective_definition"] =
-      "mean over every window that ran of (end position error / " + FormatDouble(o.position_scale_m) +
-      " m + end heading error / " + FormatDouble(o.heading_scale_rad * kRadToDeg) + " deg" +
-      (o.distance_weight > 0.0 ? " + " + FormatDouble(o.distance_weight) + " x |distance sailed, sim - real| / " +
-                                     FormatDouble(o.position_scale_m) + " m"
-                               : std::string()) +
-      "), windows of " +
-      FormatDouble(o.replay.window_s) + " s, seed " + std::to_string(o.replay.seed) +
-      (o.gusts ? ", the scene's gusts" : ", gusts off");
+  Json definition = Json::array();
+  for (const FitTerm& t : FitTerms())
+    definition.push_back({{"term", t.name},
+                          {"kind", t.window ? "window (mean over the windows that measure it)" : "distribution (pooled long windows)"},
+                          {"scale", t.scale},
+                          {"weight", o.Weight(t.name)},
+                          {"what", t.what}});
+  fit["objective_definition"] = {
+      {"objective", "sum over the terms of weight x error / scale"},
+      {"windows", "of " + FormatDouble(o.replay.window_s) + " s from the log's state, driven by its commands; "
+                  "surge, yaw rate and heel over their first " + FormatDouble(o.replay.shoot_s) + " s"},
+      {"long_windows_s", o.stats_window_s},
+      {"seed", o.replay.seed},
+      {"gusts", o.gusts},
+      {"terms", definition}};
   fit["algorithm"] = "NLopt LN_SBPLX (Subplex, bounded, derivative-free), variables scaled to [0, 1]";
   fit["parameters"] = params;
   fit["stop"] = main.stop;

@@ -4,6 +4,7 @@
 // cross-validation and each parameter's profile. docs/calibration.md.
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -34,12 +35,9 @@ struct FitOptions {
   std::vector<FitParameter> params;
   ReplayOptions replay;                    ///< reading and windows (window_s, jobs, seed)
   bool gusts = false;                      ///< keep the scene's gusts (default off: see docs/calibration.md)
-  double position_scale_m = 1.0;           ///< a window's cost: end position error / this
-  double heading_scale_rad = 0.7853981633974483;  ///< + end heading error / this (45°)
-  /// + this × |distance sailed by the sim − by the real boat| / position_scale_m (0: the end point
-  /// alone). The end point mixes speed and heading; a sim that errs in heading errs less when slow,
-  /// so the end point alone rewards a sluggish boat. The distance sailed is speed alone.
-  double distance_weight = 0.0;
+  /// The weight of each term of the objective (FitTerms) that is not its default.
+  std::map<std::string, double> weights;
+  double Weight(const std::string& term) const;
   double budget_s = 300.0;                 ///< wall time of the whole fit from its first read (folds and profiles too)
   int max_evals = 200;                     ///< of the fit on all logs
   int cv_max_evals = 0;                    ///< of each leave-one-log-out fold (0: max_evals)
@@ -51,16 +49,31 @@ struct FitOptions {
 
 /// The objective over a set of logs at one parameter vector.
 struct FitEvaluation {
-  double objective = 0.0;                  ///< mean window cost over all windows that ran
+  double objective = 0.0;                  ///< Σ weight × term
+  std::vector<double> terms;               ///< each term's scaled value (FitTerms' order; NaN: not measured)
   std::vector<double> per_log;             ///< mean window cost of each log
   std::vector<double> end_position_m;      ///< median end position error of each log
   std::vector<double> end_heading_rad;     ///< median end heading error of each log
   long windows = 0;
 };
 
-/// One window's cost in the objective: end position error / position_scale_m + end heading error /
-/// heading_scale_rad + distance_weight × |distance sailed, sim − real| / position_scale_m.
-double WindowCost(const WindowResult& w, const FitOptions& o);
+/// A term of the objective: an error divided by its scale (the error that counts as 1), times its
+/// weight. Window terms are means over the replay windows that measure them; distribution terms
+/// compare motion statistics (sim2real/motion_stats.h) of the sim's and the real boat's windows of
+/// stats_window_s, pooled over the logs.
+struct FitTerm {
+  const char* name;
+  bool window;            ///< a window term (else a distribution term)
+  double scale;           ///< in SI units (m, rad, m/s, rad/s, s, or a share)
+  double default_weight;
+  const char* what;       ///< what is measured, and why this scale
+};
+/// Every term, in the order fit.json lists them.
+const std::vector<FitTerm>& FitTerms();
+
+/// One window's window terms, each scaled (NaN where the window does not measure it), in
+/// FitTerms' order of the window terms.
+std::vector<double> WindowTerms(const WindowResult& w);
 
 /// The parameters at the optimiser's variables `u` in [0, 1]: low + u (high − low) each.
 std::vector<double> ScaledToBounds(const std::vector<double>& u, const std::vector<FitParameter>& params);

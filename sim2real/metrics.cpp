@@ -15,6 +15,8 @@ Sampled SampleAt(const Track& tr, const std::vector<double>& t, bool with_yaw) {
   out.p_m.assign(t.size(), Eigen::Vector2d::Zero());
   out.inside.assign(t.size(), 0);
   if (yaw) out.yaw_rad.assign(t.size(), 0.0);
+  const bool roll = !tr.roll_rad.empty();
+  if (roll) out.roll_rad.assign(t.size(), 0.0);
   if (tr.t_s.empty()) return out;
   size_t k = 0;
   for (size_t i = 0; i < t.size(); ++i) {
@@ -24,6 +26,7 @@ Sampled SampleAt(const Track& tr, const std::vector<double>& t, bool with_yaw) {
     const double a = m == k ? 0.0 : (t[i] - tr.t_s[k]) / (tr.t_s[m] - tr.t_s[k]);
     out.p_m[i] = tr.p_m[k] + a * (tr.p_m[m] - tr.p_m[k]);
     if (yaw) out.yaw_rad[i] = WrapAngle(tr.yaw_rad[k] + a * WrapAngle(tr.yaw_rad[m] - tr.yaw_rad[k]));
+    if (roll) out.roll_rad[i] = tr.roll_rad[k] + a * (tr.roll_rad[m] - tr.roll_rad[k]);
     out.inside[i] = 1;
   }
   return out;

@@ -14,6 +14,7 @@ struct Track {
   std::vector<double> t_s;
   std::vector<Eigen::Vector2d> p_m;
   std::vector<double> yaw_rad;  ///< empty when unknown
+  std::vector<double> roll_rad;  ///< the heel (NaN where unknown); empty when the track has none
   bool has_yaw() const { return !yaw_rad.empty(); }
 };
 
@@ -22,6 +23,7 @@ struct Track {
 struct Sampled {
   std::vector<Eigen::Vector2d> p_m;
   std::vector<double> yaw_rad;  ///< empty when the track has none
+  std::vector<double> roll_rad;  ///< empty when the track has none
   std::vector<char> inside;     ///< false where a time lies outside the track's span (p and yaw then 0)
 };
 Sampled SampleAt(const Track& track, const std::vector<double>& t_s, bool with_yaw = true);

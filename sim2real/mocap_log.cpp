@@ -38,6 +38,7 @@ struct Raw {
   bool occluded = false, zero = false, bad_yaw = false;
   Eigen::Vector2d p = Eigen::Vector2d::Zero();
   double yaw = 0.0;
+  double roll = std::numeric_limits<double>::quiet_NaN();  // the heel, when the log has one
   std::vector<double> values;  // the row's pose numbers, for spotting an all-zero (lost) frame
 };
 
@@ -329,6 +330,9 @@ std::vector<Raw> ReadPlain(const std::vector<CsvRow>& rows, const std::string& p
   const Eigen::Matrix2d M = g.M.leftCols<2>();
   const size_t ti = col.at(cf.columns.t), xi = col.at(cf.columns.x), yi = col.at(cf.columns.y);
   const size_t wi = pose_yaw ? col.at(cf.yaw.column) : 0;
+  // the heel is optional: a log without the column has none (a cell left empty, that row none).
+  const bool has_roll_col = !cf.roll.column.empty() && col.count(cf.roll.column);
+  const size_t ri = has_roll_col ? col.at(cf.roll.column) : 0;
   std::vector<Raw> out;
   for (size_t li = 1; li < rows.size(); ++li) {
     const std::vector<std::string>& c = rows[li].cells;
@@ -357,6 +361,8 @@ std::vector<Raw> ReadPlain(const std::vector<CsvRow>& rows, const std::string& p
     const Eigen::Vector2d f = M * Eigen::Vector2d(std::cos(heading), std::sin(heading));
     r.p = turn * (scale * (M * Eigen::Vector2d(x, y))) + cf.offset_m;
     r.yaw = WrapAngle(std::atan2(f.y(), f.x()) + cf.rotation_rad);
+    double roll = 0.0;
+    if (has_roll_col && Cell(c, ri, cf.roll.column, where, &roll)) r.roll = cf.roll.Map(roll);
     out.push_back(r);
   }
   return out;
@@ -485,6 +491,72 @@ std::vector<LogSample> RealLog::Samples() const {
   return all;
 }
 
+namespace {
+
+// the samples of `s` nearest t - half and t + half (indices), when they span at least 1.6 half.
+bool Around(const std::vector<LogSample>& s, size_t i, double half, size_t* a, size_t* b) {
+  size_t lo = i, hi = i;
+  while (lo > 0 && s[lo - 1].t_s >= s[i].t_s - half - 1e-9) --lo;
+  while (hi + 1 < s.size() && s[hi + 1].t_s <= s[i].t_s + half + 1e-9) ++hi;
+  *a = lo, *b = hi;
+  return s[hi].t_s - s[lo].t_s >= 1.6 * half;
+}
+
+double MeanOf(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  return v.empty() ? std::numeric_limits<double>::quiet_NaN() : sum / static_cast<double>(v.size());
+}
+
+}  // namespace
+
+void RemoveOffsets(const CleaningOptions& o, bool compass, RealLog* log) {
+  CleaningReport& rep = log->report;
+  constexpr double kHalf = 0.5;                 // velocities over a second: the capture's ~2 Hz steps average out
+  constexpr long kMinPerTack = 20;              // samples on each tack for an estimate
+  const double fast = 0.2, moving = 0.15;       // m/s over the second
+  const double straight = 5.0 * kDegToRad;      // the heading's change over it
+  std::vector<double> course[2], heel[2];       // [0] starboard tack (wind over the starboard side), [1] port
+  for (const LogSegment& seg : log->segments) {
+    const std::vector<LogSample>& s = seg.samples;
+    for (size_t i = 0; i < s.size(); ++i) {
+      size_t a = 0, b = 0;
+      if (!Around(s, i, kHalf, &a, &b)) continue;
+      const Eigen::Vector2d d = s[b].p_m - s[a].p_m;
+      const double speed = d.norm() / (s[b].t_s - s[a].t_s);
+      const double off = WrapAngle(s[i].yaw_rad - o.upwind_rad);  // > 0: heading left of the wind, starboard tack
+      const int tack = off > 0.0 ? 0 : 1;
+      if (speed >= fast && std::abs(WrapAngle(s[b].yaw_rad - s[a].yaw_rad)) <= straight)
+        course[tack].push_back(WrapAngle(std::atan2(d.y(), d.x()) - s[i].yaw_rad));
+      const double from_wind = std::abs(off);
+      if (std::isfinite(s[i].roll_rad) && speed >= moving && from_wind >= 30.0 * kDegToRad && from_wind <= 90.0 * kDegToRad)
+        heel[tack].push_back(s[i].roll_rad);
+    }
+  }
+  const auto both = [&](const std::vector<double>* v, long* n, std::string* why) {
+    n[0] = static_cast<long>(v[0].size()), n[1] = static_cast<long>(v[1].size());
+    if (n[0] >= kMinPerTack && n[1] >= kMinPerTack) return true;
+    *why = "too few samples on " + std::string(n[0] < kMinPerTack ? "the starboard" : "the port") + " tack (" +
+           std::to_string(std::min(n[0], n[1])) + " of the " + std::to_string(kMinPerTack) + " needed)";
+    return false;
+  };
+  if (!compass) {
+    rep.compass_why = "the heading is not a compass's (capture.heading course, or a capture system's pose)";
+  } else if (both(course, rep.compass_samples, &rep.compass_why)) {
+    // course − compass is the offset plus the leeway, which is to leeward: of the other sign on
+    // the other tack. The medians' mean is the offset.
+    rep.compass_offset_rad = 0.5 * (Median(course[0]) + Median(course[1]));
+    for (LogSegment& seg : log->segments)
+      for (LogSample& q : seg.samples) q.yaw_rad = WrapAngle(q.yaw_rad + rep.compass_offset_rad);
+  }
+  if (both(heel, rep.roll_samples, &rep.roll_why)) {
+    // the heel is to leeward, of the other sign on the other tack: the means' mean is the sensor's offset.
+    rep.roll_offset_rad = 0.5 * (MeanOf(heel[0]) + MeanOf(heel[1]));
+    for (LogSegment& seg : log->segments)
+      for (LogSample& q : seg.samples) q.roll_rad -= rep.roll_offset_rad;
+  }
+}
+
 std::string DetectFormat(const std::string& text, const std::string& path, const CaptureParams& cf) {
   const std::vector<CsvRow> rows = ReadCsv(text, path);
   if (rows.empty()) throw InputError(path + ": empty file");
@@ -544,8 +616,9 @@ RealLog ImportLog(const std::string& text, const std::string& path, const std::s
     LogSegment& seg = log.segments.back();
     if (seg.samples.empty()) seg.t0_s = kept[i].t;
     seg.t1_s = kept[i].t;
-    seg.samples.push_back({kept[i].t, kept[i].p, kept[i].yaw});
+    seg.samples.push_back({kept[i].t, kept[i].p, kept[i].yaw, kept[i].roll});
   }
+  if (o.offsets) RemoveOffsets(o, rep.format == "plain" && !course, &log);
   return log;
 }
 
@@ -588,6 +661,17 @@ nlohmann::ordered_json CleaningReport::ToJson(const std::vector<LogSegment>& seg
           {"source_rate_hz", source_rate_hz},
           {"body", body},
           {"bodies", bodies},
+          {"offsets",
+           {{"compass_deg", std::isfinite(compass_offset_rad) ? nlohmann::ordered_json(compass_offset_rad * kRadToDeg)
+                                                                : nlohmann::ordered_json()},
+            {"compass_samples_starboard_port", {compass_samples[0], compass_samples[1]}},
+            {"compass_not_estimated", compass_why},
+            {"roll_deg", std::isfinite(roll_offset_rad) ? nlohmann::ordered_json(roll_offset_rad * kRadToDeg)
+                                                        : nlohmann::ordered_json()},
+            {"roll_samples_starboard_port", {roll_samples[0], roll_samples[1]}},
+            {"roll_not_estimated", roll_why},
+            {"estimated", o.offsets},
+            {"upwind_deg", o.upwind_rad * kRadToDeg}}},
           {"options",
            {{"max_gap_s", max_gap_s},
             {"max_gap_rule", o.max_gap_s > 0.0 ? "--max-gap-s" : "max(0.5 s, 5 median intervals)"},

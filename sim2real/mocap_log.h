@@ -4,6 +4,7 @@
 // frame and cleaned, with a report of everything removed and why. Nothing is dropped or patched
 // silently, and nothing is resampled: the kept samples are the log's own, at its own times.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,11 @@ struct CleaningOptions {
   int neighbours = 5;               ///< the neighbours on each side whose median a sample is held to
   double neighbour_s = 1.0;         ///< ... when within this of it (a slow log's far samples lie off a turn)
   double min_run_s = 2.0;           ///< shorter runs between two impossible steps are dropped
+  /// Estimate a compass's offset (a plain log's heading, capture.heading pose) from the course over
+  /// ground on fast straight stretches, and a heel sensor's from the heel on reaches, each as the
+  /// mean of the two tacks' (leeway and heel, to leeward, cancel between them), and remove them.
+  bool offsets = true;
+  double upwind_rad = 1.5707963267948966;  ///< where the wind comes from (the scene's control.upwind_deg): the tacks
 
   /// The gap limit for a log whose median sample interval is `median_s`.
   double GapLimit(double median_s) const;
@@ -33,6 +39,7 @@ struct LogSample {
   double t_s = 0.0;
   Eigen::Vector2d p_m = Eigen::Vector2d::Zero();
   double yaw_rad = 0.0;
+  double roll_rad = std::numeric_limits<double>::quiet_NaN();  ///< the heel, when the log has one (capture.roll)
 };
 
 /// Samples without a gap longer than the limit.
@@ -77,6 +84,12 @@ struct CleaningReport {
   double bridged_s = 0.0;        ///< their total length
   long gaps_split = 0;           ///< gaps over the limit: a new segment starts
   double source_rate_hz = 0.0;   ///< from the file's metadata, or the median interval
+  /// A compass's offset (added to every heading) and a heel sensor's (taken off every heel), as
+  /// CleaningOptions::offsets estimates them; NaN when not estimated (`*_why` says why).
+  double compass_offset_rad = std::numeric_limits<double>::quiet_NaN();
+  double roll_offset_rad = std::numeric_limits<double>::quiet_NaN();
+  long compass_samples[2] = {0, 0}, roll_samples[2] = {0, 0};  ///< used on each tack (starboard, port)
+  std::string compass_why, roll_why;
   std::string body;              ///< the rigid body (Motive) or object (Vicon) read
   std::vector<std::string> bodies;  ///< every one the file holds
   /// "; N occluded; M repeated or back in time; time goes back at line L": the removals, for errors.
@@ -94,6 +107,11 @@ struct RealLog {
   double t0_s() const { return segments.front().t0_s; }
   double t1_s() const { return segments.back().t1_s; }
 };
+
+/// CleaningOptions::offsets: a compass's offset (when `compass`, and both tacks have enough fast,
+/// straight samples) and a heel sensor's (both tacks with enough heel on reaches) estimated and
+/// removed from `log`'s samples, the estimates in its report.
+void RemoveOffsets(const CleaningOptions& o, bool compass, RealLog* log);
 
 /// "motive" when the file starts with Motive's "Format Version" metadata row, "vicon" when it
 /// starts with Vicon's "Objects" (or "Segments") block, "plain" when its header has the capture's

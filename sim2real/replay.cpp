@@ -40,6 +40,7 @@ Scene StartScene(const Scene& base, const FittedStart& f, double duration_s) {
   s.start.speed_mps = std::clamp(f.surge_mps, -1.0, 5.0);
   s.start.sway_mps = std::clamp(f.sway_mps, -2.0, 2.0);
   s.start.yaw_rate_rps = std::clamp(f.yaw_rate_rps, -2.0 * kPi, 2.0 * kPi);
+  s.start.heel_rad = std::clamp(f.heel_rad, -0.5, 0.5);  // heeled as the log's boat was (within ±29°)
   s.episode.timeout_s = duration_s;
   return s;
 }
@@ -51,7 +52,8 @@ nlohmann::ordered_json StartJson(const FittedStart& f) {
           {"heading_deg", f.heading_rad * kRadToDeg},
           {"surge_mps", f.surge_mps},
           {"sway_mps", f.sway_mps},
-          {"yaw_rate_dps", f.yaw_rate_rps * kRadToDeg}};
+          {"yaw_rate_dps", f.yaw_rate_rps * kRadToDeg},
+          {"heel_deg", f.heel_rad * kRadToDeg}};
 }
 
 nlohmann::ordered_json ContactsJson(const Episode& e, double t0_s) {
@@ -73,6 +75,44 @@ nlohmann::ordered_json Distribution(std::vector<double> v) {
 
 double FitSpan(const LoadedLog& log, const ReplayOptions& o) {
   return o.fit_span_s > 0.0 ? o.fit_span_s : 10.0 * log.log.report.median_interval_s;
+}
+
+// multiple shooting: surge speed, yaw rate and heel at the compared samples `t` (log indices `at`)
+// up to `end_s`, the sim's at the same times. Speed and turn rate from the samples nearest half a
+// second either side (a baseline of 0.8 s at least), for the real boat and the sim alike.
+WindowResult::Shoot Shooting(const LoadedLog& log, const std::vector<double>& t, const std::vector<size_t>& at,
+                             const Sampled& sim, double end_s) {
+  constexpr double kHalf = 0.5, kMinBase = 0.8;
+  WindowResult::Shoot s;
+  size_t last = 0;
+  while (last < t.size() && t[last] <= end_s + 1e-9) ++last;
+  for (size_t k = 0; k < last; ++k) {
+    if (!sim.inside[k]) continue;
+    const LogSample& r = log.samples[at[k]];
+    if (std::isfinite(r.roll_rad) && !sim.roll_rad.empty()) {
+      s.heel_rad += std::abs(sim.roll_rad[k] - r.roll_rad);
+      ++s.heel_samples;
+    }
+    size_t a = k, b = k;
+    while (a > 0 && sim.inside[a - 1] && t[a - 1] >= t[k] - kHalf - 1e-9) --a;
+    while (b + 1 < last && sim.inside[b + 1] && t[b + 1] <= t[k] + kHalf + 1e-9) ++b;
+    const double dt = t[b] - t[a];
+    if (dt < kMinBase || t[k] - t[a] < 0.5 * kMinBase || t[b] - t[k] < 0.5 * kMinBase) continue;
+    const LogSample &ra = log.samples[at[a]], &rb = log.samples[at[b]];
+    const Eigen::Vector2d real_bow(std::cos(r.yaw_rad), std::sin(r.yaw_rad)),
+        sim_bow(std::cos(sim.yaw_rad[k]), std::sin(sim.yaw_rad[k]));
+    const double real_u = (rb.p_m - ra.p_m).dot(real_bow) / dt, sim_u = (sim.p_m[b] - sim.p_m[a]).dot(sim_bow) / dt;
+    const double real_r = WrapAngle(rb.yaw_rad - ra.yaw_rad) / dt, sim_r = WrapAngle(sim.yaw_rad[b] - sim.yaw_rad[a]) / dt;
+    s.surge_mps += std::abs(sim_u - real_u);
+    s.yaw_rate_rps += std::abs(sim_r - real_r);
+    ++s.motion_samples;
+  }
+  if (s.motion_samples) {
+    s.surge_mps /= static_cast<double>(s.motion_samples);
+    s.yaw_rate_rps /= static_cast<double>(s.motion_samples);
+  }
+  if (s.heel_samples) s.heel_rad /= static_cast<double>(s.heel_samples);
+  return s;
 }
 
 WindowResult RunWindow(const LoadedLog& log, const Scene& scene, const ReplayOptions& o, int index) {
@@ -134,6 +174,7 @@ WindowResult RunWindow(const LoadedLog& log, const Scene& scene, const ReplayOpt
   const double n = static_cast<double>(std::max(1L, w.samples));
   w.position_rmse_m = std::sqrt(sp / n);
   w.heading_rmse_rad = std::sqrt(sy / n);
+  w.shoot = Shooting(log, t, at, sim, w.start_s + o.shoot_s);
   if (o.window_trajectories) w.trajectory = e.trajectory();
   return w;
 }
@@ -141,7 +182,8 @@ WindowResult RunWindow(const LoadedLog& log, const Scene& scene, const ReplayOpt
 std::string WindowsCsv(const std::vector<WindowResult>& ws) {
   std::string s =
       "window,t0_s,t1_s,start_s,end_s,status,samples,end_position_error_m,end_heading_error_deg,position_rmse_m,heading_rmse_deg,"
-      "contacts,start_x_m,start_y_m,start_heading_deg,start_surge_mps,start_sway_mps,start_yaw_rate_dps\n";
+      "contacts,start_x_m,start_y_m,start_heading_deg,start_surge_mps,start_sway_mps,start_yaw_rate_dps,"
+      "shoot_surge_error_mps,shoot_yaw_rate_error_dps,shoot_heel_error_deg\n";
   for (const WindowResult& w : ws) {
     const bool ok = w.status == "ok";
     const auto num = [&](double v) { return ok ? FormatDouble(v) : std::string(); };
@@ -152,7 +194,10 @@ std::string WindowsCsv(const std::vector<WindowResult>& ws) {
          std::to_string(w.samples) + "," + num(w.end_position_error_m) + "," + num(w.end_heading_error_rad * kRadToDeg) +
          "," + num(w.position_rmse_m) + "," + num(w.heading_rmse_rad * kRadToDeg) + "," + std::to_string(w.contacts) +
          "," + num(w.start.p_m.x()) + "," + num(w.start.p_m.y()) + "," + num(w.start.heading_rad * kRadToDeg) + "," +
-         num(w.start.surge_mps) + "," + num(w.start.sway_mps) + "," + num(w.start.yaw_rate_rps * kRadToDeg) + "\n";
+         num(w.start.surge_mps) + "," + num(w.start.sway_mps) + "," + num(w.start.yaw_rate_rps * kRadToDeg) + "," +
+         (ok && w.shoot.motion_samples ? FormatDouble(w.shoot.surge_mps) : std::string()) + "," +
+         (ok && w.shoot.motion_samples ? FormatDouble(w.shoot.yaw_rate_rps * kRadToDeg) : std::string()) + "," +
+         (ok && w.shoot.heel_samples ? FormatDouble(w.shoot.heel_rad * kRadToDeg) : std::string()) + "\n";
   }
   return s;
 }
@@ -285,6 +330,7 @@ Track TrackOf(const std::vector<TrajectoryRow>& rows, double t0_s) {
     t.t_s.push_back(r.t + t0_s);
     t.p_m.emplace_back(r.x, r.y);
     t.yaw_rad.push_back(r.yaw);
+    t.roll_rad.push_back(r.roll);
   }
   return t;
 }
@@ -303,22 +349,24 @@ FittedStart FitStart(const std::vector<LogSample>& samples, double t_s, double s
   // the first sample. A parabola, not a line: at a log's start the samples all lie after t_s,
   // where a line's slope would be the velocity half a span later.
   const long n = static_cast<long>(near.size());
-  Eigen::MatrixXd A(n, 3), B(n, 3);
+  bool roll = true;
+  for (const LogSample* s : near) roll &= std::isfinite(s->roll_rad);
+  Eigen::MatrixXd A(n, 3), B(n, 4);
   double yaw = near[0]->yaw_rad;
   for (long i = 0; i < n; ++i) {
     const LogSample& s = *near[static_cast<size_t>(i)];
     yaw += WrapAngle(s.yaw_rad - yaw);
     const double tau = (s.t_s - t_s) / span_s;
     A.row(i) << 1.0, tau, tau * tau;
-    B.row(i) << s.p_m.x(), s.p_m.y(), yaw;
+    B.row(i) << s.p_m.x(), s.p_m.y(), yaw, roll ? s.roll_rad : 0.0;
   }
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
   if (qr.rank() < 3) {
     f.why = "its start samples span too little time";
     return f;
   }
-  const Eigen::Matrix3d c = qr.solve(B);  // rows: value, slope·span, curvature·span²
-  const Eigen::Vector3d value = c.row(0).transpose(), slope = c.row(1).transpose() / span_s;
+  const Eigen::Matrix<double, 3, 4> c = qr.solve(B);  // rows: value, slope·span, curvature·span²
+  const Eigen::Vector4d value = c.row(0).transpose(), slope = c.row(1).transpose() / span_s;
   f.ok = true;
   f.p_m = value.head<2>();
   f.heading_rad = WrapAngle(value.z());
@@ -326,6 +374,7 @@ FittedStart FitStart(const std::vector<LogSample>& samples, double t_s, double s
   f.surge_mps = slope.head<2>().dot(fwd);
   f.sway_mps = slope.head<2>().dot(port);
   f.yaw_rate_rps = slope.z();
+  f.heel_rad = value.w();
   return f;
 }
 

@@ -31,6 +31,7 @@ struct FittedStart {
   int samples = 0;  ///< used by the fit
   Eigen::Vector2d p_m = Eigen::Vector2d::Zero();
   double heading_rad = 0.0, surge_mps = 0.0, sway_mps = 0.0, yaw_rate_rps = 0.0;
+  double heel_rad = 0.0;  ///< the roll's parabola at t_s, when every sample near it has one (else 0: upright)
 };
 
 /// Fits x, y and the unwrapped heading as parabolas in time through the samples within ±span_s/2
@@ -51,6 +52,9 @@ struct ReplayOptions {
   double window_s = 0.0;           ///< > 0: replay in consecutive windows of this length
   int jobs = 0;                    ///< threads for the windows (0: one per core)
   bool window_trajectories = false;  ///< write each window's sim track (windows/NNNN.csv)
+  /// A window's first this many seconds also measure surge speed, yaw rate and heel at the real
+  /// samples (multiple shooting: each window starts from the log's state): WindowResult::shoot.
+  double shoot_s = 2.0;
   /// A window not begun by then is not run (status kOutOfTime): how `fit` keeps its --budget-s.
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
 };
@@ -73,6 +77,14 @@ struct WindowResult {
   /// compared samples thinned to one a second (so that tracking jitter does not add up).
   double real_distance_m = 0.0, sim_distance_m = 0.0;
   int contacts = 0;              ///< wall and obstacle contacts begun in the window
+  /// Over the window's first ReplayOptions::shoot_s, the mean absolute error at the real samples
+  /// of surge speed and yaw rate (each from the samples half a second either side, sim and real
+  /// alike, so that the capture's ~2 Hz position steps average out) and of heel (where the log has
+  /// one); the samples each used (0: that error is not known).
+  struct Shoot {
+    double surge_mps = 0.0, yaw_rate_rps = 0.0, heel_rad = 0.0;
+    long motion_samples = 0, heel_samples = 0;
+  } shoot;
   std::vector<TrajectoryRow> trajectory;  ///< the sim's, when asked for
 };
 

@@ -100,6 +100,7 @@ CampaignRun Resolved(const std::string& where, const fs::path& base, const Manif
   // a compared run searches the shift, a replayed one runs on the log's clock, unless the manifest says.
   r.compare.max_shift_s = k.d.max_shift_s >= 0.0 ? k.d.max_shift_s : run.sim.empty() ? 0.0 : CompareOptions{}.max_shift_s;
   r.compare.reading.capture = ResolveCapture(run.scene.get(), Resolve(base, k.d.transform), k.d.body);
+  if (run.scene) r.compare.reading.cleaning.upwind_rad = run.scene->control.upwind_rad;
   return run;
 }
 

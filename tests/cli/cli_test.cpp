@@ -236,6 +236,26 @@ TEST_F(CliTest, AKilledBatchResumedEqualsAnUninterruptedOne) {
                  "another batch", dir_ / "none");
 }
 
+// a runs.csv whose rows are not the batch's leading seeds (edited, or another batch's rows under
+// this batch.json) is refused, naming the row, and left as it was.
+TEST_F(CliTest, AResumeOfRowsOfOtherSeedsIsRefusedNamingTheRow) {
+  const std::string batch = "batch " + kScenes + "/scenario3_c2f.yaml --seeds 6 --jobs 1" + kShort;
+  const fs::path out = dir_ / "b";
+  ASSERT_EQ(Tacksim(batch + " --out " + out.string()).status, 0);
+  std::string runs = Slurp(out / "runs.csv");
+  // the third row's seed 2 becomes 5: a gap no resume can fill.
+  const size_t row3 = runs.find("\n2,");
+  ASSERT_NE(row3, std::string::npos);
+  runs.replace(row3 + 1, 1, "5");
+  std::ofstream(out / "runs.csv") << runs;
+  fs::remove(out / "summary.json");
+  const Result r = Tacksim(batch + " --resume --out " + out.string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("runs.csv:4: seed 5 where 2 belongs"));
+  EXPECT_EQ(Slurp(out / "runs.csv"), runs);
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+}
+
 TEST_F(CliTest, ShardsMergedEqualTheWholeBatch) {
   const std::string batch = "batch " + kScenes + "/scenario3_c2f.yaml --seeds 10" + kShort;
   ASSERT_EQ(Tacksim(batch + " --out " + (dir_ / "whole").string()).status, 0);

@@ -37,7 +37,8 @@ TEST_F(CliTest, CompareRecoversTheShiftAndNoiseOfARotatedScaledCopyOfASimRun) {
     std::ofstream(dir_ / "tf.yaml") << "scale: 0.001\nrotation_deg: 30\noffset_m: [1.0, 2.0]\n";
   }
   const Result r = Tacksim("compare --real " + (dir_ / "real.csv").string() + " --sim " + (dir_ / "run/trajectory.csv").string() +
-                           " --transform " + (dir_ / "tf.yaml").string() + " --no-plot --out " + (dir_ / "cmp").string());
+                           " --transform " + (dir_ / "tf.yaml").string() + " --no-offsets --no-plot --out " +
+                           (dir_ / "cmp").string());
   ASSERT_EQ(r.status, 0) << r.out;
   const nlohmann::json m = nlohmann::json::parse(Slurp(dir_ / "cmp/report.json"))["metrics"];
   EXPECT_NEAR(m["time_shift_s"].get<double>(), 0.35, 0.025 + 1e-9);

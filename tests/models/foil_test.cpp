@@ -11,6 +11,24 @@ constexpr double kTol = 1e-12;  // closed form, rounding only
 
 FoilParams Keel() { return FoilParams{0.02, 2.0, 14.0 * kDegToRad, 3.0 * kDegToRad, 0.02, 1.2, 0.9}; }
 
+TEST(FoilTest, ALuffingSailFlogsWithItsLuffDragInFullAndADrawingOneNotAtAll) {
+  FoilParams sail{0.2, 2.2, 28.0 * kDegToRad, 6.0 * kDegToRad, 0.05, 1.3, 0.6};
+  sail.luff_rad = 12.0 * kDegToRad;
+  FoilParams flogging = sail;
+  flogging.luff_cd = 0.15;
+  constexpr double kSumTol = 1e-15;  // the same sums, one term added
+  // head to wind the sail luffs wholly (no attached lift): the flag's drag adds in full, weighed
+  // by the attached-flow share the stall blend leaves (1 - sigma).
+  const double sigma0 = 1.0 / (1.0 + std::exp(sail.stall_rad / sail.stall_width_rad));
+  EXPECT_NEAR(FoilCoeffs(flogging, 0.0).cd - FoilCoeffs(sail, 0.0).cd, (1.0 - sigma0) * 0.15, kSumTol);
+  EXPECT_EQ(FoilCoeffs(flogging, 0.0).cl, FoilCoeffs(sail, 0.0).cl);
+  // half way into the luffing angle, the smoothstep's luff is 1/2: half of it.
+  const double a = 6.0 * kDegToRad, sigma = 1.0 / (1.0 + std::exp(-(a - sail.stall_rad) / sail.stall_width_rad));
+  EXPECT_NEAR(FoilCoeffs(flogging, a).cd - FoilCoeffs(sail, a).cd, (1.0 - sigma) * 0.5 * 0.15, kSumTol);
+  // past the luffing angle a drawing sail is the same foil.
+  for (const double deg : {12.0, 20.0, 60.0, 150.0}) EXPECT_EQ(FoilCoeffs(flogging, deg * kDegToRad).cd, FoilCoeffs(sail, deg * kDegToRad).cd);
+}
+
 TEST(FoilTest, LiftSlopeMatchesLiftingLineAtSmallAngles) {
   const FoilParams p = Keel();
   const double alpha = 0.5 * kDegToRad;

@@ -106,6 +106,24 @@ TEST(QLearningTest, AlphaBelowOneConvergesTowardTheSameOptimum) {
   EXPECT_NEAR(p.Q({false, {1, 0}, 0}, Action::kRight), std::pow(0.9, 4), 1e-6);
 }
 
+TEST(QLearningTest, OneEpisodeFromZeroMovesEachValueByAlphaTimesItsTarget) {
+  // from an all-zero table every target of a first visit is the move's reward (the next state's
+  // values are still 0): after one episode each value is α·r of a terminal move, or 0.
+  const Maze m = BuildMaze(Tiny());
+  PolicyParams pp = Params(Tiny(), 1, 0.0, 5);
+  pp.alpha = 0.3;
+  const Policy p = Train(m, pp);
+  int moved = 0;
+  ForEachReachable(m, [&](const State& s, Action a, const Transition& t) {
+    const double q = p.Q(s, a);
+    if (q == 0.0) return;
+    ++moved;
+    EXPECT_TRUE(t.terminal) << s.cell.col << "," << s.cell.row;
+    EXPECT_DOUBLE_EQ(q, 0.3 * t.reward);
+  });
+  EXPECT_EQ(moved, 1);  // one episode ends in one terminal move
+}
+
 TEST(CoarseToFineTest, AHalfMoveIsDiscountedByTheSquareRootOfGammaAndTrainingReachesThatOptimum) {
   // α = 1 and heavy exploration: every reachable value ends at value iteration's, whose moves in
   // the fine block (half a coarse cell) are discounted by γ^0.5 and across its edge by theirs.

@@ -67,6 +67,36 @@ TEST(EpisodeTest, ReplayedActuatorsStartWhereTheSourcePutsThemThroughTheirLinkag
   EXPECT_NEAR(e.trajectory().back().sheet, 0.7, 1e-12);
 }
 
+TEST(EpisodeTest, AddedMassDividesTheSurgeSwayAndYawAccelerationsByOneAndItsFraction) {
+  // no wind, under way, turning: hull and fins decelerate the boat. Upright and level, the water's
+  // weight and buoyancy have no horizontal part nor yaw moment, so the first step's changes of
+  // the horizontal velocity along the body's axes and of the yaw rate are the rigid body's times
+  // m/(m + m_a) and I/(I + I_a) exactly (as far as one step's rounding goes).
+  const auto first_step = [](double surge, double sway, double yaw) {
+    Scene s = LoadScene(kScenes + "/open_water.yaml", {{"wind.ambient_mps[1]", "0"}});
+    s.start.speed_mps = 0.5;
+    s.start.sway_mps = 0.1;
+    s.start.yaw_rate_rps = 0.3;
+    s.boat.added_mass_surge = surge;
+    s.boat.added_mass_sway = sway;
+    s.boat.added_inertia_yaw = yaw;
+    Episode e(s, 0, std::make_unique<HoldHeading>(s.start.heading_rad));
+    const BoatState before = e.state();
+    e.Step();
+    const BoatState& after = e.state();
+    const Eigen::Vector3d dv = before.R_world_body.transpose() * (after.v_world - before.v_world);
+    return Eigen::Vector3d(dv.x(), dv.y(), after.w_world.z() - before.w_world.z());
+  };
+  const Eigen::Vector3d rigid = first_step(0.0, 0.0, 0.0), added = first_step(0.25, 1.0, 0.5);
+  ASSERT_GT(std::abs(rigid.x()), 1e-5);
+  ASSERT_GT(std::abs(rigid.y()), 1e-5);
+  ASSERT_GT(std::abs(rigid.z()), 1e-5);
+  constexpr double kRel = 1e-6;  // one step's rounding, relative
+  EXPECT_NEAR(added.x() / rigid.x(), 1.0 / 1.25, kRel);
+  EXPECT_NEAR(added.y() / rigid.y(), 1.0 / 2.0, kRel);
+  EXPECT_NEAR(added.z() / rigid.z(), 1.0 / 1.5, kRel);
+}
+
 TEST(EpisodeTest, FloatsAtTheDraftArchimedesGivesAndRightsItself) {
   Scene s = Calm();
   s.start.heave_m = 0.02;              // dropped from 2 cm above equilibrium

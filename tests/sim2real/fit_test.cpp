@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <memory>
 
@@ -89,22 +90,36 @@ TEST(FitTest, TheBlowerSpeedTheLogsWereMadeWithComesBack) {
   fs::remove_all(dir);
 }
 
-TEST(FitScaleTest, TheOptimisersVariablesMapOntoTheBoundsAndAWindowCostsItsErrorsOverTheirScales) {
+TEST(FitScaleTest, TheOptimisersVariablesMapOntoTheBoundsAndAWindowsTermsAreItsErrorsOverTheirScales) {
   const std::vector<FitParameter> params = {{"a", 1.0, 3.0}, {"b", -2.0, 6.0}};
   EXPECT_EQ(ScaledToBounds({0.0, 0.0}, params), (std::vector<double>{1.0, -2.0}));  // u = 0 is low
   EXPECT_EQ(ScaledToBounds({1.0, 1.0}, params), (std::vector<double>{3.0, 6.0}));   // u = 1 is high
   EXPECT_EQ(ScaledToBounds({0.25, 0.75}, params), (std::vector<double>{1.5, 4.0}));  // exact in binary
-  FitOptions o;
-  o.position_scale_m = 0.5;
-  o.heading_scale_rad = 0.25;
+  // a window's terms: its errors over their stated scales (1 m, 45°, 1 m, 0.05 m/s, 5 °/s, 2°).
   WindowResult w;
   w.end_position_error_m = 0.75;
   w.end_heading_error_rad = 0.125;
   w.sim_distance_m = 3.0;
   w.real_distance_m = 2.0;
-  EXPECT_EQ(WindowCost(w, o), 0.75 / 0.5 + 0.125 / 0.25);  // 2: the distance is not weighed by default
-  o.distance_weight = 2.0;
-  EXPECT_EQ(WindowCost(w, o), 2.0 + 2.0 * 1.0 / 0.5);
+  EXPECT_EQ(WindowTerms(w)[0], 0.75);
+  EXPECT_EQ(WindowTerms(w)[1], 0.125 / (kPi / 4.0));
+  EXPECT_EQ(WindowTerms(w)[2], 1.0);
+  for (int k = 3; k < 6; ++k) EXPECT_TRUE(std::isnan(WindowTerms(w)[k])) << k;  // no shooting samples: not measured
+  w.shoot.surge_mps = 0.1;
+  w.shoot.yaw_rate_rps = 0.2;
+  w.shoot.motion_samples = 5;
+  w.shoot.heel_rad = 0.01;
+  w.shoot.heel_samples = 3;
+  EXPECT_DOUBLE_EQ(WindowTerms(w)[3], 2.0);
+  EXPECT_DOUBLE_EQ(WindowTerms(w)[4], 0.2 / (5.0 * kDegToRad));
+  EXPECT_DOUBLE_EQ(WindowTerms(w)[5], 0.01 / (2.0 * kDegToRad));
+  // the weights: the defaults unless named; the distance sailed is off by default.
+  FitOptions o;
+  EXPECT_EQ(o.Weight("end_position"), 1.0);
+  EXPECT_EQ(o.Weight("distance"), 0.0);
+  o.weights["distance"] = 2.0;
+  EXPECT_EQ(o.Weight("distance"), 2.0);
+  EXPECT_EQ(FitTerms().size(), 14u);
 }
 
 // the sim's own run in blowers of `speed` m/s, gusts off, holding `heading_deg`: a "real" log.
@@ -120,23 +135,33 @@ std::string SimLog(const fs::path& dir, double speed, double heading_deg) {
   return log;
 }
 
-// the objective as the issue defines it, computed here from the windows' own errors: the mean
-// over every window that ran of end position error / 1 m + end heading error / 45°.
+// the objective as docs/calibration.md defines it, computed here from the windows' own errors (the
+// distribution terms off): per term, the mean over the windows that measure it of the error over
+// its scale — end position per metre, end heading per 45°, surge per 0.05 m/s, yaw rate per 5 °/s,
+// heel per 2° (the distance sailed weighs nothing by default) — summed.
 double ObjectiveOf(const FitOptions& o, const std::vector<std::string>& logs, double blower_speed) {
   std::vector<SceneOverride> sets = {{"wind.gusts.enabled", "false"}};
   for (int i = 0; i < 8; ++i) sets.push_back({"wind.blowers[" + std::to_string(i) + "].speed_mps", FormatDouble(blower_speed)});
   const Scene scene = LoadScene(kScene, sets);
   ReplayOptions r = o.replay;
   r.compare.reading.capture = scene.capture;
-  double sum = 0.0;
-  long n = 0;
+  double sum[5] = {0, 0, 0, 0, 0};
+  long n[5] = {0, 0, 0, 0, 0};
   for (const std::string& log : logs)
     for (const WindowResult& w : ReplayWindows(LoadLog(log, r), scene, r)) {
       if (w.status != "ok") continue;
-      sum += w.end_position_error_m / 1.0 + w.end_heading_error_rad / (kPi / 4.0);
-      ++n;
+      sum[0] += w.end_position_error_m / 1.0, ++n[0];
+      sum[1] += w.end_heading_error_rad / (kPi / 4.0), ++n[1];
+      if (w.shoot.motion_samples) {
+        sum[2] += w.shoot.surge_mps / 0.05, ++n[2];
+        sum[3] += w.shoot.yaw_rate_rps / (5.0 * kDegToRad), ++n[3];
+      }
+      if (w.shoot.heel_samples) sum[4] += w.shoot.heel_rad / (2.0 * kDegToRad), ++n[4];
     }
-  return sum / static_cast<double>(n);
+  double objective = 0.0;
+  for (int k = 0; k < 5; ++k)
+    if (n[k]) objective += sum[k] / static_cast<double>(n[k]);
+  return objective;
 }
 
 TEST(FitTest, TheFirstEvaluationIsAtTheStartAndEachFoldFitsTheOtherLogAndIsScoredOnItsOwn) {
@@ -152,7 +177,7 @@ TEST(FitTest, TheFirstEvaluationIsAtTheStartAndEachFoldFitsTheOtherLogAndIsScore
   o.max_evals = 40;
   o.budget_s = 120.0;
   o.profile_points = 0;
-  o.stats_window_s = 0.0;
+  o.stats_window_s = 0.0;  // no long windows: the window terms alone
   const nlohmann::ordered_json fit = Fit(o);
   // the first evaluation is at the start (the scene's 2.5), and "before" is that evaluation,
   // whose objective is the windows' mean cost over both scales.

@@ -467,6 +467,41 @@ TEST(RealLogTest, TheHampelVoteOfTenNeighboursRemovesTheRunAndTheTwoSamplesBesid
   EXPECT_EQ(kept, want);
 }
 
+// a compass 5° off and a heel sensor 2° off, on two tacks (the wind from +y) with 3° of leeway
+// and 5° of heel to leeward: both offsets come back from the two tacks' means, and are removed.
+TEST(RealLogTest, TheCompassAndHeelOffsetsAreTheTwoTacksMeansAndAreRemoved) {
+  const double b = 5.0, leeway = 3.0, heel = 5.0, r0 = 2.0, v = 0.4;
+  std::string text = "t,x,y,yaw,roll\n";
+  Eigen::Vector2d p(2.0, 1.0);
+  for (int i = 0; i < 600; ++i) {
+    // 30 s on starboard tack (heading 135°: the wind over the starboard side, heeling to port),
+    // then 30 s on port tack (45°); the leeway is to leeward, the heel too.
+    const bool starboard = i < 300;
+    const double heading = starboard ? 135.0 : 45.0, course = heading + (starboard ? leeway : -leeway);
+    const double roll = (starboard ? -heel : heel) + r0;
+    p += 0.1 * v * Eigen::Vector2d(std::cos(course * kDegToRad), std::sin(course * kDegToRad));
+    text += FormatDouble(0.1 * i) + "," + FormatDouble(p.x()) + "," + FormatDouble(p.y()) + "," +
+            FormatDouble((heading - b) * kDegToRad) + "," + FormatDouble(roll * kDegToRad) + "\n";
+  }
+  const RealLog log = ImportLog(text, "tacks.csv", "plain", CaptureParams{}, CleaningOptions{});
+  constexpr double kTol = 1e-9;  // exact headings and heels: the means are the construction's
+  EXPECT_NEAR(log.report.compass_offset_rad * kRadToDeg, b, kTol);
+  EXPECT_NEAR(log.report.roll_offset_rad * kRadToDeg, r0, kTol);
+  const std::vector<LogSample> s = log.Samples();
+  EXPECT_NEAR(s[100].yaw_rad * kRadToDeg, 135.0, kTol);
+  EXPECT_NEAR(s[500].yaw_rad * kRadToDeg, 45.0, kTol);
+  EXPECT_NEAR(s[100].roll_rad * kRadToDeg, -heel, kTol);
+  EXPECT_NEAR(s[500].roll_rad * kRadToDeg, heel, kTol);
+  // switched off, or with one tack only, nothing is estimated or removed.
+  CleaningOptions off;
+  off.offsets = false;
+  EXPECT_NEAR(ImportLog(text, "tacks.csv", "plain", CaptureParams{}, off).Samples()[100].yaw_rad * kRadToDeg, 130.0, kTol);
+  const std::string one_tack = text.substr(0, text.find("\n30,") + 1);
+  const RealLog half = ImportLog(one_tack, "half.csv", "plain", CaptureParams{}, CleaningOptions{});
+  EXPECT_TRUE(std::isnan(half.report.compass_offset_rad));
+  EXPECT_NE(half.report.compass_why.find("too few samples on the port tack"), std::string::npos) << half.report.compass_why;
+}
+
 TEST(RealLogTest, AMotiveTakeWithAQuotedCommaInItsNotesIsReadWhole) {
   std::vector<double> t;
   std::vector<Eigen::Vector3d> p;

@@ -104,5 +104,34 @@ TEST(MotionStatsTest, ASpeedBeyondTheLastBinFallsInIt) {
   }
 }
 
+TEST(MotionStatsTest, AStayInIronsIsTimedFromTheLastSampleBeforeToTheFirstAfterAndHeelIsSignedByTack) {
+  // the wind from +y; 0.3 m/s throughout at 10 Hz. 5 s at 30° (60° off the wind, port tack,
+  // heeling 0.1 rad to starboard), then turning at 27 °/s through the wind onto 150° (starboard
+  // tack, heeling to port). Within 30° of upwind from 6.11 s to 8.33 s: the samples 6.1 and 8.4
+  // bound the stay, 2.3 s.
+  MotionStatsPool pool(0.5 * kPi);
+  Track t;
+  Eigen::Vector2d p(1.0, 1.0);
+  for (int i = 0; i <= 150; ++i) {
+    const double ti = 0.1 * i;
+    const double yaw = std::min(150.0, ti < 5.0 ? 30.0 : 30.0 + 27.0 * (ti - 5.0)) * kDegToRad;
+    if (i) p += 0.03 * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
+    t.t_s.push_back(ti);
+    t.p_m.push_back(p);
+    t.yaw_rad.push_back(yaw);
+    t.roll_rad.push_back(yaw < 0.5 * kPi ? 0.1 : -0.1);
+  }
+  pool.Add(t, std::vector<double>(t.t_s.size(), 0.0));
+  const MotionStats s = pool.Stats();
+  EXPECT_EQ(s.irons_stays, 1);
+  EXPECT_NEAR(s.irons_duration_median_s, 2.3, 1e-9);
+  EXPECT_EQ(s.irons_crossed_share, 1.0);
+  EXPECT_LT(s.irons_speed_median_mps, 0.3 + 1e-9);  // the chord of a turning path: a little under
+  EXPECT_GT(s.irons_speed_median_mps, 0.25);
+  EXPECT_NEAR(s.reach_heel_rad, 0.1, 1e-12);  // to leeward on both tacks
+  EXPECT_GT(s.reach_heel_samples, 50);
+  EXPECT_EQ(s.slow_share, 0.0);
+}
+
 }  // namespace
 }  // namespace tacksim

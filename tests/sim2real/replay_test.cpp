@@ -8,6 +8,7 @@
 #include <fstream>
 #include <memory>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <tuple>
@@ -295,6 +296,35 @@ TEST_F(WindowTest, AWindowComparesEverySampleFromItsStartToItsEnd) {
   EXPECT_EQ(ws[3].status, "ok");
   EXPECT_EQ(ws[3].start_s, 13.5);
   EXPECT_EQ(ws[3].samples, SamplesIn(13.5, 16.0));
+}
+
+TEST_F(WindowTest, TheFirstSecondsOfAWindowMeasureSurgeYawRateAndHeelAtTheRealSamples) {
+  // the sim replaying its own zigzag (the first window, the release, aside): over the first 2 s of
+  // each window the surge speed, yaw rate and heel (the window starts heeled as the log) agree to
+  // within the servo's lag on the logged rudder; a window measures speed and turn at the samples
+  // whose second around them lies in its first 2 s (at 8 Hz: 0.5 to 1.5 s in, 9 of them).
+  for (const WindowResult& w : Windows()) {
+    if (w.status != "ok" || w.index == 0) continue;
+    EXPECT_EQ(w.shoot.motion_samples, 9) << w.index;
+    EXPECT_EQ(w.shoot.heel_samples, 17) << w.index;  // every sample of the first 2 s, both ends
+    EXPECT_LT(w.shoot.surge_mps, 0.01) << w.index;
+    EXPECT_LT(w.shoot.yaw_rate_rps, 1.0 * kDegToRad) << w.index;
+    EXPECT_LT(w.shoot.heel_rad, 0.2 * kDegToRad) << w.index;  // started upright, 0.5°
+  }
+}
+
+TEST_F(WindowTest, AWindowNotBegunByTheDeadlineIsNotRun) {
+  ReplayOptions o;
+  o.window_s = 4.0;
+  o.compare.reading.capture = scene_.capture;
+  const LoadedLog log = LoadLog(log_, o);
+  o.deadline = std::chrono::steady_clock::now() - std::chrono::seconds(1);  // already passed
+  for (const WindowResult& w : ReplayWindows(log, scene_, o)) {
+    EXPECT_EQ(w.status, kOutOfTime) << w.index;
+    EXPECT_EQ(w.samples, 0);
+  }
+  o.deadline = std::chrono::steady_clock::time_point::max();
+  for (const WindowResult& w : ReplayWindows(log, scene_, o)) EXPECT_NE(w.status, kOutOfTime) << w.index;
 }
 
 TEST_F(WindowTest, AWindowThatStartsLateTakesItsCommandsFromItsOwnStart) {
