@@ -517,8 +517,9 @@ Json HeldOutSummary(const Json& all_folds) {
         median_of([&](const Json& f) { return f[key]["logs"][0]["end_position_error_m_median"]; });
   }
   if (folds.empty() || !folds[0].contains("held_out_motion")) return out;
-  for (const char* stat : {"speed_1s_median_mps", "share_within_45deg_of_upwind", "share_reaching_90deg",
-                           "window_heading_rmse_deg_median", "window_position_rmse_m_median"})
+  for (const char* stat : {"speed_1s_median_mps", "share_below_0.15mps", "share_within_45deg_of_upwind",
+                           "share_reaching_90deg", "reach_heel_deg", "window_heading_rmse_deg_median",
+                           "window_position_rmse_m_median"})
     for (const char* run : {"real", "sim_before", "sim_after"}) {
       const Json v = median_of([&](const Json& f) { return f["held_out_motion"][run].value(stat, Json()); });
       if (!v.is_null()) out[stat][run] = v;

@@ -276,7 +276,7 @@ def fit(args):
     ax.plot(range(1, len(hist) + 1), best, "-", color="tab:blue", label="best so far")
     ax.axhline(j["before"]["objective"], color="tab:red", ls="--", lw=1, label="the base scene")
     ax.set_xlabel("evaluation")
-    ax.set_ylabel("objective (mean window cost)")
+    ax.set_ylabel("objective (weighted sum of its terms)")
     ax.set_title("objective history (fit on all logs)", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)

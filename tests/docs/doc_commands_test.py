@@ -23,7 +23,8 @@ What the test changes, so that the suite stays within minutes (printed for every
 Python commands run with PYTHONPATH=build/python, as docs/python.md says; those that use the module
 are not run when the build has none (the sanitizer build).
 Not run: `bash scripts/demo.sh` (run first, with --no-build), `bash scripts/test.sh` (the suite
-that runs this test) and `bash scripts/fuzz.sh` (which it runs after the suite; 1800: two hours).
+that runs this test), `bash scripts/fuzz.sh` (which it runs after the suite; 1800: two hours) and
+`bash scripts/mutate.sh` (a build and a suite run per mutant).
 
     doc_commands_test.py --source DIR --build DIR [--with-mpi] [--keep]
 """
@@ -46,6 +47,8 @@ NOT_RUN = {
     "bash scripts/test.sh --sanitize": "the test suite, which runs this test",
     "bash scripts/fuzz.sh": "the fuzz run, which the test command runs after the suite",
     "bash scripts/fuzz.sh 1800": "the fuzz campaign: two hours",
+    "bash scripts/mutate.sh": "the mutation check: a build and a suite run per mutant, about 20 minutes",
+    "bash scripts/mutate.sh 'fit|window'": "the mutation check of some mutants: a build of its own",
 }
 USES_MODULE = ("import tacksim", "q_learning_in_physics.py", "bench_python.py")
 PLACEHOLDER = re.compile(r"(^|[\s=(\[])[A-Z][A-Z0-9_]*([./=:\]\s]|$)|…|\.\.\.(?!\w)|\[[A-Z-]")

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <tuple>
+#include <vector>
 
 #include "base/error.h"
 #include "base/files.h"
@@ -71,6 +73,30 @@ TEST(FitTest, TheBlowerSpeedTheLogsWereMadeWithComesBack) {
   EXPECT_EQ(summary["folds"].get<int>(), 2);
   EXPECT_LT(summary["end_position_error_m_median"]["sim_after"].get<double>(),
             summary["end_position_error_m_median"]["sim_before"].get<double>());
+  // each distribution term is its statistic's |sim - real| over its scale, the sim's at the start
+  // being the "before" motion's (the same long windows).
+  const auto& real = fit["motion"]["real"];
+  const auto& sim0 = fit["motion"]["sim_before"];
+  const auto& terms = fit["before"]["terms"];
+  const std::vector<std::tuple<const char*, const char*, double>> stats = {
+      {"speed_median", "speed_1s_median_mps", 0.05}, {"speed_p25", "speed_1s_p25_mps", 0.05},
+      {"slow_share", "share_below_0.15mps", 0.05},   {"upwind_share", "share_within_45deg_of_upwind", 0.05},
+      {"reach_heel", "reach_heel_deg", 1.0}};
+  for (const auto& [term, stat, scale] : stats) {
+    ASSERT_TRUE(terms[term].is_number()) << term;
+    EXPECT_NEAR(terms[term].get<double>(), std::abs(sim0[stat].get<double>() - real[stat].get<double>()) / scale, 1e-9) << term;
+  }
+  // the stays in irons: a term where both boats have some, none where one has none.
+  const auto& rd = real["irons"]["duration_median_s"], &sd = sim0["irons"]["duration_median_s"];
+  if (rd.is_number() && sd.is_number())
+    EXPECT_NEAR(terms["irons_duration"].get<double>(), std::abs(sd.get<double>() - rd.get<double>()), 1e-9);
+  else
+    EXPECT_TRUE(terms["irons_duration"].is_null());
+  // the objective is the terms' weighted sum.
+  double sum = 0.0;
+  for (const FitTerm& t : FitTerms())
+    if (terms[t.name].is_number()) sum += o.Weight(t.name) * terms[t.name].get<double>();
+  EXPECT_NEAR(fit["before"]["objective"].get<double>(), sum, 1e-9);
   // the pictures' data: a window of each log, real and sim, alike in length.
   ASSERT_EQ(fit["motion"]["real"]["examples"].size(), fit["motion"]["sim_after"]["examples"].size());
   EXPECT_FALSE(fit["motion"]["real"]["examples"].empty());
