@@ -88,6 +88,37 @@ void BM_FitObjectiveSevenRealLogs(benchmark::State& state) {
 }
 BENCHMARK(BM_FitObjectiveSevenRealLogs)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// the whole evaluation since issue 27: the 5 s windows (end point and shooting terms) and the 20 s
+// windows with their tracks (the distribution terms' motion statistics), as tacksim fit runs them.
+void BM_FitObjectiveWithLongWindows(benchmark::State& state) {
+  const std::filesystem::path dir = std::filesystem::path(TACKSIM_SOURCE_DIR) / ".." / "shared" / "real-logs";
+  if (!std::filesystem::is_directory(dir)) {
+    state.SkipWithError("../shared/real-logs is not here");
+    return;
+  }
+  Scene scene = LoadScene(std::string(TACKSIM_SOURCE_DIR) + "/scenes/lab2019_fitted.yaml");
+  scene.wind.gusts.enabled = false;
+  ReplayOptions o;
+  o.window_s = 5.0;
+  o.compare.reading.capture = scene.capture;
+  ReplayOptions long_o = o;
+  long_o.window_s = 20.0;
+  long_o.window_trajectories = true;
+  std::vector<LoadedLog> logs;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".csv") logs.push_back(LoadLog(e.path().string(), o));
+  size_t n = 0;
+  for (auto _ : state) {
+    n = 0;
+    for (const LoadedLog& log : logs) {
+      for (const WindowResult& w : ReplayWindows(log, scene, o)) n += w.status == "ok";
+      for (const WindowResult& w : ReplayWindows(log, scene, long_o)) n += w.status == "ok";
+    }
+  }
+  state.counters["windows"] = static_cast<double>(n);
+}
+BENCHMARK(BM_FitObjectiveWithLongWindows)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 }  // namespace
 }  // namespace tacksim
 

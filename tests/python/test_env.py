@@ -281,17 +281,11 @@ def test_a_timeout_is_truncated_and_a_wall_is_terminated():
     # wall here) is termination; never both.
     env = tacksim.Env(TESTBED, action="heading", overrides={"episode.timeout_s": 2.0})
     env.reset(seed=0)
-    while True:
-        _, _, terminated, truncated, info = env.step(math.pi / 2)
-        if terminated or truncated:
-            break
+    _, _, terminated, truncated, info = run_to_end(env, math.pi / 2)
     assert info["outcome"] == "timeout" and truncated and not terminated
     env = tacksim.Env(TESTBED, action="heading")
     env.reset(seed=0)
-    while True:
-        _, _, terminated, truncated, info = env.step(math.pi / 4)
-        if terminated or truncated:
-            break
+    _, _, terminated, truncated, info = run_to_end(env, math.pi / 4)
     assert info["outcome"] == "wall" and terminated and not truncated
     vec = tacksim.VecEnv(TESTBED, 2, action="heading", overrides={"episode.timeout_s": 2.0})
     vec.reset(seed=0)

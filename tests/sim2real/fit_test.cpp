@@ -23,6 +23,20 @@ namespace fs = std::filesystem;
 
 const std::string kScene = std::string(TACKSIM_SOURCE_DIR) + "/scenes/scenario3_c2f.yaml";
 
+// the sim's own run in blowers of `speed` m/s, gusts off, holding `heading_deg` for `duration_s`:
+// a "real" log.
+std::string SimLog(const fs::path& dir, double speed, double heading_deg, double duration_s) {
+  Scene s = LoadScene(kScene, {{"wind.gusts.enabled", "false"}});
+  for (BlowerParams& b : s.wind.blowers) b.speed_mps = speed;
+  s.episode.timeout_s = duration_s;
+  s.start.heading_rad = heading_deg * kDegToRad;
+  Episode e(s, 1, std::make_unique<HoldHeading>(s.start.heading_rad));
+  e.Run();
+  const std::string log = (dir / ("log_" + FormatDouble(speed) + "_" + FormatDouble(heading_deg) + ".csv")).string();
+  WriteFileAtomically(log, TrajectoryCsv(e.trajectory()));
+  return log;
+}
+
 TEST(FitParameterTest, KeysAndBoundsAreReadAndBadOnesNamed) {
   const FitParameter p = ParseFitParameter("wind.blowers[*].speed_mps=1.5:4");
   EXPECT_EQ(p.key, "wind.blowers[*].speed_mps");
@@ -40,17 +54,7 @@ TEST(FitTest, TheBlowerSpeedTheLogsWereMadeWithComesBack) {
   const double truth = 3.2;
   FitOptions o;
   o.scene = kScene;
-  for (const double heading : {60.0, 120.0}) {
-    Scene s = LoadScene(kScene, {{"wind.gusts.enabled", "false"}});
-    for (BlowerParams& b : s.wind.blowers) b.speed_mps = truth;
-    s.episode.timeout_s = 20.0;
-    s.start.heading_rad = heading * kDegToRad;
-    Episode e(s, 1, std::make_unique<HoldHeading>(s.start.heading_rad));
-    e.Run();
-    const std::string log = (dir / ("log" + std::to_string(static_cast<int>(heading)) + ".csv")).string();
-    WriteFileAtomically(log, TrajectoryCsv(e.trajectory()));
-    o.logs.push_back(log);
-  }
+  for (const double heading : {60.0, 120.0}) o.logs.push_back(SimLog(dir, truth, heading, 20.0));
   o.params = {ParseFitParameter("wind.blowers[*].speed_mps=1.5:4")};
   o.sets = {{"pool.wall_height_m", "0.35"}};  // set, not fitted: fitted.yaml carries it too
   o.replay.window_s = 4.0;
@@ -148,19 +152,6 @@ TEST(FitScaleTest, TheOptimisersVariablesMapOntoTheBoundsAndAWindowsTermsAreItsE
   EXPECT_EQ(FitTerms().size(), 14u);
 }
 
-// the sim's own run in blowers of `speed` m/s, gusts off, holding `heading_deg`: a "real" log.
-std::string SimLog(const fs::path& dir, double speed, double heading_deg) {
-  Scene s = LoadScene(kScene, {{"wind.gusts.enabled", "false"}});
-  for (BlowerParams& b : s.wind.blowers) b.speed_mps = speed;
-  s.episode.timeout_s = 30.0;
-  s.start.heading_rad = heading_deg * kDegToRad;
-  Episode e(s, 1, std::make_unique<HoldHeading>(s.start.heading_rad));
-  e.Run();
-  const std::string log = (dir / ("log_" + FormatDouble(speed) + ".csv")).string();
-  WriteFileAtomically(log, TrajectoryCsv(e.trajectory()));
-  return log;
-}
-
 // the objective as docs/calibration.md defines it, computed here from the windows' own errors (the
 // distribution terms off): per term, the mean over the windows that measure it of the error over
 // its scale — end position per metre, end heading per 45°, surge per 0.05 m/s, yaw rate per 5 °/s,
@@ -197,7 +188,7 @@ TEST(FitTest, TheFirstEvaluationIsAtTheStartAndEachFoldFitsTheOtherLogAndIsScore
   // two logs of two truths: blowers at 2 m/s and at 3.5 m/s (the scene has 2.5).
   FitOptions o;
   o.scene = kScene;
-  o.logs = {SimLog(dir, 2.0, 60.0), SimLog(dir, 3.5, 120.0)};
+  o.logs = {SimLog(dir, 2.0, 60.0, 30.0), SimLog(dir, 3.5, 120.0, 30.0)};
   o.params = {ParseFitParameter("wind.blowers[*].speed_mps=1.5:4")};
   o.replay.window_s = 4.0;
   o.max_evals = 40;
