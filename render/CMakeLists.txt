@@ -4,7 +4,7 @@
 # A shared library that the executable does not link but loads with dlopen when a picture is
 # asked for (render/module.h): OSMesa and OpenCV bring some 240 shared libraries whose loading
 # would cost every tacksim command a quarter of a second. Tests and benchmarks link it directly.
-add_library(tacksim_render SHARED renderer.cpp module.cpp)
+add_library(tacksim_render SHARED renderer.cpp hud.cpp video_sink.cpp module.cpp)
 target_include_directories(tacksim_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tacksim_render
   PUBLIC Eigen3::Eigen opencv_core Threads::Threads

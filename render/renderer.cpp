@@ -1,29 +1,23 @@
 #include "render/renderer.h"
 
+#include "render/draw_util.h"
+
 #include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
-#include <cstdio>
 #include <cstdlib>
-#include <deque>
-#include <mutex>
-#include <thread>
 #include <filesystem>
 #include <stdexcept>
+#include <thread>
 
 #include <Eigen/Geometry>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 namespace tacksim::render {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Eigen::Matrix4d Ortho(double l, double r, double b, double t, double n, double f) {
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
@@ -69,17 +63,6 @@ Eigen::Matrix3d Rzyx(double roll, double pitch, double yaw) {
 
 void Vertex(const Eigen::Vector3d& p) { glVertex3d(p.x(), p.y(), p.z()); }
 void Colour(double r, double g, double b, double a = 1.0) { glColor4d(r, g, b, a); }
-
-// blue → cyan → green → yellow → red over [0, 1].
-Eigen::Vector3d Speed(double x) {
-  x = std::clamp(x, 0.0, 1.0);
-  const double stops[5][3] = {{0.1, 0.2, 0.9}, {0.0, 0.8, 0.9}, {0.1, 0.8, 0.2}, {0.95, 0.85, 0.1}, {0.9, 0.15, 0.1}};
-  const double s = x * 4;
-  const int i = std::min(3, static_cast<int>(s));
-  const double f = s - i;
-  return {stops[i][0] + f * (stops[i + 1][0] - stops[i][0]), stops[i][1] + f * (stops[i + 1][1] - stops[i][1]),
-          stops[i][2] + f * (stops[i + 1][2] - stops[i][2])};
-}
 
 // an upright box from z0 to z1 over a rotated rectangle.
 void Box(const Eigen::Vector2d& c, const Eigen::Vector2d& size, double yaw, double z0, double z1,
@@ -137,32 +120,6 @@ void Arrow(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double head) 
   glEnd();
 }
 
-std::string Deg(double rad) {
-  if (!std::isfinite(rad)) return "-";
-  char b[32];
-  double d = std::fmod(rad * 180 / kPi, 360.0);
-  if (d < 0) d += 360;
-  std::snprintf(b, sizeof b, "%.0f deg", d);
-  return b;
-}
-
-}  // namespace
-
-namespace {
-// the HUD's text scale: 1 for a 720-pixel side, growing with the image.
-double HudScale(const RenderOptions& o) { return std::min(o.width, o.height) / 720.0; }
-
-// the HUD's lettering at the image's scale.
-struct HudStyle {
-  explicit HudStyle(const RenderOptions& o)
-      : k(HudScale(o)), fs(0.55 * k), th(std::max(1, static_cast<int>(std::lround(1.5 * k)))),
-        line_h(static_cast<int>(24 * k)), pad(static_cast<int>(12 * k)) {}
-  void Text(cv::Mat& img, const std::string& l, int x, int y, double smaller = 1.0) const {
-    cv::putText(img, l, {x, y}, cv::FONT_HERSHEY_SIMPLEX, smaller * fs, {30, 30, 30}, th, cv::LINE_AA);
-  }
-  double k, fs;
-  int th, line_h, pad;
-};
 }  // namespace
 
 struct Renderer::Gl {
@@ -476,79 +433,6 @@ void Renderer::DrawBoat(const BoatFrame& f) {
   glEnable(GL_DEPTH_TEST);
 }
 
-void Renderer::DrawHud(cv::Mat& img, const BoatFrame& f) const {
-  const HudStyle st(options_);
-  const double k = st.k;
-  const int line_h = st.line_h, pad = st.pad;
-  char b[128];
-  std::vector<std::string> lines;
-  lines.push_back(pool_.name);
-  std::snprintf(b, sizeof b, "t %.2f s", f.t_s);
-  lines.push_back(b);
-  if (std::isfinite(f.speed_mps)) std::snprintf(b, sizeof b, "speed %.2f m/s", f.speed_mps);
-  else std::snprintf(b, sizeof b, "speed -");
-  lines.push_back(b);
-  lines.push_back("heading " + Deg(f.yaw_rad) + "   set " + Deg(f.heading_set_rad));
-  lines.push_back("mode " + (f.mode.empty() ? std::string("-") : f.mode) + "   action " +
-                  (f.action.empty() ? std::string("-") : f.action));
-  lines.push_back("outcome " + (f.outcome.empty() ? std::string("running") : f.outcome));
-  if (hud_rect_.empty()) {
-    // the follow camera: a light panel at the top left, so that the text reads over anything.
-    const cv::Rect panel(0, 0, std::min(img.cols, static_cast<int>(360 * k)),
-                         std::min(img.rows, static_cast<int>(pad + line_h * static_cast<int>(lines.size()))));
-    cv::Mat roi = img(panel);
-    cv::addWeighted(roi, 0.35, cv::Mat(roi.size(), roi.type(), cv::Scalar(245, 245, 245)), 0.65, 0.0, roi);
-    for (size_t i = 0; i < lines.size(); ++i) st.Text(img, lines[i], pad, pad + line_h * static_cast<int>(i + 1) - line_h / 4);
-    return;
-  }
-  // the top and oblique views: the HUD's own band or column, never over the pool.
-  const cv::Rect& r = hud_rect_;
-  img(r).setTo(cv::Scalar(250, 250, 250));
-  const bool band = r.width > r.height;
-  const int rows = band ? 3 : static_cast<int>(lines.size());
-  const int col_w = band ? static_cast<int>(290 * k) : r.width;
-  for (size_t i = 0; i < lines.size(); ++i) {
-    const int c = static_cast<int>(i) / rows, row = static_cast<int>(i) % rows;
-    st.Text(img, lines[i], r.x + pad + c * col_w, r.y + pad + line_h * (row + 1) - line_h / 4);
-  }
-  // the keys, after the text: beside it in a band, below it in a column.
-  DrawKeys(img, band ? r.x + pad + 2 * col_w : r.x + pad,
-           band ? r.y + pad : r.y + pad + line_h * static_cast<int>(lines.size()) + pad);
-}
-
-// the wind arrows' colour key (m/s) and, for the top camera, a 1 m scale bar, from (x, y) down.
-void Renderer::DrawKeys(cv::Mat& img, int key_x, int key_y) const {
-  const HudStyle st(options_);
-  const double k = st.k;
-  const int th = st.th, line_h = st.line_h, pad = st.pad;
-  char b[32];
-  const cv::Rect& r = hud_rect_;
-  const int bar_w = std::max(40, std::min(static_cast<int>(220 * k), r.x + r.width - key_x - pad));
-  if (options_.wind && !pool_.wind.empty()) {
-    st.Text(img, "wind (m/s)", key_x, key_y + line_h - line_h / 4);
-    key_y += line_h;
-    const int bar_h = static_cast<int>(12 * k);
-    for (int i = 0; i < bar_w; ++i) {
-      const Eigen::Vector3d c = Speed(static_cast<double>(i) / std::max(1, bar_w - 1));
-      cv::line(img, {key_x + i, key_y}, {key_x + i, key_y + bar_h}, cv::Scalar(255 * c.z(), 255 * c.y(), 255 * c.x()));
-    }
-    std::snprintf(b, sizeof b, "%.2f", wind_min_);
-    st.Text(img, b, key_x, key_y + bar_h + line_h - line_h / 3, 0.8);
-    std::snprintf(b, sizeof b, "%.2f", wind_max_);
-    int base = 0;
-    const cv::Size sz = cv::getTextSize(b, cv::FONT_HERSHEY_SIMPLEX, 0.8 * st.fs, th, &base);
-    st.Text(img, b, key_x + bar_w - sz.width, key_y + bar_h + line_h - line_h / 3, 0.8);
-    key_y += bar_h + line_h + pad / 2;
-  }
-  const int m_px = static_cast<int>(std::lround(pixels_per_m_));
-  if (m_px > 4) {
-    const int y = key_y + line_h / 2;
-    cv::line(img, {key_x, y}, {key_x + m_px, y}, {30, 30, 30}, th + 1);
-    for (int x : {key_x, key_x + m_px}) cv::line(img, {x, y - line_h / 4}, {x, y + line_h / 4}, {30, 30, 30}, th + 1);
-    st.Text(img, "1 m", key_x + m_px + pad / 2, y + line_h / 4, 0.8);
-  }
-}
-
 cv::Mat Renderer::Draw(const BoatFrame& f, const std::vector<Eigen::Vector2d>& trail) {
   if (!OSMesaMakeCurrent(gl_->ctx, gl_->buffer.data(), GL_UNSIGNED_BYTE, gl_->width, gl_->height))
     throw std::runtime_error("OSMesa: cannot make the context current");
@@ -584,89 +468,5 @@ cv::Mat Renderer::Draw(const BoatFrame& f, const std::vector<Eigen::Vector2d>& t
   if (options_.hud) DrawHud(bgr, f);
   return bgr;
 }
-
-std::string EncodePng(const cv::Mat& image) {
-  std::vector<uchar> bytes;
-  bool ok = false;
-  try {
-    ok = cv::imencode(".png", image, bytes);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok) throw std::runtime_error("cannot encode a PNG image");
-  return std::string(bytes.begin(), bytes.end());
-}
-
-// encoding runs on its own thread behind a short queue, so that drawing the next frame and
-// encoding the last one overlap (on two cores about 1.4x the frames per second of doing both in
-// turn; BENCHMARKS.md).
-struct VideoSink::Impl {
-  cv::VideoWriter writer;
-  std::thread thread;
-  std::mutex mu;
-  std::condition_variable cv;
-  std::deque<cv::Mat> queue;
-  bool closing = false;
-
-  void Start() {
-    thread = std::thread([this] {
-      for (;;) {
-        cv::Mat f;
-        {
-          std::unique_lock<std::mutex> lock(mu);
-          cv.wait(lock, [&] { return closing || !queue.empty(); });
-          if (queue.empty()) return;
-          f = std::move(queue.front());
-          queue.pop_front();
-        }
-        cv.notify_all();
-        writer.write(f);
-      }
-    });
-  }
-  void Push(cv::Mat f) {
-    std::unique_lock<std::mutex> lock(mu);
-    cv.wait(lock, [&] { return queue.size() < 4; });
-    queue.push_back(std::move(f));
-    cv.notify_all();
-  }
-  void Stop() {
-    {
-      std::lock_guard<std::mutex> lock(mu);
-      closing = true;
-    }
-    cv.notify_all();
-    if (thread.joinable()) thread.join();
-    writer.release();
-  }
-};
-
-VideoSink::VideoSink(const std::string& path, double fps, int width, int height)
-    : impl_(std::make_unique<Impl>()), path_(path), width_(width), height_(height) {
-  // TACKSIM_VIDEO_NO_H264=1 takes the fallback on purpose (its test; builds whose FFmpeg lacks x264).
-  const char* no_h264 = std::getenv("TACKSIM_VIDEO_NO_H264");
-  const bool try_h264 = !(no_h264 && std::string(no_h264) == "1");
-  if (try_h264 && impl_->writer.open(path_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, {width, height})) {
-    codec_ = "h264";
-  } else {
-    if (!impl_->writer.open(path_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, {width, height}))
-      throw std::runtime_error(path_ + ": cannot open a video writer (H.264 or MPEG-4)");
-    std::fprintf(stderr, "warning: H.264 (avc1) is not available to OpenCV here; writing MPEG-4 (mp4v)\n");
-    codec_ = "mpeg4";
-  }
-  impl_->Start();
-}
-
-VideoSink::~VideoSink() { impl_->Stop(); }
-
-void VideoSink::Write(const cv::Mat& frame) {
-  if (frame.cols != width_ || frame.rows != height_ || frame.type() != CV_8UC3)
-    throw std::runtime_error(path_ + ": frame of " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
-                             " for a " + std::to_string(width_) + "x" + std::to_string(height_) + " video");
-  impl_->Push(frame.clone());
-  ++frames_;
-}
-
-void VideoSink::Close() { impl_->Stop(); }
 
 }  // namespace tacksim::render
