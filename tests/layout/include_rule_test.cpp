@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -150,6 +152,42 @@ TEST(IncludeRuleTest, TheRuleCatchesAPlantedForbiddenInclude) {
   // and these allowed: own folder, a dependency's dependency, the standard library, the snapshot.
   EXPECT_TRUE(Violations("batch", "batch/x.cpp", "#include \"policy/qlearning.h\"\n#include <vector>\n").empty());
   EXPECT_TRUE(Violations("render", "render/x.h", "#include \"sim/snapshot.h\"\n#include <GL/osmesa.h>\n").empty());
+}
+
+// docs/design-notes.md "## Files": a source file over 600 lines is split along its seams.
+constexpr long kMaxLines = 600;
+
+std::vector<std::string> LongFiles(const fs::path& root) {
+  std::vector<std::string> out;
+  for (const auto& [folder, deps] : kDependsOn) {
+    if (!fs::exists(root / folder)) continue;
+    for (const auto& e : fs::recursive_directory_iterator(root / folder)) {
+      const std::string ext = e.path().extension().string();
+      if (ext != ".h" && ext != ".cpp" && ext != ".py") continue;
+      std::ifstream in(e.path());
+      long lines = 0;
+      for (std::string l; std::getline(in, l);) ++lines;
+      if (lines > kMaxLines) out.push_back(fs::relative(e.path(), root).string() + " (" + std::to_string(lines) + ")");
+    }
+  }
+  return out;
+}
+
+TEST(FileLengthTest, NoSourceFileIsLongerThanSixHundredLines) {
+  std::string all;
+  for (const std::string& f : LongFiles(TACKSIM_SOURCE_DIR)) all += "  " + f + "\n";
+  EXPECT_TRUE(all.empty()) << "over " << kMaxLines << " lines:\n" << all;
+  // the check itself: a planted 601-line file is found.
+  const fs::path planted = fs::temp_directory_path() / ("tacksim_layout_" + std::to_string(::getpid()));
+  fs::create_directories(planted / "sim");
+  {
+    std::ofstream f(planted / "sim" / "long.cpp");
+    for (long i = 0; i <= kMaxLines; ++i) f << "//\n";
+  }
+  const std::vector<std::string> found = LongFiles(planted);
+  fs::remove_all(planted);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0], "sim/long.cpp (601)");
 }
 
 }  // namespace
