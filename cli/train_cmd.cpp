@@ -29,10 +29,12 @@ struct TrainArgs {
 
 std::string TrainLogCsv(const std::vector<EpisodeRecord>& log) {
   std::string s = "episode,steps,outcome,return,collision_rate,goal_rate\n";
+  // empty until the rates' window is full
+  const auto rate = [](double v) { return std::isnan(v) ? std::string() : FormatDouble(v); };
   for (size_t i = 0; i < log.size(); ++i) {
     const EpisodeRecord& r = log[i];
     s += std::to_string(i) + "," + std::to_string(r.steps) + "," + MazeOutcomeName(r.outcome) + "," +
-         FormatDouble(r.discounted_return) + "," + FormatDouble(r.collision_rate) + "," + FormatDouble(r.goal_rate) + "\n";
+         FormatDouble(r.discounted_return) + "," + rate(r.collision_rate) + "," + rate(r.goal_rate) + "\n";
   }
   return s;
 }

@@ -28,7 +28,7 @@ class TrainRng {
 
 MazeOutcome OutcomeOfCell(const Maze& m, const CellInfo& info, Cell coarse_cell) {
   switch (info.kind) {
-    case CellKind::kBoundary: return MazeOutcome::kBoundary;
+    case CellKind::kBoundary: return MazeOutcome::kWall;
     case CellKind::kObstacle: return MazeOutcome::kCollision;
     case CellKind::kGoalRow: {
       const int d = std::abs(coarse_cell.col - m.goal.col);
@@ -70,7 +70,7 @@ const char* MazeOutcomeName(MazeOutcome o) {
     case MazeOutcome::kGoalAdjacent: return "goal_adjacent";
     case MazeOutcome::kTopEdge: return "top_edge";
     case MazeOutcome::kCollision: return "collision";
-    case MazeOutcome::kBoundary: return "boundary";
+    case MazeOutcome::kWall: return "wall";  // the border columns stand for the walls; the physics says "wall"
     case MazeOutcome::kTimeout: return "timeout";
   }
   return "?";
@@ -221,14 +221,16 @@ Policy Train(const Maze& m, const PolicyParams& p, std::vector<EpisodeRecord>* l
     }
     outcomes.push_back(rec.outcome);
     if (log) {
-      const size_t window = std::min<size_t>(50, outcomes.size());
-      int collisions = 0, goals = 0;
-      for (size_t i = outcomes.size() - window; i < outcomes.size(); ++i) {
-        collisions += outcomes[i] == MazeOutcome::kCollision;
-        goals += outcomes[i] == MazeOutcome::kGoal || outcomes[i] == MazeOutcome::kGoalAdjacent;
+      // over full windows only: a rate of the first few episodes is not one of the same count.
+      if (outcomes.size() >= kRateWindow) {
+        int collisions = 0, goals = 0;
+        for (size_t i = outcomes.size() - kRateWindow; i < outcomes.size(); ++i) {
+          collisions += outcomes[i] == MazeOutcome::kCollision;
+          goals += outcomes[i] == MazeOutcome::kGoal || outcomes[i] == MazeOutcome::kGoalAdjacent;
+        }
+        rec.collision_rate = static_cast<double>(collisions) / kRateWindow;
+        rec.goal_rate = static_cast<double>(goals) / kRateWindow;
       }
-      rec.collision_rate = static_cast<double>(collisions) / window;
-      rec.goal_rate = static_cast<double>(goals) / window;
       log->push_back(rec);
     }
   }

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,7 +31,7 @@ struct State {
 };
 
 /// How a training episode (or a greedy path) ended.
-enum class MazeOutcome { kNone, kGoal, kGoalAdjacent, kTopEdge, kCollision, kBoundary, kTimeout };
+enum class MazeOutcome { kNone, kGoal, kGoalAdjacent, kTopEdge, kCollision, kWall, kTimeout };
 const char* MazeOutcomeName(MazeOutcome o);
 
 struct Transition {
@@ -104,12 +105,16 @@ struct Policy {
 /// An empty policy (all Q = 0) for a maze.
 Policy MakePolicy(const Maze& m, const PolicyParams& p);
 
+/// The training log's rates are over this many episodes, the last ones.
+inline constexpr size_t kRateWindow = 50;
+
 struct EpisodeRecord {
   int steps = 0;
   MazeOutcome outcome = MazeOutcome::kNone;
   double discounted_return = 0.0;  ///< Σ γ^t·r_t (the paper's eq. 3)
-  double collision_rate = 0.0;     ///< over the last 50 episodes (fewer at the start)
-  double goal_rate = 0.0;          ///< goal or goal_adjacent, over the last 50 episodes
+  /// over the last kRateWindow episodes; NaN before there are that many (no rate of fewer).
+  double collision_rate = std::numeric_limits<double>::quiet_NaN();
+  double goal_rate = std::numeric_limits<double>::quiet_NaN();  ///< goal or goal_adjacent, likewise
 };
 
 /// Tabular Q-learning, Q(s,a) ← Q(s,a) + α·[r + γ^ℓ·max_a' Q(s',a') − Q(s,a)], with ℓ the move's

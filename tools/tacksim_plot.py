@@ -139,13 +139,17 @@ def learning(args):
     fig, ax = plt.subplots(figsize=(7, 4))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for k, path in enumerate(args.inputs):
-        rows = read_csv(path)
+        # the log's rates are over full windows of 50 episodes only (empty before): no point of
+        # the curve averages fewer episodes than the axis says.
+        rows = [r for r in read_csv(path) if r["goal_rate"] != "" and r["collision_rate"] != ""]
+        if not rows:
+            sys.exit(f"plot learning: {path}: no rates (they start at the 50th episode: train more)")
         ep = [int(r["episode"]) for r in rows]
         label = os.path.splitext(os.path.basename(path))[0]
         colour = colours[k % len(colours)]  # one colour a file; the line style tells the rate
         ax.plot(ep, [float(r["goal_rate"]) for r in rows], color=colour, ls="-", label=f"{label}: goal rate")
         ax.plot(ep, [float(r["collision_rate"]) for r in rows], color=colour, ls="--", label=f"{label}: collision rate")
-    ax.set_xlabel("training episode", fontsize=10)
+    ax.set_xlabel("training episode (rates from the 50th on)", fontsize=10)
     ax.set_ylabel("rate over the last 50 episodes", fontsize=10)
     ax.set_ylim(0, 1)
     ax.yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: percent(v)))

@@ -64,6 +64,11 @@ TEST_F(CliTest, TrainWritesTheTableItsLogAndCsvAndShowsThePath) {
   const std::string csv = Slurp(log);
   EXPECT_EQ(csv.rfind("episode,steps,outcome,return,collision_rate,goal_rate\n", 0), 0u);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 301);
+  // no rate before its 50-episode window is full; the outcomes in the physics' words.
+  EXPECT_THAT(csv, testing::ContainsRegex("\n0,[0-9]+,[a-z_]+,[-0-9.e]+,,\n"));
+  EXPECT_THAT(csv, testing::ContainsRegex("\n49,[0-9]+,[a-z_]+,[-0-9.e]+,[0-9.]+,[0-9.]+\n"));
+  EXPECT_THAT(csv, HasSubstr(",wall,"));
+  EXPECT_THAT(csv, testing::Not(HasSubstr("boundary")));
   EXPECT_EQ(Slurp(q).rfind("stage,col,row,counter,action,q\n", 0), 0u);
   // the same seed writes the same bytes.
   const fs::path again = dir_ / "p2.yaml";

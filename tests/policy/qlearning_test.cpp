@@ -224,6 +224,31 @@ TEST(QLearningTest, LearningLowersCollisionsAndRaisesGoals) {
   EXPECT_GT(log.back().goal_rate, 0.6);
 }
 
+TEST(QLearningTest, TheLogsRatesAreOverFullWindowsOfItsOwnOutcomes) {
+  // issue 32: a rate at episode 5 averaged 6 episodes under an axis saying 50.
+  const Maze m = BuildMaze(Testbed());
+  std::vector<EpisodeRecord> log;
+  Train(m, Params(Testbed(), 120, 0.9, 0), &log);
+  ASSERT_EQ(log.size(), 120u);
+  for (size_t i = 0; i + 1 < kRateWindow; ++i) {
+    EXPECT_TRUE(std::isnan(log[i].collision_rate)) << i;
+    EXPECT_TRUE(std::isnan(log[i].goal_rate)) << i;
+  }
+  bool walls = false;
+  for (size_t i = kRateWindow - 1; i < log.size(); ++i) {
+    int collisions = 0, goals = 0;
+    for (size_t j = i + 1 - kRateWindow; j <= i; ++j) {
+      collisions += log[j].outcome == MazeOutcome::kCollision;
+      goals += log[j].outcome == MazeOutcome::kGoal || log[j].outcome == MazeOutcome::kGoalAdjacent;
+    }
+    EXPECT_EQ(log[i].collision_rate, collisions / 50.0) << i;
+    EXPECT_EQ(log[i].goal_rate, goals / 50.0) << i;
+  }
+  for (const EpisodeRecord& r : log) walls |= r.outcome == MazeOutcome::kWall;
+  EXPECT_TRUE(walls);  // early episodes end in the border columns
+  EXPECT_STREQ(MazeOutcomeName(MazeOutcome::kWall), "wall");  // the physics' word for it
+}
+
 TEST(PolicyFileTest, SameSeedSameBytesAndTheFileReadsBack) {
   const Maze m = BuildMaze(Testbed());
   const std::string a = PolicyToYaml(Train(m, Params(Testbed(), 500, 0.9, 3)));
