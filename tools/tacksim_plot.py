@@ -81,6 +81,24 @@ def percent(v):
     return (text[:-2] if text.endswith(".0") else text) + "%"
 
 
+def colour_span(values, rate, vmin=None, vmax=None):
+    """A heatmap's colour scale: a rate's spans 0-100% whatever the data, so that cells whose
+    intervals overlap look alike; another metric's spans its data. vmin/vmax (percent for a rate)
+    set either end."""
+    if vmin is not None and vmax is not None and not vmin < vmax:
+        bad_input(f"--vmin {vmin:g} --vmax {vmax:g}: needs vmin < vmax")
+    if rate:
+        lo, hi = 0.0, 1.0
+    else:
+        lo, hi = (min(values), max(values)) if values else (0.0, 1.0)
+    k = 0.01 if rate else 1.0
+    lo = k * vmin if vmin is not None else lo
+    hi = k * vmax if vmax is not None else hi
+    if hi - lo < 1e-12:
+        lo, hi = lo - 0.5 * (abs(lo) or 1), hi + 0.5 * (abs(hi) or 1)
+    return lo, hi
+
+
 def heatmap(args):
     rows = read_csv(args.inputs[0])
     if not rows:
@@ -106,17 +124,14 @@ def heatmap(args):
             ci[(j, i)] = (float(r[stem + "_ci_lo"]), float(r[stem + "_ci_hi"]))
     rate = metric.endswith("_rate")
     values = [v for row in grid for v in row if not math.isnan(v)]
-    lo, hi = (min(values), max(values)) if values else (0.0, 1.0)
-    if hi - lo < 1e-12:
-        lo, hi = lo - 0.5 * (abs(lo) or 1), hi + 0.5 * (abs(hi) or 1)
+    lo, hi = colour_span(values, rate, args.vmin, args.vmax)
     fig, ax = plt.subplots(figsize=(1.6 * len(xs) + 3.0, 1.1 * len(ys) + 2))
-    # the colour scale spans the data, so that 97% and 100% differ; the labels carry the values.
     im = ax.imshow(grid, origin="lower", cmap="viridis", aspect="auto", vmin=lo, vmax=hi)
     for j, row in enumerate(grid):
         for i, v in enumerate(row):
             if math.isnan(v):
                 continue
-            dark = (v - lo) / (hi - lo) < 0.6
+            dark = min(max((v - lo) / (hi - lo), 0.0), 1.0) < 0.6
             label = percent(v) if rate else f"{v:.3g}"
             if (j, i) in ci:
                 label += f"\n[{percent(ci[(j, i)][0])}–{percent(ci[(j, i)][1])}]"
@@ -224,6 +239,56 @@ def trajectories(args):
     ax.plot([], [], "x", color="0.3", mew=2, label="end")
     if len(args.inputs) <= 12:
         ax.legend(fontsize=9, loc="lower right")
+    save(fig, args.out)
+
+
+# the outcomes a batch's summary.json rates, in the order drawn.
+RATES = [("goal", "goal"), ("goal_or_adjacent", "goal or adjacent"), ("collision_free", "collision-free"),
+         ("collision", "collision"), ("wall", "wall"), ("timeout", "timeout")]
+
+
+def rates(args):
+    # one group of bars per outcome, one bar per batch (its summary.json), each with its Wilson 95%
+    # interval; batches told apart by hatching as well as colour.
+    batches = []
+    for k, path in enumerate(args.inputs):
+        f = os.path.join(path, "summary.json") if os.path.isdir(path) else path
+        if not os.path.isfile(f):
+            bad_input(f"{path}: no summary.json (a tacksim batch --out folder, or its summary.json)")
+        try:
+            with open(f) as h:
+                j = json.load(h)
+            r = j["rates"]
+        except (ValueError, KeyError, TypeError):
+            bad_input(f"{f}: not a batch's summary.json (no rates)")
+        label = args.labels[k] if k < len(args.labels) else os.path.basename(os.path.dirname(os.path.abspath(f)))
+        batches.append((f"{label} ({j.get('episodes', '?')} episodes)", r))
+    shown = [(key, name) for key, name in RATES if any(key in r for _, r in batches)]
+    fig, ax = plt.subplots(figsize=(max(6.5, 0.5 * len(shown) * len(batches) + 2.5), 4.5))
+    hatches = ["", "//", "..", "xx", "\\\\", "--"]
+    w = 0.8 / len(batches)
+    for b, (label, r) in enumerate(batches):
+        xs, ps, lo, hi = [], [], [], []
+        for i, (key, _) in enumerate(shown):
+            if key not in r:
+                continue
+            p, (a, c) = r[key]["rate"], r[key]["ci95"]
+            xs.append(i - 0.4 + w * (b + 0.5))
+            ps.append(p)
+            lo.append(p - a)
+            hi.append(c - p)
+        ax.bar(xs, ps, w * 0.92, yerr=[lo, hi], capsize=3, label=label, hatch=hatches[b % len(hatches)],
+               edgecolor="0.2", lw=0.6, error_kw=dict(lw=1))
+        for x, p, up in zip(xs, ps, hi):  # the value above its interval
+            ax.text(x, p + up + 0.01, percent(p), ha="center", va="bottom", fontsize=7,
+                    rotation=90 if len(batches) > 3 else 0)
+    ax.set_xticks(range(len(shown)), [name for _, name in shown], fontsize=9)
+    ax.set_ylim(0, 1.18)
+    ax.yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: percent(v) if v <= 1 else ""))
+    ax.set_ylabel("share of episodes (bars: Wilson 95% interval)", fontsize=9)
+    ax.grid(alpha=0.3, axis="y")
+    ax.legend(fontsize=8, loc="upper right")
+    ax.set_title(args.title or "outcomes", fontsize=10)
     save(fig, args.out)
 
 
@@ -347,7 +412,7 @@ def fit(args):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("kind", choices=["heatmap", "learning", "polar", "trajectories", "error", "campaign", "fit"])
+    p.add_argument("kind", choices=["heatmap", "learning", "polar", "trajectories", "error", "campaign", "fit", "rates"])
     p.add_argument("inputs", nargs="+")
     p.add_argument("--out", required=True)
     p.add_argument("--metric")
@@ -355,11 +420,16 @@ def main():
     p.add_argument("--scene-json")
     p.add_argument("--title")
     p.add_argument("--labels", nargs="*", default=[])
+    p.add_argument("--vmin", type=float, help="heatmap: the colour scale's low end (percent for a rate)")
+    p.add_argument("--vmax", type=float, help="heatmap: the colour scale's high end (percent for a rate)")
     args = p.parse_args()
+    for v in (args.vmin, args.vmax):
+        if v is not None and not math.isfinite(v):
+            bad_input(f"--vmin/--vmax: {v}: not a finite number")
     for path in args.inputs:
         if not os.path.exists(path):
             bad_input(f"{path}: no such file")
-    {"heatmap": heatmap, "learning": learning, "polar": polar, "trajectories": trajectories, "error": error, "campaign": campaign, "fit": fit}[args.kind](args)
+    {"heatmap": heatmap, "learning": learning, "polar": polar, "trajectories": trajectories, "error": error, "campaign": campaign, "fit": fit, "rates": rates}[args.kind](args)
 
 
 if __name__ == "__main__":

@@ -362,6 +362,28 @@ TEST_F(CliTest, PlotDrawsPngsAndRefusesMissingInput) {
                            (dir_ / "h.png").string());
   ASSERT_EQ(h.status, 0) << h.out;
   EXPECT_EQ(Slurp(dir_ / "h.png").substr(1, 3), "PNG");
+  ASSERT_EQ(Tacksim("plot heatmap " + (dir_ / "sweep.csv").string() + " --metric collision_rate --vmin 90 --out " +
+                    (dir_ / "h90.png").string()).status, 0);
+  EXPECT_NE(Slurp(dir_ / "h90.png"), Slurp(dir_ / "h.png"));  // the scale is the picture's
+  ExpectBadInput(Tacksim("plot heatmap " + (dir_ / "sweep.csv").string() + " --vmin 50 --vmax 40 --out " +
+                         (dir_ / "hb.png").string()), "needs vmin < vmax", dir_ / "hb.png");
+  ExpectBadInput(Tacksim("plot learning " + (dir_ / "sweep.csv").string() + " --vmin 50 --out " +
+                         (dir_ / "hb.png").string()), "--vmin/--vmax: for plot heatmap only", dir_ / "hb.png");
+}
+
+TEST_F(CliTest, PlotRatesDrawsBatchesSideBySideAndRefusesAFolderThatIsNone) {
+  for (const char* s : {"scenario2_coarse", "scenario3_c2f"})
+    ASSERT_EQ(Tacksim("batch " + kScenes + "/" + s + ".yaml --seeds 6 --jobs 2 --out " + (dir_ / s).string()).status, 0);
+  const Result r = Tacksim("plot rates " + (dir_ / "scenario2_coarse").string() + " " +
+                           (dir_ / "scenario3_c2f/summary.json").string() +
+                           " --label 'scenario 2' --label 'scenario 3' --out " + (dir_ / "rates.png").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(Slurp(dir_ / "rates.png").substr(1, 3), "PNG");
+  fs::create_directories(dir_ / "empty");
+  ExpectBadInput(Tacksim("plot rates " + (dir_ / "empty").string() + " --out " + (dir_ / "r2.png").string()),
+                 "summary.json", dir_ / "r2.png");
+  ExpectBadInput(Tacksim("plot rates " + (dir_ / "scenario2_coarse/runs.csv").string() + " --out " +
+                         (dir_ / "r2.png").string()), "not a batch's summary.json", dir_ / "r2.png");
 }
 
 TEST(PlotLabelTest, RatesAreLabelledExactlyAndANonZeroRateNeverReadsZero) {
@@ -372,6 +394,18 @@ TEST(PlotLabelTest, RatesAreLabelledExactlyAndANonZeroRateNeverReadsZero) {
                          "t.axis_name(\"boat.inertia_scale\"))'");
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_THAT(r.out, HasSubstr("0.5% 2.5% 0% 92% 100% 97.5% control latency (s) boat inertia (×)"));
+}
+
+TEST(PlotScaleTest, ARatesColoursSpanZeroToAHundredPercentUnlessAsked) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) GTEST_SKIP() << "no matplotlib";
+  // issue 32: a sweep of 97-100% was coloured across the whole scale. A rate's scale is 0-100%
+  // whatever its data, unless asked (in percent); another metric's spans its data.
+  const Result span = Shell("cd " + std::string(TACKSIM_SOURCE_DIR) +
+                            "/tools && /usr/bin/python3 -c 'import tacksim_plot as t; print(t.colour_span([0.97, 1.0], True), "
+                            "t.colour_span([0.97, 1.0], True, 90), t.colour_span([0.97, 1.0], True, None, 50), "
+                            "t.colour_span([2.0, 5.0], False), t.colour_span([2.0, 5.0], False, 0, 10))'");
+  ASSERT_EQ(span.status, 0) << span.out;
+  EXPECT_THAT(span.out, HasSubstr("(0.0, 1.0) (0.9, 1.0) (0.0, 0.5) (2.0, 5.0) (0.0, 10.0)"));
 }
 
 TEST_F(CliTest, MistypedFlagsAndKeysGetASuggestionAndRunTakesADuration) {
