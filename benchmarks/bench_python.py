@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The speed of `import tacksim` (BENCHMARKS.md): one Env.step of 0.1 s from Python, the same 0.1 s
 inside C++ (a one-environment VecEnv step, no Python objects per environment), and VecEnv's
 environment-steps per second on 1 and 2 threads. This machine's speed drifts by tens of percent
@@ -7,7 +7,7 @@ threads every 5 steps and each count's time is summed. Beside it, the same ratio
 batch (run_batch, whole episodes per thread, no step-by-step synchronisation), alternating jobs
 every 4 episodes: what the machine's two cores give at that moment, to read the vector's against.
 
-    PYTHONPATH=build/python python3 benchmarks/bench_python.py [--rounds 5]
+    PYTHONPATH=build/python /usr/bin/python3 benchmarks/bench_python.py [--rounds 5]
 """
 
 import argparse

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The paper's tabular Q-learning trained against the Bullet boat instead of the grid.
 
 The maze-trained table (tacksim train: 500 episodes of the grid game, every move's outcome the
@@ -14,7 +14,7 @@ closed-loop over the same seeds by tacksim batch's executor (run_batch), and onc
 a time without a plan (the look-ahead cut to the first move). Rates with Wilson 95% intervals;
 docs/python.md reports what this finds.
 
-    PYTHONPATH=build/python python3 examples/q_learning_in_physics.py
+    PYTHONPATH=build/python /usr/bin/python3 examples/q_learning_in_physics.py
 """
 
 import argparse

@@ -16,6 +16,7 @@ packages=(
   libbenchmark-dev                       # benchmarks/
   libopenmpi-dev openmpi-bin             # tacksim batch under mpirun (Open MPI), and its test
   python3-matplotlib                     # tools/tacksim_plot.py: heatmaps, learning curves, overlays
+  python3-openpyxl                       # tools/import_lab_logs.py: the lab's Excel logs to CSV
   python3-dev pybind11-dev python3-numpy # python/: import tacksim (the module, its arrays)
   python3-pytest                         # tests/python/: the module's tests
   clang-14 libclang-rt-14-dev            # scripts/fuzz.sh: libFuzzer harnesses under ASan and UBSan

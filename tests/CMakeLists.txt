@@ -52,6 +52,11 @@ set_tests_properties(docs.EveryDocumentedCommandRunsAsWritten PROPERTIES TIMEOUT
 add_test(NAME docs.TheSampleDataIsWhatTheGeneratorWrites
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/sample_data_test.py
                  --source ${PROJECT_SOURCE_DIR} --tacksim $<TARGET_FILE:tacksim>)
+# tools/import_lab_logs.py (pytest; skips without openpyxl).
+add_test(NAME tools.import_lab_logs
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_import_lab_logs.py)
+set_tests_properties(tools.import_lab_logs PROPERTIES TIMEOUT 300 ENVIRONMENT
+  "PYTHONDONTWRITEBYTECODE=1;TACKSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 # import tacksim: pytest, one ctest entry per file (tests/python/conftest.py).
 if(TACKSIM_BUILD_PYTHON AND NOT TACKSIM_SANITIZE AND NOT TACKSIM_FUZZ)
   foreach(part env vec scene)

@@ -9,7 +9,8 @@ inline code span that starts with `tacksim` and names a path. A span or line wit
 synopsis, not a command. Each documentation file runs in document order in its own copy of the
 tree, made after `bash scripts/demo.sh --no-build` (the main job on this build), with `build/`
 this build and `build/cli` on the PATH, as README.md says; `../shared` is the real folder when
-it exists, and a command that reads it is skipped (and said so) when it does not.
+it exists, and a command that reads it is skipped (and said so) when it does not; the docs'
+`real-logs/` (what tools/import_lab_logs.py makes of the lab's workbooks) is `../shared/real-logs`.
 
 What the test changes, so that the suite stays within minutes (printed for every command changed):
   --seeds N       at most 10 seeds      --max-evals N    at most 2     --cv-max-evals N   1
@@ -47,7 +48,10 @@ NOT_RUN = {
     "bash scripts/test.sh --sanitize": "the test suite, which runs this test",
     "bash scripts/fuzz.sh": "the fuzz run, which the test command runs after the suite",
     "bash scripts/fuzz.sh 1800": "the fuzz campaign: two hours",
-    "bash scripts/mutate.sh": "the mutation check: a build and a suite run per mutant, about 20 minutes",
+    "bash scripts/mutate.sh": "the mutation check: a build and a suite run per mutant, about 17 minutes",
+    "/usr/bin/python3 tools/import_lab_logs.py ../spk/Experiment/data/0712*.xlsx ../spk/HostControl/0712*.xlsx "
+    "../spk/HostControl/20190712*.xlsx --out real-logs":
+        "needs the lab's workbooks from GitHub; its test converts workbooks made in their layout",
     "bash scripts/mutate.sh 'fit|window'": "the mutation check of some mutants: a build of its own",
 }
 USES_MODULE = ("import tacksim", "q_learning_in_physics.py", "bench_python.py")
@@ -143,6 +147,9 @@ def make_tree(source, build, root):
     shared = source.resolve().parent / "shared"
     if shared.is_dir():
         (root / "shared").symlink_to(shared.resolve())
+        # the docs' real-logs/, which a user makes with tools/import_lab_logs.py: the same logs.
+        if (shared / "real-logs").is_dir():
+            (repo / "real-logs").symlink_to((shared / "real-logs").resolve())
     return repo
 
 
@@ -161,6 +168,8 @@ def run_doc(doc, cmds, source, root, main_tree, env, with_mpi):
         why = NOT_RUN.get(cmd.split(" #")[0].strip())
         if why is None and "../shared" in cmd and not (tree.parent / "shared").exists():
             why = "no ../shared here"
+        if why is None and re.search(r"(^|\s)real-logs/", cmd) and not (tree / "real-logs").exists():
+            why = "no real-logs/ here (tools/import_lab_logs.py makes it)"
         if why is None and any(u in cmd for u in USES_MODULE) and not has_module:
             why = "built without the Python module"
         if why is None and cmd.startswith("mpirun") and not (with_mpi and shutil.which("mpirun")):
