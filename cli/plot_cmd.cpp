@@ -8,7 +8,9 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "base/format.h"
+#include "base/temps.h"
 #include "cli/commands.h"
+#include "cli/drawn_track.h"
 #include "cli/plot.h"
 #include "sim/scene_io.h"
 
@@ -19,6 +21,8 @@ struct PlotArgs {
   std::string kind, scene, metric, title, out;
   std::vector<std::string> inputs, labels;
   std::optional<double> vmin, vmax;
+  std::string transform;
+  bool raw = false;
 };
 
 int RunPlotCmd(const PlotArgs& a) {
@@ -26,6 +30,8 @@ int RunPlotCmd(const PlotArgs& a) {
   for (const std::string& in : a.inputs)
     ReadTextFile(a.kind == "rates" && std::filesystem::is_directory(in) ? in + "/summary.json" : in);
   if ((a.vmin || a.vmax) && a.kind != "heatmap") throw InputError("--vmin/--vmax: for plot heatmap only");
+  if ((a.raw || !a.transform.empty()) && a.kind != "trajectories")
+    throw InputError("--raw/--transform: for plot trajectories only");
   if (a.vmin && a.vmax && !(*a.vmin < *a.vmax))
     throw InputError("--vmin " + FormatDouble(*a.vmin) + " --vmax " + FormatDouble(*a.vmax) + ": needs vmin < vmax");
   std::vector<std::string> args{a.kind};
@@ -40,7 +46,40 @@ int RunPlotCmd(const PlotArgs& a) {
   }
   if (a.kind == "trajectories") {
     if (a.scene.empty()) throw InputError("plot trajectories: --scene is required (the pool to draw them on)");
-    RunPlotOnPool(LoadScene(a.scene), args, a.out);
+    const Scene scene = LoadScene(a.scene);
+    // a log is drawn as compare cleans it (unless --raw), from temporaries beside the picture:
+    // its kept samples, and the samples removed, marked.
+    std::vector<std::string> temps, removed;
+    const auto temp_with = [&](const std::string& name, const std::string& text) {
+      const std::string path = TempPathFor(a.out + "." + name + ".csv");
+      const int fd = CreateTempFile(path, a.out);
+      temps.push_back(path);
+      WriteAll(fd, text, a.out);
+      CloseChecked(fd, a.out);
+      return path;
+    };
+    try {
+      for (size_t i = 0; i < a.inputs.size(); ++i) {
+        const DrawnTrack d = ReadTrackToDraw(a.inputs[i], scene, a.transform, "", a.raw);
+        if (!d.note.empty()) std::fprintf(stderr, "%s\n", d.note.c_str());
+        if (d.removed.empty() && d.note.empty()) continue;  // tacksim's own trajectory, as it is
+        std::string kept = "t,x,y,yaw\n", gone = "t,x,y\n";
+        for (const auto& r : d.track.rows) kept += r[0] + "," + r[1] + "," + r[2] + "," + r[3] + "\n";
+        for (const RemovedSample& r : d.removed)
+          gone += FormatDouble(r.t_s) + "," + FormatDouble(r.p_m.x()) + "," + FormatDouble(r.p_m.y()) + "\n";
+        args[1 + i] = temp_with("track" + std::to_string(i), kept);
+        if (!d.removed.empty()) removed.push_back(temp_with("removed" + std::to_string(i), gone));
+      }
+      if (!removed.empty()) {
+        args.push_back("--removed");
+        args.insert(args.end(), removed.begin(), removed.end());
+      }
+      RunPlotOnPool(scene, args, a.out);
+    } catch (...) {
+      for (const std::string& t : temps) DiscardTemp(t);
+      throw;
+    }
+    for (const std::string& t : temps) DiscardTemp(t);
   } else {
     args.insert(args.end(), {"--out", a.out});
     RunPlot(args);
@@ -67,6 +106,11 @@ Command AddPlotCommand(CLI::App& app) {
       ->check(CLI::Range(-1e12, 1e12));
   pl->add_option("--vmax", a->vmax, "heatmap: the colour scale's high end (percent for a rate; default 100)")
       ->check(CLI::Range(-1e12, 1e12));
+  pl->add_option("--transform", a->transform,
+                 "trajectories: a take's capture-to-pool YAML (the keys of a scene's capture: section; default the scene's)");
+  pl->add_flag("--raw", a->raw,
+               "trajectories: draw plain logs as read (by default a log is cleaned as compare cleans it, and the "
+               "samples removed are marked)");
   pl->add_option("--title", a->title, "title of the picture");
   pl->add_option("--out", a->out, "PNG file to write")->required();
   return {pl, [a](const MpiContext&) { return RunPlotCmd(*a); }};

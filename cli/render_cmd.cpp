@@ -1,4 +1,4 @@
-// tacksim render: a recorded trajectory (tacksim's or any t,x,y,yaw CSV) drawn in the scene's
+// tacksim render: a recorded trajectory (tacksim's, or a log cleaned as compare cleans it) drawn in the scene's
 // pool as a still, a video or PNG frames.
 
 #include <algorithm>
@@ -13,6 +13,7 @@
 #include "base/format.h"
 #include "base/progress.h"
 #include "cli/commands.h"
+#include "cli/drawn_track.h"
 #include "cli/flags.h"
 #include "render/recorder.h"
 #include "sim/policy_bridge.h"
@@ -28,6 +29,7 @@ namespace fs = std::filesystem;
 
 struct RenderArgs {
   std::string trajectory, scene, out, transform, body;
+  bool raw = false;
   render::PictureOptions pictures;
 };
 
@@ -82,29 +84,16 @@ std::string DrawFrames(const RenderArgs& a, const render::PoolView& pool, const 
   return sink.Finish();
 }
 
-// the track to draw: a Motive or Vicon take read and cleaned through --transform or the scene's
-// capture section (docs/sim-to-real.md), any other file as a t,x,y,yaw CSV.
-RecordedTrack ReadTrackToDraw(const RenderArgs& a, const Scene& scene) {
-  const std::string& path = a.trajectory;
-  const std::string text = ReadTextFile(path);
-  const CaptureParams capture = ResolveCapture(&scene, a.transform, a.body);
-  const std::string format = DetectFormat(text, path, capture);
-  if (format == "plain") return RecordedTrackFromCsv(text, path);
-  const RealLog log = ImportLog(text, path, format, capture, CleaningOptions{});
-  RecordedTrack t;
-  t.names = {"t", "x", "y", "yaw"};
-  for (size_t i = 0; i < t.names.size(); ++i) t.col[t.names[i]] = static_cast<int>(i);
-  for (const LogSample& q : log.Samples())
-    t.rows.push_back({FormatDouble(q.t_s), FormatDouble(q.p_m.x()), FormatDouble(q.p_m.y()), FormatDouble(q.yaw_rad)});
-  std::fprintf(stderr, "%s: a %s take, %zu samples of the pose after cleaning\n", path.c_str(), format.c_str(), t.rows.size());
-  return t;
-}
-
 int RunRenderCmd(const RenderArgs& a) {
   const Scene scene = LoadScene(a.scene);
-  const RecordedTrack track = ReadTrackToDraw(a, scene);
+  const DrawnTrack drawn = ReadTrackToDraw(a.trajectory, scene, a.transform, a.body, a.raw);
+  if (!drawn.note.empty()) std::fprintf(stderr, "%s\n", drawn.note.c_str());
+  const RecordedTrack& track = drawn.track;
   const Maze maze = BuildMaze(MazeSpecFromScene(scene));
-  const render::PoolView pool = MakePoolView(scene, &maze);
+  render::PoolView pool = MakePoolView(scene, &maze);
+  // a log's samples the cleaning removed are marked where they were
+  for (const RemovedSample& r : drawn.removed) pool.marks_m.push_back(r.p_m);
+  if (!pool.marks_m.empty()) pool.marks_label = "removed by cleaning (" + std::to_string(pool.marks_m.size()) + ")";
   const double t_begin = track.Num(0, "t"), t_end = track.Num(track.rows.size() - 1, "t");
   if (EndsWith(a.out, ".png")) DrawStill(a, pool, track, t_end);
   else std::fprintf(stderr, "%s", DrawFrames(a, pool, track, t_begin, t_end).c_str());
@@ -126,6 +115,9 @@ Command AddRenderCommand(CLI::App& app) {
   rd->add_option("--transform", a->transform,
                  "a take's capture-to-pool YAML (the keys of a scene's capture: section; default: the scene's)");
   rd->add_option("--body", a->body, "the Motive rigid body or Vicon object to draw, by name (default: the first)");
+  rd->add_flag("--raw", a->raw,
+               "draw a plain log as read (by default a log is cleaned as compare and replay clean it, and the "
+               "samples removed are marked)");
   rd->add_option("--out", a->out, "FILE.mp4 (video), FILE.png (one still with the whole trail) or a new DIR (PNG frames)")
       ->required();
   AddPictureOptions(rd, a->pictures, false);

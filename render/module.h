@@ -38,7 +38,7 @@ class Video {
   virtual std::string codec() const = 0;
 };
 
-inline constexpr int kModuleAbi = 2;
+inline constexpr int kModuleAbi = 3;  // 3: PoolView gained gusts and marks
 
 /// What libtacksim_render.so offers. Errors are thrown as std::runtime_error (or
 /// std::invalid_argument), as by the classes behind them.

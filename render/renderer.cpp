@@ -174,7 +174,9 @@ void Renderer::FrameTop() {
       hud_rect_ = cv::Rect(0, 0, col, options_.height);
       ax0 = col, aw = w_px - col;
     } else {
-      const int band = std::min(options_.height / 2, static_cast<int>(std::lround(kHudBandPx * k)));
+      int band = std::min(options_.height / 2, static_cast<int>(std::lround(kHudBandPx * k)));
+      pixels_per_m_ = std::min(w_px / box_w, (h_px - band) / box_h);  // for the scale bar's width
+      band = FitBand(band);
       hud_rect_ = cv::Rect(0, 0, options_.width, band);
       ay0 = band, ah = h_px - band;
     }
@@ -193,7 +195,10 @@ void Renderer::FrameOblique() {
   const double W = pool_.width_m, L = pool_.length_m;
   // the whole pool from behind (downwind) and 40° up, looking upwind at its centre: the camera
   // backs off until the walls' corners and the blowers' tops are in view, below a HUD band.
-  const double band = options_.hud ? std::min(0.5 * options_.height, kHudBandPx * HudScale(options_)) : 0.0;
+  pixels_per_m_ = 0.0;
+  const double band = options_.hud ? FitBand(static_cast<int>(std::lround(std::min(
+                                         0.5 * options_.height, kHudBandPx * HudScale(options_)))))
+                                   : 0.0;
   if (options_.hud) hud_rect_ = cv::Rect(0, 0, options_.width, static_cast<int>(std::lround(band)));
   const double b = band / options_.height;  // the band's share of the image's height
   Eigen::Matrix4d shift = Eigen::Matrix4d::Identity();  // the picture scaled into the rest, below it
@@ -346,6 +351,20 @@ void Renderer::DrawPool(const BoatFrame& f) {
       Arrow(p - h, p + h, 0.12);
     }
   }
+  // marked points (a real log's samples its cleaning removed): small crosses
+  if (!pool_.marks_m.empty()) {
+    glLineWidth(1.5f * options_.supersample);
+    glBegin(GL_LINES);
+    Colour(0.95, 0.45, 0.0);
+    const double h = 0.05;
+    for (const Eigen::Vector2d& m : pool_.marks_m) {
+      Vertex({m.x() - h, m.y() - h, 0.007});
+      Vertex({m.x() + h, m.y() + h, 0.007});
+      Vertex({m.x() - h, m.y() + h, 0.007});
+      Vertex({m.x() + h, m.y() - h, 0.007});
+    }
+    glEnd();
+  }
   // walls, obstacles, blowers
   if (pool_.walls) {
     const double t = pool_.wall_thickness_m, h = pool_.wall_height_m;
@@ -448,7 +467,8 @@ cv::Mat Renderer::Draw(const BoatFrame& f, const std::vector<Eigen::Vector2d>& t
   glMatrixMode(GL_MODELVIEW);
   glLoadMatrixd(view_.data());
   DrawPool(f);
-  if (trail.size() >= 2) {
+  trail_drawn_ = trail.size() >= 2;
+  if (trail_drawn_) {
     glLineWidth(2.0f * options_.supersample);
     glBegin(GL_LINE_STRIP);
     Colour(0.75, 0.1, 0.45);
@@ -465,7 +485,7 @@ cv::Mat Renderer::Draw(const BoatFrame& f, const std::vector<Eigen::Vector2d>& t
     cv::resize(bgr, small, {options_.width, options_.height}, 0, 0, cv::INTER_AREA);
     bgr = small;
   }
-  if (options_.hud) DrawHud(bgr, f);
+  if (options_.hud) DrawHud(&bgr, f);
   return bgr;
 }
 

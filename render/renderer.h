@@ -32,24 +32,37 @@ class Renderer {
   const cv::Rect& hud_rect() const { return hud_rect_; }
   /// The top camera's scale, output pixels per metre (0 for the oblique camera).
   double pixels_per_m() const { return pixels_per_m_; }
+  /// Where the last Draw put each line and key entry of its HUD (output pixels): no two meet.
+  const std::vector<cv::Rect>& hud_boxes() const { return hud_boxes_; }
+  /// The HUD's lines for a frame: the scene's name, time, speed, heading and set heading, mode
+  /// and action, outcome.
+  std::vector<std::string> HudLines(const BoatFrame& f) const;
 
  private:
   struct Gl;  // the OSMesa context and buffer
   void DrawPool(const BoatFrame& f);
   void DrawBoat(const BoatFrame& f);
-  void DrawHud(cv::Mat& img, const BoatFrame& f) const;
+  // the HUD over `img`, or (img null) only its layout measured; false when something did not fit.
+  bool DrawHud(cv::Mat* img, const BoatFrame& f);
+  // the HUD band's height: `band_px`, or taller (a line at a time, up to half the image) until
+  // the widest lines and every key entry fit the image's width.
+  int FitBand(int band_px);
   void Follow(const Eigen::Vector3d& p_world);
   // each camera's projection and view (and the HUD's place), from the pool and the options.
   void FrameTop();
   void FrameOblique();
   void FrameFollow();
-  void DrawKeys(cv::Mat& img, int x, int y) const;
+  // the keys from (*x, *y) on, in columns of `rows` entries beside text that reaches down to
+  // `text_bottom`; leaves (*x, *y) past the last; false when some did not fit.
+  bool DrawKeys(cv::Mat* img, int* x, int* y, int rows, int text_bottom);
 
   PoolView pool_;
   RenderOptions options_;
   Eigen::Matrix4d projection_, view_;
   double wind_min_ = 0.0, wind_max_ = 1.0;  // the arrows' colour scale
   cv::Rect hud_rect_;
+  std::vector<cv::Rect> hud_boxes_;
+  bool trail_drawn_ = false;  // the last frame drew a trail (its key entry)
   double pixels_per_m_ = 0.0;
   std::unique_ptr<Gl> gl_;
 };

@@ -32,7 +32,8 @@ render::PoolView MakePoolView(const Scene& s, const Maze* maze) {
   v.goal_m = s.goal.position_m;
   v.goal_radius_m = s.goal.radius_m;
   v.start_m = s.start.position_m;
-  // the arrows sample the physics' own wind field at the sail's height, gusts calm.
+  // the arrows sample the physics' own wind field at the sail's height, gusts calm: its mean.
+  v.gusts = s.wind.gusts.enabled;
   const WindField field(s.wind);
   const GustState calm;
   for (double y = 0.5; y < s.pool.length_m; y += 1.0)

@@ -66,8 +66,13 @@ struct PoolView {
   double goal_radius_m = 0.2;
   Eigen::Vector2d start_m = Eigen::Vector2d(kUnknown, kUnknown);  ///< where runs start (NaN: not drawn)
   std::vector<WindSample> wind;  ///< arrows, sampled from the physics' own wind field
+  bool gusts = false;            ///< the wind is gusty: the arrows are its mean (the key says so)
   GridView grid;
   BoatShape boat;
+  /// Points marked with a cross (a real log's samples that its cleaning removed), and the key's
+  /// words for them; none drawn when empty.
+  std::vector<Eigen::Vector2d> marks_m;
+  std::string marks_label;
 };
 
 /// One instant of a run. NaN (kUnknown) values and empty strings are drawn neutral.

@@ -57,7 +57,8 @@ double MiddleValue(std::vector<double> v) {
 // rate) allow for the time between it and their median time, which is not zero only at the log's
 // ends. A run of tracking jumps shorter than `neighbours` cannot move the median, wherever it
 // falls, the first sample included.
-std::vector<RawPose> Consensus(const std::vector<RawPose>& c, const CleaningOptions& o, bool yaw, CleaningReport* rep) {
+std::vector<RawPose> Consensus(const std::vector<RawPose>& c, const CleaningOptions& o, bool yaw, CleaningReport* rep,
+                               std::vector<RemovedSample>* removed) {
   std::vector<RawPose> kept;
   const long n = static_cast<long>(c.size()), k = o.neighbours;
   std::vector<double> xs, ys, ts, ds;
@@ -79,8 +80,12 @@ std::vector<RawPose> Consensus(const std::vector<RawPose>& c, const CleaningOpti
       ok = (Eigen::Vector2d(MiddleValue(xs), MiddleValue(ys)) - r.p).norm() <= o.jitter_m + o.max_speed_mps * dt &&
            (!yaw || std::abs(MiddleValue(ds)) <= (o.jitter_deg + o.max_yaw_rate_dps * dt) * kDegToRad);
     }
-    if (ok) kept.push_back(r);
-    else ++rep->jumps;
+    if (ok) {
+      kept.push_back(r);
+    } else {
+      ++rep->jumps;
+      removed->push_back({r.t, r.p, "jump"});
+    }
   }
   return kept;
 }
@@ -93,8 +98,8 @@ bool Impossible(const RawPose& a, const RawPose& b, const CleaningOptions& o) {
 // the kept samples cut into runs at steps no body could make (farther than max speed and jitter
 // allow); a run shorter than min_run_s with such a step at both ends is the tracker following
 // something else for a while, and goes (its samples counted in `jump_runs`).
-std::vector<RawPose> DropShortRuns(const std::vector<RawPose>& k, const CleaningOptions& o, CleaningReport* rep) {
-
+std::vector<RawPose> DropShortRuns(const std::vector<RawPose>& k, const CleaningOptions& o, CleaningReport* rep,
+                                   std::vector<RemovedSample>* removed) {
   std::vector<size_t> cuts = {0};
   for (size_t i = 1; i < k.size(); ++i)
     if (Impossible(k[i - 1], k[i], o)) cuts.push_back(i);
@@ -105,6 +110,7 @@ std::vector<RawPose> DropShortRuns(const std::vector<RawPose>& k, const Cleaning
     const bool bounded = a > 0 && b < k.size();
     if (bounded && k[b - 1].t - k[a].t < o.min_run_s) {
       rep->jump_runs += static_cast<long>(b - a);
+      for (size_t i = a; i < b; ++i) removed->push_back({k[i].t, k[i].p, "short run"});
       continue;
     }
     out.insert(out.end(), k.begin() + static_cast<long>(a), k.begin() + static_cast<long>(b));
@@ -218,7 +224,10 @@ RealLog ImportLog(const std::string& text, const std::string& path, const std::s
   if (rep.format == "plain") CommandsOf(rows, path, cf, 0.0, &log.commands);
 
   const bool course = cf.heading == "course";
-  std::vector<RawPose> kept = DropShortRuns(Consensus(Candidates(raw, &rep), o, !course, &rep), o, &rep);
+  std::vector<RawPose> kept =
+      DropShortRuns(Consensus(Candidates(raw, &rep), o, !course, &rep, &log.removed), o, &rep, &log.removed);
+  std::sort(log.removed.begin(), log.removed.end(),
+            [](const RemovedSample& a, const RemovedSample& b) { return a.t_s < b.t_s; });
   rep.kept = static_cast<long>(kept.size());
   if (kept.empty()) throw InputError(path + ": no usable rows (" + std::to_string(rep.rows) + " read" + rep.WhatWasRemoved() + ")");
   if (course) HeadingFromCourse(&kept);

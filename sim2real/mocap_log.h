@@ -97,10 +97,19 @@ struct CleaningReport {
   nlohmann::ordered_json ToJson(const std::vector<LogSegment>& segments, const CleaningOptions& o) const;
 };
 
+/// A sample the cleaning removed for where it was (not for a missing or stale pose): what a
+/// picture of the log marks.
+struct RemovedSample {
+  double t_s = 0.0;
+  Eigen::Vector2d p_m = Eigen::Vector2d::Zero();
+  const char* reason = "";  ///< "jump" (outvoted by its neighbours) or "short run" (between two jumps)
+};
+
 struct RealLog {
   std::vector<LogSegment> segments;
   CleaningReport report;
   LogCommands commands;  ///< a plain log's own recorded commands (capture.rudder, capture.sheet); empty otherwise
+  std::vector<RemovedSample> removed;  ///< the jumps and short runs removed, in time order
 
   /// Every kept sample in time order.
   std::vector<LogSample> Samples() const;

@@ -220,15 +220,31 @@ def trajectories(args):
         ax.annotate("", xy=(bx + 0.5 * math.cos(d), min(by, l) + 0.5 * math.sin(d)), xytext=(bx, min(by, l)),
                     arrowprops=dict(arrowstyle="->", color="tab:blue"))
     styles = ["-", "--", ":", "-."]
+    labels = [args.labels[k] if k < len(args.labels) else os.path.basename(os.path.dirname(os.path.abspath(p)))
+              for k, p in enumerate(args.inputs)]
+    # labels in groups ("scenario 2, seed 0": the words before the comma) take a line style per
+    # group and a colour per track, so that the groups read apart without colour; otherwise each
+    # track its own dash and width, the first drawn widest, so that tracks that coincide stay apart.
+    grouped = any("," in label for label in labels)
+    groups = list(dict.fromkeys(label.split(",")[0] for label in labels))
     for k, path in enumerate(args.inputs):
         rows = [r for r in read_csv(path) if r.get("x", "") != "" and r.get("y", "") != ""]
         x = [float(r["x"]) for r in rows]
         y = [float(r["y"]) for r in rows]
-        label = args.labels.pop(0) if args.labels else os.path.basename(os.path.dirname(os.path.abspath(path)))
-        # tracks that coincide stay apart: each its own dash and width, the first drawn widest.
-        line, = ax.plot(x, y, lw=2.2 - 0.5 * min(k, 3), ls=styles[k % len(styles)], label=label, zorder=3 + k)
+        label = labels[k]
+        if grouped:
+            line, = ax.plot(x, y, lw=1.6, ls=styles[groups.index(label.split(",")[0]) % len(styles)], label=label,
+                            zorder=3 + k)
+        else:
+            line, = ax.plot(x, y, lw=2.2 - 0.5 * min(k, 3), ls=styles[k % len(styles)], label=label, zorder=3 + k)
         ax.plot(x[:1], y[:1], "o", color=line.get_color(), ms=6, mfc="white", zorder=5 + k)  # start
         ax.plot(x[-1:], y[-1:], "x", color=line.get_color(), ms=7, mew=2, zorder=5 + k)  # end
+    removed = []  # a real log's samples its cleaning removed (tacksim plot trajectories writes them)
+    for path in args.removed:
+        removed += [(float(r["x"]), float(r["y"])) for r in read_csv(path)]
+    if removed:
+        ax.plot([p[0] for p in removed], [p[1] for p in removed], "x", color="0.35", ms=4, mew=1,
+                label=f"removed by cleaning ({len(removed)})", zorder=2)
     ax.set_xlim(-0.2, w + 0.2)
     ax.set_ylim(-0.2, l + 0.5)
     ax.set_aspect("equal")
@@ -420,6 +436,7 @@ def main():
     p.add_argument("--scene-json")
     p.add_argument("--title")
     p.add_argument("--labels", nargs="*", default=[])
+    p.add_argument("--removed", nargs="*", default=[], help="trajectories: CSVs (x,y) of samples to mark as removed")
     p.add_argument("--vmin", type=float, help="heatmap: the colour scale's low end (percent for a rate)")
     p.add_argument("--vmax", type=float, help="heatmap: the colour scale's high end (percent for a rate)")
     args = p.parse_args()

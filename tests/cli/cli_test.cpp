@@ -371,6 +371,43 @@ TEST_F(CliTest, PlotDrawsPngsAndRefusesMissingInput) {
                          (dir_ / "hb.png").string()), "--vmin/--vmax: for plot heatmap only", dir_ / "hb.png");
 }
 
+// issue 32: render and plot trajectories drew a real log raw (a line from the near-zero first row,
+// a spike at every jump); they now clean it as compare does, mark what went, and --raw draws it
+// as read.
+TEST_F(CliTest, ALogIsDrawnCleanedWithItsRemovedSamplesMarkedAndRawOnlyWhenAsked) {
+  std::string log = "t,x,y,yaw\n0.9,1.4e-05,-3.2e-05,0.0\n";  // the lab's near-zero first row
+  for (int i = 0; i < 60; ++i)  // 10 Hz, with a five-sample jump at 2 s
+    log += std::to_string(1.0 + 0.1 * i) + "," + std::to_string((i >= 20 && i < 25 ? 6.0 : 2.0) + 0.01 * i) + ",3,0.1\n";
+  std::ofstream(dir_ / "lab.csv") << log;
+  const std::string scene = kScenes + "/lab2019.yaml";
+  const Result r = Tacksim("render " + (dir_ / "lab.csv").string() + " --scene " + scene + " --out " +
+                           (dir_ / "clean.png").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  // the first row, the five and the two beside them (a run as long as the voters: the exact Hampel case)
+  EXPECT_THAT(r.out, HasSubstr("lab.csv: a plain log, 53 of 61 samples kept by the cleaning; 8 jumps"));
+  const Result raw = Tacksim("render " + (dir_ / "lab.csv").string() + " --scene " + scene + " --raw --out " +
+                             (dir_ / "raw.png").string());
+  ASSERT_EQ(raw.status, 0) << raw.out;
+  EXPECT_THAT(raw.out, HasSubstr("lab.csv: drawn as read (--raw), not cleaned"));
+  EXPECT_NE(Slurp(dir_ / "clean.png"), Slurp(dir_ / "raw.png"));
+  // tacksim's own trajectory is drawn as it is, with no note.
+  ASSERT_EQ(Tacksim("run " + kScenes + "/scenario3_c2f.yaml --duration-s 3 --out " + (dir_ / "run").string()).status, 0);
+  const Result own = Tacksim("render " + (dir_ / "run/trajectory.csv").string() + " --scene " + scene + " --out " +
+                             (dir_ / "own.png").string());
+  ASSERT_EQ(own.status, 0) << own.out;
+  EXPECT_EQ(own.out.find("cleaning"), std::string::npos) << own.out;
+  // plot trajectories likewise, through temporaries it leaves nowhere.
+  const Result p = Tacksim("plot trajectories " + (dir_ / "lab.csv").string() + " " + (dir_ / "run/trajectory.csv").string() +
+                           " --label 'real, lab' --label 'sim, seed 0' --scene " + scene + " --out " +
+                           (dir_ / "t.png").string());
+  ASSERT_EQ(p.status, 0) << p.out;
+  EXPECT_THAT(p.out, HasSubstr("53 of 61 samples kept by the cleaning"));
+  EXPECT_EQ(Slurp(dir_ / "t.png").substr(1, 3), "PNG");
+  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  ExpectBadInput(Tacksim("plot learning " + (dir_ / "lab.csv").string() + " --raw --out " + (dir_ / "x.png").string()),
+                 "--raw/--transform: for plot trajectories only", dir_ / "x.png");
+}
+
 TEST_F(CliTest, PlotRatesDrawsBatchesSideBySideAndRefusesAFolderThatIsNone) {
   for (const char* s : {"scenario2_coarse", "scenario3_c2f"})
     ASSERT_EQ(Tacksim("batch " + kScenes + "/" + s + ".yaml --seeds 6 --jobs 2 --out " + (dir_ / s).string()).status, 0);

@@ -48,7 +48,7 @@ NOT_RUN = {
     "bash scripts/test.sh --sanitize": "the test suite, which runs this test",
     "bash scripts/fuzz.sh": "the fuzz run, which the test command runs after the suite",
     "bash scripts/fuzz.sh 1800": "the fuzz campaign: two hours",
-    "bash scripts/mutate.sh": "the mutation check: a build and a suite run per mutant, about 17 minutes",
+    "bash scripts/mutate.sh": "the mutation check: a build and a suite run per mutant, about 18 minutes",
     "/usr/bin/python3 tools/import_lab_logs.py ../spk/Experiment/data/0712*.xlsx ../spk/HostControl/0712*.xlsx "
     "../spk/HostControl/20190712*.xlsx --out real-logs":
         "needs the lab's workbooks from GitHub; its test converts workbooks made in their layout",

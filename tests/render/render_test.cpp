@@ -185,6 +185,51 @@ TEST(RendererTest, TheTopViewFillsItsDefaultFrameAndItsHudNeverCoversThePool) {
   EXPECT_THROW(RenderOptionsOf(a, pool), InputError);
 }
 
+// issue 32: at a three-digit heading the HUD's line ran into the wind's key ("set 135 deg wind
+// (m/s)"), and the still keyed none of the grid, the border, the fine block or the track.
+TEST(RendererTest, TheHudsLinesAndKeysNeverMeetAndEveryDrawnElementIsKeyed) {
+  PoolView pool = Pool();
+  pool.start_m = {1.8, 0.8};
+  pool.marks_m = {{3.0, 3.0}, {3.2, 3.1}};
+  pool.marks_label = "removed by cleaning (2)";
+  BoatFrame f = At(2.0, 1.0, 135.0 * M_PI / 180);
+  f.t_s = 1234.56;
+  f.speed_mps = 0.73;
+  f.heading_set_rad = 135.0 * M_PI / 180;
+  f.mode = "coarse";
+  f.action = "approach";
+  f.outcome = "goal_adjacent";
+  const std::vector<Eigen::Vector2d> trail = {{1.8, 0.8}, {2.0, 1.0}};
+  for (const Camera camera : {Camera::kTop, Camera::kOblique})
+    for (const std::string size : {"auto", "1280x720", "640x360", "800x1000"}) {
+      PictureOptions a;
+      a.size = size;
+      a.camera = camera == Camera::kTop ? "top" : "oblique";
+      const RenderOptions o = RenderOptionsOf(a, pool);
+      Renderer r(pool, o);
+      r.Draw(f, trail);
+      const std::vector<cv::Rect>& boxes = r.hud_boxes();
+      const std::string where = size + (camera == Camera::kTop ? " top" : " oblique");
+      // six lines; the wind's label, bar and numbers; the metre (top camera); nine entries: goal,
+      // start, track, removed samples, maze cell, border, fine block, obstacle, blower.
+      EXPECT_EQ(boxes.size(), 6u + 3u + (camera == Camera::kTop ? 1u : 0u) + 9u) << where << " hud " << r.hud_rect() << " last " << boxes.back();
+      for (size_t i = 0; i < boxes.size(); ++i) {
+        EXPECT_EQ(boxes[i] & r.hud_rect(), boxes[i]) << where << ": box " << i << " " << boxes[i] << " leaves the HUD";
+        for (size_t j = 0; j < i; ++j)
+          EXPECT_TRUE((boxes[i] & boxes[j]).empty()) << where << ": boxes " << j << " " << boxes[j] << " and " << i << " "
+                                                     << boxes[i] << " meet";
+      }
+    }
+  // the wind's key says "mean wind" when gusts move the wind the arrows do not show.
+  PictureOptions a;
+  Renderer calm(pool, RenderOptionsOf(a, pool));
+  calm.Draw(f, trail);
+  pool.gusts = true;
+  Renderer gusty(pool, RenderOptionsOf(a, pool));
+  gusty.Draw(f, trail);
+  EXPECT_GT(gusty.hud_boxes()[6].width, calm.hud_boxes()[6].width + 20);
+}
+
 TEST(RendererTest, SupersamplingKeepsTheSizeAndSmoothsEdges) {
   RenderOptions o = Plain(Camera::kTop);
   Renderer plain(Pool(), o);

@@ -465,6 +465,36 @@ TEST(RealLogTest, TheHampelVoteOfTenNeighboursRemovesTheRunAndTheTwoSamplesBesid
   for (int i = 0; i < 30; ++i)
     if (i < 9 || i > 15) want.push_back(i);
   EXPECT_EQ(kept, want);
+  // what a picture marks: the seven removed, each where and when it was, in time order.
+  ASSERT_EQ(log.removed.size(), 7u);
+  for (size_t k = 0; k < 7; ++k) {
+    const int i = 9 + static_cast<int>(k);
+    EXPECT_NEAR(log.removed[k].t_s, 0.1 * i, 1e-12);
+    EXPECT_NEAR(log.removed[k].p_m.x(), (i >= 10 && i <= 14 ? 5.0 : 1.0) + 0.001 * i, 1e-12);
+    EXPECT_STREQ(log.removed[k].reason, "jump");
+  }
+}
+
+// a run longer than the voters (so the vote keeps it) between two steps no boat could make goes
+// as a short run, and is marked so, sample by sample.
+TEST(RealLogTest, AShortRunBetweenTwoImpossibleStepsIsMarkedSampleBySample) {
+  std::string text = "t,x,y,yaw\n";
+  for (int i = 0; i < 60; ++i)
+    text += FormatDouble(0.1 * i) + "," + FormatDouble((i >= 20 && i < 32 ? 6.0 : 1.0) + 0.001 * i) + ",1,0\n";
+  CleaningOptions o;
+  o.min_run_s = 2.0;
+  const RealLog log = ImportLog(text, "r.csv", "plain", CaptureParams{}, o);
+  EXPECT_EQ(log.report.jump_runs + log.report.jumps, static_cast<long>(log.removed.size()));
+  long runs = 0;
+  for (const RemovedSample& r : log.removed) {
+    if (std::string(r.reason) != "short run") continue;
+    ++runs;
+    EXPECT_GT(r.p_m.x(), 5.0) << r.t_s;
+  }
+  EXPECT_EQ(runs, log.report.jump_runs);
+  EXPECT_GT(runs, 0);
+  for (size_t k = 1; k < log.removed.size(); ++k) EXPECT_LT(log.removed[k - 1].t_s, log.removed[k].t_s);
+  for (const LogSample& q : log.Samples()) EXPECT_LT(q.p_m.x(), 2.0) << q.t_s;
 }
 
 // a compass 5° off and a heel sensor 2° off, on two tacks (the wind from +y) with 3° of leeway
