@@ -35,9 +35,11 @@ DrawnTrack ReadTrackToDraw(const std::string& path, const Scene& scene, const st
   for (size_t i = 0; i < d.track.names.size(); ++i) d.track.col[d.track.names[i]] = static_cast<int>(i);
   for (const LogSample& q : log.Samples())
     d.track.rows.push_back({FormatDouble(q.t_s), FormatDouble(q.p_m.x()), FormatDouble(q.p_m.y()), FormatDouble(q.yaw_rad)});
-  d.note = path + ": a " + format + " log, " + std::to_string(d.track.rows.size()) + " of " +
-           std::to_string(log.report.rows) + " samples kept by the cleaning" + log.report.WhatWasRemoved() +
-           " (--raw draws it as read)";
+  // (a take's poses need the capture's mapping: only a plain log can be drawn as read)
+  d.note = path + (format == "plain" ? ": a plain log, " : ": a " + format + " take, ") +
+           std::to_string(d.track.rows.size()) + " of " + std::to_string(log.report.rows) +
+           " samples kept by the cleaning" + log.report.WhatWasRemoved() +
+           (format == "plain" ? " (--raw draws it as read)" : "");
   return d;
 }
 
