@@ -61,22 +61,30 @@ void BM_ReplayWindows5s(benchmark::State& state) {
 }
 BENCHMARK(BM_ReplayWindows5s)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// one evaluation of the calibration's objective: every 5 s window of the seven real logs, replayed
-// in the fitted lab scene with the gusts off (as tacksim fit runs them), on every core.
-void BM_FitObjectiveSevenRealLogs(benchmark::State& state) {
+// the seven real logs and the fitted lab scene with the gusts off, read as tacksim fit reads them
+// for its 5 s windows; false (the benchmark skipped) when ../shared/real-logs is not here.
+bool SevenLogs(benchmark::State& state, Scene* scene, ReplayOptions* o, std::vector<LoadedLog>* logs) {
   const std::filesystem::path dir = std::filesystem::path(TACKSIM_SOURCE_DIR) / ".." / "shared" / "real-logs";
   if (!std::filesystem::is_directory(dir)) {
     state.SkipWithError("../shared/real-logs is not here");
-    return;
+    return false;
   }
-  Scene scene = LoadScene(std::string(TACKSIM_SOURCE_DIR) + "/scenes/lab2019_fitted.yaml");
-  scene.wind.gusts.enabled = false;
-  ReplayOptions o;
-  o.window_s = 5.0;
-  o.compare.reading.capture = scene.capture;
-  std::vector<LoadedLog> logs;
+  *scene = LoadScene(std::string(TACKSIM_SOURCE_DIR) + "/scenes/lab2019_fitted.yaml");
+  scene->wind.gusts.enabled = false;
+  o->window_s = 5.0;
+  o->compare.reading.capture = scene->capture;
   for (const auto& e : std::filesystem::directory_iterator(dir))
-    if (e.path().extension() == ".csv") logs.push_back(LoadLog(e.path().string(), o));
+    if (e.path().extension() == ".csv") logs->push_back(LoadLog(e.path().string(), *o));
+  return true;
+}
+
+// one evaluation of the calibration's objective before the distribution terms: every 5 s window
+// of the seven real logs, replayed in the fitted lab scene with the gusts off.
+void BM_FitObjectiveSevenRealLogs(benchmark::State& state) {
+  Scene scene;
+  ReplayOptions o;
+  std::vector<LoadedLog> logs;
+  if (!SevenLogs(state, &scene, &o, &logs)) return;
   size_t n = 0;
   for (auto _ : state) {
     n = 0;
@@ -88,25 +96,16 @@ void BM_FitObjectiveSevenRealLogs(benchmark::State& state) {
 }
 BENCHMARK(BM_FitObjectiveSevenRealLogs)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// the whole evaluation since issue 27: the 5 s windows (end point and shooting terms) and the 20 s
-// windows with their tracks (the distribution terms' motion statistics), as tacksim fit runs them.
+// the whole evaluation of tacksim fit today: the 5 s windows (end point and shooting terms) and
+// the 20 s windows with their tracks (the distribution terms' motion statistics).
 void BM_FitObjectiveWithLongWindows(benchmark::State& state) {
-  const std::filesystem::path dir = std::filesystem::path(TACKSIM_SOURCE_DIR) / ".." / "shared" / "real-logs";
-  if (!std::filesystem::is_directory(dir)) {
-    state.SkipWithError("../shared/real-logs is not here");
-    return;
-  }
-  Scene scene = LoadScene(std::string(TACKSIM_SOURCE_DIR) + "/scenes/lab2019_fitted.yaml");
-  scene.wind.gusts.enabled = false;
+  Scene scene;
   ReplayOptions o;
-  o.window_s = 5.0;
-  o.compare.reading.capture = scene.capture;
+  std::vector<LoadedLog> logs;
+  if (!SevenLogs(state, &scene, &o, &logs)) return;
   ReplayOptions long_o = o;
   long_o.window_s = 20.0;
   long_o.window_trajectories = true;
-  std::vector<LoadedLog> logs;
-  for (const auto& e : std::filesystem::directory_iterator(dir))
-    if (e.path().extension() == ".csv") logs.push_back(LoadLog(e.path().string(), o));
   size_t n = 0;
   for (auto _ : state) {
     n = 0;

@@ -87,7 +87,6 @@ void RunPlot(const std::vector<std::string>& args) {
 }
 
 void RunPlotOnPool(const Scene& scene, std::vector<std::string> args, const std::string& out_png) {
-  // the script draws the pool from the resolved scene as JSON, in a file beside the picture.
   // the script draws the pool from the resolved scene as JSON, in a temporary file beside the picture.
   const std::string json = TempPathFor(out_png + ".scene.json");
   RemoveStaleTemps(out_png + ".scene.json");

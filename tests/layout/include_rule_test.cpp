@@ -7,7 +7,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <map>
 #include <set>
@@ -119,22 +121,30 @@ std::vector<std::string> Violations(const std::string& folder, const std::string
   return out;
 }
 
-TEST(IncludeRuleTest, EverySourceFileIncludesOnlyWhatItsFolderMay) {
-  const fs::path root(TACKSIM_SOURCE_DIR);
-  long files = 0;
-  std::vector<std::string> bad;
+// every file under the table's folders whose name ends in one of `exts`: fn(folder, path
+// relative to root, its text).
+void ForEachSource(const fs::path& root, const std::set<std::string>& exts,
+                   const std::function<void(const std::string&, const std::string&, const std::string&)>& fn) {
   for (const auto& [folder, deps] : kDependsOn) {
     if (!fs::exists(root / folder)) continue;
     for (const auto& e : fs::recursive_directory_iterator(root / folder)) {
-      const std::string ext = e.path().extension().string();
-      if (ext != ".h" && ext != ".cpp" && ext != ".in") continue;
+      if (!exts.count(e.path().extension().string())) continue;
       std::ifstream in(e.path());
       std::ostringstream s;
       s << in.rdbuf();
-      for (const std::string& v : Violations(folder, fs::relative(e.path(), root).string(), s.str())) bad.push_back(v);
-      ++files;
+      fn(folder, fs::relative(e.path(), root).string(), s.str());
     }
   }
+}
+
+TEST(IncludeRuleTest, EverySourceFileIncludesOnlyWhatItsFolderMay) {
+  long files = 0;
+  std::vector<std::string> bad;
+  ForEachSource(TACKSIM_SOURCE_DIR, {".h", ".cpp", ".in"},
+                [&](const std::string& folder, const std::string& path, const std::string& text) {
+                  for (const std::string& v : Violations(folder, path, text)) bad.push_back(v);
+                  ++files;
+                });
   EXPECT_GT(files, 60);  // the whole tree was read
   std::string all;
   for (const std::string& v : bad) all += "  " + v + "\n";
@@ -159,17 +169,10 @@ constexpr long kMaxLines = 600;
 
 std::vector<std::string> LongFiles(const fs::path& root) {
   std::vector<std::string> out;
-  for (const auto& [folder, deps] : kDependsOn) {
-    if (!fs::exists(root / folder)) continue;
-    for (const auto& e : fs::recursive_directory_iterator(root / folder)) {
-      const std::string ext = e.path().extension().string();
-      if (ext != ".h" && ext != ".cpp" && ext != ".py") continue;
-      std::ifstream in(e.path());
-      long lines = 0;
-      for (std::string l; std::getline(in, l);) ++lines;
-      if (lines > kMaxLines) out.push_back(fs::relative(e.path(), root).string() + " (" + std::to_string(lines) + ")");
-    }
-  }
+  ForEachSource(root, {".h", ".cpp", ".py"}, [&](const std::string&, const std::string& path, const std::string& text) {
+    const long lines = std::count(text.begin(), text.end(), '\n');
+    if (lines > kMaxLines) out.push_back(path + " (" + std::to_string(lines) + ")");
+  });
   return out;
 }
 
