@@ -171,7 +171,7 @@ void RunShare(const Scene& scene, const std::shared_ptr<const Policy>& policy, c
               const MpiContext& mpi, const std::vector<int>& mine, uint64_t next_seed, uint64_t end_seed,
               const std::function<void(const RunRecord&)>& deliver) {
   if (mpi.size == 1) {
-    RunSeeds(scene, policy, o.first_seed, mine, o.jobs, deliver);
+    RunSeeds(scene, policy, o.first_seed, mine, o.jobs, deliver, o.keep_trajectories);
     return;
   }
 #ifdef TACKSIM_WITH_MPI
@@ -223,6 +223,10 @@ BatchResult RunBatch(const Scene& scene, const BatchOptions& o, const MpiContext
   if (o.seeds < 1) throw InputError("--seeds: must be >= 1");
   RequireOutputPath(o.out);
   if (o.shard.set && mpi.size > 1) throw InputError("--shard: not under mpirun (ranks already split the seeds)");
+  if (o.keep_trajectories < 0 || o.keep_trajectories > std::min(o.seeds, kMaxKeptTrajectories))
+    throw InputError("--keep-trajectories: must be in [0, " + std::to_string(std::min(o.seeds, kMaxKeptTrajectories)) +
+                     "] (at most --seeds and " + std::to_string(kMaxKeptTrajectories) + ")");
+  if (o.keep_trajectories > 0 && mpi.size > 1) throw InputError("--keep-trajectories: not under mpirun");
   BatchResult res;
   std::tie(res.begin, res.end) = o.shard.Range(o.seeds);
   res.runs_path = o.out + "/runs.csv";
@@ -265,6 +269,11 @@ BatchResult RunBatch(const Scene& scene, const BatchOptions& o, const MpiContext
   const auto t0 = std::chrono::steady_clock::now();
   RunShare(scene, policy, o, mpi, mine, o.first_seed + static_cast<uint64_t>(res.begin + done_before),
            o.first_seed + static_cast<uint64_t>(res.end), [&](const RunRecord& r) {
+             // a kept trajectory is whole on disk before its row: a resumed batch has every one
+             if (!r.trajectory_csv.empty()) {
+               std::filesystem::create_directories(o.out + "/trajectories");
+               WriteFileAtomically(o.out + "/trajectories/seed_" + std::to_string(r.seed) + ".csv", r.trajectory_csv);
+             }
              writer->Write(RunsCsvRow(r));
              acc.Add(r);
              ++written;

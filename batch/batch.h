@@ -44,7 +44,12 @@ struct BatchOptions {
   bool resume = false;      ///< continue the runs.csv in `out`, skipping finished seeds
   std::string policy_file;  ///< the Q-table; empty: the scene's policy trained now
   std::string version;      ///< tacksim's, for batch.json
+  /// the first this many seeds of the batch keep their trajectory.csv, as
+  /// OUT/trajectories/seed_SEED.csv (at most kMaxKeptTrajectories; not under MPI ranks)
+  int keep_trajectories = 0;
 };
+
+inline constexpr int kMaxKeptTrajectories = 1000;
 
 struct BatchResult {
   BatchStats stats;

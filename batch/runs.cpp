@@ -13,15 +13,16 @@
 #include "base/error.h"
 #include "base/format.h"
 #include "sim/executor.h"
+#include "sim/output.h"
 
 namespace tacksim {
 
 RunRecord RunPolicyEpisode(const std::shared_ptr<const SceneModel>& model, const std::shared_ptr<const Policy>& policy,
-                           uint64_t seed) {
+                           uint64_t seed, bool keep_trajectory) {
   auto executor = std::make_unique<PolicyExecutor>(policy, model->scene);
   const PolicyExecutor* ex = executor.get();
   Episode e(model, seed, std::move(executor));
-  e.set_logging(false);
+  e.set_logging(keep_trajectory);
   e.Run();
   RunRecord r;
   r.seed = seed;
@@ -35,6 +36,7 @@ RunRecord RunPolicyEpisode(const std::shared_ptr<const SceneModel>& model, const
   r.fine_entries = ex->stats().fine_entries;
   r.fine_time_s = ex->stats().fine_time_s;
   if (r.outcome == Outcome::kDiverged) r.diverged_reason = e.diverged_reason();
+  if (keep_trajectory) r.trajectory_csv = TrajectoryCsv(e.trajectory());
   return r;
 }
 
@@ -141,7 +143,8 @@ std::vector<RunRecord> ParseRunsCsv(const std::string& text, const std::string& 
 }
 
 void RunSeeds(const Scene& scene, const std::shared_ptr<const Policy>& policy, uint64_t first,
-              const std::vector<int>& indices, int jobs, const std::function<void(const RunRecord&)>& on_done) {
+              const std::vector<int>& indices, int jobs, const std::function<void(const RunRecord&)>& on_done,
+              int keep_below) {
   const size_t n = indices.size();
   if (n == 0) return;
   // what the scene alone determines is worked out once, for every episode and thread.
@@ -165,7 +168,7 @@ void RunSeeds(const Scene& scene, const std::shared_ptr<const Policy>& policy, u
         i = next++;
       }
       try {
-        RunRecord r = RunPolicyEpisode(model, policy, first + static_cast<uint64_t>(indices[i]));
+        RunRecord r = RunPolicyEpisode(model, policy, first + static_cast<uint64_t>(indices[i]), indices[i] < keep_below);
         std::lock_guard<std::mutex> lock(mu);
         slots[i % window] = std::move(r);
       } catch (...) {

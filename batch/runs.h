@@ -28,11 +28,13 @@ struct RunRecord {
   int fine_entries = 0;
   double fine_time_s = 0.0;
   std::string diverged_reason;  ///< empty unless diverged
+  std::string trajectory_csv;   ///< the episode's trajectory.csv when it was kept (not in runs.csv)
 };
 
-/// One episode of the scene of `model` sailed by `policy` with `seed`; no trajectory is kept.
+/// One episode of the scene of `model` sailed by `policy` with `seed`; its trajectory is kept
+/// (as `tacksim run` writes it) only when `keep_trajectory`.
 RunRecord RunPolicyEpisode(const std::shared_ptr<const SceneModel>& model, const std::shared_ptr<const Policy>& policy,
-                           uint64_t seed);
+                           uint64_t seed, bool keep_trajectory = false);
 
 /// runs.csv: a header line, then one line per episode in seed order.
 std::string RunsCsvHeader();
@@ -46,8 +48,10 @@ std::vector<RunRecord> ParseRunsCsv(const std::string& text, const std::string& 
 /// Runs the episodes of seeds `first + i` for every `i` in `indices` on `jobs` threads. `on_done`
 /// is called on the calling thread, in the order of `indices`, as soon as each record and all
 /// before it are done (so a runs.csv can be streamed in seed order whatever `jobs` is); at most
-/// about `jobs` finished records wait for an earlier one.
+/// about `jobs` finished records wait for an earlier one. Episodes of index below `keep_below`
+/// keep their trajectories.
 void RunSeeds(const Scene& scene, const std::shared_ptr<const Policy>& policy, uint64_t first,
-              const std::vector<int>& indices, int jobs, const std::function<void(const RunRecord&)>& on_done);
+              const std::vector<int>& indices, int jobs, const std::function<void(const RunRecord&)>& on_done,
+              int keep_below = 0);
 
 }  // namespace tacksim

@@ -26,6 +26,7 @@ struct BatchArgs {
   uint64_t first_seed = 0;
   int jobs = 0;  ///< 0: one per hardware thread
   bool resume = false;
+  int keep_trajectories = 0;
   std::vector<std::string> sets;
 };
 
@@ -50,6 +51,7 @@ int RunBatchCmd(const BatchArgs& a, const MpiContext& mpi) {
   o.resume = a.resume;
   o.version = TACKSIM_VERSION;
   o.policy_file = a.policy;
+  o.keep_trajectories = a.keep_trajectories;
   const Scene scene = LoadSceneWithSets(a.scene, a.sets);
   const auto [begin, end] = o.shard.Range(o.seeds);
   Progress progress(end - begin, "batch");
@@ -140,6 +142,9 @@ Command AddBatchCommand(CLI::App& app) {
   b->add_option("--policy", a->policy, "Q-table from tacksim train (default: train the scene's policy now)");
   b->add_option("--shard", a->shard, "run share K of N (K/N) for a scheduler's job array; tacksim merge joins them");
   b->add_flag("--resume", a->resume, "continue the batch in --out from its runs.csv, skipping finished seeds");
+  b->add_option("--keep-trajectories", a->keep_trajectories,
+                "keep the trajectory.csv of the batch's first N seeds in OUT/trajectories/seed_SEED.csv (for tacksim "
+                "plot trajectories; at most 1000)");
   AddSetOption(b, &a->sets);
   b->add_option("--out", a->out, "output directory (batch.json, runs.csv, summary.json)")->required();
   return {b, [a](const MpiContext& mpi) { return RunBatchCmd(*a, mpi); }, true};

@@ -408,6 +408,29 @@ TEST_F(CliTest, ALogIsDrawnCleanedWithItsRemovedSamplesMarkedAndRawOnlyWhenAsked
                  "--raw/--transform: for plot trajectories only", dir_ / "x.png");
 }
 
+// issue 32: a batch kept no trajectories to overlay. --keep-trajectories N keeps the first N
+// seeds' trajectory.csv, byte for byte what tacksim run writes for the seed, whatever --jobs is.
+TEST_F(CliTest, ABatchKeepsItsFirstSeedsTrajectoriesAsRunWritesThem) {
+  const std::string scene = kScenes + "/scenario3_c2f.yaml";
+  ASSERT_EQ(Tacksim("batch " + scene + " --seeds 4 --keep-trajectories 3 --jobs 2 --out " + (dir_ / "b").string()).status, 0);
+  ASSERT_EQ(Tacksim("batch " + scene + " --seeds 4 --keep-trajectories 3 --jobs 1 --out " + (dir_ / "b1").string()).status, 0);
+  for (int seed = 0; seed < 3; ++seed) {
+    const std::string name = "trajectories/seed_" + std::to_string(seed) + ".csv";
+    ASSERT_TRUE(fs::exists(dir_ / "b" / name)) << name;
+    EXPECT_TRUE(Slurp(dir_ / "b" / name) == Slurp(dir_ / "b1" / name)) << name;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "b/trajectories/seed_3.csv"));
+  ASSERT_EQ(Tacksim("run " + scene + " --seed 2 --out " + (dir_ / "r2").string()).status, 0);
+  EXPECT_TRUE(Slurp(dir_ / "b/trajectories/seed_2.csv") == Slurp(dir_ / "r2/trajectory.csv"));
+  EXPECT_EQ(Slurp(dir_ / "b/runs.csv"), Slurp(dir_ / "b1/runs.csv"));
+  const Result p = Tacksim("plot trajectories " + (dir_ / "b/trajectories/seed_0.csv").string() + " " +
+                           (dir_ / "b/trajectories/seed_1.csv").string() + " --scene " + scene + " --out " +
+                           (dir_ / "t.png").string());
+  ASSERT_EQ(p.status, 0) << p.out;
+  ExpectBadInput(Tacksim("batch " + scene + " --seeds 4 --keep-trajectories 5 --out " + (dir_ / "b5").string()),
+                 "--keep-trajectories: must be in [0, 4]", dir_ / "b5");
+}
+
 TEST_F(CliTest, PlotRatesDrawsBatchesSideBySideAndRefusesAFolderThatIsNone) {
   for (const char* s : {"scenario2_coarse", "scenario3_c2f"})
     ASSERT_EQ(Tacksim("batch " + kScenes + "/" + s + ".yaml --seeds 6 --jobs 2 --out " + (dir_ / s).string()).status, 0);
