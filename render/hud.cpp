@@ -123,7 +123,7 @@ bool Renderer::DrawHud(cv::Mat* img, const BoatFrame& f) {
                         : 1 << 20;
   // each text column as wide as the widest line it may ever hold (the worst case of each field),
   // so that a column does not move, nor run into the next, as the numbers change.
-  const std::vector<std::string> widest = {pool_.name, "t 9999.99 s", "speed 9.99 m/s",
+  const std::vector<std::string> widest = {pool_.name, "t 99999.99 s", "speed 9.99 m/s",
                                            "heading 359 deg   set 359 deg", "mode coarse   action approach",
                                            "outcome goal_adjacent"};
   int x = r.x + pad, y = r.y + pad / 2, col_w = 0, row = 0;
@@ -157,7 +157,7 @@ int Renderer::FitBand(int band_px) {
   const int line_h = static_cast<int>(24 * HudScale(options_));
   // the widest a frame's lines get, and every key entry there may be
   BoatFrame worst;
-  worst.t_s = 9999.99;
+  worst.t_s = 99999.99;  // runs are at most 36,000 s
   worst.speed_mps = 9.99;
   worst.yaw_rad = worst.heading_set_rad = 6.27;
   worst.mode = "coarse";
