@@ -17,8 +17,8 @@ bool IsTacksimTrajectory(const std::string& header) {
 DrawnTrack ReadTrackToDraw(const std::string& path, const Scene& scene, const std::string& transform,
                            const std::string& body, bool raw) {
   const std::string text = ReadTextFile(path);
-  const size_t eol = text.find_first_of("\r\n");
-  const std::string header = text.substr(text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0, eol);
+  const size_t start = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;  // past a UTF-8 byte-order mark
+  const std::string header = text.substr(start, text.find_first_of("\r\n", start) - start);
   DrawnTrack d;
   const CaptureParams capture = ResolveCapture(&scene, transform, body);
   const std::string format = DetectFormat(text, path, capture);

@@ -44,6 +44,8 @@ def rows_of(path):
         import openpyxl
     except ImportError:
         raise BadInput("needs openpyxl: apt-get install python3-openpyxl")
+    if not os.path.isfile(path):  # nor a FIFO or a device, which would block or never end
+        raise BadInput(f"{path}: no such file, or not a regular file")
     try:
         book = openpyxl.load_workbook(path, read_only=True, data_only=True)
     except Exception as e:  # openpyxl raises many kinds on a file that is no workbook

@@ -97,6 +97,9 @@ def test_bad_workbooks_are_refused_in_one_line_and_nothing_is_written(tmp_path):
     no_header = tmp_path / "no_header.xlsx"
     workbook(no_header, [(0.1, 1, 2, 0.5, 0.0, 0.1, 1.0)], header=["a", "b"])
     one_line_refusal(run(no_header, "--out", tmp_path / "o"), "no header row with Time, x and y")
+    one_line_refusal(run(good, tmp_path / "missing.xlsx", "--out", tmp_path / "o"), "missing.xlsx: no such file")
+    os.mkfifo(tmp_path / "fifo.xlsx")
+    one_line_refusal(run(good, tmp_path / "fifo.xlsx", "--out", tmp_path / "o"), "fifo.xlsx: no such file, or not a regular file")
     # the good workbook came first each time: still nothing of it was written.
     assert not (tmp_path / "o").exists()
     one_line_refusal(run(good, tmp_path / "sub" / "good.xlsx", "--out", tmp_path / "o"), "would be written to pool-2019-good.csv")
