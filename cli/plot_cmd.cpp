@@ -62,7 +62,8 @@ int RunPlotCmd(const PlotArgs& a) {
       for (size_t i = 0; i < a.inputs.size(); ++i) {
         const DrawnTrack d = ReadTrackToDraw(a.inputs[i], scene, a.transform, "", a.raw);
         if (!d.note.empty()) std::fprintf(stderr, "%s\n", d.note.c_str());
-        if (d.removed.empty() && d.note.empty()) continue;  // tacksim's own trajectory, as it is
+        // tacksim's own trajectory, or a log drawn as read (--raw): the file itself
+        if (d.removed.empty() && (d.note.empty() || a.raw)) continue;
         std::string kept = "t,x,y,yaw\n", gone = "t,x,y\n";
         for (const auto& r : d.track.rows) kept += r[0] + "," + r[1] + "," + r[2] + "," + r[3] + "\n";
         for (const RemovedSample& r : d.removed)

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <random>
+#include <sstream>
 
 #include "tests/cli/cli_fixture.h"
 
@@ -406,6 +407,27 @@ TEST_F(CliTest, ALogIsDrawnCleanedWithItsRemovedSamplesMarkedAndRawOnlyWhenAsked
   for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   ExpectBadInput(Tacksim("plot learning " + (dir_ / "lab.csv").string() + " --raw --out " + (dir_ / "x.png").string()),
                  "--raw/--transform: for plot trajectories only", dir_ / "x.png");
+  // --raw draws the file as it is, whatever the order of its columns: the same log with its
+  // columns turned round gives the same picture.
+  {
+    std::ifstream in(dir_ / "lab.csv");
+    std::ofstream turned(dir_ / "turned.csv");
+    turned << "yaw,y,x,t\n";
+    std::string line;
+    std::getline(in, line);  // the header
+    while (std::getline(in, line)) {
+      std::vector<std::string> c;
+      std::stringstream ss(line);
+      for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+      turned << c[3] << "," << c[2] << "," << c[1] << "," << c[0] << "\n";
+    }
+  }
+  for (const char* name : {"lab", "turned"})
+    ASSERT_EQ(Tacksim("plot trajectories " + (dir_ / (std::string(name) + ".csv")).string() + " --raw --label log --scene " +
+                      scene + " --out " + (dir_ / (std::string(name) + "_raw.png")).string())
+                  .status,
+              0);
+  EXPECT_TRUE(Slurp(dir_ / "lab_raw.png") == Slurp(dir_ / "turned_raw.png"));
 }
 
 // issue 32: a batch kept no trajectories to overlay. --keep-trajectories N keeps the first N
