@@ -86,19 +86,24 @@ void RunPlot(const std::vector<std::string>& args) {
                              (last.empty() ? std::string() : ": " + last));
 }
 
-void RunPlotOnPool(const Scene& scene, std::vector<std::string> args, const std::string& out_png) {
-  // the script draws the pool from the resolved scene as JSON, in a temporary file beside the picture.
-  const std::string json = TempPathFor(out_png + ".scene.json");
-  RemoveStaleTemps(out_png + ".scene.json");
-  const int fd = CreateTempFile(json, out_png);
+std::string WriteTempBeside(const std::string& target, const std::string& suffix, const std::string& text) {
+  const std::string path = TempPathFor(target + suffix);
+  RemoveStaleTemps(target + suffix);
+  const int fd = CreateTempFile(path, target);
   try {
-    WriteAll(fd, SceneToJson(scene), out_png);
-    CloseChecked(fd, out_png);
+    WriteAll(fd, text, target);
+    CloseChecked(fd, target);
   } catch (...) {
     ::close(fd);
-    DiscardTemp(json);
+    DiscardTemp(path);
     throw;
   }
+  return path;
+}
+
+void RunPlotOnPool(const Scene& scene, std::vector<std::string> args, const std::string& out_png) {
+  // the script draws the pool from the resolved scene as JSON, in a temporary file beside the picture.
+  const std::string json = WriteTempBeside(out_png, ".scene.json", SceneToJson(scene));
   args.insert(args.end(), {"--scene-json", json, "--out", out_png});
   try {
     RunPlot(args);

@@ -51,12 +51,8 @@ int RunPlotCmd(const PlotArgs& a) {
     // its kept samples, and the samples removed, marked.
     std::vector<std::string> temps, removed;
     const auto temp_with = [&](const std::string& name, const std::string& text) {
-      const std::string path = TempPathFor(a.out + "." + name + ".csv");
-      const int fd = CreateTempFile(path, a.out);
-      temps.push_back(path);
-      WriteAll(fd, text, a.out);
-      CloseChecked(fd, a.out);
-      return path;
+      temps.push_back(WriteTempBeside(a.out, "." + name + ".csv", text));
+      return temps.back();
     };
     try {
       for (size_t i = 0; i < a.inputs.size(); ++i) {
