@@ -10,3 +10,7 @@ tacksim_benchmark(bench_policy tacksim_sim)
 tacksim_benchmark(bench_batch tacksim_batch)
 tacksim_benchmark(bench_render tacksim_sim tacksim_render)
 tacksim_benchmark(bench_sim2real tacksim_sim2real tacksim_sim tacksim_base)
+# phases for callgrind to count (benchmarks/instructions.sh): not a Google Benchmark.
+add_executable(count_instructions count_instructions.cpp)
+target_link_libraries(count_instructions PRIVATE tacksim_batch tacksim_sim PkgConfig::BULLET)
+target_compile_definitions(count_instructions PRIVATE TACKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
