@@ -10,6 +10,7 @@
 #include "models/foil.h"
 #include "models/hull.h"
 #include "models/wind.h"
+#include "sim/bullet_world.h"
 
 namespace tacksim {
 namespace {
@@ -22,6 +23,8 @@ constexpr double kCollisionMargin = 0.002;
 constexpr double kContactDistance = 1e-4;
 // obstacles and walls reach this far below the water.
 constexpr double kUnderwaterDepth = 0.5;
+// a free step (no collision pass) needs the boat's reach clear of every static's box by this.
+constexpr double kFreeStepSlack = 0.1;
 
 btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 Eigen::Vector3d FromBt(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
@@ -40,42 +43,6 @@ Wrench ForceBreakdown::Total() const {
   return w;
 }
 
-const char* OutcomeName(Outcome o) {
-  switch (o) {
-    case Outcome::kRunning: return "running";
-    case Outcome::kGoal: return "goal";
-    case Outcome::kGoalAdjacent: return "goal_adjacent";
-    case Outcome::kCollision: return "collision";
-    case Outcome::kWall: return "wall";
-    case Outcome::kTimeout: return "timeout";
-    case Outcome::kDiverged: return "diverged";
-  }
-  return "unknown";
-}
-
-const char* GuidanceModeName(GuidanceMode m) {
-  switch (m) {
-    case GuidanceMode::kHold: return "hold";
-    case GuidanceMode::kCoarse: return "coarse";
-    case GuidanceMode::kFine: return "fine";
-    case GuidanceMode::kGoal: return "goal";
-  }
-  return "unknown";
-}
-
-const char* GuidanceActionName(GuidanceAction a) {
-  switch (a) {
-    case GuidanceAction::kNone: return "";
-    case GuidanceAction::kLeft: return "left";
-    case GuidanceAction::kRight: return "right";
-    case GuidanceAction::kUp: return "up";
-    case GuidanceAction::kApproach: return "approach";
-    case GuidanceAction::kRecover: return "recover";
-    case GuidanceAction::kHold: return "hold";
-  }
-  return "unknown";
-}
-
 // one boat touching a few objects needs small pools; the defaults (4096 manifolds and
 // algorithms) cost a 7-million-instruction memset at every episode start.
 btDefaultCollisionConstructionInfo SmallPools() {
@@ -85,40 +52,20 @@ btDefaultCollisionConstructionInfo SmallPools() {
   return info;
 }
 
-// Bullet's world, less one integration a step: before the collision pass it integrates every
-// body's transform once more only to see whether the body moves far enough for continuous
-// collision detection (4% of an episode). Without a body that asks for it (a CCD motion
-// threshold) this does what Bullet then does: drops last step's predictive contacts and resets
-// the hit fraction.
-namespace {
-class World : public btDiscreteDynamicsWorld {
- public:
-  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
-
- protected:
-  void createPredictiveContacts(btScalar dt) override {
-    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
-      if (m_nonStaticRigidBodies[i]->getCcdSquareMotionThreshold() != 0) {
-        btDiscreteDynamicsWorld::createPredictiveContacts(dt);
-        return;
-      }
-    }
-    releasePredictiveContacts();
-    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) m_nonStaticRigidBodies[i]->setHitFraction(1);
-  }
-};
-}  // namespace
-
 struct Episode::Bullet {
   btDefaultCollisionConfiguration config{SmallPools()};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
-  World world{&dispatcher, &broadphase, &solver, &config};
+  BulletWorld world{&dispatcher, &broadphase, &solver, &config};
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btCollisionObject>> statics;
   std::unique_ptr<btCompoundShape> boat_shape;
   std::unique_ptr<btRigidBody> boat;
+  // for free steps: each static's box as the broadphase holds it, and the farthest any point of
+  // the boat's parts (their boxes in any orientation, margins included) lies from its CoG.
+  std::vector<std::pair<btVector3, btVector3>> static_boxes;
+  double boat_reach_m = 0.0;
 
   ~Bullet() {
     // the world touches its objects when it goes: take them out first.
@@ -142,6 +89,7 @@ struct Episode::Bullet {
     o->setActivationState(ISLAND_SLEEPING);
     world.addCollisionObject(o.get(), btBroadphaseProxy::StaticFilter,
                              btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+    static_boxes.emplace_back(o->getBroadphaseHandle()->m_aabbMin, o->getBroadphaseHandle()->m_aabbMax);
     statics.push_back(std::move(o));
   }
 };
@@ -285,6 +233,13 @@ void Episode::BuildWorld() {
   info.m_linearDamping = 0.0;
   info.m_angularDamping = 0.0;
   bullet_->boat = std::make_unique<btRigidBody>(info);
+  for (int i = 0; i < compound->getNumChildShapes(); ++i) {
+    const btCollisionShape* child = compound->getChildShape(i);
+    btVector3 lo, hi;
+    child->getAabb(btTransform::getIdentity(), lo, hi);  // about the child's own centre, margin included
+    const double reach = compound->getChildTransform(i).getOrigin().length() + 0.5 * (hi - lo).length();
+    bullet_->boat_reach_m = std::max(bullet_->boat_reach_m, reach);
+  }
   bullet_->boat_shape = std::move(compound);
   btRigidBody* body = bullet_->boat.get();
   const StartParams& st = scene_.start;
@@ -416,7 +371,8 @@ bool Episode::ComputeForces() {
 
   // keel and rudder in the water's flow past them (current, minus the point's own motion).
   const Eigen::Vector3d current_body = Rt * CurrentVelocity(scene_.current, wind_at_sail_);
-  w[kKeel] = ForceAt(FoilForce(b.keel, ph.water_density_kgm3, ChordAft(0.0),
+  static const Eigen::Vector2d kKeelChord = ChordAft(0.0);  // the keel is not turned
+  w[kKeel] = ForceAt(FoilForce(b.keel, ph.water_density_kgm3, kKeelChord,
                                current_body - point_velocity(m.r_keel)),
                      m.r_keel);
   // positive rudder puts the trailing edge to port and turns the bow to port.
@@ -476,6 +432,7 @@ void Episode::Step() {
   btRigidBody* body = bullet_->boat.get();
   body->applyCentralForce(ToBt(state_.R_world_body * total.force));
   body->applyTorque(ToBt(state_.R_world_body * total.torque));
+  bullet_->world.free_step = free_steps_ && FarFromEverything();
   bullet_->world.stepSimulation(model_->dt_s, 0, model_->dt_s);
   ++step_;
 
@@ -506,6 +463,30 @@ void Episode::Step() {
     CheckOutcome();
   }
   if (logging_ && (step_ % model_->log_every == 0 || done())) Log();
+}
+
+long Episode::free_steps_taken() const { return bullet_->world.free_steps_taken; }
+
+bool Episode::FarFromEverything() {
+  // the collision pass of this step sees the boat where it is now. Each step moves it at most
+  // physics.max_speed_mps·dt (a faster one ends the episode as diverged before the next pass),
+  // so a clearance of d beyond the boat's reach stays positive for d / (max speed·dt) steps.
+  if (far_steps_left_ > 0) {
+    --far_steps_left_;
+    return true;
+  }
+  const btVector3 p = ToBt(state_.p_world);
+  double d = kInf;
+  for (const auto& [lo, hi] : bullet_->static_boxes) {
+    const btVector3 gap(std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()}), std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()}),
+                        std::max({lo.z() - p.z(), 0.0, p.z() - hi.z()}));
+    d = std::min(d, static_cast<double>(gap.length()));
+  }
+  d -= bullet_->boat_reach_m + kFreeStepSlack;
+  if (!(d > 0.0)) return false;
+  const double per_step = scene_.physics.max_speed_mps * model_->dt_s;
+  far_steps_left_ = static_cast<long>(std::min(1e6, std::floor(d / per_step)));
+  return true;
 }
 
 Outcome Episode::Run() {

@@ -213,6 +213,11 @@ class Episode {
   const Guidance& guidance() const { return *guidance_; }
   const Eigen::Vector3d& wind_at_sail() const { return wind_at_sail_; }
   const GustState& gusts() const { return gusts_; }
+  /// Free steps (sim/episode.cpp, World): while the boat is out of reach of every wall and
+  /// obstacle, a step leaves out Bullet's collision pass and contact solver, which can find
+  /// nothing, and gives the same bits. On by default; off only to test that claim.
+  void set_free_steps(bool on) { free_steps_ = on; }
+  long free_steps_taken() const;
 
  private:
   struct Bullet;  // the Bullet objects, kept out of this header
@@ -231,6 +236,7 @@ class Episode {
   void SetDiverged(const std::string& why);
 
   void BuildWorld();
+  bool FarFromEverything();
 
   std::shared_ptr<const SceneModel> model_;
   const Scene& scene_;  // model_->scene
@@ -243,6 +249,8 @@ class Episode {
   // the state of the step
   long step_ = 0;
   bool sensed_ahead_ = false;  // SenseAhead ran for step_
+  bool free_steps_ = true;
+  long far_steps_left_ = 0;  // steps to come that are certainly out of reach (FarFromEverything)
   BoatState state_;
   ForceBreakdown forces_;
   GustState gusts_;
