@@ -1,29 +1,104 @@
 #include "sim/output.h"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstring>
 
 #include "base/format.h"
 #include "sim/scene_io.h"
 
 namespace tacksim {
 
+const char* OutcomeName(Outcome o) {
+  switch (o) {
+    case Outcome::kRunning: return "running";
+    case Outcome::kGoal: return "goal";
+    case Outcome::kGoalAdjacent: return "goal_adjacent";
+    case Outcome::kCollision: return "collision";
+    case Outcome::kWall: return "wall";
+    case Outcome::kTimeout: return "timeout";
+    case Outcome::kDiverged: return "diverged";
+  }
+  return "unknown";
+}
+
+const char* GuidanceModeName(GuidanceMode m) {
+  switch (m) {
+    case GuidanceMode::kHold: return "hold";
+    case GuidanceMode::kCoarse: return "coarse";
+    case GuidanceMode::kFine: return "fine";
+    case GuidanceMode::kGoal: return "goal";
+  }
+  return "unknown";
+}
+
+const char* GuidanceActionName(GuidanceAction a) {
+  switch (a) {
+    case GuidanceAction::kNone: return "";
+    case GuidanceAction::kLeft: return "left";
+    case GuidanceAction::kRight: return "right";
+    case GuidanceAction::kUp: return "up";
+    case GuidanceAction::kApproach: return "approach";
+    case GuidanceAction::kRecover: return "recover";
+    case GuidanceAction::kHold: return "hold";
+  }
+  return "unknown";
+}
+
+namespace {
+
+// the most characters a row can take: 23 numbers of at most 24 characters (the shortest
+// round-trip text of a double), two names, two cell indices and the commas.
+constexpr size_t kMaxRowChars = 23 * 24 + 2 * 16 + 2 * 11 + 25 + 1;
+
+// FormatDouble's text, written at p; returns the end.
+char* PutDouble(char* p, double v) {
+  if (std::isnan(v)) return static_cast<char*>(std::memcpy(p, "nan", 3)) + 3;
+  return std::to_chars(p, p + 24, v).ptr;  // inf and -inf as FormatDouble writes them
+}
+
+char* PutText(char* p, const char* text) {
+  const size_t n = std::strlen(text);
+  return static_cast<char*>(std::memcpy(p, text, n)) + n;
+}
+
+}  // namespace
+
 std::string TrajectoryCsv(const std::vector<TrajectoryRow>& rows) {
-  std::string out =
+  // one buffer, each row written in place (a string per number cost a quarter of `tacksim hold`).
+  static constexpr char kHeader[] =
       "t,x,y,z,roll,pitch,yaw,u,v,r,rudder,sail,heading_set,mode,action,clearance,"
       "sheet,wind_x,wind_y,awa,mocap_x,mocap_y,mocap_yaw,cell_col,cell_row\n";
-  out.reserve(rows.size() * 260);
+  std::string out(kHeader);
+  size_t used = out.size();
   for (const TrajectoryRow& r : rows) {
-    const double head[] = {r.t, r.x, r.y, r.z, r.roll, r.pitch, r.yaw, r.u, r.v, r.r, r.rudder, r.sail, r.heading_set};
-    for (double d : head) out += FormatDouble(d) + ",";
-    out += std::string(GuidanceModeName(r.mode)) + "," + GuidanceActionName(r.action) + "," +
-           (std::isfinite(r.clearance) ? FormatDouble(r.clearance) : std::string());
-    const double tail[] = {r.sheet, r.wind_x, r.wind_y, r.awa, r.mocap_x, r.mocap_y, r.mocap_yaw};
+    if (out.size() - used < kMaxRowChars) out.resize(std::max(2 * out.size(), used + 64 * kMaxRowChars));
+    char* const start = out.data() + used;
+    char* p = start;
+    for (double d : {r.t, r.x, r.y, r.z, r.roll, r.pitch, r.yaw, r.u, r.v, r.r, r.rudder, r.sail, r.heading_set}) {
+      p = PutDouble(p, d);
+      *p++ = ',';
+    }
+    p = PutText(p, GuidanceModeName(r.mode));
+    *p++ = ',';
+    p = PutText(p, GuidanceActionName(r.action));
+    *p++ = ',';
     // absent values (no clearance without an obstacle, no motion-capture fix yet, no maze cell)
     // are empty cells, not inf or -1.
-    for (double d : tail) out += "," + (std::isfinite(d) ? FormatDouble(d) : std::string());
-    out += "," + (r.cell_col >= 0 ? std::to_string(r.cell_col) : std::string()) + "," +
-           (r.cell_row >= 0 ? std::to_string(r.cell_row) : std::string()) + "\n";
+    if (std::isfinite(r.clearance)) p = PutDouble(p, r.clearance);
+    for (double d : {r.sheet, r.wind_x, r.wind_y, r.awa, r.mocap_x, r.mocap_y, r.mocap_yaw}) {
+      *p++ = ',';
+      if (std::isfinite(d)) p = PutDouble(p, d);
+    }
+    for (int cell : {r.cell_col, r.cell_row}) {
+      *p++ = ',';
+      if (cell >= 0) p = std::to_chars(p, p + 11, cell).ptr;
+    }
+    *p++ = '\n';
+    used += static_cast<size_t>(p - start);
   }
+  out.resize(used);
   return out;
 }
 
