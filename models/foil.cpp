@@ -1,6 +1,7 @@
 #include "models/foil.h"
 
 #include <cmath>
+#include <limits>
 
 namespace tacksim {
 
@@ -27,9 +28,16 @@ FoilCoefficients Coeffs(const FoilParams& p, double a, double s, double c) {
   double se = s, ce = c;  // sin and cos of the effective incidence
   if (p.camber > 0.0) {
     const double a0 = 2.0 * p.camber, sa = std::abs(s);
+    // sin α₀ and cos α₀ of the last camber asked for (the one sail's, step after step).
+    thread_local double last_a0 = std::numeric_limits<double>::quiet_NaN(), cos_a0 = 1.0, sin_a0 = 0.0;
+    if (a0 != last_a0) {
+      last_a0 = a0;
+      cos_a0 = std::cos(a0);
+      sin_a0 = std::sin(a0);
+    }
     // |α| + α₀ measured from the nearer attached direction (0° or 180°), sign of α kept.
-    const double sd = sa * std::cos(a0) + std::abs(c) * std::sin(a0);
-    const double cd = std::abs(c) * std::cos(a0) - sa * std::sin(a0);
+    const double sd = sa * cos_a0 + std::abs(c) * sin_a0;
+    const double cd = std::abs(c) * cos_a0 - sa * sin_a0;
     se = std::copysign(sd, s);
     ce = std::copysign(cd, c);
   }

@@ -10,8 +10,11 @@ namespace tacksim {
 namespace {
 
 int FloorIndex(double t, int n) {
-  const int i = static_cast<int>(std::floor(t));
-  return std::clamp(i, 0, n - 1);
+  // floor(t) clamped to [0, n - 1] without the library's floor (a call on x86-64 before SSE 4.1):
+  // below 0 (and NaN) the first index, from n on the last, between them the truncation.
+  if (!(t > 0.0)) return 0;
+  if (t >= n) return n - 1;
+  return static_cast<int>(t);
 }
 
 // distance between two convex polygons (0 when they overlap), by separating axes and then the

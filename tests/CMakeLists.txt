@@ -20,7 +20,8 @@ tacksim_test_program(models_tests tacksim_models
 tacksim_test_program(policy_tests tacksim_policy policy/maze_test.cpp policy/qlearning_test.cpp)
 tacksim_test_program(sim_tests tacksim_sim
   sim/control_test.cpp sim/scene_test.cpp sim/episode_test.cpp sim/polar_test.cpp sim/precision_test.cpp
-  sim/scenario_test.cpp sim/executor_test.cpp sim/determinism_test.cpp)
+  sim/scenario_test.cpp sim/executor_test.cpp sim/determinism_test.cpp sim/free_steps_test.cpp
+  sim/output_test.cpp)
 # the precision check reaches into Bullet itself.
 target_link_libraries(sim_tests PRIVATE PkgConfig::BULLET)
 tacksim_test_program(batch_tests tacksim_batch batch/batch_test.cpp)

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -156,6 +157,24 @@ TEST(AngleTest, WrapAngleLandsInTheHalfOpenCircle) {
   EXPECT_NEAR(WrapAngle(3.0 * kPi), kPi, kTol);
   EXPECT_NEAR(WrapAngle(-kPi), kPi, kTol);
   EXPECT_NEAR(WrapAngle(0.5 + 4.0 * kPi), 0.5, kTol);
+}
+
+TEST(AngleTest, WrapAngleGivesRemaindersBitsInsideTheCircleAndAtItsEnds) {
+  // the fast path returns its argument inside (-pi, pi]: exactly what remainder gives there.
+  const auto by_remainder = [](double a) {
+    a = std::remainder(a, 2.0 * kPi);
+    return a <= -kPi ? a + 2.0 * kPi : a;
+  };
+  std::vector<double> angles = {0.0, -0.0, kPi, -kPi, 2.0 * kPi, -2.0 * kPi, 1e-300, -1e-300, 1e300, -1e300};
+  for (const double edge : {kPi, -kPi}) {
+    angles.push_back(std::nextafter(edge, 0.0));
+    angles.push_back(std::nextafter(edge, edge * 2.0));
+  }
+  for (int i = -4000; i <= 4000; ++i) angles.push_back(i * 0.00173 * kPi);
+  for (const double a : angles) {
+    const double got = WrapAngle(a), want = by_remainder(a);
+    EXPECT_EQ(std::memcmp(&got, &want, sizeof got), 0) << a << ": " << got << " against " << want;
+  }
 }
 
 TEST(CsvTest, RecordsDropTheByteOrderMarkLineEndsEmptyLinesAndUnquotedSpaces) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "tests/policy/fixtures.h"
@@ -32,6 +33,17 @@ TEST(GridTest, BordersBelongToTheCellOnTheirPlusSideAndOutsidePointsToTheEdge) {
   EXPECT_EQ(g.CellOf({2.9999999, 0.9999999}), (Cell{2, 1}));
   EXPECT_EQ(g.CellOf({8.0, 10.0}), (Cell{7, 19}));  // the far edges belong to the last cells
   EXPECT_EQ(g.CellOf({-1.0, 42.0}), (Cell{0, 19}));
+}
+
+TEST(GridTest, CellsAreTheFloorOfTheCoordinateClampedToTheGrid) {
+  const Grid g{0.4, -0.2, 0.7272727272727273, 0.9090909090909091, 11, 11};
+  const auto by_floor = [](double t, int n) { return std::clamp(static_cast<int>(std::floor(t)), 0, n - 1); };
+  for (int i = -300; i <= 1300; ++i) {
+    const Vec2 p{0.4 + i * 0.0071, -0.2 + i * 0.0093};
+    const Cell want{by_floor((p.x - g.x0_m) / g.cell_w_m, g.cols), by_floor((p.y - g.y0_m) / g.cell_h_m, g.rows)};
+    EXPECT_EQ(g.CellOf(p), want) << p.x << "," << p.y;
+  }
+  EXPECT_EQ(g.CellOf({std::nan(""), 1e300}), (Cell{0, 10}));  // not a number: the first cell; far out: the last
 }
 
 TEST(MazeTest, CoarseMazeHasBordersGoalRewardsObstacleStartAndGoal) {
