@@ -222,6 +222,16 @@ Scene Finish(Scene scene, LoadContext* ctx, const std::string& file,
     const std::string where = "--set " + o.key + "=" + o.value;
     YamlReader(OverrideNode(o, where), where, ".", "", ctx, true).Read(scene);
   }
+  if (scene.physics.preset == "fast") {
+    // the preset is the rate the statistics were measured at (docs/physics.md): it replaces the
+    // rate a scene file inherits, and a --set of another rate beside it is a contradiction.
+    const auto it = ctx->where_set.find("physics.rate_hz");
+    if (it != ctx->where_set.end() && it->second.rfind("--set", 0) == 0 && scene.physics.rate_hz != kFastPresetRateHz)
+      Fail(it->second, "physics.rate_hz",
+           "physics.preset fast runs at " + FormatDouble(kFastPresetRateHz) +
+               " Hz; set physics.preset=default to choose another rate");
+    scene.physics.rate_hz = kFastPresetRateHz;
+  }
   const auto [key, what] = scene.Validate();
   if (!key.empty()) {
     const auto it = ctx->where_set.find(key);

@@ -155,6 +155,28 @@ TEST(SceneLoaderTest, CrossFieldProblemsPointAtTheKey) {
   EXPECT_THAT(ErrorOf("boat: {sail: {camber: 0.1, luff_deg: 0}}\n"), HasSubstr("boat.sail.camber: needs luff_deg > 0"));
 }
 
+TEST(SceneLoaderTest, TheFastPresetRunsAt120HzWhateverRateTheFilesSet) {
+  // testbed.yaml sets physics.rate_hz: 240; the preset replaces it, in a file or from --set.
+  EXPECT_EQ(LoadSceneFromString("extends: testbed.yaml\nphysics: {preset: fast}\n", "t.yaml", kScenes).physics.rate_hz,
+            kFastPresetRateHz);
+  const Scene fast = LoadScene(kScenes + "/testbed.yaml", {ParseOverride("physics.preset=fast")});
+  EXPECT_EQ(fast.physics.rate_hz, 120.0);
+  EXPECT_EQ(fast.physics.preset, "fast");
+  EXPECT_EQ(LoadScene(kScenes + "/testbed.yaml", {ParseOverride("physics.preset=fast"), ParseOverride("physics.rate_hz=120")})
+                .physics.rate_hz,
+            120.0);
+  // another rate from the command line beside it contradicts it, and a rate the preset cannot
+  // serve is named at its own key.
+  EXPECT_EQ(ErrorOf("physics: {rate_hz: 240}\n", {ParseOverride("physics.preset=fast"), ParseOverride("physics.rate_hz=480")}),
+            "--set physics.rate_hz=480: physics.rate_hz: physics.preset fast runs at 120 Hz; set physics.preset=default "
+            "to choose another rate");
+  EXPECT_EQ(ErrorOf("physics: {preset: fast}\nsensors: {mocap: {rate_hz: 100}}\n"),
+            "t.yaml:2:28: sensors.mocap.rate_hz: must divide physics.rate_hz (120) a whole number of times");
+  EXPECT_EQ(ErrorOf("physics: {preset: quick}\n"), "t.yaml:1:19: physics.preset: must be one of default, fast");
+  // the default keeps the file's rate.
+  EXPECT_EQ(LoadScene(kScenes + "/testbed.yaml").physics.rate_hz, 240.0);
+}
+
 TEST(SceneLoaderTest, ErrorsInsideAnExtendedFileOrBoatFileNameThatFile) {
   const fs::path dir = fs::temp_directory_path() / "tacksim_scene_test";
   fs::create_directories(dir);
