@@ -62,7 +62,7 @@ __attribute__((noinline)) long CountHoldEpisode(const Scene& s) {
 
 __attribute__((noinline)) void CountClosedLoopEpisodes(const std::shared_ptr<const SceneModel>& model,
                                                        const std::shared_ptr<const Policy>& policy, long* steps,
-                                                       double* sim_s) {
+                                                       double* sim_s, long* free_steps) {
   for (uint64_t seed = 0; seed < 10; ++seed) {
     auto executor = std::make_unique<PolicyExecutor>(policy, model->scene);
     Episode e(model, seed, std::move(executor));
@@ -70,6 +70,7 @@ __attribute__((noinline)) void CountClosedLoopEpisodes(const std::shared_ptr<con
     e.Run();
     *steps += e.steps();
     *sim_s += e.time_s();
+    *free_steps += e.free_steps_taken();
   }
 }
 
@@ -95,10 +96,10 @@ int main(int argc, char** argv) {
     const Scene s = LoadScene(scenes + "/scenario3_c2f.yaml", sets);
     const auto policy = std::make_shared<const Policy>(Train(BuildMaze(MazeSpecFromScene(s)), s.policy));
     const auto model = MakeSceneModel(s);
-    long steps = 0;
+    long steps = 0, free_steps = 0;
     double sim_s = 0.0;
-    CountClosedLoopEpisodes(model, policy, &steps, &sim_s);
-    std::printf("closed-loop: 10 seeds, %ld steps, %.3f s simulated\n", steps, sim_s);
+    CountClosedLoopEpisodes(model, policy, &steps, &sim_s, &free_steps);
+    std::printf("closed-loop: 10 seeds, %ld steps, %.3f s simulated, %ld free steps\n", steps, sim_s, free_steps);
     return 0;
   }
   std::fprintf(stderr, "usage: count_instructions hold|closed-loop (under benchmarks/instructions.sh)\n");

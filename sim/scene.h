@@ -208,7 +208,8 @@ struct PhysicsParams {
   void Serialize(A& a) {
     a.Scalar("rate_hz", rate_hz, Between(10.0, 10000.0, "the fixed step: fast enough for the boat, few enough steps to run"));
     // after rate_hz: LoadScene gives a fast preset its rate whatever a file set (not --set).
-    a.Choice("preset", preset, {"default", "fast"});
+    a.Choice("preset", preset, {"default", "fast"},
+             "fast: 120 Hz physics, the same rates as 240 Hz within their intervals at half the work (docs/physics.md)");
     a.Scalar("gravity_mps2", gravity_mps2, Between(1.0, 30.0, "the Moon's 1.6 to past Jupiter's; buoyancy needs weight"));
     a.Scalar("air_density_kgm3", air_density_kgm3, Between(0.1, 10.0, "air from high altitude to pressurised"));
     a.Scalar("water_density_kgm3", water_density_kgm3, Between(500.0, 2000.0, "fresh water 1000, sea 1025, brine"));

@@ -303,7 +303,7 @@ class JsonWriter {
   void Integer(const char* name, int& v, const Range&) { (*out_)[name] = v; }
   void Bool(const char* name, bool& v) { (*out_)[name] = v; }
   void String(const char* name, std::string& v) { (*out_)[name] = v; }
-  void Choice(const char* name, std::string& v, std::initializer_list<const char*>) {
+  void Choice(const char* name, std::string& v, std::initializer_list<const char*>, const char* = nullptr) {
     (*out_)[name] = v;
   }
   template <class E>
@@ -377,10 +377,10 @@ class KeyLister {
   }
   void Bool(const char* name, bool& v) { Add(name, "bool", "", v ? "true" : "false", "true or false"); }
   void String(const char* name, std::string& v) { Add(name, "string", "", v.empty() ? "\"\"" : v, ""); }
-  void Choice(const char* name, std::string& v, std::initializer_list<const char*> options) {
+  void Choice(const char* name, std::string& v, std::initializer_list<const char*> options, const char* why = nullptr) {
     std::string list;
     for (const char* o : options) list += (list.empty() ? "" : ", ") + std::string(o);
-    Add(name, "choice", "", v, "one of " + list);
+    Add(name, "choice", "", v, "one of " + list, true, why);
   }
   template <class E>
   void Enum(const char* name, E& v, std::initializer_list<std::pair<E, const char*>> options) {

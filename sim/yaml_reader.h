@@ -158,7 +158,7 @@ class YamlReader {
     if (n.Scalar().size() > 4096) Fail(Where(file_, n.Mark()), Key(name), "is over 4096 characters");
     v = n.Scalar();
   }
-  void Choice(const char* name, std::string& v, std::initializer_list<const char*> options) {
+  void Choice(const char* name, std::string& v, std::initializer_list<const char*> options, const char* = nullptr) {
     std::string s = v;
     String(name, s);
     std::string list;
