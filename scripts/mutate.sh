@@ -16,6 +16,17 @@ src="$work/src" build="$work/build"
 rm -rf "$src"
 mkdir -p "$src" "$build"
 git ls-files -z --cached --others --exclude-standard | tar --null -T - -cf - | tar -xf - -C "$src"
+# a file whose content differs from the last copy's gets a new time: its kept time can be older
+# than objects the last run built (a mutant rebuilds its dependents), which would then be taken
+# as up to date with a header they were not compiled against.
+(cd "$src" && find . -type f -print0 | LC_ALL=C sort -z | xargs -0 sha256sum) > "$work/src.sha256.new"
+if [ -f "$work/src.sha256" ]; then
+  LC_ALL=C comm -13 <(LC_ALL=C sort "$work/src.sha256") <(LC_ALL=C sort "$work/src.sha256.new") | cut -c67- |
+    (cd "$src" && while IFS= read -r f; do touch -- "$f"; done)
+else
+  find "$build" -name '*.o' -delete 2>/dev/null || true  # no record of what was built from what
+fi
+mv "$work/src.sha256.new" "$work/src.sha256"
 # the real logs' tests read ../shared beside the source tree: the same folder, linked, never copied.
 if [ -d ../shared ] && [ ! -e "$work/shared" ]; then ln -s "$(cd .. && pwd)/shared" "$work/shared"; fi
 cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INTERPROCEDURAL_OPTIMIZATION=OFF \
