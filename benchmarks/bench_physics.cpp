@@ -117,6 +117,10 @@ void ClosedLoop(benchmark::State& state, const std::vector<SceneOverride>& sets)
 void BM_ClosedLoopScenario3(benchmark::State& state) { ClosedLoop(state, {}); }
 BENCHMARK(BM_ClosedLoopScenario3)->Unit(benchmark::kMillisecond);
 
+// the fast preset (120 Hz physics; docs/physics.md, "The physics rate"), seed 0 to its outcome.
+void BM_ClosedLoopScenario3Fast(benchmark::State& state) { ClosedLoop(state, {ParseOverride("physics.preset=fast")}); }
+BENCHMARK(BM_ClosedLoopScenario3Fast)->Unit(benchmark::kMillisecond);
+
 // the whole 120 s timeout: no walls, a goal too small to reach and an approach that never gives
 // up, so the boat keeps sailing (and manoeuvring at the goal) until the clock runs out.
 void BM_ClosedLoopEpisode120s(benchmark::State& state) {
