@@ -8,6 +8,7 @@
 #include <chrono>
 #include <memory>
 
+#include "benchmarks/bare_world.h"
 #include "sim/episode.h"
 #include "sim/executor.h"
 #include "sim/policy_bridge.h"
@@ -25,31 +26,6 @@ Scene BenchScene(double timeout_s) {
   s.start.heading_rad = 45.0 * kDegToRad;
   return s;
 }
-
-// one free rigid body in an otherwise empty world, stepped as tacksim steps.
-struct BareWorld {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  btBoxShape shape{btVector3(0.23, 0.05, 0.035)};
-  std::unique_ptr<btRigidBody> body;
-  BareWorld() {
-    btVector3 inertia;
-    shape.calculateLocalInertia(0.9, inertia);
-    body = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(0.9, nullptr, &shape, inertia));
-    body->setActivationState(DISABLE_DEACTIVATION);
-    world.setGravity(btVector3(0, 0, 0));
-    world.addRigidBody(body.get());
-  }
-  ~BareWorld() { world.removeRigidBody(body.get()); }
-  void Step() {
-    body->applyCentralForce(btVector3(0.1, 0.0, 0.0));
-    body->applyTorque(btVector3(0.0, 0.0, 0.001));
-    world.stepSimulation(1.0 / 240.0, 0, 1.0 / 240.0);
-  }
-};
 
 double BareStepSeconds(int steps) {
   BareWorld w;

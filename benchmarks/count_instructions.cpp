@@ -10,14 +10,13 @@
 //
 // Run directly it prints what it did (steps, simulated seconds) and no counts.
 
-#include <btBulletDynamicsCommon.h>
-
 #include <cstdio>
 #include <cstring>
 #include <memory>
 #include <vector>
 
 #include "batch/runs.h"
+#include "benchmarks/bare_world.h"
 #include "sim/episode.h"
 #include "sim/executor.h"
 #include "sim/policy_bridge.h"
@@ -25,33 +24,9 @@
 
 namespace tacksim {
 
-// one free rigid body in an otherwise empty world, stepped as tacksim steps (as bench_physics).
-struct BareWorld {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  btBoxShape shape{btVector3(0.23, 0.05, 0.035)};
-  std::unique_ptr<btRigidBody> body;
-  BareWorld() {
-    btVector3 inertia;
-    shape.calculateLocalInertia(0.9, inertia);
-    body = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(0.9, nullptr, &shape, inertia));
-    body->setActivationState(DISABLE_DEACTIVATION);
-    world.setGravity(btVector3(0, 0, 0));
-    world.addRigidBody(body.get());
-  }
-  ~BareWorld() { world.removeRigidBody(body.get()); }
-};
-
 // the phases callgrind collects (benchmarks/instructions.sh names them): kept out of line.
 __attribute__((noinline)) void CountBareSteps(BareWorld* w, long steps) {
-  for (long i = 0; i < steps; ++i) {
-    w->body->applyCentralForce(btVector3(0.1, 0.0, 0.0));
-    w->body->applyTorque(btVector3(0.0, 0.0, 0.001));
-    w->world.stepSimulation(1.0 / 240.0, 0, 1.0 / 240.0);
-  }
+  for (long i = 0; i < steps; ++i) w->Step();
 }
 
 __attribute__((noinline)) long CountHoldEpisode(const Scene& s) {
