@@ -63,7 +63,7 @@ struct Episode::Bullet {
   std::unique_ptr<btCompoundShape> boat_shape;
   std::unique_ptr<btRigidBody> boat;
   // for free steps: each static's box as the broadphase holds it, and the farthest any point of
-  // the boat's parts (their boxes in any orientation, margins included) lies from its CoG.
+  // the boat's parts' world boxes (in any orientation, margins included) can lie from its CoG.
   std::vector<std::pair<btVector3, btVector3>> static_boxes;
   double boat_reach_m = 0.0;
 
@@ -234,10 +234,13 @@ void Episode::BuildWorld() {
   info.m_angularDamping = 0.0;
   bullet_->boat = std::make_unique<btRigidBody>(info);
   for (int i = 0; i < compound->getNumChildShapes(); ++i) {
+    // Bullet tests a part against a static by the part's world box: each of its half-sides is at
+    // most the part's half-diagonal h (a row of a rotation is a unit vector), so the box lies
+    // within √3·h of the part's centre in any orientation.
     const btCollisionShape* child = compound->getChildShape(i);
     btVector3 lo, hi;
-    child->getAabb(btTransform::getIdentity(), lo, hi);  // about the child's own centre, margin included
-    const double reach = compound->getChildTransform(i).getOrigin().length() + 0.5 * (hi - lo).length();
+    child->getAabb(btTransform::getIdentity(), lo, hi);  // about the part's own centre, margin included
+    const double reach = compound->getChildTransform(i).getOrigin().length() + std::sqrt(3.0) * 0.5 * (hi - lo).length();
     bullet_->boat_reach_m = std::max(bullet_->boat_reach_m, reach);
   }
   bullet_->boat_shape = std::move(compound);

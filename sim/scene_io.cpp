@@ -466,16 +466,24 @@ std::string SceneReferenceMarkdown() {
   return md;
 }
 
-std::string SceneToJson(const Scene& s) {
+namespace {
+nlohmann::ordered_json SceneJson(const Scene& s) {
   Scene copy = s;  // Serialize takes references for reading and writing alike
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   JsonWriter w(&j);
   copy.Serialize(w);
-  return j.dump(2);
+  return j;
 }
+}  // namespace
+
+std::string SceneToJson(const Scene& s) { return SceneJson(s).dump(2); }
 
 std::string SceneSha256(const Scene& s) {
-  const std::string text = SceneToJson(s);
+  // a key that came later with a default that changes nothing leaves the scenes before it their
+  // identity (summary.json's scene_sha256 of every existing run and batch stays as it was).
+  nlohmann::ordered_json j = SceneJson(s);
+  if (j["physics"]["preset"] == "default") j["physics"].erase("preset");
+  const std::string text = j.dump(2);
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int len = 0;
   EVP_Digest(text.data(), text.size(), digest, &len, EVP_sha256(), nullptr);

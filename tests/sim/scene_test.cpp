@@ -68,6 +68,12 @@ TEST(SceneLoaderTest, HashFollowsTheResolvedSceneNotTheText) {
   const Scene c = LoadScene(kScenes + "/testbed.yaml", {ParseOverride("goal.radius_m=0.3")});
   EXPECT_NE(SceneSha256(a), SceneSha256(c));
   EXPECT_EQ(SceneSha256(a).size(), 64u);
+  // pinned: the shipped scenario 3 as every batch since 2026-12-18 has named it in summary.json;
+  // a key added since with its default (physics.preset) leaves it so, and a fast preset differs.
+  const Scene s3 = LoadScene(kScenes + "/scenario3_c2f.yaml");
+  EXPECT_EQ(SceneSha256(s3), "b56a8076e3a77c9b02a90cc8bbf990f7e9823b10d245ff99e2540e020659ecf1");
+  EXPECT_NE(SceneSha256(LoadScene(kScenes + "/scenario3_c2f.yaml", {ParseOverride("physics.preset=fast")})),
+            SceneSha256(LoadScene(kScenes + "/scenario3_c2f.yaml", {ParseOverride("physics.rate_hz=120")})));
 }
 
 TEST(SceneLoaderTest, SyntaxErrorNamesFileLineAndColumn) {
