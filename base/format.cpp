@@ -7,12 +7,15 @@
 
 namespace tacksim {
 
+char* WriteDouble(char* out, double v) {
+  // to_chars writes "inf" and "-inf" itself, and a NaN with its sign: one "nan" for every NaN.
+  if (std::isnan(v)) return std::copy_n("nan", 3, out);
+  return std::to_chars(out, out + kMaxDoubleChars, v).ptr;
+}
+
 std::string FormatDouble(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
+  char buf[kMaxDoubleChars];
+  return std::string(buf, WriteDouble(buf, v));
 }
 
 std::string FormatFixed(double v, int digits) {

@@ -11,6 +11,13 @@ namespace tacksim {
 /// that identical runs give identical bytes.
 std::string FormatDouble(double v);
 
+/// The most characters FormatDouble writes ("-2.2250738585072014e-308").
+inline constexpr size_t kMaxDoubleChars = 24;
+
+/// FormatDouble's text written at `out`, which has room for kMaxDoubleChars; returns its end.
+/// For writers that put many numbers into one buffer.
+char* WriteDouble(char* out, double v);
+
 /// `digits` decimals ("%.*f"); empty for a value that is not finite.
 std::string FormatFixed(double v, int digits);
 

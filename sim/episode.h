@@ -213,7 +213,7 @@ class Episode {
   const Guidance& guidance() const { return *guidance_; }
   const Eigen::Vector3d& wind_at_sail() const { return wind_at_sail_; }
   const GustState& gusts() const { return gusts_; }
-  /// Free steps (sim/episode.cpp, World): while the boat is out of reach of every wall and
+  /// Free steps (sim/bullet_world.h, BulletWorld): while the boat is out of reach of every wall and
   /// obstacle, a step leaves out Bullet's collision pass and contact solver, which can find
   /// nothing, and gives the same bits. On by default; off only to test that claim.
   void set_free_steps(bool on) { free_steps_ = on; }

@@ -48,15 +48,9 @@ const char* GuidanceActionName(GuidanceAction a) {
 
 namespace {
 
-// the most characters a row can take: 23 numbers of at most 24 characters (the shortest
-// round-trip text of a double), two names, two cell indices and the commas.
-constexpr size_t kMaxRowChars = 23 * 24 + 2 * 16 + 2 * 11 + 25 + 1;
-
-// FormatDouble's text, written at p; returns the end.
-char* PutDouble(char* p, double v) {
-  if (std::isnan(v)) return static_cast<char*>(std::memcpy(p, "nan", 3)) + 3;
-  return std::to_chars(p, p + 24, v).ptr;  // inf and -inf as FormatDouble writes them
-}
+// the most characters a row can take: 21 numbers, two names, two cell indices, 24 commas and
+// the line's end.
+constexpr size_t kMaxRowChars = 21 * kMaxDoubleChars + 2 * 16 + 2 * 11 + 24 + 1;
 
 char* PutText(char* p, const char* text) {
   const size_t n = std::strlen(text);
@@ -77,7 +71,7 @@ std::string TrajectoryCsv(const std::vector<TrajectoryRow>& rows) {
     char* const start = out.data() + used;
     char* p = start;
     for (double d : {r.t, r.x, r.y, r.z, r.roll, r.pitch, r.yaw, r.u, r.v, r.r, r.rudder, r.sail, r.heading_set}) {
-      p = PutDouble(p, d);
+      p = WriteDouble(p, d);
       *p++ = ',';
     }
     p = PutText(p, GuidanceModeName(r.mode));
@@ -86,10 +80,10 @@ std::string TrajectoryCsv(const std::vector<TrajectoryRow>& rows) {
     *p++ = ',';
     // absent values (no clearance without an obstacle, no motion-capture fix yet, no maze cell)
     // are empty cells, not inf or -1.
-    if (std::isfinite(r.clearance)) p = PutDouble(p, r.clearance);
+    if (std::isfinite(r.clearance)) p = WriteDouble(p, r.clearance);
     for (double d : {r.sheet, r.wind_x, r.wind_y, r.awa, r.mocap_x, r.mocap_y, r.mocap_yaw}) {
       *p++ = ',';
-      if (std::isfinite(d)) p = PutDouble(p, d);
+      if (std::isfinite(d)) p = WriteDouble(p, d);
     }
     for (int cell : {r.cell_col, r.cell_row}) {
       *p++ = ',';

@@ -125,6 +125,7 @@ TEST(FormatTest, ShortestTextReadsBackToTheSameDouble) {
   EXPECT_EQ(FormatDouble(kInf), "inf");
   EXPECT_EQ(FormatDouble(-kInf), "-inf");
   EXPECT_EQ(FormatDouble(std::numeric_limits<double>::quiet_NaN()), "nan");
+  EXPECT_EQ(FormatDouble(-std::numeric_limits<double>::quiet_NaN()), "nan");  // to_chars would say -nan
   EXPECT_EQ(FormatFixed(0.12345, 3), "0.123");
   EXPECT_EQ(FormatFixed(kInf, 3), "");
 }
