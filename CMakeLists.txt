@@ -66,6 +66,9 @@ find_package(CLI11 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Threads REQUIRED)
 find_package(NLopt REQUIRED)  # sim2real/fit: derivative-free optimisation
+# tacksim serve (live/): ZeroMQ's C library; cppzmq's header-only C++ binding (zmq.hpp) beside it.
+pkg_check_modules(ZMQ REQUIRED IMPORTED_TARGET libzmq)
+find_path(CPPZMQ_INCLUDE_DIR zmq.hpp REQUIRED)
 # rendering: software OpenGL without a display (OSMesa), PNG and video (OpenCV's FFmpeg backend).
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # Debian's modular OpenCV packages (libopencv-{core,imgproc,imgcodecs,videoio}-dev) ship no
@@ -95,6 +98,7 @@ add_subdirectory(sim)
 add_subdirectory(batch)
 add_subdirectory(sim2real)
 add_subdirectory(render)
+add_subdirectory(live)
 add_subdirectory(cli)  # the command-line fuzzer parses with it
 add_subdirectory(fuzz)
 if(NOT TACKSIM_FUZZ)  # the harnesses need no Python

@@ -50,7 +50,7 @@ std::unique_ptr<CommandLine> MakeCommandLine() {
   cl->commands = {AddHoldCommand(app),  AddTrainCommand(app), AddRunCommand(app),   AddRenderCommand(app),
                   AddPolarCommand(app), AddBatchCommand(app), AddSweepCommand(app), AddMergeCommand(app),
                   AddPlotCommand(app),  AddCompareCommand(app), AddReplayCommand(app), AddValidateCommand(app),
-                  AddFitCommand(app), AddKeysCommand(app)};
+                  AddFitCommand(app), AddKeysCommand(app), AddServeCommand(app)};
   for (const Command& c : cl->commands) {
     AddFlagRanges(c.app);
     AddSearchPathOption(c.app, &cl->search_path);

@@ -36,5 +36,6 @@ Command AddReplayCommand(CLI::App& app);
 Command AddValidateCommand(CLI::App& app);
 Command AddFitCommand(CLI::App& app);
 Command AddKeysCommand(CLI::App& app);
+Command AddServeCommand(CLI::App& app);
 
 }  // namespace tacksim

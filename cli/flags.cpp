@@ -63,7 +63,8 @@ void AddFlagRanges(CLI::App* app) {
       {"--fit-span-s", 0, 60},        {"--budget-s", 1, 86400},          {"--max-evals", 1, 1e6},
       {"--cv-max-evals", 0, 1e6},     {"--profile-points", 0, 100},      {"--stats-window-s", 0, 3600},
       {"--distance-weight", 0, 100},  {"--shoot-s", 0.5, 60},  {"--max-gap-s", 0, 3600},          {"--max-speed-mps", 0.01, 100},
-      {"--max-shift-s", 0, 3600},     {"--fps", 1, 1000},                {"--aa", 1, 4}};
+      {"--max-shift-s", 0, 3600},     {"--fps", 1, 1000},                {"--aa", 1, 4},
+      {"--speed", 0.01, 100},         {"--silence-s", 0.01, 3600},       {"--failsafe-rudder-deg", -90, 90}};
   for (const FlagRange& r : kRanges) {
     CLI::Option* o = app->get_option_no_throw(r.flag);
     if (!o) continue;

@@ -21,7 +21,7 @@ target_link_libraries(tacksim_python PRIVATE tacksim_batch tacksim_sim tacksim_p
 # where the registered Gymnasium environments find their scenes: this source tree.
 file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/python/tacksim/_paths.py
      CONTENT "# written by python/CMakeLists.txt\nSCENES = \"${PROJECT_SOURCE_DIR}/scenes\"\n")
-foreach(f __init__.py spaces.py)
+foreach(f __init__.py spaces.py remote.py)
   configure_file(tacksim/${f} ${CMAKE_BINARY_DIR}/python/tacksim/${f} COPYONLY)
 endforeach()
 # the interpreter the tests run the module with (tests/CMakeLists.txt).

@@ -272,7 +272,6 @@ double EnvCore::Step(const double* action) {
   Episode& e = *episode_;
   const double d0 = GoalDistance(e);
   const bool maze = options_.action == ActionMode::kMaze;
-  bool decision = false;  // the step ended at a decision: maze_state_ is the state it is about
   if (steps_per_decision_ > 0) {
     for (int k = 0; k < steps_per_decision_ && !e.done(); ++k) {
       const bool tick = e.ControlDue();
@@ -280,29 +279,10 @@ double EnvCore::Step(const double* action) {
       if (!maze && tick && e.sensed().valid)
         tracker_.Update({e.sensed().p_world.x(), e.sensed().p_world.y()});
     }
+    if (maze && executor_->started()) maze_state_ = executor_->state();
   } else {
-    // to the next decision: the first control tick at which the executor will be in another
-    // state than the one decided for. The step stops before that tick's control runs, so that
-    // the next action is the one that tick sails.
-    const State decided = maze_state_;
-    long made = 0;
-    while (!e.done()) {
-      if (e.ControlDue()) {
-        e.SenseAhead();
-        if (made > 0 && e.sensed().valid) {
-          const State next = executor_->NextState(e.sensed());
-          if (!(next == decided)) {
-            maze_state_ = next;
-            decision = true;
-            break;
-          }
-        }
-      }
-      e.Step();
-      ++made;
-    }
+    StepToNextDecision(e, *executor_, &maze_state_);
   }
-  if (!decision && maze && executor_->started()) maze_state_ = executor_->state();
   if (!maze && tracker_.started()) maze_state_ = tracker_.state();
   trail_.push_back(e.state().p_world.head<2>());
   Observe();

@@ -12,6 +12,7 @@ packages=(
   libcli11-dev                           # command-line parsing
   libssl-dev                             # SHA-256 of the resolved scene (libcrypto)
   libnlopt-cxx-dev                       # tacksim fit: derivative-free optimisation (NLopt, nlopt.hpp)
+  libzmq3-dev cppzmq-dev python3-zmq     # tacksim serve: ZeroMQ sockets (C library, zmq.hpp; Python's pyzmq for tacksim.remote)
   libgtest-dev libgmock-dev              # the test suite
   libbenchmark-dev                       # benchmarks/
   libopenmpi-dev openmpi-bin             # tacksim batch under mpirun (Open MPI), and its test

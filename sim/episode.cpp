@@ -6,6 +6,7 @@
 #include <tuple>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "models/foil.h"
 #include "models/hull.h"
@@ -288,6 +289,9 @@ void Episode::Sense() {
     const double nx = rng_.Normal(), ny = rng_.Normal(), nyaw = rng_.Normal();
     s.p_world = state_.p_world.head<2>() + m.noise_m * Eigen::Vector2d(nx, ny);
     s.yaw_rad = WrapAngle(state_.yaw_rad + m.yaw_noise_rad * nyaw);
+    s.z_m = state_.p_world.z();
+    s.roll_rad = state_.roll_rad;
+    s.pitch_rad = state_.pitch_rad;
     mocap_line_.Push(t, s);
   }
   if (mocap_line_.Pop(t, &sensed_)) surge_.Add(sensed_.stamp_s, sensed_.p_world, sensed_.yaw_rad);
@@ -358,7 +362,7 @@ bool Episode::ComputeForces() {
   // sail: the wind is sampled once, on the mast at the centre of effort's height (the jets vary
   // over metres, the boom swings the centre of effort by centimetres). The vane there sets the
   // boom; the flow past the centre of effort, which swings with the boom, makes the force.
-  wind_at_sail_ = m.wind.Velocity(gusts_, p + R * m.r_masthead);
+  wind_at_sail_ = (live_wind_ ? *live_wind_ : m.wind).Velocity(gusts_, p + R * m.r_masthead);
   const Eigen::Vector3d wind_body = Rt * wind_at_sail_;
   awa_rad_ = ApparentWindAngle(wind_body - point_velocity(m.r_masthead));
   boom_rad_ = BoomAngle(sheet_.angle(), awa_rad_);
@@ -466,6 +470,18 @@ void Episode::Step() {
     CheckOutcome();
   }
   if (logging_ && (step_ % model_->log_every == 0 || done())) Log();
+}
+
+void Episode::SetBlowerSpeeds(const std::vector<double>& speed_mps) {
+  WindFieldParams w = scene_.wind;
+  if (speed_mps.size() != w.blowers.size())
+    throw std::invalid_argument(Fmt("%zu blower speeds for ", speed_mps.size()) + Fmt("%zu blowers", w.blowers.size()));
+  for (size_t i = 0; i < speed_mps.size(); ++i) {
+    if (!(speed_mps[i] >= 0.0) || !std::isfinite(speed_mps[i]))
+      throw std::invalid_argument(Fmt("blower %zu: speed must be finite and >= 0", i));
+    w.blowers[i].speed_mps = speed_mps[i];
+  }
+  live_wind_ = std::make_unique<WindField>(w);
 }
 
 long Episode::free_steps_taken() const { return bullet_->world.free_steps_taken; }

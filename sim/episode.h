@@ -52,6 +52,9 @@ struct SensedPose {
   double stamp_s = 0.0;  ///< when the sample was taken
   Eigen::Vector2d p_world = Eigen::Vector2d::Zero();
   double yaw_rad = 0.0;
+  /// the rest of the rigid body's pose at the sample, without noise (a capture frame's height,
+  /// roll and pitch; guidance reads none of them)
+  double z_m = 0.0, roll_rad = 0.0, pitch_rad = 0.0;
 };
 
 enum class Outcome { kRunning, kGoal, kGoalAdjacent, kCollision, kWall, kTimeout, kDiverged };
@@ -217,6 +220,10 @@ class Episode {
   /// obstacle, a step leaves out Bullet's collision pass and contact solver, which can find
   /// nothing, and gives the same bits. On by default; off only to test that claim.
   void set_free_steps(bool on) { free_steps_ = on; }
+  /// The pool's blowers switched live (tacksim serve), from the next step on: blower i's exit
+  /// speed, m/s (0: off), for each of the scene's blowers. std::invalid_argument for a count that
+  /// is not the scene's or a speed that is negative or not finite.
+  void SetBlowerSpeeds(const std::vector<double>& speed_mps);
   long free_steps_taken() const;
 
  private:
@@ -251,6 +258,7 @@ class Episode {
   bool sensed_ahead_ = false;  // SenseAhead ran for step_
   bool free_steps_ = true;
   long far_steps_left_ = 0;  // steps to come that are certainly out of reach (FarFromEverything)
+  std::unique_ptr<WindField> live_wind_;  // the blowers as SetBlowerSpeeds left them (null: the scene's)
   BoatState state_;
   ForceBreakdown forces_;
   GustState gusts_;

@@ -233,4 +233,24 @@ GuidanceCommand PolicyExecutor::Update(const SensedPose& sensed, double t_s) {
   return cmd;
 }
 
+bool StepToNextDecision(Episode& e, const PolicyExecutor& executor, State* decided) {
+  long made = 0;
+  while (!e.done()) {
+    if (e.ControlDue()) {
+      e.SenseAhead();
+      if (made > 0 && e.sensed().valid) {
+        const State next = executor.NextState(e.sensed());
+        if (!(next == *decided)) {
+          *decided = next;
+          return true;
+        }
+      }
+    }
+    e.Step();
+    ++made;
+  }
+  if (executor.started()) *decided = executor.state();
+  return false;
+}
+
 }  // namespace tacksim

@@ -110,4 +110,12 @@ class PolicyExecutor : public Guidance {
   ExecutorStats stats_;
 };
 
+/// Steps `e`, which `executor` guides, to the executor's next decision: the first control tick
+/// at which it will be in another maze state than `*decided` (the state the last move was chosen
+/// for), stopping before that tick's control runs so that the next move is the one it sails; or
+/// to the end of the run. Returns true when it stopped at a decision, with `*decided` the new
+/// state; otherwise `*decided` is the executor's present state (once it has seen the boat).
+/// Python's maze action mode and tacksim serve's maze moves step this way.
+bool StepToNextDecision(Episode& e, const PolicyExecutor& executor, State* decided);
+
 }  // namespace tacksim

@@ -28,6 +28,8 @@ tacksim_test_program(batch_tests tacksim_batch batch/batch_test.cpp)
 tacksim_test_program(sim2real_tests tacksim_sim2real
   sim2real/metrics_test.cpp sim2real/mocap_log_test.cpp sim2real/replay_test.cpp sim2real/fit_test.cpp
   sim2real/motion_stats_test.cpp)
+tacksim_test_program(live_tests tacksim_live live/protocol_test.cpp live/session_test.cpp live/server_test.cpp)
+target_link_libraries(live_tests PRIVATE tacksim_sim tacksim_policy PkgConfig::ZMQ)
 tacksim_test_program(render_tests tacksim_render render/render_test.cpp)
 target_link_libraries(render_tests PRIVATE opencv_imgproc tacksim_render_loader)
 tacksim_test_program(cli_tests nlohmann_json::nlohmann_json cli/cli_test.cpp cli/sim2real_cli_test.cpp

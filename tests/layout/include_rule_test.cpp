@@ -29,9 +29,10 @@ const std::map<std::string, std::set<std::string>> kDependsOn = {
     {"batch", {"base", "sim"}},
     {"sim2real", {"base", "models", "sim", "batch"}},
     {"render", {"base"}},  // and sim/snapshot.h alone, below
+    {"live", {"base", "sim"}},
     {"python", {"sim", "batch", "sim2real", "render"}},
-    {"fuzz", {"base", "policy", "sim", "batch", "sim2real", "cli"}},
-    {"cli", {"base", "models", "policy", "sim", "batch", "sim2real", "render"}},
+    {"fuzz", {"base", "policy", "sim", "batch", "sim2real", "live", "cli"}},
+    {"cli", {"base", "models", "policy", "sim", "batch", "sim2real", "render", "live"}},
 };
 
 // outside libraries, by the include's first path part or name.
@@ -43,6 +44,7 @@ const std::map<std::string, std::set<std::string>> kLibraries = {
     {"batch", {"eigen", "json", "mpi"}},
     {"sim2real", {"eigen", "json", "yaml-cpp", "nlopt"}},
     {"render", {"eigen", "osmesa", "opencv"}},
+    {"live", {"eigen", "json", "zmq"}},
     {"python", {"eigen", "json", "pybind11", "openmp"}},
     {"fuzz", {"eigen"}},
     {"cli", {"eigen", "json", "cli11", "mpi", "generated"}},
@@ -55,7 +57,8 @@ std::string LibraryOf(const std::string& header) {
       {"Eigen/", "eigen"},      {"yaml-cpp/", "yaml-cpp"}, {"nlohmann/", "json"},   {"btBullet", "bullet"},
       {"BulletCollision/", "bullet"}, {"BulletDynamics/", "bullet"}, {"LinearMath/", "bullet"},
       {"GL/", "osmesa"},        {"opencv2/", "opencv"},    {"CLI/", "cli11"},       {"mpi.h", "mpi"},
-      {"openssl/", "openssl"},  {"pybind11/", "pybind11"}, {"nlopt", "nlopt"}, {"omp.h", "openmp"}};
+      {"openssl/", "openssl"},  {"pybind11/", "pybind11"}, {"nlopt", "nlopt"}, {"omp.h", "openmp"},
+      {"zmq", "zmq"}};
   for (const auto& [prefix, lib] : kPrefixes)
     if (header.rfind(prefix, 0) == 0) return lib;
   return "";
