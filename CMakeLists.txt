@@ -101,6 +101,9 @@ add_subdirectory(render)
 add_subdirectory(live)
 add_subdirectory(cli)  # the command-line fuzzer parses with it
 add_subdirectory(fuzz)
+if(NOT TACKSIM_FUZZ)
+  add_subdirectory(examples)
+endif()
 if(NOT TACKSIM_FUZZ)  # the harnesses need no Python
   if(TACKSIM_BUILD_PYTHON)
     add_subdirectory(python)

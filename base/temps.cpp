@@ -32,6 +32,9 @@ struct Registry {
   std::vector<std::pair<std::string, TempKind>> paths;
 };
 
+// what the next signal sets instead of ending the process (SetStopFlag), or null.
+std::atomic<std::atomic<bool>*> g_stop_flag{nullptr};
+
 Registry& Reg() {
   static Registry* r = new Registry;
   return *r;
@@ -222,10 +225,18 @@ void RemoveTempsOnSignal() {
   // every thread made after this inherits the mask; this one takes the signals.
   std::thread([set] {
     int sig = 0;
-    while (sigwait(&set, &sig) != 0) {
+    for (;;) {
+      while (sigwait(&set, &sig) != 0) {
+      }
+      // a command that stops itself is told once; the next signal ends the process.
+      std::atomic<bool>* flag = g_stop_flag.exchange(nullptr);
+      if (!flag) break;
+      flag->store(true);
     }
     OnSignal(sig);
   }).detach();
 }
+
+void SetStopFlag(std::atomic<bool>* flag) { g_stop_flag.store(flag); }
 
 }  // namespace tacksim

@@ -9,6 +9,7 @@
 //
 // The registry is the one mutable global of the project: signals are the process's, not a run's.
 
+#include <atomic>
 #include <string>
 
 namespace tacksim {
@@ -78,5 +79,10 @@ void DiscardTemp(const std::string& temp);
 /// error of the write ("File too large") rather than the end of the process. Children spawned
 /// later must unblock the signals (posix_spawnattr_setsigmask with an empty set).
 void RemoveTempsOnSignal();
+
+/// For a command that ends its own work on a signal (tacksim serve, which writes its session's
+/// files): once set, the first SIGINT, SIGTERM or SIGHUP sets `*flag` instead of ending the
+/// process; another signal after it ends the process as above. Null: every signal ends it.
+void SetStopFlag(std::atomic<bool>* flag);
 
 }  // namespace tacksim

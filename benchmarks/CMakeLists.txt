@@ -10,6 +10,7 @@ tacksim_benchmark(bench_policy tacksim_sim)
 tacksim_benchmark(bench_batch tacksim_batch)
 tacksim_benchmark(bench_render tacksim_sim tacksim_render)
 tacksim_benchmark(bench_sim2real tacksim_sim2real tacksim_sim tacksim_base)
+tacksim_benchmark(bench_live tacksim_live tacksim_sim tacksim_base PkgConfig::ZMQ)
 # phases for callgrind to count (benchmarks/instructions.sh): not a Google Benchmark.
 add_executable(count_instructions count_instructions.cpp)
 target_link_libraries(count_instructions PRIVATE tacksim_batch tacksim_sim PkgConfig::BULLET)

@@ -2,13 +2,13 @@
 // in lock-step (request and reply) or in real time (live/, docs/live.md).
 
 #include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <memory>
 
 #include "base/angles.h"
 #include "base/error.h"
 #include "base/files.h"
+#include "base/temps.h"
 #include "base/format.h"
 #include "cli/commands.h"
 #include "cli/flags.h"
@@ -28,10 +28,6 @@ struct ServeArgs {
   std::string failsafe_sheet = "ease";
   live::ServeOptions serve;
 };
-
-// what SIGINT and SIGTERM set: a handler can reach nothing else.
-std::atomic<bool> g_stop{false};
-extern "C" void OnSignal(int) { g_stop.store(true); }
 
 int RunServe(const ServeArgs& a) {
   if (a.lockstep == a.realtime) throw InputError("serve: give --lockstep or --realtime");
@@ -68,13 +64,17 @@ int RunServe(const ServeArgs& a) {
     std::printf("\n");
     std::fflush(stdout);
   };
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
+  // the first SIGINT or SIGTERM ends the serving, and the session's files are written.
+  std::atomic<bool> stop{false};
+  SetStopFlag(&stop);
+  struct Unset {
+    ~Unset() { SetStopFlag(nullptr); }
+  } unset;
   if (a.lockstep) {
-    live::ServeLockstep(session, o, &g_stop);
+    live::ServeLockstep(session, o, &stop);
     std::fprintf(stderr, "serve: %d episodes, %ld commands\n", session.episode_index() + 1, session.commands_received());
   } else {
-    const live::RealtimeStats st = live::ServeRealtime(session, o, &g_stop);
+    const live::RealtimeStats st = live::ServeRealtime(session, o, &stop);
     std::fprintf(stderr,
                  "serve: %.1f s of sim in %.1f s of wall time, %ld frames, %ld commands, %ld dropped, %ld fail-safes\n",
                  st.sim_s, st.wall_s, st.frames, st.commands, st.dropped, st.failsafes);

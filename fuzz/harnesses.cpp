@@ -21,6 +21,7 @@
 #include "sim2real/mocap_log.h"
 #include "sim2real/validate.h"
 #include "cli/app.h"
+#include "live/server.h"
 
 #ifndef TACKSIM_SOURCE_DIR
 #error "TACKSIM_SOURCE_DIR names the source tree (the scenes the fuzzed scenes may extend)"
@@ -104,6 +105,30 @@ void CommandLine(const uint8_t* data, size_t size) {
     throw InputError(e);
   }
   if (status > 0) throw std::logic_error("parse status " + std::to_string(status));
+}
+
+void LiveMessage(const uint8_t* data, size_t size) {
+  const std::string bytes(reinterpret_cast<const char*>(data), size);
+  live::Request r;
+  try {
+    r = live::Decode(bytes);
+  } catch (const live::ProtocolError& e) {
+    throw InputError(e.what());
+  }
+  if (r.type == live::Request::Type::kStep && r.duration_s > 1.0) return;
+  static live::Session* session = [] {
+    live::SessionOptions o;
+    o.load = [](const std::vector<SceneOverride>& overrides) {
+      return LoadScene(std::string(TACKSIM_SOURCE_DIR) + "/scenes/testbed.yaml", overrides);
+    };
+    o.mode = "lockstep";
+    return new live::Session(o);  // for the whole run (a fuzzer never returns from main)
+  }();
+  bool close = false;
+  const std::string reply = live::Answer(*session, bytes, 0.0, &close);
+  const nlohmann::json j = nlohmann::json::parse(reply);  // throws (and aborts the fuzzer) if not JSON
+  if (!j.is_object() || !j.contains("type")) throw std::logic_error("a reply without a type: " + reply);
+  if (j["type"] == "error") throw InputError(j["error"].get<std::string>());
 }
 
 void Guard(void (*f)(const uint8_t*, size_t), const uint8_t* data, size_t size) {

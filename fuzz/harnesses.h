@@ -34,6 +34,12 @@ void Manifest(const uint8_t* data, size_t size);
 /// by the command's own parser with every flag check; nothing runs. A parse error is bad input.
 void CommandLine(const uint8_t* data, size_t size);
 
+/// A message to tacksim serve's lock-step server: decoded (a ProtocolError is bad input) and,
+/// when it decodes, answered by one session that lives across inputs (steps of more than 1 s of
+/// sim time are only decoded, to keep the inputs fast). Whatever the bytes, the answer is one
+/// JSON object.
+void LiveMessage(const uint8_t* data, size_t size);
+
 /// Runs `f` on the bytes, aborting on anything but an InputError (what libFuzzer reports).
 void Guard(void (*f)(const uint8_t*, size_t), const uint8_t* data, size_t size);
 

@@ -120,7 +120,8 @@ std::string Answer(Session& s, const std::string& message, double wall_s, bool* 
         if (e.done())
           throw ProtocolError(std::string("step: the episode ended (") + OutcomeName(e.outcome()) + " at t=" +
                               FormatDouble(e.time_s()) + " s): reset first");
-        // the steps are counted before the command is taken: a bad duration changes nothing.
+        // the command and the steps are checked before either is taken: a bad step changes nothing.
+        s.CheckCommand(r.command);
         const long steps = r.duration_s > 0.0 ? s.StepsOf(r.duration_s) : 0;
         if (steps == 0 && s.control() != Control::kMaze)
           throw ProtocolError("duration_s: must be > 0 (only a maze move may leave it out)");

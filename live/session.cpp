@@ -118,13 +118,17 @@ void Session::Event(const std::string& name) {
   live_events_.push_back(e);
 }
 
+void Session::CheckCommand(const BoatCommand& c) const {
+  if (c.kind == BoatCommand::Kind::kNone || (c.kind == BoatCommand::Kind::kMove) == (control_ == Control::kMaze)) return;
+  throw ProtocolError(control_ == Control::kMaze
+                          ? "command: this episode is sailed by maze moves (reset with control heading for others)"
+                          : "move: this episode has heading control (reset with control maze for moves)");
+}
+
 void Session::Command(const BoatCommand& c, double wall_s) {
   using Kind = BoatCommand::Kind;
+  CheckCommand(c);
   if (c.kind == Kind::kNone) return;
-  if ((c.kind == Kind::kMove) != (control_ == Control::kMaze))
-    throw ProtocolError(control_ == Control::kMaze
-                            ? "command: this episode is sailed by maze moves (reset with control heading for others)"
-                            : "move: this episode has heading control (reset with control maze for moves)");
   const double t = episode_->time_s();
   ++commands_total_;
   written_ = false;

@@ -60,6 +60,8 @@ class Session {
   /// a move is the maze executor's at its next decision. ProtocolError for a move without maze
   /// control or a heading or servo command with it.
   void Command(const BoatCommand& c, double wall_s);
+  /// Throws the ProtocolError that Command would, without taking the command.
+  void CheckCommand(const BoatCommand& c) const;
   /// Switches a blower on or off or changes its speed, from the next step on. ProtocolError
   /// for an index the scene has no blower at.
   void Blower(const BlowerCommand& b, double wall_s);

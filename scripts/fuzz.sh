@@ -12,11 +12,11 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 dir=${FUZZ_BUILD_DIR:-build-fuzz}
 CXX=clang++-14 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTACKSIM_FUZZ=ON -DTACKSIM_WERROR=ON >/dev/null
-cmake --build "$dir" -j "$(nproc)" --target fuzz_scene fuzz_log fuzz_qtable fuzz_runs_csv fuzz_manifest fuzz_command_line >/dev/null
+cmake --build "$dir" -j "$(nproc)" --target fuzz_scene fuzz_log fuzz_qtable fuzz_runs_csv fuzz_manifest fuzz_command_line fuzz_live_message >/dev/null
 seconds=${1:-0}
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 export ASAN_OPTIONS="intercept_tls_get_addr=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"  # as scripts/test.sh says
-for h in scene log qtable runs_csv manifest command_line; do
+for h in scene log qtable runs_csv manifest command_line live_message; do
   work="$dir/corpus/$h" crashes="$dir/crashes/$h"
   mkdir -p "$work" "$crashes"
   seeds=("fuzz/corpus/$h")

@@ -46,7 +46,8 @@ TEST(FuzzCorpusTest, EveryCorpusFileIsReadOrRefusedAsBadInputAndTheSeedsAreRead)
                                           {"qtable", tacksim::fuzz::QTable, {}},
                                           {"runs_csv", tacksim::fuzz::RunsCsv, {}},
                                           {"manifest", tacksim::fuzz::Manifest, {}},
-                                          {"command_line", tacksim::fuzz::CommandLine, {}}};
+                                          {"command_line", tacksim::fuzz::CommandLine, {}},
+                                          {"live_message", tacksim::fuzz::LiveMessage, {}}};
   for (const Harness& h : harnesses) {
     std::vector<std::string> dirs = h.seeds;
     dirs.push_back("fuzz/corpus/" + std::string(h.name));

@@ -46,7 +46,7 @@ const std::map<std::string, std::set<std::string>> kLibraries = {
     {"render", {"eigen", "osmesa", "opencv"}},
     {"live", {"eigen", "json", "zmq"}},
     {"python", {"eigen", "json", "pybind11", "openmp"}},
-    {"fuzz", {"eigen"}},
+    {"fuzz", {"eigen", "json"}},
     {"cli", {"eigen", "json", "cli11", "mpi", "generated"}},
 };
 
