@@ -5,7 +5,6 @@
 // (plus the transport). The
 // walls are off and the timeout far, so that no reset lands inside the timing.
 #include <benchmark/benchmark.h>
-
 #include <unistd.h>
 
 #include <atomic>
@@ -13,7 +12,6 @@
 #include <future>
 #include <string>
 #include <thread>
-
 #include <zmq.hpp>
 
 #include "live/server.h"
@@ -24,7 +22,8 @@ namespace {
 using namespace tacksim;
 using namespace tacksim::live;
 
-const std::string kStep = R"({"v":1,"type":"step","heading_rad":0.7853981633974483,"duration_s":0.025})";
+const std::string kStep =
+    R"({"v":1,"type":"step","heading_rad":0.7853981633974483,"duration_s":0.025})";
 
 SessionOptions Options() {
   SessionOptions o;
@@ -64,9 +63,11 @@ void BM_LiveStepOverSocket(benchmark::State& state) {
   std::atomic<bool> stop{false};
   std::promise<std::string> bound;
   ServeOptions o;
-  o.bind = state.range(0) == 0 ? std::string("tcp://127.0.0.1:*")
-                               : "ipc://" + (std::filesystem::temp_directory_path() /
-                                             ("tacksim-bench-" + std::to_string(::getpid()) + ".sock")).string();
+  o.bind = state.range(0) == 0
+               ? std::string("tcp://127.0.0.1:*")
+               : "ipc://" + (std::filesystem::temp_directory_path() /
+                             ("tacksim-bench-" + std::to_string(::getpid()) + ".sock"))
+                                .string();
   state.SetLabel(state.range(0) == 0 ? "tcp loopback" : "ipc");
   o.on_ready = [&bound](const std::vector<std::string>& e) { bound.set_value(e[0]); };
   std::thread server([&] { ServeLockstep(s, o, &stop); });

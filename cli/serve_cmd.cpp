@@ -8,8 +8,8 @@
 #include "base/angles.h"
 #include "base/error.h"
 #include "base/files.h"
-#include "base/temps.h"
 #include "base/format.h"
+#include "base/temps.h"
 #include "cli/commands.h"
 #include "cli/flags.h"
 #include "live/server.h"
@@ -37,7 +37,8 @@ int RunServe(const ServeArgs& a) {
   for (const std::string& e : {a.serve.bind, a.serve.commands_bind}) {
     if (e.empty()) continue;
     const std::string problem = live::EndpointProblem(e, a.serve.allow_remote);
-    if (!problem.empty()) throw InputError((e == a.serve.bind ? "--bind " : "--commands-bind ") + e + ": " + problem);
+    if (!problem.empty())
+      throw InputError((e == a.serve.bind ? "--bind " : "--commands-bind ") + e + ": " + problem);
   }
   if (a.realtime && a.serve.commands_bind.empty()) live::CommandsEndpoint(a.serve.bind);
   std::unique_ptr<OutputDir> out_dir;
@@ -72,11 +73,13 @@ int RunServe(const ServeArgs& a) {
   } unset;
   if (a.lockstep) {
     live::ServeLockstep(session, o, &stop);
-    std::fprintf(stderr, "serve: %d episodes, %ld commands\n", session.episode_index() + 1, session.commands_received());
+    std::fprintf(stderr, "serve: %d episodes, %ld commands\n", session.episode_index() + 1,
+                 session.commands_received());
   } else {
     const live::RealtimeStats st = live::ServeRealtime(session, o, &stop);
     std::fprintf(stderr,
-                 "serve: %.1f s of sim in %.1f s of wall time, %ld frames, %ld commands, %ld dropped, %ld fail-safes\n",
+                 "serve: %.1f s of sim in %.1f s of wall time, %ld frames, %ld commands, %ld "
+                 "dropped, %ld fail-safes\n",
                  st.sim_s, st.wall_s, st.frames, st.commands, st.dropped, st.failsafes);
   }
   return 0;
@@ -86,31 +89,44 @@ int RunServe(const ServeArgs& a) {
 
 Command AddServeCommand(CLI::App& app) {
   auto a = std::make_shared<ServeArgs>();
-  CLI::App* s = app.add_subcommand(
-      "serve", "serve the pool to a controller in another process over ZeroMQ, in lock-step or in real time");
+  CLI::App* s = app.add_subcommand("serve",
+                                   "serve the pool to a controller in another process over ZeroMQ, "
+                                   "in lock-step or in real time");
   s->add_option("scene", a->scene, "scene YAML file")->required();
-  s->add_flag("--lockstep", a->lockstep, "request and reply: reset, step for a duration, the state back (REP socket)");
+  s->add_flag("--lockstep", a->lockstep,
+              "request and reply: reset, step for a duration, the state back (REP socket)");
   s->add_flag("--realtime", a->realtime,
-              "paced by the wall clock: capture frames, events and status published (PUB), commands taken (PULL)");
-  s->add_option("--bind", a->serve.bind, "the REP (lock-step) or PUB (real time) endpoint; a * port picks a free one")
+              "paced by the wall clock: capture frames, events and status published (PUB), "
+              "commands taken (PULL)");
+  s->add_option("--bind", a->serve.bind,
+                "the REP (lock-step) or PUB (real time) endpoint; a * port picks a free one")
       ->capture_default_str();
   s->add_option("--commands-bind", a->serve.commands_bind,
                 "real time: the PULL endpoint commands come to (default: --bind's port + 1)");
-  s->add_flag("--allow-remote", a->serve.allow_remote,
-              "bind an address other than loopback (any controller that reaches it can drive the boat)");
-  s->add_option("--speed", a->serve.speed, "real time: sim seconds per wall second")->capture_default_str();
-  s->add_option("--silence-s", a->serve.silence_s, "real time: fail safe after this long without a boat command, s")
+  s->add_flag(
+      "--allow-remote", a->serve.allow_remote,
+      "bind an address other than loopback (any controller that reaches it can drive the boat)");
+  s->add_option("--speed", a->serve.speed, "real time: sim seconds per wall second")
       ->capture_default_str();
-  s->add_option("--failsafe-rudder-deg", a->failsafe_rudder_deg, "the fail-safe's rudder command, degrees")
+  s->add_option("--silence-s", a->serve.silence_s,
+                "real time: fail safe after this long without a boat command, s")
       ->capture_default_str();
-  s->add_option("--failsafe-sheet", a->failsafe_sheet, "the fail-safe's sheet: ease (out to the trim law's most) or hold")
+  s->add_option("--failsafe-rudder-deg", a->failsafe_rudder_deg,
+                "the fail-safe's rudder command, degrees")
       ->capture_default_str();
-  s->add_option("--duration-s", a->serve.duration_s, "real time: stop after this much wall time, s (0: when stopped)")
+  s->add_option("--failsafe-sheet", a->failsafe_sheet,
+                "the fail-safe's sheet: ease (out to the trim law's most) or hold")
       ->capture_default_str();
-  s->add_option("--seed", a->seed, "the first episode's seed (a reset gives its own)")->capture_default_str();
-  s->add_option("--policy", a->policy, "maze control's Q-table (default: the scene's policy, trained at reset)");
+  s->add_option("--duration-s", a->serve.duration_s,
+                "real time: stop after this much wall time, s (0: when stopped)")
+      ->capture_default_str();
+  s->add_option("--seed", a->seed, "the first episode's seed (a reset gives its own)")
+      ->capture_default_str();
+  s->add_option("--policy", a->policy,
+                "maze control's Q-table (default: the scene's policy, trained at reset)");
   AddSetOption(s, &a->sets);
-  s->add_option("--out", a->out, "output directory: each episode's trajectory.csv, summary.json, commands.csv");
+  s->add_option("--out", a->out,
+                "output directory: each episode's trajectory.csv, summary.json, commands.csv");
   return {s, [a](const MpiContext&) { return RunServe(*a); }};
 }
 

@@ -10,9 +10,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 #include <zmq.hpp>
 
 using Json = nlohmann::json;
@@ -48,8 +47,11 @@ int main(int argc, char** argv) {
   s.set(zmq::sockopt::linger, 0);
   s.connect(endpoint);
   // as tacksim hold starts: on the held heading, for the run's length.
-  Json st = Ask(s, {{"v", 1}, {"type", "reset"}, {"seed", seed},
-                    {"overrides", {{"start.heading_deg", heading_deg}, {"episode.timeout_s", duration_s}}}});
+  Json st = Ask(
+      s, {{"v", 1},
+          {"type", "reset"},
+          {"seed", seed},
+          {"overrides", {{"start.heading_deg", heading_deg}, {"episode.timeout_s", duration_s}}}});
   while (!st["done"].get<bool>())
     st = Ask(s, {{"v", 1}, {"type", "step"}, {"heading_rad", heading_rad}, {"duration_s", 0.025}});
   const Json& p = st["pose"];

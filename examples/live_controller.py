@@ -45,14 +45,27 @@ class HeadingPid:
         self.kp, self.ki, self.kd, self.limit, self.cap = kp, ki, kd, limit_rad, integral_cap
         self.integral, self.last_error = 0.0, None
 
-    def update(self, set_rad, yaw_rad, dt_s):
+    def update(self, set_rad, yaw_rad, dt_s, upwind_rad=None):
         e = wrap(set_rad - yaw_rad)
+        # a turn whose short way crosses the wind would stall in irons: gybe, the long way round.
+        if upwind_rad is not None and abs(e) > math.radians(20):
+            through = wrap(upwind_rad - yaw_rad)
+            if (0.0 < through < e) or (e < through < 0.0):
+                e -= math.copysign(2.0 * math.pi, e)
         self.integral = max(-self.cap, min(self.cap, self.integral + e * dt_s))
         d = 0.0 if self.last_error is None else wrap(e - self.last_error) / dt_s
         self.last_error = e
         u = self.kp * e + self.ki * self.integral + self.kd * d
         # tacksim's rudder angle is positive for a turn to port (counter-clockwise).
         return max(-self.limit, min(self.limit, u))
+
+
+def out_of_irons(bearing_rad, upwind_rad, no_go_rad=math.radians(45)):
+    """A bearing closer to the wind than the no-go angle becomes the close-hauled heading on its side."""
+    off = wrap(bearing_rad - upwind_rad)
+    if abs(off) >= no_go_rad:
+        return bearing_rad
+    return wrap(upwind_rad + math.copysign(no_go_rad, off if off != 0.0 else 1.0))
 
 
 def sheet_law(yaw_rad, upwind_rad, close_rad=math.radians(15), run_rad=math.radians(80)):
@@ -67,6 +80,9 @@ def main(argv=None):
     ap.add_argument("--frames", default="tcp://127.0.0.1:5555", help="the server's PUB endpoint (--bind)")
     ap.add_argument("--commands", default="tcp://127.0.0.1:5556", help="the server's PULL endpoint")
     ap.add_argument("--heading-deg", type=float, default=45.0, help="heading to hold, degrees CCW from pool +x")
+    ap.add_argument("--waypoints", nargs="+", metavar="X,Y",
+                    help="sail from waypoint to waypoint (m, pool frame), round and round, instead of one heading")
+    ap.add_argument("--reach-m", type=float, default=0.6, help="a waypoint is reached this close")
     ap.add_argument("--upwind-deg", type=float, default=90.0, help="where the wind comes from")
     ap.add_argument("--rate-hz", type=float, default=10.0, help="the control loop's rate")
     ap.add_argument("--duration-s", type=float, default=20.0, help="wall time to run")
@@ -79,6 +95,8 @@ def main(argv=None):
     boat = remote.commander(a.commands)
     pid = HeadingPid()
     heading, upwind = math.radians(a.heading_deg), math.radians(a.upwind_deg)
+    waypoints = [tuple(float(v) for v in w.split(",")) for w in a.waypoints or []]
+    target = 0
     period = 1.0 / a.rate_hz
     arrivals, events, first, last = [], [], None, None
     pose = None
@@ -103,8 +121,14 @@ def main(argv=None):
         if pose is None:
             continue
         yaw = yaw_of(pose)
+        if waypoints:
+            wx, wy = waypoints[target]
+            if math.hypot(wx - pose["x"], wy - pose["y"]) < a.reach_m:
+                target = (target + 1) % len(waypoints)
+                wx, wy = waypoints[target]
+            heading = out_of_irons(math.atan2(wy - pose["y"], wx - pose["x"]), upwind)
         if a.mode == "servos":
-            boat.servos(pid.update(heading, yaw, period), sheet_law(yaw, upwind))
+            boat.servos(pid.update(heading, yaw, period, upwind), sheet_law(yaw, upwind))
         else:
             boat.heading(heading)
 

@@ -1,9 +1,8 @@
 #include "live/protocol.h"
 
 #include <cmath>
-#include <set>
-
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "base/format.h"
 
@@ -21,7 +20,8 @@ std::string Text(const Json& j, const std::string& field) {
   if (!j.is_string()) Bad(field, "must be a string");
   const std::string& s = j.get_ref<const std::string&>();
   for (const char c : s)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) Bad(field, "a control character in the string");
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      Bad(field, "a control character in the string");
   return s;
 }
 
@@ -29,7 +29,9 @@ double Number(const Json& j, const std::string& field, double low, double high) 
   if (!j.is_number()) Bad(field, "must be a number");
   const double v = j.get<double>();
   if (!std::isfinite(v)) Bad(field, "must be finite");
-  if (v < low || v > high) Bad(field, FormatDouble(v) + " is outside [" + FormatDouble(low) + ", " + FormatDouble(high) + "]");
+  if (v < low || v > high)
+    Bad(field,
+        FormatDouble(v) + " is outside [" + FormatDouble(low) + ", " + FormatDouble(high) + "]");
   return v;
 }
 
@@ -93,10 +95,12 @@ Action Move(const Json& j) {
 // the boat command of a step or a command message; `fields` collects the fields it took.
 BoatCommand CommandOf(const Json& o, std::set<std::string>* fields) {
   BoatCommand c;
-  const bool heading = o.contains("heading_rad"), rudder = o.contains("rudder_rad"), sheet = o.contains("sheet_rad"),
-             move = o.contains("move");
-  if (heading + (rudder || sheet) + move > 1) Bad("command", "give one of heading_rad, rudder_rad and sheet_rad, or move");
-  if (rudder != sheet) Bad(rudder ? "sheet_rad" : "rudder_rad", "missing: servo commands come in pairs");
+  const bool heading = o.contains("heading_rad"), rudder = o.contains("rudder_rad"),
+             sheet = o.contains("sheet_rad"), move = o.contains("move");
+  if (heading + (rudder || sheet) + move > 1)
+    Bad("command", "give one of heading_rad, rudder_rad and sheet_rad, or move");
+  if (rudder != sheet)
+    Bad(rudder ? "sheet_rad" : "rudder_rad", "missing: servo commands come in pairs");
   // a command angle beyond ±2π is a units mistake (degrees sent as radians), not a heading.
   constexpr double kMaxAngle = 2.0 * kPi;
   if (heading) {
@@ -117,8 +121,9 @@ BoatCommand CommandOf(const Json& o, std::set<std::string>* fields) {
 }
 
 Request::Type TypeOf(const std::string& t) {
-  for (const Request::Type k : {Request::Type::kReset, Request::Type::kStep, Request::Type::kCommand,
-                                Request::Type::kBlower, Request::Type::kInfo, Request::Type::kClose})
+  for (const Request::Type k :
+       {Request::Type::kReset, Request::Type::kStep, Request::Type::kCommand,
+        Request::Type::kBlower, Request::Type::kInfo, Request::Type::kClose})
     if (t == RequestTypeName(k)) return k;
   Bad("type", "'" + t + "': expected reset, step, command, blower, info or close");
 }
@@ -159,11 +164,13 @@ const char* RequestTypeName(Request::Type t) {
 
 Request Decode(std::string_view bytes) {
   if (bytes.size() > kMaxMessageBytes)
-    Bad("message", std::to_string(bytes.size()) + " bytes; the limit is " + std::to_string(kMaxMessageBytes));
+    Bad("message",
+        std::to_string(bytes.size()) + " bytes; the limit is " + std::to_string(kMaxMessageBytes));
   const Json o = Json::parse(bytes.begin(), bytes.end(), nullptr, false);
   if (o.is_discarded()) Bad("message", "not JSON");
   if (!o.is_object()) Bad("message", "must be a JSON object");
-  if (!o.contains("v")) Bad("v", "missing: the protocol version (" + std::to_string(kProtocolVersion) + ")");
+  if (!o.contains("v"))
+    Bad("v", "missing: the protocol version (" + std::to_string(kProtocolVersion) + ")");
   if (!o["v"].is_number_integer() || o["v"].get<int64_t>() != kProtocolVersion)
     Bad("v", o["v"].dump() + ": this server speaks version " + std::to_string(kProtocolVersion));
   if (!o.contains("type")) Bad("type", "missing");
@@ -176,8 +183,10 @@ Request Decode(std::string_view bytes) {
       if (o.contains("overrides")) r.overrides = Overrides(o["overrides"]);
       if (o.contains("control")) {
         const std::string c = Text(o["control"], "control");
-        if (c == "maze") r.control = Control::kMaze;
-        else if (c != "heading") Bad("control", "'" + c + "': expected heading or maze");
+        if (c == "maze")
+          r.control = Control::kMaze;
+        else if (c != "heading")
+          Bad("control", "'" + c + "': expected heading or maze");
       }
       taken.insert({"seed", "overrides", "control"});
       break;
@@ -185,25 +194,30 @@ Request Decode(std::string_view bytes) {
     case Request::Type::kCommand:
       r.command = CommandOf(o, &taken);
       if (r.type == Request::Type::kStep) {
-        if (o.contains("duration_s")) r.duration_s = Number(o["duration_s"], "duration_s", 0.0, kMaxStepS);
+        if (o.contains("duration_s"))
+          r.duration_s = Number(o["duration_s"], "duration_s", 0.0, kMaxStepS);
         taken.insert("duration_s");
         if (r.duration_s == 0.0 && r.command.kind != BoatCommand::Kind::kMove)
-          Bad("duration_s", "must be > 0 (only a maze move may leave it out: to the next decision)");
-      } else if (r.command.kind == BoatCommand::Kind::kNone || r.command.kind == BoatCommand::Kind::kMove) {
+          Bad("duration_s",
+              "must be > 0 (only a maze move may leave it out: to the next decision)");
+      } else if (r.command.kind == BoatCommand::Kind::kNone ||
+                 r.command.kind == BoatCommand::Kind::kMove) {
         Bad("command", "give heading_rad, or rudder_rad and sheet_rad");
       }
       break;
     case Request::Type::kBlower:
       if (!o.contains("index")) Bad("index", "missing: which blower (from 0)");
       if (!o["index"].is_number_integer()) Bad("index", "must be an integer");
-      if (o["index"].get<int64_t>() < 0 || o["index"].get<int64_t>() > 1000) Bad("index", "outside [0, 1000]");
+      if (o["index"].get<int64_t>() < 0 || o["index"].get<int64_t>() > 1000)
+        Bad("index", "outside [0, 1000]");
       r.blower.index = static_cast<int>(o["index"].get<int64_t>());
       if (o.contains("on")) {
         if (!o["on"].is_boolean()) Bad("on", "must be true or false");
         r.blower.on = o["on"].get<bool>() ? 1 : 0;
       }
       // as the scene's wind.blowers[i].speed_mps may be.
-      if (o.contains("speed_mps")) r.blower.speed_mps = Number(o["speed_mps"], "speed_mps", 1e-9, 30.0);
+      if (o.contains("speed_mps"))
+        r.blower.speed_mps = Number(o["speed_mps"], "speed_mps", 1e-9, 30.0);
       if (r.blower.on < 0 && r.blower.speed_mps < 0.0) Bad("blower", "give on, speed_mps or both");
       taken.insert({"index", "on", "speed_mps"});
       break;
@@ -211,13 +225,14 @@ Request Decode(std::string_view bytes) {
       break;
   }
   for (auto it = o.begin(); it != o.end(); ++it)
-    if (!taken.count(it.key())) Bad(it.key(), std::string("unknown field of a ") + RequestTypeName(r.type) + " message");
+    if (!taken.count(it.key()))
+      Bad(it.key(), std::string("unknown field of a ") + RequestTypeName(r.type) + " message");
   return r;
 }
 
 std::string ErrorReply(const std::string& what) {
-  return Json{{"v", kProtocolVersion}, {"type", "error"}, {"error", what}}.dump(-1, ' ', false,
-                                                                               Json::error_handler_t::replace);
+  return Json{{"v", kProtocolVersion}, {"type", "error"}, {"error", what}}.dump(
+      -1, ' ', false, Json::error_handler_t::replace);
 }
 
 }  // namespace tacksim::live

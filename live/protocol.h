@@ -54,8 +54,8 @@ const char* CommandKindName(BoatCommand::Kind k);
 /// One blower switched: on or off, and its exit speed, either or both.
 struct BlowerCommand {
   int index = 0;
-  int on = -1;               ///< 1 on, 0 off, -1 unchanged
-  double speed_mps = -1.0;   ///< the exit speed when on, m/s; < 0 unchanged
+  int on = -1;              ///< 1 on, 0 off, -1 unchanged
+  double speed_mps = -1.0;  ///< the exit speed when on, m/s; < 0 unchanged
 };
 
 struct Request {

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <thread>
-
 #include <zmq.hpp>
 
 #include "base/error.h"
@@ -21,8 +20,8 @@ std::string Dump(const Json& j) { return j.dump(-1, ' ', false, Json::error_hand
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 // a socket bound to `endpoint` after the loopback check; InputError names the flag and reason.
-zmq::socket_t Bind(zmq::context_t& ctx, zmq::socket_type type, const std::string& endpoint, bool allow_remote,
-                   const std::string& flag) {
+zmq::socket_t Bind(zmq::context_t& ctx, zmq::socket_type type, const std::string& endpoint,
+                   bool allow_remote, const std::string& flag) {
   const std::string problem = EndpointProblem(endpoint, allow_remote);
   if (!problem.empty()) throw InputError(flag + " " + endpoint + ": " + problem);
   zmq::socket_t s(ctx, type);
@@ -67,7 +66,8 @@ bool Wait(zmq::socket_t& s, std::chrono::milliseconds timeout) {
 }
 
 void Publish(zmq::socket_t& pub, const char* topic, const Json& j) {
-  pub.send(zmq::buffer(std::string_view(topic)), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+  pub.send(zmq::buffer(std::string_view(topic)),
+           zmq::send_flags::sndmore | zmq::send_flags::dontwait);
   pub.send(zmq::buffer(Dump(j)), zmq::send_flags::dontwait);
 }
 
@@ -78,29 +78,35 @@ bool Stopped(const std::atomic<bool>* stop) { return stop && stop->load(); }
 std::string EndpointProblem(const std::string& endpoint, bool allow_remote) {
   if (endpoint.rfind("ipc://", 0) == 0 || endpoint.rfind("inproc://", 0) == 0)
     return endpoint.size() > 9 ? "" : "no path";
-  if (endpoint.rfind("tcp://", 0) != 0) return "expected tcp://HOST:PORT, ipc://PATH or inproc://NAME";
+  if (endpoint.rfind("tcp://", 0) != 0)
+    return "expected tcp://HOST:PORT, ipc://PATH or inproc://NAME";
   const std::string rest = endpoint.substr(6);
   const size_t colon = rest.rfind(':');
-  if (colon == std::string::npos || colon + 1 == rest.size()) return "no port (tcp://127.0.0.1:5555)";
+  if (colon == std::string::npos || colon + 1 == rest.size())
+    return "no port (tcp://127.0.0.1:5555)";
   const std::string host = rest.substr(0, colon), port = rest.substr(colon + 1);
-  if (port != "*" && (port.find_first_not_of("0123456789") != std::string::npos || port.size() > 5 ||
-                      std::stoi(port) < 1 || std::stoi(port) > 65535))
+  if (port != "*" && (port.find_first_not_of("0123456789") != std::string::npos ||
+                      port.size() > 5 || std::stoi(port) < 1 || std::stoi(port) > 65535))
     return "port '" + port + "': expected 1-65535 or *";
   if (allow_remote) return "";
   if (host == "127.0.0.1" || host == "localhost" || host == "[::1]") return "";
-  return "not a loopback address: a controller on another machine could drive the boat (--allow-remote to serve it)";
+  return "not a loopback address: a controller on another machine could drive the boat "
+         "(--allow-remote to serve it)";
 }
 
 std::string CommandsEndpoint(const std::string& bind) {
   const size_t colon = bind.rfind(':');
   if (bind.rfind("tcp://", 0) != 0 || colon == std::string::npos || colon < 6)
-    throw InputError("--bind " + bind + ": no TCP port to put the commands beside: give --commands-bind");
+    throw InputError("--bind " + bind +
+                     ": no TCP port to put the commands beside: give --commands-bind");
   const std::string port = bind.substr(colon + 1);
   if (port == "*") return bind;
   if (port.empty() || port.find_first_not_of("0123456789") != std::string::npos || port.size() > 5)
     throw InputError("--bind " + bind + ": port '" + port + "' is not a number");
   const int p = std::stoi(port);
-  if (p >= 65535) throw InputError("--bind " + bind + ": no port above it for the commands: give --commands-bind");
+  if (p >= 65535)
+    throw InputError("--bind " + bind +
+                     ": no port above it for the commands: give --commands-bind");
   return bind.substr(0, colon + 1) + std::to_string(p + 1);
 }
 
@@ -118,16 +124,18 @@ std::string Answer(Session& s, const std::string& message, double wall_s, bool* 
       case Request::Type::kStep: {
         const Episode& e = s.episode();
         if (e.done())
-          throw ProtocolError(std::string("step: the episode ended (") + OutcomeName(e.outcome()) + " at t=" +
-                              FormatDouble(e.time_s()) + " s): reset first");
+          throw ProtocolError(std::string("step: the episode ended (") + OutcomeName(e.outcome()) +
+                              " at t=" + FormatDouble(e.time_s()) + " s): reset first");
         // the command and the steps are checked before either is taken: a bad step changes nothing.
         s.CheckCommand(r.command);
         const long steps = r.duration_s > 0.0 ? s.StepsOf(r.duration_s) : 0;
         if (steps == 0 && s.control() != Control::kMaze)
           throw ProtocolError("duration_s: must be > 0 (only a maze move may leave it out)");
         s.Command(r.command, wall_s);
-        if (steps > 0) s.Step(steps);
-        else s.StepToDecision();
+        if (steps > 0)
+          s.Step(steps);
+        else
+          s.StepToDecision();
         Json j = s.State();
         j["type"] = "step";
         return Dump(j);
@@ -159,11 +167,14 @@ void ServeLockstep(Session& s, const ServeOptions& o, const std::atomic<bool>* s
   const Clock::time_point t0 = Clock::now();
   std::vector<zmq::message_t> parts;
   while (!Stopped(stop)) {
-    if (!Wait(rep, std::chrono::milliseconds(100)) || !Receive(rep, &parts, zmq::recv_flags::dontwait)) continue;
+    if (!Wait(rep, std::chrono::milliseconds(100)) ||
+        !Receive(rep, &parts, zmq::recv_flags::dontwait))
+      continue;
     bool close = false;
     std::string reply;
     if (parts.size() != 1) {
-      reply = ErrorReply("message: " + std::to_string(parts.size()) + " parts; a request is one JSON object");
+      reply = ErrorReply("message: " + std::to_string(parts.size()) +
+                         " parts; a request is one JSON object");
     } else {
       reply = Answer(s, parts[0].to_string(), Seconds(Clock::now() - t0), &close);
     }
@@ -175,14 +186,17 @@ void ServeLockstep(Session& s, const ServeOptions& o, const std::atomic<bool>* s
 }
 
 RealtimeStats ServeRealtime(Session& s, const ServeOptions& o, const std::atomic<bool>* stop) {
-  if (!(o.speed > 0.0 && o.speed <= 100.0)) throw InputError("--speed " + FormatDouble(o.speed) + ": must be in (0, 100]");
+  if (!(o.speed > 0.0 && o.speed <= 100.0))
+    throw InputError("--speed " + FormatDouble(o.speed) + ": must be in (0, 100]");
   if (!(o.silence_s > 0.0 && o.silence_s <= 3600.0))
     throw InputError("--silence-s " + FormatDouble(o.silence_s) + ": must be in (0, 3600]");
   const std::string commands = o.commands_bind.empty() ? CommandsEndpoint(o.bind) : o.commands_bind;
   zmq::context_t ctx(1);
   zmq::socket_t pub = Bind(ctx, zmq::socket_type::pub, o.bind, o.allow_remote, "--bind");
-  zmq::socket_t pull = Bind(ctx, zmq::socket_type::pull, commands, o.allow_remote, "--commands-bind");
-  if (o.on_ready) o.on_ready({pub.get(zmq::sockopt::last_endpoint), pull.get(zmq::sockopt::last_endpoint)});
+  zmq::socket_t pull =
+      Bind(ctx, zmq::socket_type::pull, commands, o.allow_remote, "--commands-bind");
+  if (o.on_ready)
+    o.on_ready({pub.get(zmq::sockopt::last_endpoint), pull.get(zmq::sockopt::last_endpoint)});
 
   RealtimeStats st;
   const Clock::time_point t0 = Clock::now();
@@ -197,11 +211,18 @@ RealtimeStats ServeRealtime(Session& s, const ServeOptions& o, const std::atomic
 
   const auto status = [&] {
     const Episode& e = s.episode();
-    Json j{{"v", kProtocolVersion}, {"type", "status"},       {"wall_s", wall()},
-           {"t", e.time_s()},       {"episode", s.episode_index()},
+    Json j{{"v", kProtocolVersion},
+           {"type", "status"},
+           {"wall_s", wall()},
+           {"t", e.time_s()},
+           {"episode", s.episode_index()},
            {"lag_s", Seconds(Clock::now() - origin) - e.time_s() / o.speed},
-           {"commands", st.commands}, {"dropped", st.dropped}, {"last_error", last_error},
-           {"failsafe", s.failing_safe()}, {"blowers", s.Blowers()}, {"done", e.done()},
+           {"commands", st.commands},
+           {"dropped", st.dropped},
+           {"last_error", last_error},
+           {"failsafe", s.failing_safe()},
+           {"blowers", s.Blowers()},
+           {"done", e.done()},
            {"outcome", OutcomeName(e.outcome())}};
     Publish(pub, "status", j);
   };
@@ -209,7 +230,8 @@ RealtimeStats ServeRealtime(Session& s, const ServeOptions& o, const std::atomic
   const auto take_commands = [&] {
     while (Receive(pull, &parts, zmq::recv_flags::dontwait)) {
       try {
-        if (parts.size() != 1) throw ProtocolError("message: " + std::to_string(parts.size()) + " parts");
+        if (parts.size() != 1)
+          throw ProtocolError("message: " + std::to_string(parts.size()) + " parts");
         const Request r = Decode(parts[0].to_string_view());
         switch (r.type) {
           case Request::Type::kCommand:
@@ -225,8 +247,9 @@ RealtimeStats ServeRealtime(Session& s, const ServeOptions& o, const std::atomic
             last_command_s = wall();
             break;
           default:
-            throw ProtocolError(std::string("type: '") + RequestTypeName(r.type) +
-                                "' is a lock-step request; real time takes command, blower and reset");
+            throw ProtocolError(
+                std::string("type: '") + RequestTypeName(r.type) +
+                "' is a lock-step request; real time takes command, blower and reset");
         }
         ++st.commands;
       } catch (const ProtocolError& e) {
@@ -258,8 +281,8 @@ RealtimeStats ServeRealtime(Session& s, const ServeOptions& o, const std::atomic
     // wait for the wall clock to reach the end of the next step, taking commands meanwhile:
     // poll to the last millisecond, then sleep to the due time.
     const Clock::time_point due =
-        origin + std::chrono::duration_cast<Clock::duration>(
-                     std::chrono::duration<double>((e.time_s() + 1.0 / e.scene().physics.rate_hz) / o.speed));
+        origin + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                     (e.time_s() + 1.0 / e.scene().physics.rate_hz) / o.speed));
     for (;;) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(due - Clock::now());
       if (left.count() < 1) break;

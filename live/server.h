@@ -17,9 +17,9 @@ struct ServeOptions {
   std::string commands_bind;                  ///< real time's PULL; empty: bind's TCP port + 1
   bool allow_remote = false;                  ///< bind an address other than loopback
   double speed = 1.0;                         ///< real time: sim seconds per wall second
-  double silence_s = 1.0;                     ///< real time: fail safe after this long without a command
-  double duration_s = 0.0;                    ///< real time: stop after this much wall time (0: when stopped)
-  double status_hz = 1.0;                     ///< real time: status messages a wall second
+  double silence_s = 1.0;   ///< real time: fail safe after this long without a command
+  double duration_s = 0.0;  ///< real time: stop after this much wall time (0: when stopped)
+  double status_hz = 1.0;   ///< real time: status messages a wall second
   /// Called once the sockets are bound, with their endpoints (a "*" port resolved).
   std::function<void(const std::vector<std::string>& endpoints)> on_ready;
 };

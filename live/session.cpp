@@ -1,9 +1,8 @@
 #include "live/session.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
-
-#include <Eigen/Geometry>
 
 #include "base/angles.h"
 #include "base/error.h"
@@ -17,32 +16,19 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-/// A heading the controller sets between steps.
-class SetHeading : public Guidance {
- public:
-  explicit SetHeading(const double* heading_rad) : heading_rad_(heading_rad) {}
-  GuidanceCommand Update(const SensedPose&, double) override {
-    GuidanceCommand c;
-    c.heading_rad = *heading_rad_;
-    return c;
-  }
-
- private:
-  const double* heading_rad_;
-};
-
 Json Pose(const BoatState& s) {
-  return {{"x", s.p_world.x()}, {"y", s.p_world.y()}, {"z", s.p_world.z()},
+  return {{"x", s.p_world.x()}, {"y", s.p_world.y()},   {"z", s.p_world.z()},
           {"roll", s.roll_rad}, {"pitch", s.pitch_rad}, {"yaw", s.yaw_rad}};
 }
 
 // a rigid body of a capture frame: position and unit quaternion (x, y, z, w) of Z-Y-X angles.
-Json Body(int id, const std::string& name, double x, double y, double z, double roll, double pitch, double yaw) {
+Json Body(int id, const std::string& name, double x, double y, double z, double roll, double pitch,
+          double yaw) {
   const Eigen::Quaterniond q = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                                Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
                                Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
-  return {{"id", id}, {"name", name}, {"x", x}, {"y", y}, {"z", z},
-          {"qx", q.x()}, {"qy", q.y()}, {"qz", q.z()}, {"qw", q.w()}};
+  return {{"id", id},    {"name", name}, {"x", x},      {"y", y},     {"z", z},
+          {"qx", q.x()}, {"qy", q.y()},  {"qz", q.z()}, {"qw", q.w()}};
 }
 
 }  // namespace
@@ -60,25 +46,28 @@ Session::~Session() {
 }
 
 void Session::Begin(Scene scene, uint64_t seed, Control control) {
-  // the guidance first: maze control needs the scene's table (loaded or trained now).
+  // everything that can fail first (maze control's table, loaded or trained now), then the swap.
+  std::shared_ptr<const Policy> policy;
   std::unique_ptr<Guidance> guidance;
-  executor_ = nullptr;
-  policy_ = nullptr;
-  move_ = Action::kUp;
-  heading_rad_ = scene.start.heading_rad;
+  const PolicyExecutor* executor = nullptr;
   if (control == Control::kMaze) {
-    policy_ = LoadOrTrainPolicy(scene, options_.policy_file);
-    auto ex = std::make_unique<PolicyExecutor>(policy_, scene,
-                                               [this](const tacksim::State&) { return move_; }, true);
-    executor_ = ex.get();
+    policy = LoadOrTrainPolicy(scene, options_.policy_file);
+    auto ex = std::make_unique<PolicyExecutor>(
+        policy, scene, [this](const tacksim::State&) { return move_; }, true);
+    executor = ex.get();
     guidance = std::move(ex);
   } else {
-    guidance = std::make_unique<SetHeading>(&heading_rad_);
+    guidance = std::make_unique<FollowHeading>(&heading_rad_);
   }
-  const std::vector<BlowerParams>& blowers = scene.wind.blowers;
-  episode_ = std::make_unique<Episode>(scene, seed, std::move(guidance));
+  auto episode = std::make_unique<Episode>(scene, seed, std::move(guidance));
+  Finish();
+  episode_ = std::move(episode);
+  policy_ = std::move(policy);
+  executor_ = executor;
   control_ = control;
   seed_ = seed;
+  move_ = Action::kUp;
+  heading_rad_ = scene.start.heading_rad;
   ++episode_index_;
   written_ = true;  // nothing to write until it steps or is commanded
   received_.clear();
@@ -96,20 +85,19 @@ void Session::Begin(Scene scene, uint64_t seed, Control control) {
     return true;
   });
   blower_speed_mps_.clear();
-  for (const BlowerParams& b : blowers) blower_speed_mps_.push_back(b.speed_mps);
-  blower_on_.assign(blowers.size(), 1);
+  for (const BlowerParams& b : scene.wind.blowers) blower_speed_mps_.push_back(b.speed_mps);
+  blower_on_.assign(scene.wind.blowers.size(), 1);
   if (policy_) {
-    const Eigen::Vector2d p = episode_->scene().start.position_m;
+    const Eigen::Vector2d p = scene.start.position_m;
     maze_state_ = StateAt(policy_->maze, {p.x(), p.y()}, 0);
   }
   last_stamp_s_ = -1.0;
 }
 
 void Session::Reset(const Request& r) {
-  Scene scene = options_.load(r.overrides);  // a bad override throws before anything changes
-  Finish();
+  // a bad override or table throws before anything changes.
+  Begin(options_.load(r.overrides), r.seed, r.control);
   overrides_ = r.overrides;
-  Begin(std::move(scene), r.seed, r.control);
 }
 
 void Session::Event(const std::string& name) {
@@ -119,10 +107,13 @@ void Session::Event(const std::string& name) {
 }
 
 void Session::CheckCommand(const BoatCommand& c) const {
-  if (c.kind == BoatCommand::Kind::kNone || (c.kind == BoatCommand::Kind::kMove) == (control_ == Control::kMaze)) return;
-  throw ProtocolError(control_ == Control::kMaze
-                          ? "command: this episode is sailed by maze moves (reset with control heading for others)"
-                          : "move: this episode has heading control (reset with control maze for moves)");
+  if (c.kind == BoatCommand::Kind::kNone ||
+      (c.kind == BoatCommand::Kind::kMove) == (control_ == Control::kMaze))
+    return;
+  throw ProtocolError(
+      control_ == Control::kMaze
+          ? "command: this episode is sailed by maze moves (reset with control heading for others)"
+          : "move: this episode has heading control (reset with control maze for moves)");
 }
 
 void Session::Command(const BoatCommand& c, double wall_s) {
@@ -157,8 +148,8 @@ void Session::Command(const BoatCommand& c, double wall_s) {
 void Session::Blower(const BlowerCommand& b, double wall_s) {
   const size_t n = blower_speed_mps_.size();
   if (b.index < 0 || static_cast<size_t>(b.index) >= n)
-    throw ProtocolError("index: " + std::to_string(b.index) + ": the scene has " + std::to_string(n) + " blower" +
-                        (n == 1 ? "" : "s"));
+    throw ProtocolError("index: " + std::to_string(b.index) + ": the scene has " +
+                        std::to_string(n) + " blower" + (n == 1 ? "" : "s"));
   const size_t i = static_cast<size_t>(b.index);
   if (b.on >= 0) blower_on_[i] = static_cast<char>(b.on);
   if (b.speed_mps >= 0.0) blower_speed_mps_[i] = b.speed_mps;
@@ -167,7 +158,8 @@ void Session::Blower(const BlowerCommand& b, double wall_s) {
   episode_->SetBlowerSpeeds(speeds);
   ++commands_total_;
   written_ = false;
-  received_.push_back({wall_s, episode_->time_s(), "blower", static_cast<double>(b.index), speeds[i]});
+  received_.push_back(
+      {wall_s, episode_->time_s(), "blower", static_cast<double>(b.index), speeds[i]});
   Event("blower");
 }
 
@@ -175,10 +167,13 @@ void Session::FailSafeNow(double wall_s) {
   if (failing_safe_) return;
   failing_safe_ = true;
   const Scene& s = episode_->scene();
-  servos_ = {true, failsafe_.rudder_rad,
-             failsafe_.ease_sheet ? s.control.trim.sheet_max_rad : episode_->sheet_servo().target()};
-  servo_line_ = std::make_unique<DelayLine<Servos>>(s.control.latency_s);  // what was on its way is lost
-  received_.push_back({wall_s, episode_->time_s(), "failsafe", servos_.rudder_rad, servos_.sheet_rad});
+  servos_ = {
+      true, failsafe_.rudder_rad,
+      failsafe_.ease_sheet ? s.control.trim.sheet_max_rad : episode_->sheet_servo().target()};
+  servo_line_ =
+      std::make_unique<DelayLine<Servos>>(s.control.latency_s);  // what was on its way is lost
+  received_.push_back(
+      {wall_s, episode_->time_s(), "failsafe", servos_.rudder_rad, servos_.sheet_rad});
   Event("failsafe");
 }
 
@@ -186,7 +181,8 @@ long Session::StepsOf(double duration_s) const {
   const double steps = duration_s * episode_->scene().physics.rate_hz;
   const double whole = std::round(steps);
   if (!(std::abs(steps - whole) <= 1e-6 * std::max(1.0, whole)) || whole < 1.0)
-    throw ProtocolError("duration_s: " + FormatDouble(duration_s) + " is not a whole number of physics steps (" +
+    throw ProtocolError("duration_s: " + FormatDouble(duration_s) +
+                        " is not a whole number of physics steps (" +
                         FormatDouble(1.0 / episode_->scene().physics.rate_hz) + " s)");
   return static_cast<long>(whole);
 }
@@ -230,9 +226,14 @@ Json Session::State() {
   j["steps"] = e.steps();
   j["pose"] = Pose(b);
   j["velocity"] = {{"u", b.v_body.x()}, {"v", b.v_body.y()}, {"r", b.w_body.z()}};
-  j["sensed"] = {{"valid", s.valid}, {"stamp_s", s.stamp_s}, {"x", s.p_world.x()}, {"y", s.p_world.y()},
+  j["sensed"] = {{"valid", s.valid},
+                 {"stamp_s", s.stamp_s},
+                 {"x", s.p_world.x()},
+                 {"y", s.p_world.y()},
                  {"yaw", s.yaw_rad}};
-  j["servos"] = {{"rudder_rad", e.rudder_rad()}, {"sheet_rad", e.sheet_servo().angle()}, {"boom_rad", e.boom_rad()}};
+  j["servos"] = {{"rudder_rad", e.rudder_rad()},
+                 {"sheet_rad", e.sheet_servo().angle()},
+                 {"boom_rad", e.boom_rad()}};
   j["wind"] = {{"x", e.wind_at_sail().x()}, {"y", e.wind_at_sail().y()}, {"awa", e.awa_rad()}};
   j["heading_set"] = e.command().heading_rad;
   if (policy_) {
@@ -258,13 +259,15 @@ Json Session::Frame() const {
   j["v"] = kProtocolVersion;
   j["type"] = "frame";
   j["frame"] = frame_;
-  j["t"] = s.stamp_s;           // when the sample was taken, sim time
+  j["t"] = s.stamp_s;             // when the sample was taken, sim time
   j["delivered_t"] = e.time_s();  // when it came out of the capture pipeline
   Json bodies = Json::array();
-  bodies.push_back(Body(1, "boat", s.p_world.x(), s.p_world.y(), s.z_m, s.roll_rad, s.pitch_rad, s.yaw_rad));
+  bodies.push_back(
+      Body(1, "boat", s.p_world.x(), s.p_world.y(), s.z_m, s.roll_rad, s.pitch_rad, s.yaw_rad));
   int id = 2;
   for (const ObstacleParams& o : e.scene().obstacles)
-    bodies.push_back(Body(id++, "obstacle", o.center_m.x(), o.center_m.y(), 0.0, 0.0, 0.0, o.yaw_rad));
+    bodies.push_back(
+        Body(id++, "obstacle", o.center_m.x(), o.center_m.y(), 0.0, 0.0, 0.0, o.yaw_rad));
   j["bodies"] = std::move(bodies);
   return j;
 }
@@ -278,7 +281,9 @@ Json Session::TakeEvents() {
 Json Session::Blowers() const {
   Json out = Json::array();
   for (size_t i = 0; i < blower_speed_mps_.size(); ++i)
-    out.push_back({{"index", i}, {"on", static_cast<bool>(blower_on_[i])}, {"speed_mps", blower_speed_mps_[i]}});
+    out.push_back({{"index", i},
+                   {"on", static_cast<bool>(blower_on_[i])},
+                   {"speed_mps", blower_speed_mps_[i]}});
   return out;
 }
 
@@ -296,7 +301,8 @@ Json Session::Info() const {
   j["capture_rate_hz"] = s.sensors.mocap.rate_hz;
   j["link_latency_s"] = s.control.latency_s;
   j["pool_m"] = {s.pool.width_m, s.pool.length_m};
-  j["goal"] = {{"x", s.goal.position_m.x()}, {"y", s.goal.position_m.y()}, {"radius_m", s.goal.radius_m}};
+  j["goal"] = {
+      {"x", s.goal.position_m.x()}, {"y", s.goal.position_m.y()}, {"radius_m", s.goal.radius_m}};
   Json obstacles = Json::array();
   int id = 2;
   for (const ObstacleParams& o : s.obstacles)
@@ -327,8 +333,8 @@ void Session::Finish() {
   summary["commands_received"] = received_.size();
   std::string csv = "wall_s,t,command,a,b\n";
   for (const Received& r : received_)
-    csv += FormatDouble(r.wall_s) + "," + FormatDouble(r.t_s) + "," + r.what + "," + FormatDouble(r.a) + "," +
-           FormatDouble(r.b) + "\n";
+    csv += FormatDouble(r.wall_s) + "," + FormatDouble(r.t_s) + "," + r.what + "," +
+           FormatDouble(r.a) + "," + FormatDouble(r.b) + "\n";
   char name[32];
   std::snprintf(name, sizeof name, "/episode-%03d", episode_index_);
   const std::string dir = options_.out_dir + name;

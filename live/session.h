@@ -7,10 +7,9 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "live/protocol.h"
 #include "sim/control.h"
@@ -129,15 +128,16 @@ class Session {
   Servos servos_;
   bool failing_safe_ = false;
   FailSafe failsafe_;
-  std::shared_ptr<const Policy> policy_;     // maze control's table and maze
+  std::shared_ptr<const Policy> policy_;      // maze control's table and maze
   const PolicyExecutor* executor_ = nullptr;  // maze control: the episode's guidance
   tacksim::State maze_state_;
   std::vector<double> blower_speed_mps_;
   std::vector<char> blower_on_;
   double last_stamp_s_ = -1.0;
   long frame_ = 0;
-  nlohmann::ordered_json events_ = nlohmann::ordered_json::array();        // since the last reply
-  nlohmann::ordered_json live_events_ = nlohmann::ordered_json::array();   // since the last TakeEvents
+  nlohmann::ordered_json events_ = nlohmann::ordered_json::array();  // since the last reply
+  nlohmann::ordered_json live_events_ =
+      nlohmann::ordered_json::array();  // since the last TakeEvents
   std::vector<Received> received_;
   long commands_total_ = 0;
 };

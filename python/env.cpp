@@ -16,20 +16,6 @@
 namespace tacksim::gym {
 namespace {
 
-/// A heading the outside agent sets before each step.
-class OutsideHeading : public Guidance {
- public:
-  explicit OutsideHeading(const double* heading_rad) : heading_rad_(heading_rad) {}
-  GuidanceCommand Update(const SensedPose&, double) override {
-    GuidanceCommand c;
-    c.heading_rad = *heading_rad_;
-    return c;
-  }
-
- private:
-  const double* heading_rad_;
-};
-
 /// fn(i) for i in [0, n) on `threads` OpenMP threads (0: one per core). OpenMP keeps its threads
 /// between calls, so that a vector step of a millisecond or two pays no thread start (starting
 /// them at every step gave 1.3-1.5x on 2 threads). Each thread owns a fixed contiguous share of
@@ -150,7 +136,7 @@ void EnvCore::Reset(uint64_t seed) {
     executor_ = ex.get();
     guidance = std::move(ex);
   } else {
-    guidance = std::make_unique<OutsideHeading>(&heading_rad_);
+    guidance = std::make_unique<FollowHeading>(&heading_rad_);
   }
   episode_ = std::make_unique<Episode>(model_, seed, std::move(guidance));
   episode_->set_logging(false);

@@ -100,6 +100,20 @@ class HoldHeading : public Guidance {
   double heading_rad_;
 };
 
+/// Follows the heading its owner sets between steps (Python's Env, tacksim serve).
+class FollowHeading : public Guidance {
+ public:
+  explicit FollowHeading(const double* heading_rad) : heading_rad_(heading_rad) {}
+  GuidanceCommand Update(const SensedPose&, double) override {
+    GuidanceCommand c;
+    c.heading_rad = *heading_rad_;
+    return c;
+  }
+
+ private:
+  const double* heading_rad_;
+};
+
 /// One row of trajectory.csv (SI units, radians).
 struct TrajectoryRow {
   double t, x, y, z, roll, pitch, yaw, u, v, r;

@@ -63,21 +63,38 @@ def _boat_command(heading, rudder, sheet, move):
     return out
 
 
-class Session:
+class _Socket:
+    """One ZeroMQ socket connected to the server; closed by close() or at the end of a with."""
+
+    def __init__(self, kind, endpoint, context=None, linger_ms=0):
+        self.endpoint = endpoint
+        self._socket = (context or zmq.Context.instance()).socket(kind)
+        self._socket.setsockopt(zmq.LINGER, linger_ms)
+        self._socket.connect(endpoint)
+
+    def close(self):
+        if self._socket is not None:
+            self._socket.close()
+            self._socket = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+class Session(_Socket):
     """A lock-step session (REQ socket). Every call waits at most `timeout_s` for the reply."""
 
     def __init__(self, endpoint, timeout_s=30.0, context=None):
-        self.endpoint = endpoint
         self.timeout_s = timeout_s
-        self._context = context or zmq.Context.instance()
-        self._socket = None
-        self._open()
+        self._context = context
+        self._open(endpoint)
 
-    def _open(self):
-        self._socket = self._context.socket(zmq.REQ)
-        self._socket.setsockopt(zmq.LINGER, 0)
+    def _open(self, endpoint):
+        _Socket.__init__(self, zmq.REQ, endpoint, self._context)
         self._socket.setsockopt(zmq.RCVTIMEO, int(self.timeout_s * 1000))
-        self._socket.connect(self.endpoint)
 
     def request(self, raw):
         """Sends one message (bytes) and returns the reply as a dict; RemoteError for an error reply."""
@@ -86,8 +103,8 @@ class Session:
             reply = self._socket.recv()
         except zmq.Again:
             # a REQ socket that lost its reply is stuck: a fresh one serves the next request.
-            self._socket.close()
-            self._open()
+            self.close()
+            self._open(self.endpoint)
             raise TimeoutError(f"{self.endpoint}: no reply within {self.timeout_s} s") from None
         out = json.loads(reply)
         if out.get("type") == "error":
@@ -124,17 +141,6 @@ class Session:
         self.close()
         return out
 
-    def close(self):
-        if self._socket is not None:
-            self._socket.close()
-            self._socket = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
 
 def connect(endpoint, timeout_s=30.0):
     """A lock-step session with `tacksim serve SCENE --lockstep --bind ENDPOINT`."""
@@ -146,15 +152,13 @@ def pose_tuple(state):
     return tuple(state["pose"][k] for k in POSE_KEYS)
 
 
-class Subscriber:
+class Subscriber(_Socket):
     """Real time's published messages: ("frame" | "event" | "status", dict)."""
 
     def __init__(self, endpoint, topics=("frame", "event", "status"), context=None):
-        self._socket = (context or zmq.Context.instance()).socket(zmq.SUB)
-        self._socket.setsockopt(zmq.LINGER, 0)
+        super().__init__(zmq.SUB, endpoint, context)
         for t in topics:
             self._socket.setsockopt(zmq.SUBSCRIBE, t.encode())
-        self._socket.connect(endpoint)
 
     def recv(self, timeout_s=None):
         """The next message as (topic, dict); None after `timeout_s` without one."""
@@ -163,23 +167,13 @@ class Subscriber:
         topic, body = self._socket.recv_multipart()
         return topic.decode(), json.loads(body)
 
-    def close(self):
-        self._socket.close()
 
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-
-class Commander:
-    """Real time's commands (PUSH): taken by the server whenever they arrive."""
+class Commander(_Socket):
+    """Real time's commands (PUSH): taken by the server whenever they arrive. Closing waits up to a
+    second for what was sent to leave."""
 
     def __init__(self, endpoint, context=None):
-        self._socket = (context or zmq.Context.instance()).socket(zmq.PUSH)
-        self._socket.setsockopt(zmq.LINGER, 0)
-        self._socket.connect(endpoint)
+        super().__init__(zmq.PUSH, endpoint, context, linger_ms=1000)
 
     def send_raw(self, raw):
         self._socket.send(raw)
@@ -197,15 +191,6 @@ class Commander:
 
     def reset(self, seed=0, overrides=None):
         self._socket.send(_message("reset", seed=int(seed), overrides=overrides))
-
-    def close(self):
-        self._socket.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
 
 def subscribe(endpoint, topics=("frame", "event", "status")):

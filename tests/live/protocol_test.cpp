@@ -7,9 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace tacksim::live {
 namespace {
@@ -26,7 +25,8 @@ std::string ErrorOf(const std::string& message) {
 }
 
 TEST(ProtocolTest, EachRequestDecodesToItsFields) {
-  Request r = Decode(R"({"v":1,"type":"reset","seed":7,"overrides":{"b.k":2.5,"a.k":true,"c":"x"},"control":"maze"})");
+  Request r = Decode(
+      R"({"v":1,"type":"reset","seed":7,"overrides":{"b.k":2.5,"a.k":true,"c":"x"},"control":"maze"})");
   EXPECT_EQ(r.type, Request::Type::kReset);
   EXPECT_EQ(r.seed, 7u);
   EXPECT_EQ(r.control, Control::kMaze);
@@ -70,11 +70,15 @@ TEST(ProtocolTest, EachRequestDecodesToItsFields) {
 TEST(ProtocolTest, SeedsAreExactIntegersUpTo2To53) {
   EXPECT_EQ(Decode(R"({"v":1,"type":"reset","seed":9007199254740992})").seed, uint64_t{1} << 53);
   EXPECT_EQ(Decode(R"({"v":1,"type":"reset","seed":3.0})").seed, 3u);
-  EXPECT_THAT(ErrorOf(R"({"v":1,"type":"reset","seed":9007199254740993})"), HasSubstr("seed: 9007199254740993 is over 2^53"));
-  EXPECT_THAT(ErrorOf(R"({"v":1,"type":"reset","seed":3.5})"), HasSubstr("seed: must be a whole number"));
+  EXPECT_THAT(ErrorOf(R"({"v":1,"type":"reset","seed":9007199254740993})"),
+              HasSubstr("seed: 9007199254740993 is over 2^53"));
+  EXPECT_THAT(ErrorOf(R"({"v":1,"type":"reset","seed":3.5})"),
+              HasSubstr("seed: must be a whole number"));
   EXPECT_THAT(ErrorOf(R"({"v":1,"type":"reset","seed":-1})"), HasSubstr("seed: -1 is outside"));
-  EXPECT_THAT(ErrorOf(R"({"v":1,"type":"reset","seed":true})"), HasSubstr("seed: must be a number"));
-  EXPECT_THAT(ErrorOf(R"({"v":1,"type":"reset","seed":1e400})"), HasSubstr("message: not JSON"));  // beyond a double
+  EXPECT_THAT(ErrorOf(R"({"v":1,"type":"reset","seed":true})"),
+              HasSubstr("seed: must be a number"));
+  EXPECT_THAT(ErrorOf(R"({"v":1,"type":"reset","seed":1e400})"),
+              HasSubstr("message: not JSON"));  // beyond a double
 }
 
 TEST(ProtocolTest, WhatCannotBeTakenIsRefusedWithTheFieldNamed) {
@@ -93,21 +97,28 @@ TEST(ProtocolTest, WhatCannotBeTakenIsRefusedWithTheFieldNamed) {
       {R"({"v":1,"type":7})", "type: must be a string"},
       {R"({"v":1,"type":"info","extra":1})", "extra: unknown field of a info message"},
       {R"({"v":1,"type":"step","heading_rad":1})", "duration_s: must be > 0"},
-      {R"({"v":1,"type":"step","heading_rad":"1","duration_s":1})", "heading_rad: must be a number"},
-      {R"({"v":1,"type":"step","heading_rad":1e308,"duration_s":1})", "heading_rad: 1e+308 is outside"},
-      {R"({"v":1,"type":"step","heading_rad":1,"duration_s":1e9})", "duration_s: 1e+09 is outside [0, 600]"},
+      {R"({"v":1,"type":"step","heading_rad":"1","duration_s":1})",
+       "heading_rad: must be a number"},
+      {R"({"v":1,"type":"step","heading_rad":1e308,"duration_s":1})",
+       "heading_rad: 1e+308 is outside"},
+      {R"({"v":1,"type":"step","heading_rad":1,"duration_s":1e9})",
+       "duration_s: 1e+09 is outside [0, 600]"},
       {R"({"v":1,"type":"step","heading_rad":1,"duration_s":-1})", "duration_s: -1 is outside"},
       {R"({"v":1,"type":"step","rudder_rad":0.1,"duration_s":1})", "sheet_rad: missing"},
-      {R"({"v":1,"type":"step","heading_rad":1,"rudder_rad":0,"sheet_rad":0,"duration_s":1})", "command: give one of"},
+      {R"({"v":1,"type":"step","heading_rad":1,"rudder_rad":0,"sheet_rad":0,"duration_s":1})",
+       "command: give one of"},
       {R"({"v":1,"type":"step","move":"down"})", "move: 'down': expected left, right or up"},
       {R"({"v":1,"type":"command","move":"up"})", "command: give heading_rad"},
       {R"({"v":1,"type":"command"})", "command: give heading_rad"},
-      {R"({"v":1,"type":"reset","overrides":{"a":[1,2]}})", "overrides.a: must be a number, a boolean or a string"},
-      {R"({"v":1,"type":"reset","overrides":{"a":"x\u0000y"}})", "overrides.a: a control character"},
+      {R"({"v":1,"type":"reset","overrides":{"a":[1,2]}})",
+       "overrides.a: must be a number, a boolean or a string"},
+      {R"({"v":1,"type":"reset","overrides":{"a":"x\u0000y"}})",
+       "overrides.a: a control character"},
       {R"({"v":1,"type":"reset","overrides":{"":1}})", "overrides: an empty key"},
       {R"({"v":1,"type":"reset","overrides":["nokey"]})", "overrides[0]:"},
       {R"({"v":1,"type":"reset","overrides":5})", "overrides: must be an object"},
-      {R"({"v":1,"type":"reset","control":"joystick"})", "control: 'joystick': expected heading or maze"},
+      {R"({"v":1,"type":"reset","control":"joystick"})",
+       "control: 'joystick': expected heading or maze"},
       {R"({"v":1,"type":"blower","on":true})", "index: missing"},
       {R"({"v":1,"type":"blower","index":1.5,"on":true})", "index: must be an integer"},
       {R"({"v":1,"type":"blower","index":-1,"on":true})", "index: outside"},
@@ -120,7 +131,8 @@ TEST(ProtocolTest, WhatCannotBeTakenIsRefusedWithTheFieldNamed) {
 
 TEST(ProtocolTest, AnOversizedMessageIsRefusedUnread) {
   std::string big = R"({"v":1,"type":"info","pad":")" + std::string(kMaxMessageBytes, 'x') + "\"}";
-  EXPECT_THAT(ErrorOf(big), HasSubstr("message: " + std::to_string(big.size()) + " bytes; the limit is 65536"));
+  EXPECT_THAT(ErrorOf(big),
+              HasSubstr("message: " + std::to_string(big.size()) + " bytes; the limit is 65536"));
 }
 
 TEST(ProtocolTest, TheErrorReplyIsValidJsonWhateverTheText) {

@@ -12,7 +12,6 @@
 #include <random>
 #include <string>
 #include <thread>
-
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
 
@@ -28,17 +27,20 @@ const std::string kScenes = std::string(TACKSIM_SOURCE_DIR) + "/scenes/";
 
 SessionOptions Options(const std::string& mode) {
   SessionOptions o;
-  o.load = [](const std::vector<SceneOverride>& more) { return LoadScene(kScenes + "testbed.yaml", more); };
+  o.load = [](const std::vector<SceneOverride>& more) {
+    return LoadScene(kScenes + "testbed.yaml", more);
+  };
   o.version = "test";
   o.mode = mode;
   return o;
 }
 
 TEST(ServerTest, OnlyLoopbackIsServedUnlessAllowed) {
-  for (const char* ok : {"tcp://127.0.0.1:5555", "tcp://localhost:1", "tcp://[::1]:65535", "tcp://127.0.0.1:*",
-                         "ipc:///tmp/x.sock", "inproc://pool"})
+  for (const char* ok : {"tcp://127.0.0.1:5555", "tcp://localhost:1", "tcp://[::1]:65535",
+                         "tcp://127.0.0.1:*", "ipc:///tmp/x.sock", "inproc://pool"})
     EXPECT_EQ(EndpointProblem(ok, false), "") << ok;
-  for (const char* remote : {"tcp://0.0.0.0:5555", "tcp://*:5555", "tcp://192.168.1.4:5555", "tcp://eth0:5555"}) {
+  for (const char* remote :
+       {"tcp://0.0.0.0:5555", "tcp://*:5555", "tcp://192.168.1.4:5555", "tcp://eth0:5555"}) {
     EXPECT_THAT(EndpointProblem(remote, false), HasSubstr("--allow-remote")) << remote;
     EXPECT_EQ(EndpointProblem(remote, true), "") << remote;
   }
@@ -98,12 +100,12 @@ TEST(ServerTest, TenThousandMalformedMessagesEachGetAnErrorAndAValidRequestIsSti
   zmq::socket_t c = Client(ctx, server.endpoint());
   const std::string valid = R"({"v":1,"type":"step","heading_rad":0.5,"duration_s":0.025})";
   const std::vector<std::string> templates = {
-      valid,
-      R"({"v":1,"type":"reset","seed":3,"overrides":{"wind.blowers[0].speed_mps":2.0}})",
+      valid, R"({"v":1,"type":"reset","seed":3,"overrides":{"wind.blowers[0].speed_mps":2.0}})",
       R"({"v":1,"type":"blower","index":0,"on":false,"speed_mps":3})",
       R"({"v":1,"type":"step","rudder_rad":0.1,"sheet_rad":0.2,"duration_s":0.1})"};
-  const std::vector<std::string> wrong_values = {"\"x\"", "null", "true", "[]", "{}", "1e999", "-1e308",
-                                                 "18446744073709551616", "-0", "1e-320", "\"\\u0000\""};
+  const std::vector<std::string> wrong_values = {
+      "\"x\"", "null",   "true",       "[]", "{}", "1e999", "-1e308", "18446744073709551616",
+      "-0",    "1e-320", "\"\\u0000\""};
   std::mt19937_64 rng(20261223);
   int errors = 0;
   for (int i = 0; i < 10000; ++i) {
@@ -144,7 +146,8 @@ TEST(ServerTest, TenThousandMalformedMessagesEachGetAnErrorAndAValidRequestIsSti
   zmq::message_t reply;
   ASSERT_TRUE(c.recv(reply));
   EXPECT_THAT(reply.to_string(), HasSubstr("2 parts"));
-  EXPECT_THAT(Ask(c, std::string(kMaxMessageBytes + 1, ' '))["error"].get<std::string>(), HasSubstr("the limit is"));
+  EXPECT_THAT(Ask(c, std::string(kMaxMessageBytes + 1, ' '))["error"].get<std::string>(),
+              HasSubstr("the limit is"));
   Ask(c, R"({"v":1,"type":"reset","seed":0})");
   const Json st = Ask(c, valid);
   EXPECT_EQ(st["type"], "step");
@@ -157,7 +160,8 @@ TEST(ServerTest, AClientThatVanishesMidStepLeavesTheServerToTheNext) {
   {
     zmq::socket_t gone = Client(ctx, server.endpoint());
     gone.set(zmq::sockopt::linger, 5000);  // the request is delivered after the close
-    gone.send(zmq::buffer(std::string(R"({"v":1,"type":"step","heading_rad":1,"duration_s":30})")), zmq::send_flags::none);
+    gone.send(zmq::buffer(std::string(R"({"v":1,"type":"step","heading_rad":1,"duration_s":30})")),
+              zmq::send_flags::none);
   }  // closed before the reply
   zmq::socket_t next = Client(ctx, server.endpoint());
   const Json info = Ask(next, R"({"v":1,"type":"info"})");
@@ -173,9 +177,11 @@ TEST(ServerTest, TheSameRequestsGiveTheSameBytes) {
     LockstepServer server;
     zmq::context_t ctx;
     zmq::socket_t c = Client(ctx, server.endpoint());
-    for (const std::string m : {R"({"v":1,"type":"reset","seed":5})", R"({"v":1,"type":"step","heading_rad":1,"duration_s":2})",
-                                R"({"v":1,"type":"blower","index":2,"on":false})",
-                                R"({"v":1,"type":"step","rudder_rad":0.2,"sheet_rad":0.5,"duration_s":3})"}) {
+    for (const std::string m :
+         {R"({"v":1,"type":"reset","seed":5})",
+          R"({"v":1,"type":"step","heading_rad":1,"duration_s":2})",
+          R"({"v":1,"type":"blower","index":2,"on":false})",
+          R"({"v":1,"type":"step","rudder_rad":0.2,"sheet_rad":0.5,"duration_s":3})"}) {
       c.send(zmq::buffer(m), zmq::send_flags::none);
       zmq::message_t r;
       ASSERT_TRUE(c.recv(r));
@@ -211,7 +217,9 @@ TEST(ServerTest, RealTimePublishesAFramePerCaptureSampleAndFailsSafeOnSilence) {
   std::vector<zmq::message_t> parts;
   std::vector<Json> events;
   for (int k = 0; k < 3; ++k) {
-    if (k == 1) push.send(zmq::buffer(std::string(R"({"v":1,"type":"command","heading_rad":1.2})")), zmq::send_flags::none);
+    if (k == 1)
+      push.send(zmq::buffer(std::string(R"({"v":1,"type":"command","heading_rad":1.2})")),
+                zmq::send_flags::none);
     parts.clear();
     ASSERT_TRUE(zmq::recv_multipart(sub, std::back_inserter(parts)));
     events.push_back(Json::parse(parts[1].to_string()));

@@ -6,6 +6,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -37,7 +38,8 @@ SessionOptions Options(const std::string& scene, std::vector<SceneOverride> sets
   return o;
 }
 
-Request ResetTo(uint64_t seed, std::vector<SceneOverride> overrides = {}, Control c = Control::kHeading) {
+Request ResetTo(uint64_t seed, std::vector<SceneOverride> overrides = {},
+                Control c = Control::kHeading) {
   Request r;
   r.type = Request::Type::kReset;
   r.seed = seed;
@@ -167,7 +169,8 @@ TEST(SessionTest, BlowersSwitchedOffLeaveNoWindAndTheirOwnSpeedChangesNothing) {
   const int n = static_cast<int>(a.episode().scene().wind.blowers.size());
   ASSERT_GT(n, 0);
   // each blower set to the speed it has: the same bits as never touched.
-  for (int i = 0; i < n; ++i) a.Blower({i, 1, a.episode().scene().wind.blowers[static_cast<size_t>(i)].speed_mps}, 0.0);
+  for (int i = 0; i < n; ++i)
+    a.Blower({i, 1, a.episode().scene().wind.blowers[static_cast<size_t>(i)].speed_mps}, 0.0);
   a.Step(480);
   b.Step(480);
   ExpectSameState(a.episode(), b.episode());
@@ -181,14 +184,17 @@ TEST(SessionTest, BlowersSwitchedOffLeaveNoWindAndTheirOwnSpeedChangesNothing) {
   a.Step(1);
   b.Step(1);
   EXPECT_GT(a.episode().wind_at_sail().norm(), 1.5 * b.episode().wind_at_sail().norm());
-  EXPECT_THAT([&] {
-    try {
-      a.Blower({n, 1, -1.0}, 0.0);
-    } catch (const ProtocolError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  }(), HasSubstr("index: " + std::to_string(n) + ": the scene has " + std::to_string(n) + " blowers"));
+  EXPECT_THAT(
+      [&] {
+        try {
+          a.Blower({n, 1, -1.0}, 0.0);
+        } catch (const ProtocolError& e) {
+          return std::string(e.what());
+        }
+        return std::string();
+      }(),
+      HasSubstr("index: " + std::to_string(n) + ": the scene has " + std::to_string(n) +
+                " blowers"));
 }
 
 TEST(SessionTest, ADurationOfNoWholeStepsAndAWrongCommandKindAreRefused) {
@@ -204,12 +210,20 @@ TEST(SessionTest, ADurationOfNoWholeStepsAndAWrongCommandKindAreRefused) {
   EXPECT_EQ(s.commands_received(), 0);
 }
 
-TEST(SessionTest, ABadOverrideLeavesThePresentEpisodeGoing) {
-  Session s(Options("testbed.yaml"));
+TEST(SessionTest, ABadOverrideOrTableLeavesThePresentEpisodeGoing) {
+  SessionOptions o = Options("testbed.yaml");
+  o.policy_file =
+      (fs::temp_directory_path() / ("no_table_" + std::to_string(::getpid()) + ".yaml")).string();
+  Session s(o);
   s.Step(24);
   EXPECT_THROW(s.Reset(ResetTo(1, {{"pool.width_m", "-3"}})), InputError);
+  EXPECT_THROW(s.Reset(ResetTo(1, {}, Control::kMaze)), InputError);  // the table cannot be read
   EXPECT_EQ(s.episode().steps(), 24);
   EXPECT_EQ(s.episode_index(), 0);
+  EXPECT_EQ(s.control(), Control::kHeading);
+  s.Command(Heading(1.0), 0.0);  // still heading control, stepping on
+  s.Step(1);
+  EXPECT_EQ(s.episode().steps(), 25);
 }
 
 TEST(SessionTest, TheOutcomeIsOneEventAndEachEpisodeWritesItsFiles) {

@@ -128,11 +128,20 @@ def test_bad_requests_get_error_replies_and_the_server_goes_on():
         assert s.step(heading=1.0, duration_s=0.5)["t"] == 0.5
 
 
+def refused(*args):
+    """The command's exit status and stderr; a server that serves instead is a failure, not a hang."""
+    try:
+        p = subprocess.run([BINARY, *args], capture_output=True, text=True, timeout=20)
+    except subprocess.TimeoutExpired:
+        pytest.fail(f"tacksim {' '.join(args)} served instead of refusing")
+    return p.returncode, p.stderr
+
+
 def test_an_address_other_than_loopback_needs_a_flag():
-    p = tacksim_cli("serve", TESTBED, "--lockstep", "--bind", "tcp://0.0.0.0:5999", check=False)
-    assert p.returncode == 2 and "--bind tcp://0.0.0.0:5999: not a loopback address" in p.stderr
-    p = tacksim_cli("serve", TESTBED, "--bind", "tcp://127.0.0.1:5999", check=False)
-    assert p.returncode == 2 and "give --lockstep or --realtime" in p.stderr
+    code, err = refused("serve", TESTBED, "--lockstep", "--bind", "tcp://0.0.0.0:5999")
+    assert code == 2 and "--bind tcp://0.0.0.0:5999: not a loopback address" in err
+    code, err = refused("serve", TESTBED, "--bind", "tcp://127.0.0.1:5999")
+    assert code == 2 and "give --lockstep or --realtime" in err
 
 
 def test_real_time_frames_come_at_the_capture_rate_and_a_silent_controller_fails_safe(tmp_path):
