@@ -88,6 +88,43 @@ void BM_LiveStepOverSocket(benchmark::State& state) {
 }
 BENCHMARK(BM_LiveStepOverSocket)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
+// the transport's floor: the same message echoed by a bare REP socket in a thread, nothing
+// decoded or stepped (arg as above).
+void BM_ZmqEchoOverSocket(benchmark::State& state) {
+  zmq::context_t ctx;
+  zmq::socket_t rep(ctx, zmq::socket_type::rep);
+  rep.set(zmq::sockopt::linger, 0);
+  rep.bind(state.range(0) == 0 ? std::string("tcp://127.0.0.1:*")
+                               : "ipc://" + (std::filesystem::temp_directory_path() /
+                                             ("tacksim-echo-" + std::to_string(::getpid()) + ".sock"))
+                                                .string());
+  const std::string endpoint = rep.get(zmq::sockopt::last_endpoint);
+  state.SetLabel(state.range(0) == 0 ? "tcp loopback" : "ipc");
+  std::atomic<bool> stop{false};
+  std::thread echo([&] {
+    zmq::message_t m;
+    while (!stop) {
+      zmq::pollitem_t item{rep.handle(), 0, ZMQ_POLLIN, 0};
+      if (zmq::poll(&item, 1, std::chrono::milliseconds(100)) == 0) continue;
+      (void)rep.recv(m);
+      rep.send(m, zmq::send_flags::none);
+    }
+  });
+  {
+    zmq::socket_t c(ctx, zmq::socket_type::req);
+    c.set(zmq::sockopt::linger, 0);
+    c.connect(endpoint);
+    zmq::message_t reply;
+    for (auto _ : state) {
+      c.send(zmq::buffer(kStep), zmq::send_flags::none);
+      (void)c.recv(reply);
+    }
+  }
+  stop = true;
+  echo.join();
+}
+BENCHMARK(BM_ZmqEchoOverSocket)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The real-time acceptance run of `tacksim serve` (docs/live.md, BENCHMARKS.md).
 
-A server in real time (x1) for DURATION s of wall time; the example controller
+A server in real time (x1) for DURATION s of wall time, walls off; the example controller
 (examples/live_controller.py, servo commands at 10 Hz round two waypoints) drives it from a
 process of its own, is killed with SIGKILL halfway, and a second one takes over GAP s later. This
 script subscribes to everything the server publishes and reports, as JSON: the frames and their
@@ -34,11 +34,15 @@ def main(argv=None):
     ap.add_argument("--duration-s", type=float, default=120.0, help="wall time of the server")
     ap.add_argument("--gap-s", type=float, default=3.0, help="from the kill to the second controller")
     ap.add_argument("--silence-s", type=float, default=1.0, help="the server's --silence-s")
+    ap.add_argument("--set", action="append", default=None, metavar="KEY=VALUE",
+                    help="scene overrides (default: pool.walls=false, episode.timeout_s=3600, so that the run "
+                         "lasts the whole time whatever the example controller meets)")
     a = ap.parse_args(argv)
+    sets = a.set if a.set is not None else ["pool.walls=false", "episode.timeout_s=3600"]
 
     server = subprocess.Popen([a.tacksim, "serve", a.scene, "--realtime", "--bind", "tcp://127.0.0.1:*",
                                "--commands-bind", "tcp://127.0.0.1:*", "--duration-s", str(a.duration_s),
-                               "--silence-s", str(a.silence_s), "--set", "episode.timeout_s=3600"],
+                               "--silence-s", str(a.silence_s), *[x for k in sets for x in ("--set", k)]],
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     frames_ep, commands_ep = server.stdout.readline().split()[1:]
     sub = remote.subscribe(frames_ep)
@@ -86,7 +90,7 @@ def main(argv=None):
     running = [s for s in statuses if not s["done"]]
     failsafe = next((e for e in events if e["event"] == "failsafe" and killed and e["wall"] > killed - start), None)
     out = {
-        "server": err.strip().splitlines()[-1] if err.strip() else "",
+        "server": err.strip().splitlines(),
         "frames": len(arrivals),
         "samples_consecutive": all(abs(b - a_ - 1.0 / 120.0) < 1e-9 for a_, b in zip(samples, samples[1:])),
         "interval_nominal_ms": nominal_ms,

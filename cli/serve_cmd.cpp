@@ -1,6 +1,7 @@
 // tacksim serve: the pool behind a ZeroMQ socket, driven by a controller in its own process,
 // in lock-step (request and reply) or in real time (live/, docs/live.md).
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <memory>
@@ -9,6 +10,7 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "base/format.h"
+#include "base/quantile.h"
 #include "base/temps.h"
 #include "cli/commands.h"
 #include "cli/flags.h"
@@ -81,6 +83,10 @@ int RunServe(const ServeArgs& a) {
                  "serve: %.1f s of sim in %.1f s of wall time, %ld frames, %ld commands, %ld "
                  "dropped, %ld fail-safes\n",
                  st.sim_s, st.wall_s, st.frames, st.commands, st.dropped, st.failsafes);
+    if (!st.frame_gaps_s.empty())
+      std::fprintf(stderr, "serve: frames published every %.3f ms (median), p99 %.3f ms, max %.3f ms\n",
+                   1e3 * Median(st.frame_gaps_s), 1e3 * Quantile(st.frame_gaps_s, 0.99),
+                   1e3 * *std::max_element(st.frame_gaps_s.begin(), st.frame_gaps_s.end()));
   }
   return 0;
 }

@@ -208,6 +208,8 @@ RealtimeStats ServeRealtime(Session& s, const ServeOptions& o, const std::atomic
   const double status_every_s = o.status_hz > 0.0 ? 1.0 / o.status_hz : kInf;
   double next_status_s = 0.0;
   std::vector<zmq::message_t> parts;
+  Clock::time_point last_frame = t0;
+  int last_frame_episode = -1;
 
   const auto status = [&] {
     const Episode& e = s.episode();
@@ -300,6 +302,9 @@ RealtimeStats ServeRealtime(Session& s, const ServeOptions& o, const std::atomic
     st.sim_s += 1.0 / s.episode().scene().physics.rate_hz;
     if (s.TakeNewFrame()) {
       Publish(pub, "frame", s.Frame());
+      const Clock::time_point now = Clock::now();
+      if (st.frames > 0 && s.episode_index() == last_frame_episode) st.frame_gaps_s.push_back(Seconds(now - last_frame));
+      last_frame = now, last_frame_episode = s.episode_index();
       ++st.frames;
     }
     publish_events();

@@ -43,6 +43,8 @@ void ServeLockstep(Session& s, const ServeOptions& o, const std::atomic<bool>* s
 struct RealtimeStats {
   long steps = 0, frames = 0, commands = 0, dropped = 0, failsafes = 0;
   double sim_s = 0.0, wall_s = 0.0;  ///< the run's sim time and wall time
+  /// The wall time between consecutive frames as they were published, s (within an episode).
+  std::vector<double> frame_gaps_s;
 };
 
 /// Runs the session in real time until `o.duration_s` of wall time or `*stop`.

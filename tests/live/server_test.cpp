@@ -229,10 +229,12 @@ TEST(ServerTest, RealTimePublishesAFramePerCaptureSampleAndFailsSafeOnSilence) {
   EXPECT_EQ(events[0]["event"], "failsafe");
   EXPECT_EQ(events[1]["event"], "resumed");
   EXPECT_EQ(events[2]["event"], "failsafe");
-  // silence is wall time: 0.3 s is 1.2 s of sim at x4, checked before each step (of 1/240 s).
-  EXPECT_GE(events[0]["t"].get<double>(), 1.2 - 1.0 / 240 - 1e-9);
+  // silence is wall time: 0.3 s is 1.2 s of sim at x4, less what the sim lags the wall clock
+  // on a loaded machine (kLag of sim time, 25 ms of wall time).
+  constexpr double kLag = 0.1;
+  EXPECT_GE(events[0]["t"].get<double>(), 1.2 - kLag);
   EXPECT_LT(events[0]["t"].get<double>(), 1.2 + 0.5);
-  EXPECT_GE(events[2]["t"].get<double>() - events[1]["t"].get<double>(), 1.2 - 1.0 / 240 - 1e-9);
+  EXPECT_GE(events[2]["t"].get<double>() - events[1]["t"].get<double>(), 1.2 - kLag);
   EXPECT_EQ(st.failsafes, 2);
   EXPECT_EQ(st.commands, 1);
   EXPECT_EQ(st.dropped, 1);

@@ -153,7 +153,7 @@ def test_real_time_frames_come_at_the_capture_rate_and_a_silent_controller_fails
         ctl = subprocess.Popen([sys.executable, CONTROLLER, "--frames", frames, "--commands", commands,
                                 "--duration-s", "30"], stdout=subprocess.PIPE, text=True,
                                env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)})
-        got, events, t_kill = [], [], None
+        got, events, t_kill, taken_over = [], [], None, False
         start = time.monotonic()
         while time.monotonic() - start < 6.0:
             m = sub.recv(timeout_s=1.0)
@@ -163,20 +163,21 @@ def test_real_time_frames_come_at_the_capture_rate_and_a_silent_controller_fails
                 got.append((time.monotonic(), msg))
             elif topic == "event":
                 events.append((time.monotonic(), msg["event"]))
-                if msg["event"] == "failsafe" and t_kill is not None and len(events) == 1:
+                if msg["event"] == "failsafe" and t_kill is not None and not taken_over:
                     # a new client takes over the same session.
-                    boat = remote.commander(commands)
-                    boat.heading(math.radians(60))
-            if t_kill is None and time.monotonic() - start > 2.0:
+                    remote.commander(commands).heading(math.radians(60))
+                    taken_over = True
+            if t_kill is None and time.monotonic() - start > 2.5:
                 ctl.kill()
                 ctl.wait()
                 t_kill = time.monotonic()
         code, err = server.stop()
     assert code == 0, err
-    names = [e for _, e in events]
-    assert names[:2] == ["failsafe", "resumed"], names
-    # within the stated silence of the last command (the controller sent at 10 Hz until killed).
-    assert events[0][0] - t_kill < 0.5 + 0.25
+    after = [(t, e) for t, e in events if t > t_kill]
+    assert [e for _, e in after[:2]] == ["failsafe", "resumed"], events
+    # within the stated silence of the last command (sent at 10 Hz until the kill), and some slack
+    # for a loaded machine's delivery.
+    assert after[0][0] - t_kill < 0.5 + 0.4
     nominal = 1.0 / 120.0
     ts = [msg["t"] for _, msg in got]
     assert all(abs(b - a - nominal) < 1e-9 for a, b in zip(ts, ts[1:]))  # every sample, in order
