@@ -6,6 +6,9 @@ within a minute, so the thread counts alternate finely: one VecEnv switches betw
 threads every 5 steps and each count's time is summed. Beside it, the same ratio of a plain C++
 batch (run_batch, whole episodes per thread, no step-by-step synchronisation), alternating jobs
 every 4 episodes: what the machine's two cores give at that moment, to read the vector's against.
+Then the vector again beside a process that keeps one core busy: its waiting workers must not spin
+(tacksim sets OMP_WAIT_POLICY=PASSIVE unless the environment says otherwise), so 2 threads stay
+at least as fast as 1.
 
     PYTHONPATH=build/python /usr/bin/python3 benchmarks/bench_python.py [--rounds 5]
 """
@@ -14,6 +17,7 @@ import argparse
 import math
 import os
 import statistics
+import subprocess
 import sys
 import time
 
@@ -66,6 +70,12 @@ def vec_rates(num_envs, blocks, per_block=5):
     return tuple(num_envs * steps[t] / spent[t] for t in (1, 2))
 
 
+def busy_process():
+    """A process that keeps one core busy (a plain Python loop): the competing load of a shared
+    machine, beside which the vector's threads must not spin."""
+    return subprocess.Popen([sys.executable, "-c", "while True: pass"])
+
+
 def batch_ratio(scene, policy, blocks, per_block=4):
     """episodes/s on 2 jobs over 1 of run_batch, alternating every few episodes."""
     spent, runs = {1: 0.0, 2: 0.0}, {1: 0, 2: 0}
@@ -90,7 +100,9 @@ def main():
     policy = tacksim.train(scene)
     rows = {"Env.step heading (0.1 s)": [], "Env.step rudder_sheet (0.1 s)": [], "C++ step (0.1 s)": [],
             "VecEnv 1 thread (env-steps/s)": [], "VecEnv 2 threads (env-steps/s)": [], "ratio 2/1": [],
-            "C++ batch ratio 2/1 (reference)": []}
+            "C++ batch ratio 2/1 (reference)": [],
+            "busy: VecEnv 1 thread (env-steps/s)": [], "busy: VecEnv 2 threads (env-steps/s)": [],
+            "busy: ratio 2/1": []}
     for r in range(args.rounds):
         rows["Env.step heading (0.1 s)"].append(env_step_us("heading", args.steps))
         rows["Env.step rudder_sheet (0.1 s)"].append(env_step_us("rudder_sheet", args.steps))
@@ -101,8 +113,20 @@ def main():
         rows["ratio 2/1"].append(two / one)
         b = batch_ratio(scene, policy, max(2, args.batch_seeds // 4))
         rows["C++ batch ratio 2/1 (reference)"].append(b)
+        # the same vector beside a process that keeps a core busy.
+        busy = busy_process()
+        try:
+            time.sleep(0.2)
+            bone, btwo = vec_rates(args.num_envs, max(2, args.vec_steps // 5))
+        finally:
+            busy.kill()
+            busy.wait()
+        rows["busy: VecEnv 1 thread (env-steps/s)"].append(bone)
+        rows["busy: VecEnv 2 threads (env-steps/s)"].append(btwo)
+        rows["busy: ratio 2/1"].append(btwo / bone)
         print(f"round {r + 1}/{args.rounds}: Env.step {rows['Env.step heading (0.1 s)'][-1]:.1f} us, "
-              f"VecEnv {one:,.0f} -> {two:,.0f} env-steps/s ({two / one:.2f}x), batch {b:.2f}x", file=sys.stderr)
+              f"VecEnv {one:,.0f} -> {two:,.0f} env-steps/s ({two / one:.2f}x), batch {b:.2f}x, "
+              f"beside a busy process {bone:,.0f} -> {btwo:,.0f} ({btwo / bone:.2f}x)", file=sys.stderr)
     print(f"| figure | median of {args.rounds} | min | max |")
     print("|---|---|---|---|")
     for name, v in rows.items():

@@ -16,6 +16,7 @@ pybind11_add_module(tacksim_python MODULE env.cpp module.cpp)
 set_target_properties(tacksim_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/tacksim)
 target_include_directories(tacksim_python PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(tacksim_python PRIVATE TACKSIM_PYTHON_VERSION="${PROJECT_VERSION}")
 target_link_libraries(tacksim_python PRIVATE tacksim_batch tacksim_sim tacksim_policy tacksim_models tacksim_base
                       tacksim_render_loader OpenMP::OpenMP_CXX)
 # where the registered Gymnasium environments find their scenes: this source tree.
@@ -24,5 +25,14 @@ file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/python/tacksim/_paths.py
 foreach(f __init__.py spaces.py remote.py)
   configure_file(tacksim/${f} ${CMAKE_BINARY_DIR}/python/tacksim/${f} COPYONLY)
 endforeach()
+# cmake --install: the package as pip installs it (a folder of site-packages, or
+# TACKSIM_PYTHON_INSTALL_DIR): the module, the render module beside it, the Python files and the
+# scenes as package data, so that it finds everything relative to itself (docs/python.md).
+set(TACKSIM_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
+    CACHE STRING "where cmake --install puts the tacksim package, under the prefix")
+install(TARGETS tacksim_python LIBRARY DESTINATION ${TACKSIM_PYTHON_INSTALL_DIR}/tacksim)
+install(TARGETS tacksim_render LIBRARY DESTINATION ${TACKSIM_PYTHON_INSTALL_DIR}/tacksim)
+install(FILES tacksim/__init__.py tacksim/spaces.py tacksim/remote.py DESTINATION ${TACKSIM_PYTHON_INSTALL_DIR}/tacksim)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenes/ DESTINATION ${TACKSIM_PYTHON_INSTALL_DIR}/tacksim/scenes)
 # the interpreter the tests run the module with (tests/CMakeLists.txt).
 set(TACKSIM_PYTHON ${Python3_EXECUTABLE} CACHE INTERNAL "the Python of the module")

@@ -1,6 +1,7 @@
 #include "python/env.h"
 
 #include <omp.h>
+#include <pthread.h>
 
 #include <atomic>
 #include <cmath>
@@ -12,6 +13,7 @@
 
 #include "base/angles.h"
 #include "base/error.h"
+#include "base/format.h"
 
 namespace tacksim::gym {
 namespace {
@@ -27,8 +29,27 @@ namespace {
 /// worse than either (BENCHMARKS.md, session 11). Each item writes only its own slots, so the
 /// result is the same for any number of threads. When items throw, the lowest index's exception is
 /// rethrown after all are done.
+// set in the child of a fork: OpenMP's threads did not come along (libgomp's pool is unusable
+// there and its next parallel region hangs), so the child steps its environments on its own thread.
+std::atomic<bool> g_forked{false};
+const int g_atfork = pthread_atfork(nullptr, nullptr, [] { g_forked.store(true); });
+
 template <class Fn>
 void ForEachEnv(size_t n, int threads, const Fn& fn) {
+  (void)g_atfork;
+  if (threads == 1 || g_forked.load()) {
+    // one thread: no parallel region at all, the same results and the same exception.
+    std::exception_ptr first;
+    for (size_t i = 0; i < n; ++i) {
+      try {
+        fn(i);
+      } catch (...) {
+        if (!first) first = std::current_exception();
+      }
+    }
+    if (first) std::rethrow_exception(first);
+    return;
+  }
   const int t = threads > 0 ? threads : omp_get_num_procs();
   // share k is [front, back) packed as front << 32 | back; its owner takes the front, others the
   // back, each claim one compare-and-swap. One cache line each, so owners do not contend.
@@ -104,6 +125,11 @@ EnvCore::EnvCore(std::shared_ptr<const SceneModel> model, std::shared_ptr<const 
     throw InputError("plan: only the maze action mode has one");
   if (plan_ && plan_->maze.spec.Hash() != maze().spec.Hash())
     throw InputError("plan: the table is of another maze than this scene's");
+  // as the scene's rates are bounded (0.1 Hz to the physics rate): a rate of 1e-9 Hz made more
+  // steps a decision than an int holds.
+  if (o.decision_hz != 0.0 && !(o.decision_hz >= kMinDecisionHz && o.decision_hz <= model_->scene.physics.rate_hz))
+    throw InputError("decision_hz " + FormatDouble(o.decision_hz) + ": must be in [" + FormatDouble(kMinDecisionHz) +
+                     ", physics.rate_hz " + FormatDouble(model_->scene.physics.rate_hz) + "] (or None)");
   if (o.decision_hz > 0.0) {
     const std::string problem = model_->scene.RateProblem(o.decision_hz);
     if (!problem.empty()) throw InputError("decision_hz: " + problem);
@@ -287,7 +313,10 @@ VecEnvCore::VecEnvCore(std::shared_ptr<const SceneModel> model,
 }
 
 void VecEnvCore::set_threads(int threads) {
-  if (threads < 0) throw InputError("threads: must be >= 0 (0: one per core)");
+  // as --jobs is bounded: a million threads asked of OpenMP ended the interpreter.
+  if (threads < 0 || threads > kMaxThreads)
+    throw InputError("threads " + std::to_string(threads) + ": must be in [0, " + std::to_string(kMaxThreads) +
+                     "] (0: one per core)");
   threads_ = threads;
 }
 

@@ -6,7 +6,9 @@
 // PolicyExecutor of tacksim run.
 
 #include <array>
+#include <atomic>
 #include <cstdint>
+#include <stdexcept>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,6 +31,11 @@ ActionMode ParseActionMode(const std::string& name);
 enum class RewardMode { kMaze, kProgress, kNone };
 RewardMode ParseRewardMode(const std::string& name);
 
+/// The slowest decision rate, Hz: the scene's own rates' lower bound.
+inline constexpr double kMinDecisionHz = 0.1;
+/// The most threads a VecEnv takes (as `--jobs`).
+inline constexpr int kMaxThreads = 1024;
+
 struct EnvOptions {
   ActionMode action = ActionMode::kHeading;
   /// Steps per second of sim time; 0: the control rate (heading, rudder_sheet) or, for the maze
@@ -40,6 +47,24 @@ struct EnvOptions {
 /// The observation, float32 in this order (docs/python.md).
 inline constexpr int kObsSize = 14;
 extern const char* const kObsNames[kObsSize];
+
+/// One caller at a time: the binding releases the GIL while C++ steps, so two Python threads
+/// could step (or reset, or draw) one environment at once and corrupt it; the second one gets
+/// std::runtime_error instead. Held for the whole call.
+class Exclusive {
+ public:
+  Exclusive(std::atomic<bool>& busy, const char* what) : busy_(busy) {
+    if (busy_.exchange(true, std::memory_order_acquire))
+      throw std::runtime_error(std::string(what) +
+                               " is in use by another thread: one thread at a time may step, reset or render it");
+  }
+  ~Exclusive() { busy_.store(false, std::memory_order_release); }
+  Exclusive(const Exclusive&) = delete;
+  Exclusive& operator=(const Exclusive&) = delete;
+
+ private:
+  std::atomic<bool>& busy_;
+};
 
 /// The true pose x, y, z, roll, pitch, yaw (m, rad).
 struct Pose6 {
@@ -89,8 +114,11 @@ class EnvCore {
   const Maze& maze() const { return maze_policy_->maze; }
   /// The true x, y after every decision of this episode (for pictures).
   const std::vector<Eigen::Vector2d>& trail() const { return trail_; }
+  /// Taken by Exclusive around every call from Python.
+  std::atomic<bool>& busy() const { return busy_; }
 
  private:
+  mutable std::atomic<bool> busy_{false};
   struct Fix {
     double stamp_s, x, y, yaw;
   };
@@ -131,6 +159,8 @@ class VecEnvCore {
   int threads() const { return threads_; }
   void set_threads(int threads);
   const EnvCore& env(int i) const { return *envs_[static_cast<size_t>(i)]; }
+  /// Taken by Exclusive around every call from Python.
+  std::atomic<bool>& busy() const { return busy_; }
 
   /// Resets every environment (seeds first + i) and writes the observations (num_envs × kObsSize).
   void Reset(uint64_t first, float* obs);
@@ -157,6 +187,7 @@ class VecEnvCore {
   /// Begins environment i's next episode of its sequence; returns its seed.
   uint64_t ResetToNext(size_t i);
 
+  mutable std::atomic<bool> busy_{false};
   std::vector<std::unique_ptr<EnvCore>> envs_;
   std::vector<long> episodes_;  // episodes begun by each environment
   std::vector<char> pending_reset_;

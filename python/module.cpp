@@ -33,6 +33,7 @@ using tacksim::gym::EnvCore;
 using tacksim::gym::EnvOptions;
 using tacksim::gym::kObsSize;
 using tacksim::gym::VecEnvCore;
+using tacksim::gym::Exclusive;
 
 /// A loaded scene with what every environment of it shares: its model and its maze.
 struct PyScene {
@@ -48,9 +49,16 @@ struct PyScene {
   }
 };
 
+/// `path` unless it holds a NUL byte (C's strings would end there: another file than named).
+const std::string& NoNul(const std::string& path, const char* what) {
+  if (path.find('\0') != std::string::npos)
+    throw InputError(std::string(what) + ": a NUL byte in the path");
+  return path;
+}
+
 std::shared_ptr<PyScene> LoadPyScene(const std::string& path,
                                      const std::vector<std::string>& overrides) {
-  return std::make_shared<PyScene>(LoadScene(path, ParseOverrides(overrides)), path);
+  return std::make_shared<PyScene>(LoadScene(NoNul(path, "scene"), ParseOverrides(overrides)), path);
 }
 
 /// A Q-table policy of a scene's maze, editable from numpy.
@@ -90,6 +98,24 @@ void SetTable(QTable& t, const py::array_t<double, py::array::forcecast>& a, con
   each([&](int c, int row, int k, int x) {
     t.at({c, row}, k, static_cast<Action>(x)) = r(c, row, k, x);
   });
+}
+
+/// Every Q value of `p` finite, or InputError naming `use`: the table views let Python write inf
+/// or nan into a table, which the file writer and the executor must never meet.
+void CheckFinite(const Policy& p, const std::string& use) {
+  for (const QTable* t : {&p.coarse, &p.fine}) {
+    const size_t n = static_cast<size_t>(t->cols()) * t->rows() * t->counters() * kActionCount;
+    for (size_t i = 0; i < (t->empty() ? 0 : n); ++i)
+      if (!std::isfinite(t->data()[i]))
+        throw InputError(use + ": the table holds a Q value that is not finite (written through its view)");
+  }
+}
+
+/// The plan of an environment: checked finite, of the scene's maze (EnvCore checks the maze too).
+std::shared_ptr<const Policy> PlanOf(const PyPolicy* plan) {
+  if (!plan) return nullptr;
+  CheckFinite(*plan->policy, "plan");
+  return plan->policy;
 }
 
 EnvOptions MakeOptions(const std::string& action, double decision_hz, const std::string& reward) {
@@ -140,6 +166,7 @@ struct PyEnv {
   }
 
   py::tuple Step(const py::array_t<double, py::array::c_style | py::array::forcecast>& action) {
+    const Exclusive one(core->busy(), "this Env");
     if (action.size() != core->action_size()) {
       throw std::invalid_argument("action: expected " + std::to_string(core->action_size()) +
                                   " number(s), got " + std::to_string(action.size()));
@@ -154,6 +181,7 @@ struct PyEnv {
   }
 
   py::array_t<uint8_t> Render(int w, int h, const std::string& cam) {
+    const Exclusive one(core->busy(), "this Env");
     if (!drawing || w != width || h != height || cam != camera) {
       render::RenderOptions o;
       o.width = w;
@@ -224,6 +252,7 @@ PYBIND11_MODULE(_core, m) {
   using namespace tacksim;
   using namespace tacksim::py_bind;
   m.doc() = "tacksim's C++ library (see the tacksim package for the Gymnasium-style classes)";
+  m.attr("__version__") = TACKSIM_PYTHON_VERSION;
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
 
   m.attr("OBS_NAMES") = [] {
@@ -238,7 +267,13 @@ PYBIND11_MODULE(_core, m) {
     return py::tuple(l);
   }();
 
-  m.def("set_search_path", &SetSceneSearchPath, arg("dirs"),
+  m.def(
+      "set_search_path",
+      [](const std::vector<std::string>& dirs) {
+        for (const std::string& d : dirs) NoNul(d, "search path");
+        SetSceneSearchPath(dirs);
+      },
+      arg("dirs"),
         "folders besides a scene's own that its extends: and boat.file: may name files in");
 
   py::class_<PyScene, std::shared_ptr<PyScene>>(m, "Scene")
@@ -310,7 +345,8 @@ PYBIND11_MODULE(_core, m) {
       .def(
           "save",
           [](const PyPolicy& p, const std::string& path) {
-            WriteFileAtomically(path, PolicyToYaml(*p.policy));
+            CheckFinite(*p.policy, "save");
+            WriteFileAtomically(NoNul(path, "save"), PolicyToYaml(*p.policy));
           },
           arg("path"), "writes the table file tacksim run --policy reads");
 
@@ -329,7 +365,7 @@ PYBIND11_MODULE(_core, m) {
       "load_policy",
       [](const PyScene& s, const std::string& path) {
         return PyPolicy{std::make_shared<Policy>(
-            PolicyFromYaml(ReadTextFile(path, "", kMaxTableFileBytes), path, s.maze_policy->maze))};
+            PolicyFromYaml(ReadTextFile(NoNul(path, "policy"), "", kMaxTableFileBytes), path, s.maze_policy->maze))};
       },
       arg("scene"), arg("path"));
 
@@ -338,6 +374,14 @@ PYBIND11_MODULE(_core, m) {
       [](const PyScene& s, int seeds, uint64_t first_seed, int jobs, const PyPolicy* policy) {
         if (seeds < 1) throw InputError("seeds: must be >= 1");
         if (jobs < 0) throw InputError("jobs: must be >= 0 (0: one per core)");
+        if (policy) {
+          // as tacksim batch --policy refuses a table of another maze.
+          if (policy->policy->maze.spec.Hash() != s.maze_policy->maze.spec.Hash())
+            throw InputError("policy: the table is of another maze than this scene's (maze_hash " +
+                             policy->policy->maze.spec.Hash() + ", the scene's " +
+                             s.maze_policy->maze.spec.Hash() + ")");
+          CheckFinite(*policy->policy, "policy");
+        }
         std::vector<RunRecord> rows;
         {
           py::gil_scoped_release release;
@@ -365,10 +409,11 @@ PYBIND11_MODULE(_core, m) {
   py::class_<PyEnv>(m, "EnvCore")
       .def(py::init([](std::shared_ptr<PyScene> s, const std::string& action, double decision_hz,
                        const std::string& reward, const PyPolicy* plan) {
+             if (!s) throw InputError("scene: None; expected a tacksim.Scene");
              auto e = std::make_unique<PyEnv>();
              e->core = std::make_unique<EnvCore>(s->model, s->maze_policy,
                                                  MakeOptions(action, decision_hz, reward),
-                                                 plan ? plan->policy : nullptr);
+                                                 PlanOf(plan));
              e->scene = std::move(s);
              return e;
            }),
@@ -376,6 +421,7 @@ PYBIND11_MODULE(_core, m) {
       .def(
           "reset",
           [](PyEnv& e, uint64_t seed) {
+            const Exclusive one(e.core->busy(), "this Env");
             {
               py::gil_scoped_release release;
               e.core->Reset(seed);
@@ -402,14 +448,19 @@ PYBIND11_MODULE(_core, m) {
       .def(py::init([](const std::shared_ptr<PyScene>& s, const std::string& action,
                        double decision_hz, const std::string& reward, int num_envs, int threads,
                        const PyPolicy* plan) {
+             if (!s) throw InputError("scene: None; expected a tacksim.Scene");
              return std::make_unique<VecEnvCore>(s->model, s->maze_policy,
                                                  MakeOptions(action, decision_hz, reward), num_envs,
-                                                 threads, plan ? plan->policy : nullptr);
+                                                 threads, PlanOf(plan));
            }),
            arg("scene"), arg("action"), arg("decision_hz"), arg("reward"), arg("num_envs"),
            arg("threads"), arg("plan") = nullptr)
       .def_property_readonly("num_envs", &VecEnvCore::num_envs)
-      .def_property("threads", &VecEnvCore::threads, &VecEnvCore::set_threads)
+      .def_property("threads", &VecEnvCore::threads,
+                    [](VecEnvCore& v, int threads) {
+                      const Exclusive one(v.busy(), "this VecEnv");
+                      v.set_threads(threads);
+                    })
       .def_property_readonly("action_size",
                              [](const VecEnvCore& v) { return v.env(0).action_size(); })
       .def_property_readonly("decision_hz",
@@ -421,6 +472,7 @@ PYBIND11_MODULE(_core, m) {
       .def(
           "reset",
           [](VecEnvCore& v, uint64_t seed) {
+            const Exclusive one(v.busy(), "this VecEnv");
             py::array_t<float> obs({v.num_envs(), kObsSize});
             float* p = obs.mutable_data();
             {
@@ -432,6 +484,7 @@ PYBIND11_MODULE(_core, m) {
           arg("seed"))
       .def("reset_next",
            [](VecEnvCore& v) {
+             const Exclusive one(v.busy(), "this VecEnv");
              py::array_t<float> obs(
                  {static_cast<ssize_t>(v.num_envs()), static_cast<ssize_t>(kObsSize)});
              py::array_t<uint64_t> seeds(v.num_envs());
@@ -447,6 +500,7 @@ PYBIND11_MODULE(_core, m) {
           "step",
           [](VecEnvCore& v,
              const py::array_t<double, py::array::c_style | py::array::forcecast>& actions) {
+            const Exclusive one(v.busy(), "this VecEnv");
             const long n = v.num_envs(), w = v.env(0).action_size();
             if (actions.size() != n * w) {
               throw std::invalid_argument("actions: expected " + std::to_string(n) + " x " +

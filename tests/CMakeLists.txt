@@ -62,10 +62,10 @@ set_tests_properties(tools.import_lab_logs PROPERTIES TIMEOUT 300 ENVIRONMENT
   "PYTHONDONTWRITEBYTECODE=1;TACKSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 # import tacksim: pytest, one ctest entry per file (tests/python/conftest.py).
 if(TACKSIM_BUILD_PYTHON AND NOT TACKSIM_SANITIZE AND NOT TACKSIM_FUZZ)
-  foreach(part env vec scene remote)
+  foreach(part env vec scene remote install misuse)
     add_test(NAME python.${part}
              COMMAND ${TACKSIM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${part}.py)
     set_tests_properties(python.${part} PROPERTIES TIMEOUT 300 ENVIRONMENT
-      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;TACKSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TACKSIM_BINARY=$<TARGET_FILE:tacksim>;TACKSIM_LIVE_CLIENT=$<TARGET_FILE:live_client>")
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;TACKSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TACKSIM_BINARY=$<TARGET_FILE:tacksim>;TACKSIM_LIVE_CLIENT=$<TARGET_FILE:live_client>;TACKSIM_BUILD_DIR=${PROJECT_BINARY_DIR}")
   endforeach()
 endif()

@@ -15,6 +15,16 @@ import os
 
 import numpy as np
 
+_HERE = os.path.dirname(os.path.abspath(__file__))
+# an installed package (pip install ., cmake --install) carries its render module: found beside
+# this file, unless the environment names another.
+if os.path.exists(os.path.join(_HERE, "libtacksim_render.so")):
+    os.environ.setdefault("TACKSIM_RENDER_MODULE", os.path.join(_HERE, "libtacksim_render.so"))
+# VecEnv's OpenMP workers wait without spinning (spinning waits fight every other process on a
+# busy machine: 50x slower, issue 29). libgomp reads this once, when _core loads it just below;
+# a value the user set stands.
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
 from . import _core
 from ._core import (OBS_NAMES, OUTCOMES, InputError, Policy, Scene, empty_policy, load_policy, set_search_path,
                     train, wilson)
@@ -26,7 +36,9 @@ except ImportError:
     _gym = None
     from .spaces import Box, Discrete, MultiDiscrete
 
-__all__ = ["Env", "VecEnv", "Scene", "Policy", "InputError", "load_scene", "run_batch", "train", "empty_policy",
+__version__ = _core.__version__
+
+__all__ = ["__version__", "scenes_dir", "Env", "VecEnv", "Scene", "Policy", "InputError", "load_scene", "run_batch", "train", "empty_policy",
            "load_policy", "wilson", "set_search_path", "OBS_NAMES", "OBS_INDEX", "OUTCOMES", "MOVES",
            "Box", "Discrete", "MultiDiscrete"]
 
@@ -57,6 +69,16 @@ def _override_texts(overrides):
     if isinstance(overrides, str):
         return [overrides]
     return [str(o) for o in overrides]
+
+
+def scenes_dir():
+    """The folder of the scene files that come with tacksim (testbed.yaml, the paper's scenarios,
+    boats/): the installed package's own copy, or the source tree's beside a build."""
+    packaged = os.path.join(_HERE, "scenes")
+    if os.path.isdir(packaged):
+        return packaged
+    from ._paths import SCENES
+    return SCENES
 
 
 def load_scene(path, overrides=None):
@@ -97,8 +119,27 @@ def _refuse_options(options):
         raise InputError(f"reset options {sorted(options)}: none are accepted (use overrides)")
 
 
+_MAX_SEED = 1 << 53  # as the command line's --seed: every seed exact in a double and in JSON
+
+
+def _exact_seed(seed, name="seed"):
+    """`seed` as an int in [0, 2^53]; InputError for anything else (1.5, True, -1, 2^64 - 1)."""
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, numbers.Integral):
+        raise InputError(f"{name} {seed!r}: expected an exact integer in [0, 2^53]")
+    if not 0 <= int(seed) <= _MAX_SEED:
+        raise InputError(f"{name} {int(seed)}: outside [0, 2^53]")
+    return int(seed)
+
+
+def _real_actions(action):
+    """Refuses complex actions (numpy would drop the imaginary part with a warning)."""
+    if np.iscomplexobj(action):
+        raise InputError("action: complex numbers are not actions (real finite numbers)")
+    return action
+
+
 def _entropy_seed():
-    return int(np.random.SeedSequence().entropy % (1 << 63))
+    return int(np.random.SeedSequence().entropy % _MAX_SEED)
 
 
 def _reward_name(reward):
@@ -156,7 +197,7 @@ class Env(_EnvBase):
         self.render_mode = render_mode
         self.render_size = tuple(render_size)
         self.camera = camera
-        self._next_seed = seed
+        self._next_seed = None if seed is None else _exact_seed(seed)
         self._started = False
         self.metadata = dict(self.metadata, render_fps=self.decision_hz or self.scene.control_hz)
 
@@ -167,10 +208,10 @@ class Env(_EnvBase):
         if _gym is not None:
             super().reset(seed=seed)
         if seed is not None:
-            self._next_seed = int(seed)
+            self._next_seed = _exact_seed(seed)
         elif self._next_seed is None:
             self._next_seed = _entropy_seed()
-        episode_seed = self._next_seed
+        episode_seed = _exact_seed(self._next_seed)
         self._next_seed += 1
         self._started = True
         return self._core.reset(episode_seed)
@@ -179,7 +220,7 @@ class Env(_EnvBase):
         """(observation, reward, terminated, truncated, info) after one decision."""
         if not self._started:
             raise RuntimeError("step() before reset()")
-        obs, reward, terminated, truncated, info = self._core.step(action)
+        obs, reward, terminated, truncated, info = self._core.step(_real_actions(action))
         if self._reward_fn is not None:
             reward = float(self._reward_fn(obs, info))
         return obs, reward, terminated, truncated, info
@@ -229,7 +270,7 @@ class VecEnv:
         self._core = _core.VecEnvCore(self.scene, action, _hz(decision_hz), _reward_name(reward), self.num_envs,
                                       0 if threads is None else int(threads), plan)
         self.decision_hz = self._core.decision_hz
-        self._seed = seed
+        self._seed = None if seed is None else _exact_seed(seed)
         self._started = False
 
     @property
@@ -251,9 +292,10 @@ class VecEnv:
             return obs, {"seed": seeds}
         if seed is None:
             seed = self._seed if self._seed is not None else _entropy_seed()
+        seed = _exact_seed(seed)
         self._started = True
-        obs = self._core.reset(int(seed))
-        return obs, {"seed": int(seed) + np.arange(self.num_envs, dtype=np.uint64)}
+        obs = self._core.reset(seed)
+        return obs, {"seed": seed + np.arange(self.num_envs, dtype=np.uint64)}
 
     def step(self, actions):
         """actions: num_envs moves (maze) or num_envs × action_size numbers. Returns observations,
@@ -261,7 +303,7 @@ class VecEnv:
         into tacksim.OUTCOMES), clearance."""
         if not self._started:
             raise RuntimeError("step() before reset()")
-        return self._core.step(actions)
+        return self._core.step(_real_actions(actions))
 
     def close(self):
         pass
@@ -272,8 +314,7 @@ class VecEnv:
 
 def _register():
     from gymnasium.envs.registration import register, registry
-    from ._paths import SCENES
-    scene = os.path.join(SCENES, "testbed.yaml")
+    scene = os.path.join(scenes_dir(), "testbed.yaml")
     for env_id, action in (("tacksim/Testbed-v0", "heading"), ("tacksim/TestbedMaze-v0", "maze")):
         if env_id not in registry:
             register(id=env_id, entry_point="tacksim:Env", kwargs={"scene": scene, "action": action})

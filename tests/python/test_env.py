@@ -234,6 +234,16 @@ def test_misuse_raises():
         h.reset(options={"start": 1})
 
 
+@pytest.mark.parametrize("hz", [1e-9, 1e-300, 0.05, 241.0, -1.0, math.inf])
+def test_a_decision_rate_outside_the_scenes_bounds_is_refused(hz):
+    # 1e-9 Hz made 2.4e11 physics steps a decision, cast to int: the interpreter crashed at step().
+    with pytest.raises(tacksim.InputError, match=r"decision_hz .*must be in \[0.1, physics.rate_hz 240\]"):
+        tacksim.Env(TESTBED, decision_hz=hz)
+    with pytest.raises(tacksim.InputError, match="decision_hz"):
+        tacksim.VecEnv(TESTBED, 2, decision_hz=hz)
+    assert tacksim.Env(TESTBED, decision_hz=0.1).decision_hz == 0.1  # the bounds themselves are rates
+
+
 def test_render_draws_the_pool_off_screen():
     env = tacksim.Env(TESTBED, render_mode="rgb_array", render_size=(320, 240))
     env.reset(seed=0)

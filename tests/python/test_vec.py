@@ -1,6 +1,9 @@
 """tacksim.VecEnv: the same episodes as single environments, for any thread count, with autoreset."""
 
 import math
+import os
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -102,3 +105,81 @@ def test_a_reset_without_a_seed_goes_on_with_each_environment_s_sequence():
         vec.step(np.zeros((3, 1)))
     assert vec.reset()[1]["seed"].tolist() == [19, 20, 21]
     assert vec.reset(seed=0)[1]["seed"].tolist() == [0, 1, 2]
+
+
+@pytest.mark.parametrize("threads", [10**6, 1025, -1])
+def test_a_thread_count_outside_0_to_1024_is_refused(threads):
+    # VecEnv.threads = 10**6 then step() ended the interpreter (OpenMP could not make them).
+    vec = tacksim.VecEnv(TESTBED, 2)
+    with pytest.raises(tacksim.InputError, match=r"threads .*must be in \[0, 1024\]"):
+        vec.threads = threads
+    with pytest.raises(tacksim.InputError, match="threads"):
+        tacksim.VecEnv(TESTBED, 2, threads=threads)
+    vec.reset(seed=0)
+    vec.step(np.zeros((2, 1)))  # still usable
+
+
+def hammer(target, calls):
+    """`calls` from two threads at once; the errors they met (the process must survive)."""
+    errors, barrier = [], threading.Barrier(2)
+
+    def worker():
+        barrier.wait()
+        for _ in range(calls):
+            try:
+                target()
+            except RuntimeError as e:
+                errors.append(str(e))
+
+    threads = [threading.Thread(target=worker) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    return errors
+
+
+@pytest.mark.parametrize("run", range(3))
+def test_two_threads_on_one_environment_get_an_error_not_a_crash(run):
+    # stepping one Env or VecEnv from two threads crashed the interpreter ("double free"), and so
+    # did a reset in one thread while another stepped.
+    env = tacksim.Env(TESTBED, overrides={"pool.walls": False, "episode.timeout_s": 3600})
+    env.reset(seed=run)
+    errors = hammer(lambda: env.step(0.5), 300)
+    assert all("in use by another thread" in e for e in errors)
+    env.step(0.5)  # usable afterwards
+    vec = tacksim.VecEnv(TESTBED, 8, threads=2, overrides={"pool.walls": False, "episode.timeout_s": 3600})
+    vec.reset(seed=run)
+    calls = iter(range(10**9))
+    errors = hammer(lambda: vec.step(np.full((8, 1), 0.5)) if next(calls) % 2 else vec.reset(seed=1), 200)
+    assert errors and all("in use by another thread" in e for e in errors)
+    vec.step(np.full((8, 1), 0.5))
+
+
+def test_a_forked_child_steps_its_vector_on_one_thread():
+    # after a VecEnv had stepped on OpenMP's threads, a forked child's next step hung.
+    vec = tacksim.VecEnv(TESTBED, 8, threads=2)
+    vec.reset(seed=0)
+    before = vec.step(np.full((8, 1), 0.5))[0]
+    expected = tacksim.VecEnv(TESTBED, 8, threads=1)
+    expected.reset(seed=0)
+    expected.step(np.full((8, 1), 0.5))
+    want = expected.step(np.full((8, 1), 0.7))[0]
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: one more step, its observations to the parent
+        try:
+            os.write(w, vec.step(np.full((8, 1), 0.7))[0].tobytes())
+        finally:
+            os._exit(0)
+    os.close(w)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and os.waitpid(pid, os.WNOHANG) == (0, 0):
+        time.sleep(0.05)
+    if time.monotonic() >= deadline:
+        os.kill(pid, 9)
+        os.waitpid(pid, 0)
+        pytest.fail("the forked child's step hung")
+    got = np.frombuffer(os.read(r, 1 << 20), dtype=np.float32).reshape(want.shape)
+    os.close(r)
+    assert np.array_equal(got, want) and before.shape == want.shape
