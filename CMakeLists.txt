@@ -42,8 +42,9 @@ if(TACKSIM_FUZZ)
   set(TACKSIM_BUILD_TESTS OFF)
   set(TACKSIM_BUILD_BENCHMARKS OFF)
 endif()
-# a Python extension under the sanitizers would need them preloaded into the interpreter.
-if(TACKSIM_SANITIZE OR TACKSIM_FUZZ)
+# the Python module under the sanitizers runs with them preloaded into the interpreter
+# (tests/CMakeLists.txt, TACKSIM_PYTHON_PRELOAD); the fuzz build has no module.
+if(TACKSIM_FUZZ)
   set(TACKSIM_BUILD_PYTHON OFF)
 endif()
 # link-time optimisation of the Release build: the physics step calls across models/ and sim/, and

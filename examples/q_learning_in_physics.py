@@ -97,7 +97,7 @@ def train_in_physics(scene, episodes, num_envs, threads, seed, alpha, gamma, gre
             q[actions[i]] += alpha * (target - q[actions[i]])
             if terminated[i] or truncated[i]:
                 finished += 1
-                name = tacksim.OUTCOMES[info["outcome"][i]]
+                name = info["outcome"][i]
                 outcomes[name] = outcomes.get(name, 0) + 1
                 chunk.append(name)
                 if finished % max(1, episodes // 10) == 0:
@@ -120,7 +120,7 @@ def sail_move_by_move(scene, policy, seeds, first_seed, threads):
         actions = np.array([policy.greedy(bool(o[8]), int(o[9]), int(o[10]), int(o[11])) for o in obs])
         obs, _, terminated, truncated, info = vec.step(actions)
         ended = (terminated | truncated) & (outcome < 0)
-        outcome[ended] = info["outcome"][ended]
+        outcome[ended] = info["outcome_code"][ended]
     return np.array([tacksim.OUTCOMES[c] for c in outcome])
 
 

@@ -153,6 +153,7 @@ struct PyEnv {
     info["t"] = core->time_s();
     info["pose"] = PoseArray(core->pose());
     info["outcome"] = OutcomeName(core->outcome());
+    info["outcome_code"] = tacksim::gym::OutcomeCode(core->outcome());
     info["clearance"] = core->clearance_m();
     info["seed"] = core->seed();
     if (core->action_mode() == tacksim::gym::ActionMode::kMaze) {
@@ -523,7 +524,12 @@ PYBIND11_MODULE(_core, m) {
             py::dict info;
             info["t"] = t;
             info["pose"] = pose;
-            info["outcome"] = outcome;
+            // names, as Env's info and run_batch give them, and their codes beside them.
+            py::list names;
+            for (long i = 0; i < n; ++i)
+              names.append(OutcomeName(static_cast<Outcome>(outcome.data()[i])));
+            info["outcome"] = py::module_::import("numpy").attr("array")(names);
+            info["outcome_code"] = outcome;
             info["clearance"] = clearance;
             return py::make_tuple(obs, reward, term, trunc, info);
           },

@@ -60,12 +60,25 @@ add_test(NAME tools.import_lab_logs
          COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_import_lab_logs.py)
 set_tests_properties(tools.import_lab_logs PROPERTIES TIMEOUT 300 ENVIRONMENT
   "PYTHONDONTWRITEBYTECODE=1;TACKSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-# import tacksim: pytest, one ctest entry per file (tests/python/conftest.py).
-if(TACKSIM_BUILD_PYTHON AND NOT TACKSIM_SANITIZE AND NOT TACKSIM_FUZZ)
-  foreach(part env vec scene remote install misuse)
+# import tacksim: pytest, one ctest entry per file (tests/python/conftest.py). Under the
+# sanitizers the interpreter runs with GCC's ASan and UBSan preloaded (the module is built with
+# them), leaks unreported (CPython keeps its objects at exit by design); the install test, which
+# runs pip and a fresh interpreter, is left to the plain build.
+if(TACKSIM_BUILD_PYTHON AND NOT TACKSIM_FUZZ)
+  set(tacksim_python_parts env vec scene remote misuse)
+  set(tacksim_python_env "")
+  if(TACKSIM_SANITIZE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_so OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan_so OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so OUTPUT_VARIABLE stdcxx_so OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(tacksim_python_env "LD_PRELOAD=${asan_so}:${ubsan_so}:${stdcxx_so};ASAN_OPTIONS=detect_leaks=0:intercept_tls_get_addr=0;TACKSIM_SANITIZED=1;")
+  else()
+    list(APPEND tacksim_python_parts install)
+  endif()
+  foreach(part ${tacksim_python_parts})
     add_test(NAME python.${part}
              COMMAND ${TACKSIM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${part}.py)
-    set_tests_properties(python.${part} PROPERTIES TIMEOUT 300 ENVIRONMENT
-      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;TACKSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TACKSIM_BINARY=$<TARGET_FILE:tacksim>;TACKSIM_LIVE_CLIENT=$<TARGET_FILE:live_client>;TACKSIM_BUILD_DIR=${PROJECT_BINARY_DIR}")
+    set_tests_properties(python.${part} PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "${tacksim_python_env}PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;TACKSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TACKSIM_BINARY=$<TARGET_FILE:tacksim>;TACKSIM_LIVE_CLIENT=$<TARGET_FILE:live_client>;TACKSIM_BUILD_DIR=${PROJECT_BINARY_DIR}")
   endforeach()
 endif()

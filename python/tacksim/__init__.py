@@ -165,7 +165,40 @@ def _observation_space():
     return Box(-np.inf, np.inf, shape=(len(OBS_NAMES),), dtype=np.float32)
 
 
-_EnvBase = _gym.Env if _gym is not None else object
+class _EnvLookAlike:
+    """What gymnasium.Env gives an environment, when Gymnasium is not installed: `spec`,
+    `np_random` (seeded by reset(seed=...), as Gymnasium seeds it), `unwrapped` and `with`."""
+
+    spec = None
+    _np_random = None
+
+    @property
+    def np_random(self):
+        if self._np_random is None:
+            self._np_random = np.random.default_rng()
+        return self._np_random
+
+    @np_random.setter
+    def np_random(self, rng):
+        self._np_random = rng
+
+    def reset(self, *, seed=None, options=None):
+        if seed is not None:
+            self._np_random = np.random.default_rng(seed)
+
+    @property
+    def unwrapped(self):
+        return self
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+
+_EnvBase = _gym.Env if _gym is not None else _EnvLookAlike
 
 
 class Env(_EnvBase):
@@ -205,12 +238,11 @@ class Env(_EnvBase):
         """A fresh episode: (observation, info). `seed` (an int) fixes all its randomness; without
         one, the seed after the last episode's (the constructor's first, or one from entropy)."""
         _refuse_options(options)
-        if _gym is not None:
-            super().reset(seed=seed)
         if seed is not None:
             self._next_seed = _exact_seed(seed)
         elif self._next_seed is None:
             self._next_seed = _entropy_seed()
+        super().reset(seed=seed)  # np_random, as Gymnasium seeds it
         episode_seed = _exact_seed(self._next_seed)
         self._next_seed += 1
         self._started = True
@@ -235,10 +267,6 @@ class Env(_EnvBase):
 
     def close(self):
         self._core.close()
-
-    @property
-    def unwrapped(self):
-        return self
 
     def __repr__(self):
         return f"tacksim.Env({self.scene.path!r}, action={self.action_mode!r})"
@@ -307,6 +335,13 @@ class VecEnv:
 
     def close(self):
         pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
 
     def __repr__(self):
         return f"tacksim.VecEnv({self.scene.path!r}, num_envs={self.num_envs}, action={self.action_mode!r})"

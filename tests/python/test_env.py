@@ -304,3 +304,15 @@ def test_a_timeout_is_truncated_and_a_wall_is_terminated():
         if truncated.any() or terminated.any():
             break
     assert truncated.all() and not terminated.any()
+
+
+def test_spec_np_random_and_with_as_gymnasium_has_them():
+    with tacksim.Env(TESTBED) as env:
+        assert env.spec is None and env.unwrapped is env
+        env.reset(seed=11)
+        a = env.np_random.random(3)
+        env.reset(seed=11)
+        assert np.array_equal(env.np_random.random(3), a)  # seeded by reset, as Gymnasium seeds it
+        assert np.array_equal(a, np.random.default_rng(11).random(3))
+    with tacksim.VecEnv(TESTBED, 2) as vec:
+        vec.reset(seed=0)

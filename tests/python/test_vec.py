@@ -55,7 +55,7 @@ def test_any_thread_count_gives_the_same_arrays(action):
         for _ in range(40):
             a = rng.integers(0, 3, size=8) if action == "maze" else rng.uniform(0, 3, size=(8, 1))
             obs, rew, term, trunc, info = vec.step(a)
-            out += [obs, rew[:, None], term[:, None], trunc[:, None], info["pose"], info["outcome"][:, None]]
+            out += [obs, rew[:, None], term[:, None], trunc[:, None], info["pose"], info["outcome_code"][:, None]]
         return out
 
     # 5 threads share 8 environments unevenly; 11 leave some threads without a share of their own.
@@ -183,3 +183,16 @@ def test_a_forked_child_steps_its_vector_on_one_thread():
     got = np.frombuffer(os.read(r, 1 << 20), dtype=np.float32).reshape(want.shape)
     os.close(r)
     assert np.array_equal(got, want) and before.shape == want.shape
+
+
+def test_outcomes_are_names_everywhere_with_their_codes_beside():
+    # Env's info["outcome"] was a name and VecEnv's a code: both are names now, as run_batch's.
+    vec = tacksim.VecEnv(TESTBED, 3, threads=1)
+    vec.reset(seed=0)
+    env = tacksim.Env(TESTBED)
+    env.reset(seed=0)
+    *_, info = vec.step(np.full((3, 1), 0.5))
+    *_, one = env.step(0.5)
+    assert info["outcome"].tolist() == ["running"] * 3 and one["outcome"] == "running"
+    assert [tacksim.OUTCOMES[c] for c in info["outcome_code"]] == info["outcome"].tolist()
+    assert tacksim.OUTCOMES[one["outcome_code"]] == one["outcome"]
