@@ -145,6 +145,7 @@ struct PyEnv {
   std::unique_ptr<render::Drawing> drawing;
   int width = 0, height = 0;
   std::string camera;
+  bool hud = true;
 
   void Close() { drawing.reset(); }
 
@@ -181,13 +182,15 @@ struct PyEnv {
                           Info());
   }
 
-  py::array_t<uint8_t> Render(int w, int h, const std::string& cam) {
+  py::array_t<uint8_t> Render(int w, int h, const std::string& cam, bool with_hud) {
     const Exclusive one(core->busy(), "this Env");
-    if (!drawing || w != width || h != height || cam != camera) {
+    if (!drawing || w != width || h != height || cam != camera || with_hud != hud) {
       render::RenderOptions o;
       o.width = w;
       o.height = h;
       o.camera = render::ParseCamera(cam);
+      o.hud = with_hud;
+      hud = with_hud;
       drawing = render::LoadModule().drawing(MakePoolView(scene->scene, &core->maze()), o);
       width = w;
       height = h;
@@ -431,7 +434,7 @@ PYBIND11_MODULE(_core, m) {
           },
           arg("seed"))
       .def("step", &PyEnv::Step, arg("action"))
-      .def("render", &PyEnv::Render, arg("width"), arg("height"), arg("camera"))
+      .def("render", &PyEnv::Render, arg("width"), arg("height"), arg("camera"), arg("hud") = true)
       .def("close", &PyEnv::Close,
            "frees the drawing (its OSMesa context); render() makes a new one")
       .def_property_readonly("action_size", [](const PyEnv& e) { return e.core->action_size(); })

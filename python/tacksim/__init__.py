@@ -257,13 +257,14 @@ class Env(_EnvBase):
             reward = float(self._reward_fn(obs, info))
         return obs, reward, terminated, truncated, info
 
-    def render(self):
-        """The pool as an RGB array (height × width × 3, uint8), drawn off-screen; None unless
+    def render(self, hud=True):
+        """The pool as an RGB array (height × width × 3, uint8), drawn off-screen, with the HUD
+        (time, speed, headings, mode, the wind's key, a scale) unless hud=False; None unless
         render_mode is "rgb_array"."""
         if self.render_mode != "rgb_array":
             return None
         w, h = self.render_size
-        return self._core.render(int(w), int(h), self.camera)
+        return self._core.render(int(w), int(h), self.camera, bool(hud))
 
     def close(self):
         self._core.close()

@@ -257,6 +257,10 @@ def test_render_draws_the_pool_off_screen():
     assert tacksim.Env(TESTBED).render() is None
     env.close()  # frees the drawing; a later render makes another
     assert np.array_equal(env.render(), img)
+    # without the HUD: another picture of the same shape, the same each time, and back again.
+    bare = env.render(hud=False)
+    assert bare.shape == img.shape and not np.array_equal(bare, img)
+    assert np.array_equal(env.render(hud=False), bare) and np.array_equal(env.render(), img)
 
 
 def rss_kib():
