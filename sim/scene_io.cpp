@@ -216,11 +216,64 @@ YAML::Node OverrideNode(const SceneOverride& o, const std::string& where) {
   return node;
 }
 
+// "wind.blowers[*].speed_mps" → one override for each element the list has in `scene` now
+// (each `[*]` of a key in turn); an empty list is an error, not nothing done.
+void ExpandStars(const SceneOverride& o, const Scene& scene, const std::string& where,
+                 std::vector<SceneOverride>* out) {
+  const size_t star = o.key.find("[*]");
+  if (star == std::string::npos) {
+    out->push_back(o);
+    return;
+  }
+  // the list's length, read from the resolved scene's JSON (the keys as the files write them).
+  const std::string list = o.key.substr(0, star);
+  nlohmann::json j = nlohmann::json::parse(SceneToJson(scene));
+  const nlohmann::json* at = &j;
+  std::string name;
+  const auto step = [&](const std::string& part) {
+    if (part.empty()) return;
+    if (part[0] == '[') {
+      const std::string digits = part.substr(1, part.size() - 2);
+      if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
+        Fail(where, o.key, "malformed index");
+      const size_t i = std::stoul(digits);
+      at = at->is_array() && i < at->size() ? &(*at)[i] : nullptr;
+    } else {
+      at = at->is_object() && at->contains(part) ? &(*at)[part] : nullptr;
+    }
+  };
+  for (size_t i = 0; i <= list.size() && at; ++i) {
+    if (i == list.size() || list[i] == '.' || list[i] == '[') {
+      step(name);
+      name.clear();
+      if (i < list.size() && list[i] == '[') {
+        const size_t close = list.find(']', i);
+        if (close == std::string::npos) Fail(where, o.key, "malformed index");
+        name = list.substr(i, close - i + 1);
+        step(name);
+        name.clear();
+        i = close;
+      }
+    } else {
+      name += list[i];
+    }
+  }
+  if (!at || !at->is_array()) Fail(where, o.key, list + " is not a list of the scene");
+  if (at->empty()) Fail(where, o.key, list + " is empty: [*] has nothing to set");
+  for (size_t i = 0; i < at->size(); ++i) {
+    SceneOverride one = o;
+    one.key.replace(star, 3, "[" + std::to_string(i) + "]");
+    ExpandStars(one, scene, where, out);
+  }
+}
+
 Scene Finish(Scene scene, LoadContext* ctx, const std::string& file,
              const std::vector<SceneOverride>& overrides) {
-  for (const SceneOverride& o : overrides) {
-    const std::string where = "--set " + o.key + "=" + o.value;
-    YamlReader(OverrideNode(o, where), where, ".", "", ctx, true).Read(scene);
+  for (const SceneOverride& given : overrides) {
+    const std::string where = "--set " + given.key + "=" + given.value;
+    std::vector<SceneOverride> each;
+    ExpandStars(given, scene, where, &each);
+    for (const SceneOverride& o : each) YamlReader(OverrideNode(o, where), where, ".", "", ctx, true).Read(scene);
   }
   if (scene.physics.preset == "fast") {
     // the preset is the rate the statistics were measured at (docs/physics.md): it replaces the
@@ -448,8 +501,9 @@ std::string SceneReferenceMarkdown() {
       "of keys (`tacksim keys --markdown > docs/scene-reference.md`; a test fails when this file is\n"
       "stale). Defaults are those built into tacksim, used when no file sets a key;\n"
       "`scenes/testbed.yaml` sets most of them for the testbed, and scenes that `extends:` it inherit\n"
-      "its values. A list's elements are written `[i]` (for `--set`, `wind.blowers[2].speed_mps=3`);\n"
-      "their defaults are a new element's. Angles are read in degrees. Units follow the keys'\n"
+      "its values. A list's elements are written `[i]` (for `--set`, `wind.blowers[2].speed_mps=3`,\n"
+      "or `wind.blowers[*].speed_mps=3` for every element); their defaults are a new element's.\n"
+      "Angles are read in degrees. Units follow the keys'\n"
       "suffixes. Lookup from the command line: `tacksim keys [PREFIX]`.\n";
   std::string section;
   for (const SceneKey& k : SceneKeys()) {

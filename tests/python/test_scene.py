@@ -106,3 +106,23 @@ def test_policy_save_never_replaces_a_fifo_or_a_symlink(tmp_path):
         policy.save(str(tmp_path / "link.yaml"))
     assert (tmp_path / "real.yaml").read_text() == "keep"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["fifo", "link.yaml", "real.yaml"]
+
+
+def test_a_star_index_sets_every_element_of_a_list(tmp_path):
+    # wind.blowers[*].speed_mps was refused by overrides (fit --param took it).
+    scene = tacksim.load_scene(TESTBED, {"wind.blowers[*].speed_mps": 3.0})
+    one_by_one = tacksim.load_scene(TESTBED, {f"wind.blowers[{i}].speed_mps": 3.0 for i in range(8)})
+    assert scene.sha256 == one_by_one.sha256 and scene.sha256 != tacksim.load_scene(TESTBED).sha256
+    # and --set, as the command line takes it: the same scene as the eight keys one by one.
+    sha = []
+    for name, sets in (("star", ["wind.blowers[*].speed_mps=3"]), ("each", [f"wind.blowers[{i}].speed_mps=3" for i in range(8)])):
+        tacksim_cli("hold", TESTBED, "--heading-deg", "45", "--duration-s", "1", *[x for k in sets for x in ("--set", k)],
+                    "--out", str(tmp_path / name))
+        sha.append(json.load(open(tmp_path / name / "summary.json"))["scene_sha256"])
+    assert sha[0] == sha[1]
+    with pytest.raises(tacksim.InputError, match=r"--set wind.blowers\[\*\].speed_mps=-1: wind.blowers\[0\].speed_mps: must be in"):
+        tacksim.load_scene(TESTBED, {"wind.blowers[*].speed_mps": -1})
+    with pytest.raises(tacksim.InputError, match=r"pool.width_m is not a list of the scene"):
+        tacksim.load_scene(TESTBED, {"pool.width_m[*]": 1})
+    with pytest.raises(tacksim.InputError, match=r"obstacles is empty"):
+        tacksim.load_scene(os.path.join(os.path.dirname(TESTBED), "scenario1_open.yaml"), {"obstacles[*].radius_m": 1})
