@@ -124,7 +124,7 @@ Command AddServeCommand(CLI::App& app) {
                 "the fail-safe's sheet: ease (out to the trim law's most) or hold")
       ->capture_default_str();
   s->add_option("--duration-s", a->serve.duration_s,
-                "real time: stop after this much wall time, s (0: when stopped)")
+                "stop after this much wall time, s (0: when stopped, or in lock-step closed)")
       ->capture_default_str();
   s->add_option("--seed", a->seed, "the first episode's seed (a reset gives its own)")
       ->capture_default_str();

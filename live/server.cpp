@@ -166,7 +166,7 @@ void ServeLockstep(Session& s, const ServeOptions& o, const std::atomic<bool>* s
   if (o.on_ready) o.on_ready({rep.get(zmq::sockopt::last_endpoint)});
   const Clock::time_point t0 = Clock::now();
   std::vector<zmq::message_t> parts;
-  while (!Stopped(stop)) {
+  while (!Stopped(stop) && !(o.duration_s > 0.0 && Seconds(Clock::now() - t0) >= o.duration_s)) {
     if (!Wait(rep, std::chrono::milliseconds(100)) ||
         !Receive(rep, &parts, zmq::recv_flags::dontwait))
       continue;

@@ -35,7 +35,8 @@ std::string CommandsEndpoint(const std::string& bind);
 /// message that cannot be taken), and whether it was a close. `wall_s` stamps commands.
 std::string Answer(Session& s, const std::string& message, double wall_s, bool* close);
 
-/// Serves lock-step requests until a close request or `*stop`. InputError for an endpoint that
+/// Serves lock-step requests until a close request, `*stop` or `o.duration_s` of wall time (at
+/// the first wait for a request after it). InputError for an endpoint that
 /// EndpointProblem refuses or that cannot be bound.
 void ServeLockstep(Session& s, const ServeOptions& o, const std::atomic<bool>* stop);
 

@@ -49,6 +49,9 @@ set(tacksim_doc_test_args --source ${PROJECT_SOURCE_DIR} --build ${PROJECT_BINAR
 if(TACKSIM_WITH_MPI)
   list(APPEND tacksim_doc_test_args --with-mpi)
 endif()
+if(TACKSIM_SANITIZE)
+  list(APPEND tacksim_doc_test_args --no-module)
+endif()
 add_test(NAME docs.EveryDocumentedCommandRunsAsWritten
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/doc_commands_test.py ${tacksim_doc_test_args})
 set_tests_properties(docs.EveryDocumentedCommandRunsAsWritten PROPERTIES TIMEOUT 900)

@@ -54,7 +54,8 @@ NOT_RUN = {
         "needs the lab's workbooks from GitHub; its test converts workbooks made in their layout",
     "bash scripts/mutate.sh 'fit|window'": "the mutation check of some mutants: a build of its own",
 }
-USES_MODULE = ("import tacksim", "q_learning_in_physics.py", "bench_python.py")
+USES_MODULE = ("import tacksim", "q_learning_in_physics.py", "bench_python.py", "live_lockstep.py",
+               "live_controller.py")
 PLACEHOLDER = re.compile(r"(^|[\s=(\[])[A-Z][A-Z0-9_]*([./=:\]\s]|$)|…|\.\.\.(?!\w)|\[[A-Z-]")
 TREE = ("scenes", "examples", "tools", "benchmarks", "scripts", "docs")
 
@@ -153,7 +154,7 @@ def make_tree(source, build, root):
     return repo
 
 
-def run_doc(doc, cmds, source, root, main_tree, env, with_mpi):
+def run_doc(doc, cmds, source, root, main_tree, env, with_mpi, no_module):
     """Runs one file's commands in order in its own copy of the tree: (log lines, failures, not run)."""
     log, failures, skipped = [], [], []
     tree = root / "-".join(doc.relative_to(source).with_suffix("").parts) / "tacksim"
@@ -162,7 +163,8 @@ def run_doc(doc, cmds, source, root, main_tree, env, with_mpi):
         (tree.parent / "shared").symlink_to((main_tree.parent / "shared").resolve())
     env = dict(env, PATH=f"{tree / 'build' / 'cli'}:{os.environ.get('PATH', '')}",
                PYTHONPATH=str(tree / "build" / "python"), PYTHONDONTWRITEBYTECODE="1")
-    has_module = (tree / "build" / "python" / "tacksim").is_dir()
+    # a sanitized build's module needs the sanitizers preloaded into the interpreter: not run here.
+    has_module = (tree / "build" / "python" / "tacksim").is_dir() and not no_module
     for line, cmd in cmds:
         where = f"{doc.relative_to(source)}:{line}"
         why = NOT_RUN.get(cmd.split(" #")[0].strip())
@@ -199,6 +201,8 @@ def main():
     ap.add_argument("--build", type=Path, required=True)
     ap.add_argument("--with-mpi", action="store_true", help="the build has MPI: run the mpirun lines")
     ap.add_argument("--keep", action="store_true", help="keep the trees (printed) for a look")
+    ap.add_argument("--no-module", action="store_true",
+                    help="run no command that imports tacksim (the sanitized build's module)")
     a = ap.parse_args()
     docs = [a.source / "README.md"] + sorted((a.source / "docs").glob("*.md")) + \
         sorted((a.source / "examples").glob("**/*.md"))
@@ -217,7 +221,7 @@ def main():
             return 1
         # the files are independent (each its own tree): two at a time, the order of each kept.
         with concurrent.futures.ThreadPoolExecutor(max_workers=min(2, os.cpu_count() or 1)) as pool:
-            jobs = [pool.submit(run_doc, doc, cmds, a.source, root, main_tree, env, a.with_mpi)
+            jobs = [pool.submit(run_doc, doc, cmds, a.source, root, main_tree, env, a.with_mpi, a.no_module)
                     for doc, cmds in found.items() if cmds]
             results = [j.result() for j in jobs]
         failures = [f for r in results for f in r[1]]

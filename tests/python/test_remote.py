@@ -186,3 +186,11 @@ def test_real_time_frames_come_at_the_capture_rate_and_a_silent_controller_fails
     assert summary["served"] == "realtime" and summary["commands_received"] > 10
     kinds = [r.split(",")[2] for r in open(out / "episode-000" / "commands.csv").read().splitlines()[1:]]
     assert kinds.count("failsafe") >= 1 and kinds[-1] in ("heading", "failsafe")
+
+
+def test_a_lockstep_server_ends_after_its_duration_without_a_client():
+    start = time.monotonic()
+    p = subprocess.run([BINARY, "serve", TESTBED, "--lockstep", "--bind", "tcp://127.0.0.1:*", "--duration-s", "1"],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    assert 1.0 <= time.monotonic() - start < 30 and "serve: 1 episodes, 0 commands" in p.stderr
