@@ -58,31 +58,36 @@ void BM_LiveStepAnswered(benchmark::State& state) {
 BENCHMARK(BM_LiveStepAnswered)->Unit(benchmark::kMicrosecond);
 
 // arg 0: TCP over loopback; 1: a Unix-domain socket (ipc://) in the temporary folder.
+std::string EndpointOf(benchmark::State& state, const std::string& name) {
+  state.SetLabel(state.range(0) == 0 ? "tcp loopback" : "ipc");
+  if (state.range(0) == 0) return "tcp://127.0.0.1:*";
+  return "ipc://" + (std::filesystem::temp_directory_path() /
+                     ("tacksim-" + name + "-" + std::to_string(::getpid()) + ".sock"))
+                        .string();
+}
+
+// the timed loop: the step request sent by a REQ client and its reply awaited.
+void RoundTrips(benchmark::State& state, const std::string& endpoint) {
+  zmq::context_t ctx;
+  zmq::socket_t c(ctx, zmq::socket_type::req);
+  c.set(zmq::sockopt::linger, 0);
+  c.connect(endpoint);
+  zmq::message_t reply;
+  for (auto _ : state) {
+    c.send(zmq::buffer(kStep), zmq::send_flags::none);
+    (void)c.recv(reply);
+  }
+}
+
 void BM_LiveStepOverSocket(benchmark::State& state) {
   Session s(Options());
   std::atomic<bool> stop{false};
   std::promise<std::string> bound;
   ServeOptions o;
-  o.bind = state.range(0) == 0
-               ? std::string("tcp://127.0.0.1:*")
-               : "ipc://" + (std::filesystem::temp_directory_path() /
-                             ("tacksim-bench-" + std::to_string(::getpid()) + ".sock"))
-                                .string();
-  state.SetLabel(state.range(0) == 0 ? "tcp loopback" : "ipc");
+  o.bind = EndpointOf(state, "bench");
   o.on_ready = [&bound](const std::vector<std::string>& e) { bound.set_value(e[0]); };
   std::thread server([&] { ServeLockstep(s, o, &stop); });
-  const std::string endpoint = bound.get_future().get();
-  {
-    zmq::context_t ctx;
-    zmq::socket_t c(ctx, zmq::socket_type::req);
-    c.set(zmq::sockopt::linger, 0);
-    c.connect(endpoint);
-    zmq::message_t reply;
-    for (auto _ : state) {
-      c.send(zmq::buffer(kStep), zmq::send_flags::none);
-      (void)c.recv(reply);
-    }
-  }
+  RoundTrips(state, bound.get_future().get());
   stop = true;
   server.join();
 }
@@ -94,12 +99,8 @@ void BM_ZmqEchoOverSocket(benchmark::State& state) {
   zmq::context_t ctx;
   zmq::socket_t rep(ctx, zmq::socket_type::rep);
   rep.set(zmq::sockopt::linger, 0);
-  rep.bind(state.range(0) == 0 ? std::string("tcp://127.0.0.1:*")
-                               : "ipc://" + (std::filesystem::temp_directory_path() /
-                                             ("tacksim-echo-" + std::to_string(::getpid()) + ".sock"))
-                                                .string());
-  const std::string endpoint = rep.get(zmq::sockopt::last_endpoint);
-  state.SetLabel(state.range(0) == 0 ? "tcp loopback" : "ipc");
+  rep.bind(EndpointOf(state, "echo"));
+  const std::string endpoint = rep.get(zmq::sockopt::last_endpoint);  // before the thread owns it
   std::atomic<bool> stop{false};
   std::thread echo([&] {
     zmq::message_t m;
@@ -110,16 +111,7 @@ void BM_ZmqEchoOverSocket(benchmark::State& state) {
       rep.send(m, zmq::send_flags::none);
     }
   });
-  {
-    zmq::socket_t c(ctx, zmq::socket_type::req);
-    c.set(zmq::sockopt::linger, 0);
-    c.connect(endpoint);
-    zmq::message_t reply;
-    for (auto _ : state) {
-      c.send(zmq::buffer(kStep), zmq::send_flags::none);
-      (void)c.recv(reply);
-    }
-  }
+  RoundTrips(state, endpoint);
   stop = true;
   echo.join();
 }
