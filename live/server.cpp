@@ -129,8 +129,6 @@ std::string Answer(Session& s, const std::string& message, double wall_s, bool* 
         // the command and the steps are checked before either is taken: a bad step changes nothing.
         s.CheckCommand(r.command);
         const long steps = r.duration_s > 0.0 ? s.StepsOf(r.duration_s) : 0;
-        if (steps == 0 && s.control() != Control::kMaze)
-          throw ProtocolError("duration_s: must be > 0 (only a maze move may leave it out)");
         s.Command(r.command, wall_s);
         if (steps > 0)
           s.Step(steps);

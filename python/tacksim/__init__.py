@@ -21,7 +21,7 @@ _HERE = os.path.dirname(os.path.abspath(__file__))
 if os.path.exists(os.path.join(_HERE, "libtacksim_render.so")):
     os.environ.setdefault("TACKSIM_RENDER_MODULE", os.path.join(_HERE, "libtacksim_render.so"))
 # VecEnv's OpenMP workers wait without spinning (spinning waits fight every other process on a
-# busy machine: 50x slower, issue 29). libgomp reads this once, when _core loads it just below;
+# busy machine: 50x slower). libgomp reads this once, when _core loads it just below;
 # a value the user set stands.
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
