@@ -105,6 +105,37 @@ void BM_ClosedLoopEpisode120s(benchmark::State& state) {
 }
 BENCHMARK(BM_ClosedLoopEpisode120s)->Unit(benchmark::kMillisecond);
 
+// what a new version of a scene costs (Python's reset(options={"overrides": ...}), each part
+// alone: the overrides applied to the file as parsed, the model, the maze, an episode begun.
+const std::vector<SceneOverride> kVersionOverrides = {ParseOverride("wind.blowers[*].speed_mps=3.0")};
+
+void BM_SceneVersionOverrides(benchmark::State& state) {
+  const SceneSource source(kScenes + "/testbed.yaml");
+  for (auto _ : state) benchmark::DoNotOptimize(source.With(kVersionOverrides));
+}
+BENCHMARK(BM_SceneVersionOverrides)->Unit(benchmark::kMicrosecond);
+
+void BM_SceneVersionModel(benchmark::State& state) {
+  const Scene s = SceneSource(kScenes + "/testbed.yaml").With(kVersionOverrides);
+  for (auto _ : state) benchmark::DoNotOptimize(MakeSceneModel(s));
+}
+BENCHMARK(BM_SceneVersionModel)->Unit(benchmark::kMicrosecond);
+
+void BM_SceneVersionMaze(benchmark::State& state) {
+  const Scene s = SceneSource(kScenes + "/testbed.yaml").With(kVersionOverrides);
+  for (auto _ : state) benchmark::DoNotOptimize(MakePolicy(BuildMaze(MazeSpecFromScene(s)), s.policy));
+}
+BENCHMARK(BM_SceneVersionMaze)->Unit(benchmark::kMicrosecond);
+
+void BM_EpisodeBegun(benchmark::State& state) {
+  const auto model = MakeSceneModel(SceneSource(kScenes + "/testbed.yaml").With(kVersionOverrides));
+  for (auto _ : state) {
+    Episode e(model, 0, std::make_unique<HoldHeading>(0.785));
+    benchmark::DoNotOptimize(e.state());
+  }
+}
+BENCHMARK(BM_EpisodeBegun)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 }  // namespace tacksim
 

@@ -8,7 +8,8 @@ batch (run_batch, whole episodes per thread, no step-by-step synchronisation), a
 every 4 episodes: what the machine's two cores give at that moment, to read the vector's against.
 Then the vector again beside a process that keeps one core busy: its waiting workers must not spin
 (tacksim sets OMP_WAIT_POLICY=PASSIVE unless the environment says otherwise), so 2 threads stay
-at least as fast as 1.
+at least as fast as 1. And what a reset costs: plain, with reset(options={"overrides": ...}) (a
+new set each time, or a recent one), against a fresh Env of the overridden scene.
 
     PYTHONPATH=build/python /usr/bin/python3 benchmarks/bench_python.py [--rounds 5]
 """
@@ -70,6 +71,30 @@ def vec_rates(num_envs, blocks, per_block=5):
     return tuple(num_envs * steps[t] / spent[t] for t in (1, 2))
 
 
+def reset_us(resets):
+    """Microseconds of: a fresh Env of the scene with overrides (what domain randomisation cost
+    before reset options), reset(options=...) with a new blower speed every time, with one of a
+    few recent sets, and a plain reset(seed=)."""
+    speeds = 2.0 + np.arange(resets) * 1e-4  # a new value each time: never a recent set
+    out = {}
+    t0 = time.perf_counter()
+    for v in speeds[:max(1, resets // 10)]:
+        tacksim.Env(TESTBED, overrides={"wind.blowers[*].speed_mps": float(v)}).reset(seed=0)
+    out["fresh Env with overrides"] = (time.perf_counter() - t0) / max(1, resets // 10) * 1e6
+    env = tacksim.Env(TESTBED)
+    env.reset(seed=0)
+    for name, values in (("reset, new overrides", speeds), ("reset, a recent set", np.resize(speeds[:4], resets))):
+        t0 = time.perf_counter()
+        for v in values:
+            env.reset(seed=0, options={"overrides": {"wind.blowers[*].speed_mps": float(v)}})
+        out[name] = (time.perf_counter() - t0) / resets * 1e6
+    t0 = time.perf_counter()
+    for _ in range(resets):
+        env.reset(seed=0)
+    out["reset, no options"] = (time.perf_counter() - t0) / resets * 1e6
+    return out
+
+
 def busy_process():
     """A process that keeps one core busy (a plain Python loop): the competing load of a shared
     machine, beside which the vector's threads must not spin."""
@@ -95,6 +120,7 @@ def main():
     ap.add_argument("--vec-steps", type=int, default=1000, help="VecEnv steps per round (half on each count)")
     ap.add_argument("--num-envs", type=int, default=64)
     ap.add_argument("--batch-seeds", type=int, default=160, help="episodes of the C++ batch reference per round")
+    ap.add_argument("--resets", type=int, default=500, help="resets of each kind per round")
     args = ap.parse_args()
     scene = tacksim.load_scene(TESTBED)
     policy = tacksim.train(scene)
@@ -104,6 +130,8 @@ def main():
             "busy: VecEnv 1 thread (env-steps/s)": [], "busy: VecEnv 2 threads (env-steps/s)": [],
             "busy: ratio 2/1": []}
     for r in range(args.rounds):
+        for name, us in reset_us(args.resets).items():
+            rows.setdefault(name, []).append(us)
         rows["Env.step heading (0.1 s)"].append(env_step_us("heading", args.steps))
         rows["Env.step rudder_sheet (0.1 s)"].append(env_step_us("rudder_sheet", args.steps))
         rows["C++ step (0.1 s)"].append(core_step_us(args.steps))
@@ -130,7 +158,7 @@ def main():
     print(f"| figure | median of {args.rounds} | min | max |")
     print("|---|---|---|---|")
     for name, v in rows.items():
-        unit = " us" if "(0.1 s)" in name else ("x" if "ratio" in name else "")
+        unit = " us" if "(0.1 s)" in name or "reset" in name or "fresh" in name else ("x" if "ratio" in name else "")
         fmt = (lambda x: f"{x:.1f}{unit}") if unit == " us" else ((lambda x: f"{x:.2f}x") if unit == "x" else (lambda x: f"{x:,.0f}"))
         print(f"| {name} | {fmt(statistics.median(v))} | {fmt(min(v))} | {fmt(max(v))} |")
 

@@ -99,6 +99,8 @@ double GoalDistance(const Episode& e) {
 const char* const kObsNames[kObsSize] = {"x",        "y",       "yaw",    "vx",   "vy",
                                          "yaw_rate", "awa",     "aws",    "fine", "col",
                                          "row",      "counter", "rudder", "sheet"};
+const char* const kObstacleFieldNames[kObstacleFields] = {"x",      "y",      "vx",       "vy",      "yaw",
+                                                          "size_x", "size_y", "cylinder", "distance"};
 
 ActionMode ParseActionMode(const std::string& name) {
   if (name == "maze") return ActionMode::kMaze;
@@ -123,23 +125,35 @@ EnvCore::EnvCore(std::shared_ptr<const SceneModel> model, std::shared_ptr<const 
       tracker_(maze_policy_->maze) {
   if (plan_ && o.action != ActionMode::kMaze)
     throw InputError("plan: only the maze action mode has one");
-  if (plan_ && plan_->maze.spec.Hash() != maze().spec.Hash())
+  steps_per_decision_ = StepsPerDecision(*model_, *maze_policy_);
+  Reset(0);
+}
+
+int EnvCore::StepsPerDecision(const SceneModel& model, const Policy& maze_policy) const {
+  if (plan_ && plan_->maze.spec.Hash() != maze_policy.maze.spec.Hash())
     throw InputError("plan: the table is of another maze than this scene's");
+  const Scene& scene = model.scene;
+  const double hz = options_.decision_hz;
   // as the scene's rates are bounded (0.1 Hz to the physics rate): a rate of 1e-9 Hz made more
   // steps a decision than an int holds.
-  if (o.decision_hz != 0.0 && !(o.decision_hz >= kMinDecisionHz && o.decision_hz <= model_->scene.physics.rate_hz))
-    throw InputError("decision_hz " + FormatDouble(o.decision_hz) + ": must be in [" + FormatDouble(kMinDecisionHz) +
-                     ", physics.rate_hz " + FormatDouble(model_->scene.physics.rate_hz) + "] (or None)");
-  if (o.decision_hz > 0.0) {
-    const std::string problem = model_->scene.RateProblem(o.decision_hz);
+  if (hz != 0.0 && !(hz >= kMinDecisionHz && hz <= scene.physics.rate_hz))
+    throw InputError("decision_hz " + FormatDouble(hz) + ": must be in [" + FormatDouble(kMinDecisionHz) +
+                     ", physics.rate_hz " + FormatDouble(scene.physics.rate_hz) + "] (or None)");
+  if (hz > 0.0) {
+    const std::string problem = scene.RateProblem(hz);
     if (!problem.empty()) throw InputError("decision_hz: " + problem);
-    steps_per_decision_ = model_->scene.StepsPer(o.decision_hz);
-  } else if (o.decision_hz != 0.0) {
-    throw InputError("decision_hz: must be > 0 (or None)");
-  } else {
-    steps_per_decision_ = o.action == ActionMode::kMaze ? 0 : model_->control_every;
+    return scene.StepsPer(hz);
   }
-  Reset(0);
+  return options_.action == ActionMode::kMaze ? 0 : model.control_every;
+}
+
+void EnvCore::Reset(uint64_t seed, std::shared_ptr<const SceneModel> model,
+                    std::shared_ptr<const Policy> maze_policy) {
+  const int steps = StepsPerDecision(*model, *maze_policy);  // throws before anything changes
+  model_ = std::move(model);
+  maze_policy_ = std::move(maze_policy);
+  steps_per_decision_ = steps;
+  Reset(seed);
 }
 
 EnvCore::~EnvCore() = default;
@@ -180,6 +194,7 @@ void EnvCore::Reset(uint64_t seed) {
   const Eigen::Vector2d start = scene.start.position_m;
   maze_state_ = StateAt(maze(), {start.x(), start.y()}, 0);
   trail_.assign(1, episode_->state().p_world.head<2>());
+  actions_.clear();
   last_fix_ = SensedFix();
   for (int i = 3; i < 6; ++i) obs_[i] = 0.0f;
   Observe();
@@ -269,6 +284,7 @@ void EnvCore::CheckAction(const double* action) const {
 double EnvCore::Step(const double* action) {
   if (done()) throw std::logic_error("step() after the episode ended: call reset() first");
   CheckAction(action);
+  actions_.insert(actions_.end(), action, action + action_size());
   switch (options_.action) {
     case ActionMode::kMaze:
       move_ = static_cast<Action>(static_cast<int>(action[0]));
@@ -301,14 +317,43 @@ double EnvCore::Step(const double* action) {
   return Reward(d0);
 }
 
+size_t EnvCore::Replay(const double* actions, size_t count) {
+  const size_t w = static_cast<size_t>(action_size());
+  size_t i = 0;
+  for (; i < count && !done(); ++i) Step(actions + i * w);
+  return i;
+}
+
+void EnvCore::ObstacleObs(float* out) const {
+  const Fix f = SensedFix();
+  const Scene& scene = model_->scene;
+  for (size_t i = 0; i < scene.obstacles.size(); ++i) {
+    const ObstacleParams& o = scene.obstacles[i];
+    const bool cyl = o.cylinder();
+    float* row = out + i * kObstacleFields;
+    row[0] = static_cast<float>(o.center_m.x());
+    row[1] = static_cast<float>(o.center_m.y());
+    row[2] = 0.0f;  // obstacles stand still
+    row[3] = 0.0f;
+    row[4] = static_cast<float>(cyl ? 0.0 : o.yaw_rad);
+    row[5] = static_cast<float>(cyl ? 2.0 * o.radius_m : o.size_m.x());
+    row[6] = static_cast<float>(cyl ? 2.0 * o.radius_m : o.size_m.y());
+    row[7] = cyl ? 1.0f : 0.0f;
+    row[8] = static_cast<float>(model_->footprints[i].Distance({f.x, f.y}));
+  }
+}
+
 VecEnvCore::VecEnvCore(std::shared_ptr<const SceneModel> model,
                        std::shared_ptr<const Policy> maze_policy, EnvOptions o, int num_envs,
                        int threads, std::shared_ptr<const Policy> plan) {
-  if (num_envs < 1) throw InputError("num_envs: must be >= 1");
+  if (num_envs < 1 || num_envs > kMaxEnvs)
+    throw InputError("num_envs " + std::to_string(num_envs) + ": must be in [1, " + std::to_string(kMaxEnvs) + "]");
   for (int i = 0; i < num_envs; ++i)
     envs_.push_back(std::make_unique<EnvCore>(model, maze_policy, o, plan));
   episodes_.assign(static_cast<size_t>(num_envs), 0);
   pending_reset_.assign(static_cast<size_t>(num_envs), 0);
+  base_seeds_.resize(static_cast<size_t>(num_envs));
+  for (size_t i = 0; i < base_seeds_.size(); ++i) base_seeds_[i] = i;
   set_threads(threads);
 }
 
@@ -321,23 +366,33 @@ void VecEnvCore::set_threads(int threads) {
 }
 
 uint64_t VecEnvCore::ResetToNext(size_t i) {
-  const uint64_t seed = first_seed_ + static_cast<uint64_t>(episodes_[i]) * envs_.size() + i;
+  const uint64_t seed = next_seed(static_cast<int>(i));
   envs_[i]->Reset(seed);
   ++episodes_[i];
   pending_reset_[i] = 0;
   return seed;
 }
 
-void VecEnvCore::Reset(uint64_t first, float* obs) {
-  first_seed_ = first;
+void VecEnvCore::Reset(const uint64_t* seeds, const std::vector<SceneVersion>* versions, float* obs) {
+  if (versions) {
+    if (versions->size() != envs_.size())
+      throw InputError("overrides: expected one set for each of the " + std::to_string(envs_.size()) +
+                       " environments, got " + std::to_string(versions->size()));
+    for (size_t i = 0; i < envs_.size(); ++i) {
+      try {
+        envs_[i]->StepsPerDecision(*(*versions)[i].model, *(*versions)[i].maze_policy);
+      } catch (const InputError& e) {
+        throw InputError("environment " + std::to_string(i) + ": " + e.what());
+      }
+    }
+  }
+  std::copy(seeds, seeds + envs_.size(), base_seeds_.begin());
   std::fill(episodes_.begin(), episodes_.end(), 0);
-  ResetNext(obs, nullptr);
-}
-
-void VecEnvCore::ResetNext(float* obs, uint64_t* seeds) {
   ForEachEnv(envs_.size(), threads_, [&](size_t i) {
-    const uint64_t seed = ResetToNext(i);
-    if (seeds) seeds[i] = seed;
+    if (versions) envs_[i]->Reset(seeds[i], (*versions)[i].model, (*versions)[i].maze_policy);
+    else envs_[i]->Reset(seeds[i]);
+    episodes_[i] = 1;
+    pending_reset_[i] = 0;
     std::copy(envs_[i]->obs(), envs_[i]->obs() + kObsSize, obs + i * kObsSize);
   });
 }

@@ -35,6 +35,9 @@ RewardMode ParseRewardMode(const std::string& name);
 inline constexpr double kMinDecisionHz = 0.1;
 /// The most threads a VecEnv takes (as `--jobs`).
 inline constexpr int kMaxThreads = 1024;
+/// The most environments a VecEnv holds (each has its own Bullet world: 16,384 of them are a
+/// few GiB); 2^31 asked for made Python allocate 16 GiB of action bounds before C++ refused.
+inline constexpr int kMaxEnvs = 16384;
 
 struct EnvOptions {
   ActionMode action = ActionMode::kHeading;
@@ -47,6 +50,9 @@ struct EnvOptions {
 /// The observation, float32 in this order (docs/python.md).
 inline constexpr int kObsSize = 14;
 extern const char* const kObsNames[kObsSize];
+/// The dict observation's row for each obstacle, float32 in this order (docs/python.md).
+inline constexpr int kObstacleFields = 9;
+extern const char* const kObstacleFieldNames[kObstacleFields];
 
 /// One caller at a time: the binding releases the GIL while C++ steps, so two Python threads
 /// could step (or reset, or draw) one environment at once and corrupt it; the second one gets
@@ -86,13 +92,28 @@ class EnvCore {
 
   /// A fresh episode with all randomness from `seed`.
   void Reset(uint64_t seed);
+  /// A fresh episode of another version of the scene (the same file with other overrides:
+  /// Python's reset(options=)); the environment keeps it until given another. Throws InputError,
+  /// changing nothing, when the decision rate does not fit its physics rate or the plan its maze.
+  void Reset(uint64_t seed, std::shared_ptr<const SceneModel> model,
+             std::shared_ptr<const Policy> maze_policy);
   /// One decision: `action` holds action_size() numbers (maze: the move 0, 1 or 2; heading: rad;
   /// rudder_sheet: rudder and sheet, rad). Returns the reward. Throws std::logic_error once the
   /// episode is over and std::invalid_argument for a move that is not 0, 1 or 2 or a number that
   /// is not finite.
   double Step(const double* action);
+  /// Physics steps a decision for `model`'s rates (0: to the next maze state); InputError when
+  /// the decision rate does not fit them, or the plan not the maze of `maze_policy`.
+  int StepsPerDecision(const SceneModel& model, const Policy& maze_policy) const;
   /// Throws std::invalid_argument as Step does for a bad action, without stepping.
   void CheckAction(const double* action) const;
+  /// Every action stepped since the last reset, action_size() numbers each: with seed() and the
+  /// scene, the whole episode (it is deterministic, so stepping them again from a reset with that
+  /// seed comes to the same state bit for bit: Python's get_state, set_state and pickling).
+  const std::vector<double>& actions() const { return actions_; }
+  /// Step() of each of `count` actions in turn (action_size() numbers each), stopping early if
+  /// the episode ends; returns how many were stepped.
+  size_t Replay(const double* actions, size_t count);
 
   ActionMode action_mode() const { return options_.action; }
   int action_size() const { return options_.action == ActionMode::kRudderSheet ? 2 : 1; }
@@ -112,6 +133,12 @@ class EnvCore {
   double decision_hz() const;
   const Episode& episode() const { return *episode_; }
   const Maze& maze() const { return maze_policy_->maze; }
+  const SceneModel& model() const { return *model_; }
+  const std::shared_ptr<const SceneModel>& model_ptr() const { return model_; }
+  int obstacle_count() const { return static_cast<int>(model_->scene.obstacles.size()); }
+  /// kObstacleFields numbers for each obstacle at `out`: where it is, how it moves, its shape,
+  /// and its distance from the boat's sensed position (the dict observation).
+  void ObstacleObs(float* out) const;
   /// The true x, y after every decision of this episode (for pictures).
   const std::vector<Eigen::Vector2d>& trail() const { return trail_; }
   /// Taken by Exclusive around every call from Python.
@@ -142,15 +169,22 @@ class EnvCore {
   Fix last_fix_{};
   float obs_[kObsSize] = {};
   std::vector<Eigen::Vector2d> trail_;
+  std::vector<double> actions_;
 };
 
 /// Outcome codes in info and VecEnv arrays: the Outcome's index (0 running … 6 diverged).
 inline int OutcomeCode(Outcome o) { return static_cast<int>(o); }
 
+/// A version of a scene for one environment: its model and its maze.
+struct SceneVersion {
+  std::shared_ptr<const SceneModel> model;
+  std::shared_ptr<const Policy> maze_policy;
+};
+
 /// `num_envs` environments stepped together on threads; after an episode ends, the next step of
 /// that environment resets it (its action ignored, reward 0: Gymnasium's next-step autoreset).
-/// Environment i's k-th episode has seed first + k·num_envs + i, so a run is the same for any
-/// number of threads.
+/// Reset with seeds s_i, environment i's k-th episode has seed s_i + k·num_envs (s_i = first + i
+/// for one first seed), so a run is the same for any number of threads.
 class VecEnvCore {
  public:
   VecEnvCore(std::shared_ptr<const SceneModel> model, std::shared_ptr<const Policy> maze_policy,
@@ -162,12 +196,15 @@ class VecEnvCore {
   /// Taken by Exclusive around every call from Python.
   std::atomic<bool>& busy() const { return busy_; }
 
-  /// Resets every environment (seeds first + i) and writes the observations (num_envs × kObsSize).
-  void Reset(uint64_t first, float* obs);
-  /// Resets every environment to its next episode of the sequence (the seed an autoreset would
-  /// have given it) and writes the observations; each environment's episode seeds returned in
-  /// `seeds` (when not null).
-  void ResetNext(float* obs, uint64_t* seeds);
+  /// Resets every environment i with seed seeds[i] and writes the observations (num_envs ×
+  /// kObsSize); with `versions` (num_envs of them), environment i sails versions[i] of the scene
+  /// from now on. Throws InputError, changing nothing, for a version an environment cannot sail.
+  void Reset(const uint64_t* seeds, const std::vector<SceneVersion>* versions, float* obs);
+  /// The seed environment i's next episode of its sequence has (the one an autoreset gives it).
+  uint64_t next_seed(int i) const {
+    const size_t k = static_cast<size_t>(i);
+    return base_seeds_[k] + static_cast<uint64_t>(episodes_[k]) * envs_.size();
+  }
   /// One step of every environment: `actions` is num_envs × action_size; writes observations,
   /// rewards, the end flags, and each environment's time, true pose (6), outcome code and
   /// clearance after the step.
@@ -191,7 +228,7 @@ class VecEnvCore {
   std::vector<std::unique_ptr<EnvCore>> envs_;
   std::vector<long> episodes_;  // episodes begun by each environment
   std::vector<char> pending_reset_;
-  uint64_t first_seed_ = 0;
+  std::vector<uint64_t> base_seeds_;  // each environment's first seed of the sequence
   int threads_ = 1;
 };
 

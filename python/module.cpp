@@ -9,7 +9,11 @@
 #include <pybind11/stl.h>
 
 #include <cstring>
+#include <deque>
+#include <filesystem>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,18 +39,55 @@ using tacksim::gym::kObsSize;
 using tacksim::gym::VecEnvCore;
 using tacksim::gym::Exclusive;
 
-/// A loaded scene with what every environment of it shares: its model and its maze.
+using tacksim::gym::SceneVersion;
+
+SceneVersion MakeVersion(const Scene& scene) {
+  return {MakeSceneModel(scene), std::make_shared<const Policy>(
+                                     MakePolicy(BuildMaze(MazeSpecFromScene(scene)), scene.policy))};
+}
+
+/// A loaded scene with what every environment of it shares: its model and its maze; and the
+/// file as parsed, for the versions of it that reset(options={"overrides": …}) asks for.
 struct PyScene {
+  std::shared_ptr<const SceneSource> source;
+  std::vector<std::string> overrides;  // the --set texts it was loaded with
   Scene scene;
   std::string path;
   std::shared_ptr<const SceneModel> model;
   std::shared_ptr<const Policy> maze_policy;  // the maze, with empty tables
 
-  PyScene(Scene s, std::string p) : scene(std::move(s)), path(std::move(p)) {
-    model = MakeSceneModel(scene);
-    maze_policy = std::make_shared<const Policy>(
-        MakePolicy(BuildMaze(MazeSpecFromScene(scene)), scene.policy));
+  PyScene(std::shared_ptr<const SceneSource> src, std::vector<std::string> o)
+      : source(std::move(src)), overrides(std::move(o)), scene(source->With(ParseOverrides(overrides))),
+        path(source->path()) {
+    SceneVersion v = MakeVersion(scene);
+    model = std::move(v.model);
+    maze_policy = std::move(v.maze_policy);
   }
+
+  /// The scene with `more` overrides after its own, from the parsed file (no file read): its own
+  /// model for no more; a few recent versions are kept, so that alternating sets cost nothing.
+  SceneVersion Version(const std::vector<std::string>& more) const {
+    if (more.empty()) return {model, maze_policy};
+    std::string key;
+    for (const std::string& t : more) key += t + '\n';
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      for (const auto& [k, v] : recent_)
+        if (k == key) return v;
+    }
+    std::vector<std::string> all = overrides;
+    all.insert(all.end(), more.begin(), more.end());
+    SceneVersion v = MakeVersion(source->With(ParseOverrides(all)));
+    std::lock_guard<std::mutex> lock(mu_);
+    recent_.emplace_back(key, v);
+    if (recent_.size() > kRecentVersions) recent_.pop_front();
+    return v;
+  }
+
+ private:
+  static constexpr size_t kRecentVersions = 16;
+  mutable std::mutex mu_;
+  mutable std::deque<std::pair<std::string, SceneVersion>> recent_;
 };
 
 /// `path` unless it holds a NUL byte (C's strings would end there: another file than named).
@@ -58,12 +99,30 @@ const std::string& NoNul(const std::string& path, const char* what) {
 
 std::shared_ptr<PyScene> LoadPyScene(const std::string& path,
                                      const std::vector<std::string>& overrides) {
-  return std::make_shared<PyScene>(LoadScene(NoNul(path, "scene"), ParseOverrides(overrides)), path);
+  for (const std::string& o : overrides) NoNul(o, "override");
+  return std::make_shared<PyScene>(std::make_shared<const SceneSource>(NoNul(path, "scene")), overrides);
 }
 
-/// A Q-table policy of a scene's maze, editable from numpy.
+/// A Scene pickles as its file's absolute path, its overrides and its SHA-256: unpickled, the
+/// file is loaded again and must give the same scene (a file edited since is refused).
+py::tuple PickleScene(const PyScene& s) {
+  return py::make_tuple(std::filesystem::absolute(s.path).string(), s.overrides, SceneSha256(s.scene));
+}
+
+std::shared_ptr<PyScene> UnpickleScene(const py::tuple& t) {
+  if (t.size() != 3) throw InputError("a pickled Scene: expected (path, overrides, sha256)");
+  auto s = LoadPyScene(t[0].cast<std::string>(), t[1].cast<std::vector<std::string>>());
+  if (SceneSha256(s->scene) != t[2].cast<std::string>())
+    throw InputError(s->path + ": the scene is not the one pickled (the file or a file it names changed; "
+                     "SHA-256 " + SceneSha256(s->scene) + ", pickled " + t[2].cast<std::string>() + ")");
+  return s;
+}
+
+/// A Q-table policy of a scene's maze, editable from numpy; it pickles as its scene and its
+/// table file's text (every Q value written exactly).
 struct PyPolicy {
   std::shared_ptr<Policy> policy;
+  std::shared_ptr<PyScene> scene;
 };
 
 /// The table as a writable numpy view indexed [col, row, counter, action] (as observations name
@@ -138,16 +197,123 @@ py::array_t<double> PoseArray(const tacksim::gym::Pose6& p) {
   return a;
 }
 
-/// An environment and, once render() is called, its drawing.
-struct PyEnv {
-  std::shared_ptr<PyScene> scene;
-  std::unique_ptr<EnvCore> core;
+/// The obstacles' rows of the dict observation (obstacle count × kObstacleFields).
+py::array_t<float> ObstacleArray(const EnvCore& core) {
+  py::array_t<float> a({static_cast<ssize_t>(core.obstacle_count()), static_cast<ssize_t>(tacksim::gym::kObstacleFields)});
+  core.ObstacleObs(a.mutable_data());
+  return a;
+}
+
+/// A drawing of an environment's pool, made again when the size, camera, HUD or the scene's
+/// version changes.
+struct PoolDrawing {
   std::unique_ptr<render::Drawing> drawing;
   int width = 0, height = 0;
   std::string camera;
   bool hud = true;
+  const SceneModel* model = nullptr;
 
-  void Close() { drawing.reset(); }
+  py::array_t<uint8_t> Draw(const EnvCore& core, int w, int h, const std::string& cam, bool with_hud) {
+    if (!drawing || w != width || h != height || cam != camera || with_hud != hud || model != &core.model()) {
+      render::RenderOptions o;
+      o.width = w;
+      o.height = h;
+      o.camera = render::ParseCamera(cam);
+      o.hud = with_hud;
+      drawing.reset();  // one OSMesa context at a time
+      drawing = render::LoadModule().drawing(MakePoolView(core.model().scene, &core.maze()), o);
+      width = w;
+      height = h;
+      camera = cam;
+      hud = with_hud;
+      model = &core.model();
+    }
+    const render::Image img = drawing->Draw(FrameOf(core.episode()), core.trail());
+    py::array_t<uint8_t> rgb({img.height, img.width, 3});
+    uint8_t* out = rgb.mutable_data();
+    for (int y = 0; y < img.height; ++y) {
+      const unsigned char* row = img.bgr + y * img.stride;
+      for (int x = 0; x < img.width; ++x) {
+        out[(y * img.width + x) * 3 + 0] = row[x * 3 + 2];
+        out[(y * img.width + x) * 3 + 1] = row[x * 3 + 1];
+        out[(y * img.width + x) * 3 + 2] = row[x * 3 + 0];
+      }
+    }
+    return rgb;
+  }
+};
+
+/// Override texts from Python: None (keep the present version) or a list of "key=value".
+std::optional<std::vector<std::string>> OverrideTexts(const py::object& o) {
+  if (o.is_none()) return std::nullopt;
+  auto texts = o.cast<std::vector<std::string>>();
+  for (const std::string& t : texts) NoNul(t, "override");
+  return texts;
+}
+
+/// An environment and, once render() is called, its drawing.
+struct PyEnv {
+  std::shared_ptr<PyScene> scene;
+  std::unique_ptr<EnvCore> core;
+  std::vector<std::string> version;  // the overrides of the episode's scene beyond the Scene's own
+  PoolDrawing drawing;
+
+  void Close() { drawing = PoolDrawing{}; }
+
+  /// A new episode; with overrides, of that version of the scene (kept for later resets).
+  /// Overrides set values only (no list grows or shrinks), so the observation's shape holds.
+  void Reset(uint64_t seed, const std::optional<std::vector<std::string>>& overrides) {
+    if (!overrides) {
+      py::gil_scoped_release release;
+      core->Reset(seed);
+      return;
+    }
+    {
+      py::gil_scoped_release release;
+      const SceneVersion v = scene->Version(*overrides);
+      core->Reset(seed, v.model, v.maze_policy);
+    }
+    version = *overrides;
+  }
+
+  /// The episode as its seed, its scene's overrides and its actions (steps × action_size).
+  py::dict GetState() const {
+    const std::vector<double>& a = core->actions();
+    const ssize_t w = core->action_size(), n = static_cast<ssize_t>(a.size()) / w;
+    py::array_t<double> actions({n, w});
+    std::copy(a.begin(), a.end(), actions.mutable_data());
+    py::dict d;
+    d["scene_sha256"] = SceneSha256(scene->scene);
+    d["seed"] = core->seed();
+    d["overrides"] = version;
+    d["actions"] = actions;
+    d["t"] = core->time_s();
+    return d;
+  }
+
+  /// The episode of GetState again: reset with its seed and overrides, its actions stepped.
+  void SetState(const py::dict& d) {
+    for (const char* k : {"scene_sha256", "seed", "overrides", "actions"})
+      if (!d.contains(k)) throw InputError(std::string("set_state: the state has no '") + k + "'");
+    if (d["scene_sha256"].cast<std::string>() != SceneSha256(scene->scene))
+      throw InputError("set_state: the state is of another scene than this Env's");
+    const auto actions = d["actions"].cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
+    const ssize_t w = core->action_size();
+    if (actions.ndim() != 2 || actions.shape(1) != w)
+      throw InputError("set_state: actions must be steps x " + std::to_string(w));
+    const auto seed = d["seed"].cast<uint64_t>();
+    if (seed > (uint64_t{1} << 53)) throw InputError("set_state: seed outside [0, 2^53]");
+    const size_t n = static_cast<size_t>(actions.shape(0));
+    for (size_t i = 0; i < n; ++i) core->CheckAction(actions.data() + i * w);
+    Reset(seed, OverrideTexts(d["overrides"]));
+    size_t done;
+    {
+      py::gil_scoped_release release;
+      done = core->Replay(actions.data(), n);
+    }
+    if (done != n) throw InputError("set_state: the episode ended after " + std::to_string(done) + " of the " +
+                                    std::to_string(n) + " actions (a state of another version of the scene?)");
+  }
 
   py::dict Info() const {
     py::dict info;
@@ -184,31 +350,15 @@ struct PyEnv {
 
   py::array_t<uint8_t> Render(int w, int h, const std::string& cam, bool with_hud) {
     const Exclusive one(core->busy(), "this Env");
-    if (!drawing || w != width || h != height || cam != camera || with_hud != hud) {
-      render::RenderOptions o;
-      o.width = w;
-      o.height = h;
-      o.camera = render::ParseCamera(cam);
-      o.hud = with_hud;
-      hud = with_hud;
-      drawing = render::LoadModule().drawing(MakePoolView(scene->scene, &core->maze()), o);
-      width = w;
-      height = h;
-      camera = cam;
-    }
-    const render::Image img = drawing->Draw(FrameOf(core->episode()), core->trail());
-    py::array_t<uint8_t> rgb({img.height, img.width, 3});
-    uint8_t* out = rgb.mutable_data();
-    for (int y = 0; y < img.height; ++y) {
-      const unsigned char* row = img.bgr + y * img.stride;
-      for (int x = 0; x < img.width; ++x) {
-        out[(y * img.width + x) * 3 + 0] = row[x * 3 + 2];
-        out[(y * img.width + x) * 3 + 1] = row[x * 3 + 1];
-        out[(y * img.width + x) * 3 + 2] = row[x * 3 + 0];
-      }
-    }
-    return rgb;
+    return drawing.Draw(*core, w, h, cam, with_hud);
   }
+};
+
+/// A VecEnv, its scene, each environment's version of it, and a drawing for render(indices).
+struct PyVecEnv {
+  std::shared_ptr<PyScene> scene;
+  std::unique_ptr<VecEnvCore> core;
+  PoolDrawing drawing;
 };
 
 /// The rows of a batch as numpy arrays, one per runs.csv column.
@@ -264,6 +414,12 @@ PYBIND11_MODULE(_core, m) {
     for (const char* n : tacksim::gym::kObsNames) l.append(n);
     return py::tuple(l);
   }();
+  m.attr("MAX_ENVS") = tacksim::gym::kMaxEnvs;
+  m.attr("OBSTACLE_FIELDS") = [] {
+    py::list l;
+    for (const char* n : tacksim::gym::kObstacleFieldNames) l.append(n);
+    return py::tuple(l);
+  }();
   m.attr("OUTCOMES") = [] {
     py::list l;
     for (int i = 0; i <= static_cast<int>(Outcome::kDiverged); ++i)
@@ -303,13 +459,35 @@ PYBIND11_MODULE(_core, m) {
                                                      mz.has_block ? mz.fine.cols : 0,
                                                      mz.has_block ? mz.fine.rows : 0);
                              })
+      .def_property_readonly("overrides", [](const PyScene& s) { return s.overrides; })
+      .def_property_readonly("obstacle_count",
+                             [](const PyScene& s) { return static_cast<int>(s.scene.obstacles.size()); })
+      .def_property_readonly("goal",
+                             [](const PyScene& s) {
+                               const GoalParams& g = s.scene.goal;
+                               return py::make_tuple(g.position_m.x(), g.position_m.y(), g.radius_m);
+                             })
       .def(
           "to_json", [](const PyScene& s) { return SceneToJson(s.scene); },
-          "the fully resolved scene as canonical JSON text");
+          "the fully resolved scene as canonical JSON text")
+      .def(py::pickle(&PickleScene, &UnpickleScene));
 
   m.def("load_scene", &LoadPyScene, arg("path"), arg("overrides") = std::vector<std::string>{});
 
   py::class_<PyPolicy>(m, "Policy")
+      .def_property_readonly("scene", [](const PyPolicy& p) { return p.scene; })
+      .def(py::pickle(
+          [](const PyPolicy& p) {
+            CheckFinite(*p.policy, "pickle");
+            return py::make_tuple(p.scene, PolicyToYaml(*p.policy));
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 2) throw InputError("a pickled Policy: expected (scene, table text)");
+            auto scene = t[0].cast<std::shared_ptr<PyScene>>();
+            return PyPolicy{std::make_shared<Policy>(
+                                PolicyFromYaml(t[1].cast<std::string>(), "a pickled Policy", scene->maze_policy->maze)),
+                            scene};
+          }))
       .def_property_readonly(
           "coarse",
           [](py::object self) { return TableView(self.cast<PyPolicy&>().policy->coarse, self); },
@@ -356,20 +534,26 @@ PYBIND11_MODULE(_core, m) {
 
   m.def(
       "train",
-      [](const PyScene& s) {
+      [](const std::shared_ptr<PyScene>& s) {
+        if (!s) throw InputError("scene: None; expected a tacksim.Scene");
         py::gil_scoped_release release;
-        return PyPolicy{std::make_shared<Policy>(Train(s.maze_policy->maze, s.scene.policy))};
+        return PyPolicy{std::make_shared<Policy>(Train(s->maze_policy->maze, s->scene.policy)), s};
       },
       arg("scene"), "the scene's policy trained in the maze, as tacksim train trains it");
   m.def(
       "empty_policy",
-      [](const PyScene& s) { return PyPolicy{std::make_shared<Policy>(*s.maze_policy)}; },
+      [](const std::shared_ptr<PyScene>& s) {
+        if (!s) throw InputError("scene: None; expected a tacksim.Scene");
+        return PyPolicy{std::make_shared<Policy>(*s->maze_policy), s};
+      },
       arg("scene"), "a policy of the scene's maze with every Q zero");
   m.def(
       "load_policy",
-      [](const PyScene& s, const std::string& path) {
-        return PyPolicy{std::make_shared<Policy>(
-            PolicyFromYaml(ReadTextFile(NoNul(path, "policy"), "", kMaxTableFileBytes), path, s.maze_policy->maze))};
+      [](const std::shared_ptr<PyScene>& s, const std::string& path) {
+        if (!s) throw InputError("scene: None; expected a tacksim.Scene");
+        return PyPolicy{std::make_shared<Policy>(PolicyFromYaml(
+                            ReadTextFile(NoNul(path, "policy"), "", kMaxTableFileBytes), path, s->maze_policy->maze)),
+                        s};
       },
       arg("scene"), arg("path"));
 
@@ -424,15 +608,42 @@ PYBIND11_MODULE(_core, m) {
            arg("scene"), arg("action"), arg("decision_hz"), arg("reward"), arg("plan") = nullptr)
       .def(
           "reset",
-          [](PyEnv& e, uint64_t seed) {
+          [](PyEnv& e, uint64_t seed, const py::object& overrides) {
             const Exclusive one(e.core->busy(), "this Env");
-            {
-              py::gil_scoped_release release;
-              e.core->Reset(seed);
-            }
+            e.Reset(seed, OverrideTexts(overrides));
             return py::make_tuple(ObsArray(e.core->obs()), e.Info());
           },
-          arg("seed"))
+          arg("seed"), arg("overrides") = py::none(),
+          "a new episode; with overrides (a list of key=value), of that version of the scene from now on")
+      .def("get_state",
+           [](const PyEnv& e) {
+             const Exclusive one(e.core->busy(), "this Env");
+             return e.GetState();
+           })
+      .def(
+          "set_state",
+          [](PyEnv& e, const py::dict& d) {
+            const Exclusive one(e.core->busy(), "this Env");
+            e.SetState(d);
+            return py::make_tuple(ObsArray(e.core->obs()), e.Info());
+          },
+          arg("state"))
+      .def("obstacles",
+           [](const PyEnv& e) {
+             const Exclusive one(e.core->busy(), "this Env");
+             return ObstacleArray(*e.core);
+           })
+      .def_property_readonly("obstacle_count", [](const PyEnv& e) { return e.core->obstacle_count(); })
+      .def_property_readonly("version", [](const PyEnv& e) { return e.version; })
+      .def_property_readonly("goal",
+                             [](const PyEnv& e) {
+                               const GoalParams& g = e.core->model().scene.goal;
+                               py::array_t<float> a(3);
+                               a.mutable_data()[0] = static_cast<float>(g.position_m.x());
+                               a.mutable_data()[1] = static_cast<float>(g.position_m.y());
+                               a.mutable_data()[2] = static_cast<float>(g.radius_m);
+                               return a;
+                             })
       .def("step", &PyEnv::Step, arg("action"))
       .def("render", &PyEnv::Render, arg("width"), arg("height"), arg("camera"), arg("hud") = true)
       .def("close", &PyEnv::Close,
@@ -448,62 +659,78 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("physics_steps",
                              [](const PyEnv& e) { return e.core->episode().steps(); });
 
-  py::class_<VecEnvCore>(m, "VecEnvCore")
+  py::class_<PyVecEnv>(m, "VecEnvCore")
       .def(py::init([](const std::shared_ptr<PyScene>& s, const std::string& action,
                        double decision_hz, const std::string& reward, int num_envs, int threads,
                        const PyPolicy* plan) {
              if (!s) throw InputError("scene: None; expected a tacksim.Scene");
-             return std::make_unique<VecEnvCore>(s->model, s->maze_policy,
-                                                 MakeOptions(action, decision_hz, reward), num_envs,
-                                                 threads, PlanOf(plan));
+             auto v = std::make_unique<PyVecEnv>();
+             v->core = std::make_unique<VecEnvCore>(s->model, s->maze_policy,
+                                                    MakeOptions(action, decision_hz, reward),
+                                                    num_envs, threads, PlanOf(plan));
+             v->scene = s;
+             return v;
            }),
            arg("scene"), arg("action"), arg("decision_hz"), arg("reward"), arg("num_envs"),
            arg("threads"), arg("plan") = nullptr)
-      .def_property_readonly("num_envs", &VecEnvCore::num_envs)
-      .def_property("threads", &VecEnvCore::threads,
-                    [](VecEnvCore& v, int threads) {
-                      const Exclusive one(v.busy(), "this VecEnv");
-                      v.set_threads(threads);
+      .def_property_readonly("num_envs", [](const PyVecEnv& v) { return v.core->num_envs(); })
+      .def_property("threads", [](const PyVecEnv& v) { return v.core->threads(); },
+                    [](PyVecEnv& v, int threads) {
+                      const Exclusive one(v.core->busy(), "this VecEnv");
+                      v.core->set_threads(threads);
                     })
       .def_property_readonly("action_size",
-                             [](const VecEnvCore& v) { return v.env(0).action_size(); })
+                             [](const PyVecEnv& v) { return v.core->env(0).action_size(); })
       .def_property_readonly("decision_hz",
-                             [](const VecEnvCore& v) -> py::object {
-                               const double hz = v.env(0).decision_hz();
+                             [](const PyVecEnv& v) -> py::object {
+                               const double hz = v.core->env(0).decision_hz();
                                if (hz > 0.0) return py::float_(hz);
                                return py::none();
                              })
       .def(
           "reset",
-          [](VecEnvCore& v, uint64_t seed) {
-            const Exclusive one(v.busy(), "this VecEnv");
-            py::array_t<float> obs({v.num_envs(), kObsSize});
+          [](PyVecEnv& v, const std::vector<uint64_t>& seeds, const py::object& overrides) {
+            const Exclusive one(v.core->busy(), "this VecEnv");
+            const size_t n = static_cast<size_t>(v.core->num_envs());
+            if (seeds.size() != n)
+              throw InputError("seed: expected one seed or " + std::to_string(n) + ", got " +
+                               std::to_string(seeds.size()));
+            // overrides: None (each keeps its version) or one list of key=value texts per environment.
+            std::optional<std::vector<std::vector<std::string>>> texts;
+            if (!overrides.is_none()) {
+              texts = overrides.cast<std::vector<std::vector<std::string>>>();
+              for (const auto& l : *texts)
+                for (const std::string& t : l) NoNul(t, "override");
+            }
+            py::array_t<float> obs({static_cast<ssize_t>(n), static_cast<ssize_t>(kObsSize)});
             float* p = obs.mutable_data();
             {
               py::gil_scoped_release release;
-              v.Reset(seed, p);
+              if (texts) {
+                if (texts->size() != n)
+                  throw InputError("overrides: expected one set for each of the " + std::to_string(n) +
+                                   " environments, got " + std::to_string(texts->size()));
+                std::vector<SceneVersion> versions;
+                for (const auto& l : *texts) versions.push_back(v.scene->Version(l));
+                v.core->Reset(seeds.data(), &versions, p);
+              } else {
+                v.core->Reset(seeds.data(), nullptr, p);
+              }
             }
             return obs;
           },
-          arg("seed"))
-      .def("reset_next",
-           [](VecEnvCore& v) {
-             const Exclusive one(v.busy(), "this VecEnv");
-             py::array_t<float> obs(
-                 {static_cast<ssize_t>(v.num_envs()), static_cast<ssize_t>(kObsSize)});
-             py::array_t<uint64_t> seeds(v.num_envs());
-             float* o = obs.mutable_data();
-             uint64_t* s = seeds.mutable_data();
-             {
-               py::gil_scoped_release release;
-               v.ResetNext(o, s);
-             }
-             return py::make_tuple(obs, seeds);
+          arg("seeds"), arg("overrides") = py::none())
+      .def("next_seeds",
+           [](const PyVecEnv& v) {
+             py::array_t<uint64_t> seeds(v.core->num_envs());
+             for (int i = 0; i < v.core->num_envs(); ++i) seeds.mutable_data()[i] = v.core->next_seed(i);
+             return seeds;
            })
       .def(
           "step",
-          [](VecEnvCore& v,
+          [](PyVecEnv& pv,
              const py::array_t<double, py::array::c_style | py::array::forcecast>& actions) {
+            VecEnvCore& v = *pv.core;
             const Exclusive one(v.busy(), "this VecEnv");
             const long n = v.num_envs(), w = v.env(0).action_size();
             if (actions.size() != n * w) {
@@ -536,5 +763,40 @@ PYBIND11_MODULE(_core, m) {
             info["clearance"] = clearance;
             return py::make_tuple(obs, reward, term, trunc, info);
           },
-          arg("actions"));
+          arg("actions"))
+      .def("obstacles",
+           [](const PyVecEnv& v) {
+             // every environment's obstacles (num_envs × count × fields): overrides change no
+             // list's length, so every version has the scene's count.
+             const Exclusive one(v.core->busy(), "this VecEnv");
+             const int n = v.core->num_envs(), count = v.core->env(0).obstacle_count();
+             const ssize_t f = tacksim::gym::kObstacleFields;
+             py::array_t<float> a({static_cast<ssize_t>(n), static_cast<ssize_t>(count), f});
+             for (int i = 0; i < n; ++i) v.core->env(i).ObstacleObs(a.mutable_data() + static_cast<ssize_t>(i) * count * f);
+             return a;
+           })
+      .def("goals",
+           [](const PyVecEnv& v) {
+             const int n = v.core->num_envs();
+             py::array_t<float> a({static_cast<ssize_t>(n), ssize_t{3}});
+             for (int i = 0; i < n; ++i) {
+               const GoalParams& g = v.core->env(i).model().scene.goal;
+               float* r = a.mutable_data() + 3 * i;
+               r[0] = static_cast<float>(g.position_m.x());
+               r[1] = static_cast<float>(g.position_m.y());
+               r[2] = static_cast<float>(g.radius_m);
+             }
+             return a;
+           })
+      .def(
+          "render",
+          [](PyVecEnv& v, int index, int w, int h, const std::string& cam, bool hud) {
+            const Exclusive one(v.core->busy(), "this VecEnv");
+            if (index < 0 || index >= v.core->num_envs())
+              throw InputError("render: no environment " + std::to_string(index) + " of " +
+                               std::to_string(v.core->num_envs()));
+            return v.drawing.Draw(v.core->env(index), w, h, cam, hud);
+          },
+          arg("index"), arg("width"), arg("height"), arg("camera"), arg("hud") = true)
+      .def("close", [](PyVecEnv& v) { v.drawing = PoolDrawing{}; });
 }

@@ -174,6 +174,21 @@ void ApplySceneText(const std::string& text, const std::string& file, const std:
   YamlReader(root, file, dir, "", ctx, false).Read(wrapper);
 }
 
+// a value YAML reads as the plain scalar of the same text: a word that begins with a letter
+// (letters, digits and _ . + -; none of YAML's words for null) or a decimal number.
+bool IsPlainWord(const std::string& v) {
+  const auto letter = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
+  const auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  if (v.empty() || v == "null" || v == "Null" || v == "NULL") return false;
+  if (letter(v[0]))
+    return v.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.+-") ==
+           std::string::npos;
+  size_t i = v[0] == '+' || v[0] == '-' ? 1 : 0;
+  if (i < v.size() && v[i] == '.') ++i;
+  if (i >= v.size() || !digit(v[i])) return false;  // a number: a digit first, or "." then one
+  return v.find_first_not_of("0123456789.eE+-") == std::string::npos;
+}
+
 // "wind.blowers[1].speed_mps" → nested YAML {wind: {blowers: {"[1]": {speed_mps: v}}}}.
 YAML::Node OverrideNode(const SceneOverride& o, const std::string& where) {
   std::vector<std::string> parts;
@@ -201,10 +216,14 @@ YAML::Node OverrideNode(const SceneOverride& o, const std::string& where) {
   if (!cur.empty()) parts.push_back(cur);
   if (parts.empty()) Fail(where, o.key, "empty key");
   YAML::Node value;
-  try {
-    value = YAML::Load(o.value);
-  } catch (const YAML::Exception&) {
-    value = YAML::Node(o.value);
+  if (IsPlainWord(o.value)) {
+    value = YAML::Node(o.value);  // what YAML::Load makes of it, without its parser (10 µs a key)
+  } else {
+    try {
+      value = YAML::Load(o.value);
+    } catch (const YAML::Exception&) {
+      value = YAML::Node(o.value);
+    }
   }
   if (!value.IsScalar()) Fail(where, o.key, "--set takes a scalar value");
   YAML::Node node = value;
@@ -216,6 +235,61 @@ YAML::Node OverrideNode(const SceneOverride& o, const std::string& where) {
   return node;
 }
 
+// walks a scene's fields (an archive of its Serialize lists, reading only) to the list at a key
+// path ("wind.blowers", "obstacles"; "[i]" steps into element i), for its length.
+class ListFinder {
+ public:
+  explicit ListFinder(std::vector<std::string> parts) : parts_(std::move(parts)) {}
+  static constexpr size_t kNone = static_cast<size_t>(-1);
+  size_t length = kNone;  // the list's length, or kNone when the path names no list
+
+  template <class... A>
+  void Scalar(A&&...) {}
+  template <class... A>
+  void Angle(A&&...) {}
+  template <class... A>
+  void Integer(A&&...) {}
+  template <class... A>
+  void Bool(A&&...) {}
+  template <class... A>
+  void String(A&&...) {}
+  void Choice(const char*, std::string&, std::initializer_list<const char*>, const char* = nullptr) {}
+  template <class E>
+  void Enum(const char*, E&, std::initializer_list<std::pair<E, const char*>>) {}
+  template <class... A>
+  void Vector(A&&...) {}
+  template <class... A>
+  void Numbers(A&&...) {}
+  template <class T>
+  void Struct(const char* name, T& obj) {
+    if (depth_ < parts_.size() && parts_[depth_] == name) {
+      ++depth_;
+      if (depth_ < parts_.size()) obj.Serialize(*this);
+      depth_ = parts_.size();  // found what the path names, or not: the walk is over
+    }
+  }
+  void BoatFile(const char* name, BoatParams& b) { Struct(name, b); }
+  template <class T>
+  void List(const char* name, std::vector<T>& list) {
+    if (depth_ >= parts_.size() || parts_[depth_] != name) return;
+    if (depth_ + 1 == parts_.size()) {
+      length = list.size();
+    } else {
+      const std::string& next = parts_[depth_ + 1];  // "[i]"
+      const size_t i = next.size() > 2 && next[0] == '[' ? IndexOf(next) : kNone;
+      if (i < list.size()) {
+        depth_ += 2;
+        if (depth_ < parts_.size()) list[i].Serialize(*this);
+      }
+    }
+    depth_ = parts_.size();
+  }
+
+ private:
+  std::vector<std::string> parts_;
+  size_t depth_ = 0;
+};
+
 // "wind.blowers[*].speed_mps" → one override for each element the list has in `scene` now
 // (each `[*]` of a key in turn); an empty list is an error, not nothing done.
 void ExpandStars(const SceneOverride& o, const Scene& scene, const std::string& where,
@@ -225,42 +299,32 @@ void ExpandStars(const SceneOverride& o, const Scene& scene, const std::string& 
     out->push_back(o);
     return;
   }
-  // the list's length, read from the resolved scene's JSON (the keys as the files write them).
+  // the list's path as names and "[i]"s, found in the resolved scene's fields.
   const std::string list = o.key.substr(0, star);
-  nlohmann::json j = nlohmann::json::parse(SceneToJson(scene));
-  const nlohmann::json* at = &j;
+  std::vector<std::string> parts;
   std::string name;
-  const auto step = [&](const std::string& part) {
-    if (part.empty()) return;
-    if (part[0] == '[') {
-      const std::string digits = part.substr(1, part.size() - 2);
-      if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
-        Fail(where, o.key, "malformed index");
-      const size_t i = std::stoul(digits);
-      at = at->is_array() && i < at->size() ? &(*at)[i] : nullptr;
-    } else {
-      at = at->is_object() && at->contains(part) ? &(*at)[part] : nullptr;
-    }
-  };
-  for (size_t i = 0; i <= list.size() && at; ++i) {
+  for (size_t i = 0; i <= list.size(); ++i) {
     if (i == list.size() || list[i] == '.' || list[i] == '[') {
-      step(name);
+      if (!name.empty()) parts.push_back(name);
       name.clear();
       if (i < list.size() && list[i] == '[') {
         const size_t close = list.find(']', i);
         if (close == std::string::npos) Fail(where, o.key, "malformed index");
-        name = list.substr(i, close - i + 1);
-        step(name);
-        name.clear();
+        const std::string digits = list.substr(i + 1, close - i - 1);
+        if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
+          Fail(where, o.key, "malformed index");
+        parts.push_back(list.substr(i, close - i + 1));
         i = close;
       }
     } else {
       name += list[i];
     }
   }
-  if (!at || !at->is_array()) Fail(where, o.key, list + " is not a list of the scene");
-  if (at->empty()) Fail(where, o.key, list + " is empty: [*] has nothing to set");
-  for (size_t i = 0; i < at->size(); ++i) {
+  ListFinder finder(parts);
+  if (!parts.empty()) const_cast<Scene&>(scene).Serialize(finder);  // the finder only reads
+  if (finder.length == ListFinder::kNone) Fail(where, o.key, list + " is not a list of the scene");
+  if (finder.length == 0) Fail(where, o.key, list + " is empty: [*] has nothing to set");
+  for (size_t i = 0; i < finder.length; ++i) {
     SceneOverride one = o;
     one.key.replace(star, 3, "[" + std::to_string(i) + "]");
     ExpandStars(one, scene, where, out);
@@ -311,14 +375,32 @@ void SetSceneSearchPath(const std::vector<std::string>& dirs) {
   }
 }
 
-Scene LoadScene(const std::string& path, const std::vector<SceneOverride>& overrides) {
-  const std::string text = ReadTextFile(path, "", kMaxSceneFileBytes);
-  LoadContext ctx;
-  ctx.roots = RootsFor(fs::path(path).parent_path().string());
-  ctx.stack.push_back(fs::path(path).lexically_normal().string());
+// the files' scene before overrides, and where each key was set (for the errors of Finish).
+struct SceneSource::Parsed {
+  std::string path;
   Scene scene;
-  ApplySceneText(text, path, fs::path(path).parent_path().string(), &ctx, &scene);
-  return Finish(std::move(scene), &ctx, path, overrides);
+  LoadContext ctx;
+};
+
+SceneSource::SceneSource(const std::string& path) {
+  auto p = std::make_shared<Parsed>();
+  p->path = path;
+  const std::string text = ReadTextFile(path, "", kMaxSceneFileBytes);
+  p->ctx.roots = RootsFor(fs::path(path).parent_path().string());
+  p->ctx.stack.push_back(fs::path(path).lexically_normal().string());
+  ApplySceneText(text, path, fs::path(path).parent_path().string(), &p->ctx, &p->scene);
+  parsed_ = std::move(p);
+}
+
+Scene SceneSource::With(const std::vector<SceneOverride>& overrides) const {
+  LoadContext ctx = parsed_->ctx;  // Finish records where the overrides set their keys
+  return Finish(parsed_->scene, &ctx, parsed_->path, overrides);
+}
+
+const std::string& SceneSource::path() const { return parsed_->path; }
+
+Scene LoadScene(const std::string& path, const std::vector<SceneOverride>& overrides) {
+  return SceneSource(path).With(overrides);
 }
 
 Scene LoadSceneFromString(const std::string& yaml, const std::string& name,

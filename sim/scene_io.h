@@ -1,6 +1,7 @@
 #pragma once
 // loading scenes strictly, writing them back resolved, and hashing them for provenance.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,22 @@ void SetSceneSearchPath(const std::vector<std::string>& dirs);
 /// Loads `path` (following `extends:` and `boat.file:`), applies `overrides` in order, validates.
 /// Throws InputError on any problem.
 Scene LoadScene(const std::string& path, const std::vector<SceneOverride>& overrides = {});
+
+/// A scene file read and parsed once, to which sets of overrides are then applied again and again
+/// (Python's reset(options=) changes an episode's scene this way, reading no file). With(o) is
+/// LoadScene(path, o): LoadScene is built on it, so the two cannot differ.
+class SceneSource {
+ public:
+  /// Reads `path` with its `extends:` and `boat.file:`; throws InputError as LoadScene does.
+  explicit SceneSource(const std::string& path);
+  /// The scene with `overrides` applied in order, validated; throws InputError as LoadScene does.
+  Scene With(const std::vector<SceneOverride>& overrides) const;
+  const std::string& path() const;
+
+ private:
+  struct Parsed;
+  std::shared_ptr<const Parsed> parsed_;
+};
 
 /// Loads a scene from YAML text (for tests); `name` stands for the file in messages and
 /// relative paths resolve against `base_dir`.

@@ -68,7 +68,7 @@ set_tests_properties(tools.import_lab_logs PROPERTIES TIMEOUT 300 ENVIRONMENT
 # them), leaks unreported (CPython keeps its objects at exit by design); the install test, which
 # runs pip and a fresh interpreter, is left to the plain build.
 if(TACKSIM_BUILD_PYTHON AND NOT TACKSIM_FUZZ)
-  set(tacksim_python_parts env vec scene remote misuse)
+  set(tacksim_python_parts env vec scene remote misuse conventions check_env)
   set(tacksim_python_env "")
   if(TACKSIM_SANITIZE)
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_so OUTPUT_STRIP_TRAILING_WHITESPACE)

@@ -26,21 +26,21 @@ if os.path.exists(os.path.join(_HERE, "libtacksim_render.so")):
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 from . import _core
-from ._core import (OBS_NAMES, OUTCOMES, InputError, Policy, Scene, empty_policy, load_policy, set_search_path,
+from ._core import (MAX_ENVS, OBS_NAMES, OBSTACLE_FIELDS, OUTCOMES, InputError, Policy, Scene, empty_policy, load_policy, set_search_path,
                     train, wilson)
 
 try:  # Gymnasium is optional: its spaces and base class when present, look-alikes otherwise.
     import gymnasium as _gym
-    from gymnasium.spaces import Box, Discrete, MultiDiscrete
+    from gymnasium.spaces import Box, Dict, Discrete, MultiDiscrete
 except ImportError:
     _gym = None
-    from .spaces import Box, Discrete, MultiDiscrete
+    from .spaces import Box, Dict, Discrete, MultiDiscrete
 
 __version__ = _core.__version__
 
 __all__ = ["__version__", "scenes_dir", "Env", "VecEnv", "Scene", "Policy", "InputError", "load_scene", "run_batch", "train", "empty_policy",
-           "load_policy", "wilson", "set_search_path", "OBS_NAMES", "OBS_INDEX", "OUTCOMES", "MOVES",
-           "Box", "Discrete", "MultiDiscrete"]
+           "load_policy", "wilson", "set_search_path", "OBS_NAMES", "OBS_INDEX", "OBSTACLE_FIELDS", "OUTCOMES",
+           "MOVES", "Box", "Dict", "Discrete", "MultiDiscrete"]
 
 OBS_INDEX = {name: i for i, name in enumerate(OBS_NAMES)}
 MOVES = ("left", "right", "up")
@@ -114,9 +114,34 @@ def _hz(decision_hz):
     return 0.0 if decision_hz is None else float(decision_hz)
 
 
-def _refuse_options(options):
-    if options:
-        raise InputError(f"reset options {sorted(options)}: none are accepted (use overrides)")
+def _reset_overrides(options):
+    """The override texts of reset(options={"overrides": ...}), or None without the key."""
+    if options is None:
+        return None
+    if not isinstance(options, dict):
+        raise InputError(f"reset options {options!r}: expected a dict such as {{'overrides': {{...}}}}")
+    unknown = sorted(set(options) - {"overrides"})
+    if unknown:
+        raise InputError(f"reset options {unknown}: the one option is 'overrides'")
+    if "overrides" not in options:
+        return None
+    return _override_texts(options["overrides"])
+
+
+def _vec_reset_overrides(options, num_envs):
+    """One list of override texts per environment, or None: options["overrides"] is one set for
+    all (a dict or a list of strings) or a list of num_envs sets (dicts, or None for the scene's own)."""
+    if options is None or (isinstance(options, dict) and "overrides" not in options):
+        _reset_overrides(options)  # the same checks of the options themselves
+        return None
+    _reset_overrides({k: None for k in options})
+    o = options["overrides"]
+    if isinstance(o, (list, tuple)) and o and all(x is None or isinstance(x, dict) for x in o):
+        if len(o) != num_envs:
+            raise InputError(f"reset options overrides: {len(o)} sets for {num_envs} environments")
+        return [_override_texts(x) for x in o]
+    texts = _override_texts(o)
+    return [texts] * num_envs
 
 
 _MAX_SEED = 1 << 53  # as the command line's --seed: every seed exact in a double and in JSON
@@ -151,6 +176,8 @@ def _reward_name(reward):
 
 
 def _action_space(scene, action, seed=None):
+    if not isinstance(action, str):
+        raise InputError(f"action {action!r}: expected maze, heading or rudder_sheet")
     if action == "maze":
         return Discrete(3, seed=seed)
     if action == "heading":
@@ -161,8 +188,17 @@ def _action_space(scene, action, seed=None):
     raise InputError(f"action {action!r}: expected maze, heading or rudder_sheet")
 
 
-def _observation_space():
-    return Box(-np.inf, np.inf, shape=(len(OBS_NAMES),), dtype=np.float32)
+def _observation_space(scene, observation, num_envs=None):
+    lead = () if num_envs is None else (num_envs,)
+    if not isinstance(observation, str) or observation not in ("vector", "dict"):
+        raise InputError(f"observation {observation!r}: expected 'vector' or 'dict'")
+    boat = Box(-np.inf, np.inf, shape=lead + (len(OBS_NAMES),), dtype=np.float32)
+    if observation == "vector":
+        return boat
+    return Dict({"boat": boat,
+                 "goal": Box(-np.inf, np.inf, shape=lead + (3,), dtype=np.float32),
+                 "obstacles": Box(-np.inf, np.inf, shape=lead + (scene.obstacle_count, len(OBSTACLE_FIELDS)),
+                                  dtype=np.float32)})
 
 
 class _EnvLookAlike:
@@ -217,13 +253,18 @@ class Env(_EnvBase):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
     def __init__(self, scene, action="heading", seed=None, overrides=None, decision_hz=None, reward="maze",
-                 plan=None, render_mode=None, render_size=(960, 720), camera="top"):
-        if render_mode not in (None, "rgb_array"):
+                 plan=None, render_mode=None, render_size=(960, 720), camera="top", observation="vector"):
+        if render_mode is not None and not (isinstance(render_mode, str) and render_mode == "rgb_array"):
             raise InputError(f"render_mode {render_mode!r}: expected None or 'rgb_array'")
         self.scene = _scene(scene, overrides)
+        # what pickling makes the Env of again (the scene with its overrides, a picklable Scene).
+        self._init = dict(scene=self.scene, action=action, seed=seed, decision_hz=decision_hz, reward=reward,
+                          plan=plan, render_mode=render_mode, render_size=tuple(render_size), camera=camera,
+                          observation=observation)
         self.action_mode = action
+        self.observation_mode = observation
         self.action_space = _action_space(self.scene, action)
-        self.observation_space = _observation_space()
+        self.observation_space = _observation_space(self.scene, observation)
         self._reward_fn = reward if callable(reward) else None
         self._core = _core.EnvCore(self.scene, action, _hz(decision_hz), _reward_name(reward), plan)
         self.decision_hz = self._core.decision_hz
@@ -236,26 +277,68 @@ class Env(_EnvBase):
 
     def reset(self, *, seed=None, options=None):
         """A fresh episode: (observation, info). `seed` (an int) fixes all its randomness; without
-        one, the seed after the last episode's (the constructor's first, or one from entropy)."""
-        _refuse_options(options)
+        one, the seed after the last episode's (the constructor's first, or one from entropy).
+        options={"overrides": {key: value}} sails this episode and the later ones on that
+        version of the scene (the overrides after the constructor's; {} for the scene itself),
+        made from the file as parsed once, without a new Env."""
+        overrides = _reset_overrides(options)
+        if seed is None and not self._started and self._next_seed is not None:
+            seed = self._next_seed  # the constructor's seed seeds the first episode and np_random
         if seed is not None:
             self._next_seed = _exact_seed(seed)
         elif self._next_seed is None:
             self._next_seed = _entropy_seed()
-        super().reset(seed=seed)  # np_random, as Gymnasium seeds it
         episode_seed = _exact_seed(self._next_seed)
+        obs, info = self._core.reset(episode_seed, overrides)
+        super().reset(seed=seed)  # np_random, as Gymnasium seeds it
         self._next_seed += 1
         self._started = True
-        return self._core.reset(episode_seed)
+        return self._observe(obs), info
+
+    def _observe(self, obs):
+        if self.observation_mode != "dict":
+            return obs
+        return {"boat": obs, "goal": self._core.goal, "obstacles": self._core.obstacles()}
 
     def step(self, action):
         """(observation, reward, terminated, truncated, info) after one decision."""
         if not self._started:
             raise RuntimeError("step() before reset()")
         obs, reward, terminated, truncated, info = self._core.step(_real_actions(action))
+        obs = self._observe(obs)
         if self._reward_fn is not None:
             reward = float(self._reward_fn(obs, info))
         return obs, reward, terminated, truncated, info
+
+    def get_state(self):
+        """An exact snapshot of the episode: {"scene_sha256", "seed", "overrides", "actions",
+        "t"}. The episode is deterministic, so set_state() makes it again bit for bit by sailing
+        the seed with those overrides and actions (its cost is the episode's so far)."""
+        if not self._started:
+            raise RuntimeError("get_state() before reset()")
+        return self._core.get_state()
+
+    def set_state(self, state):
+        """Makes the episode of get_state() again (an Env of the same scene); returns
+        (observation, info) as they were then. In the maze mode with a plan, the plan's table is
+        read as it is now: one edited since replays otherwise."""
+        obs, info = self._core.set_state(dict(state))
+        self._started = True
+        return self._observe(obs), info
+
+    def __getstate__(self):
+        # the constructor's arguments, the seeds and the episode so far: unpickled, the Env is
+        # made again and the episode sailed to where it was (bit for bit, as set_state).
+        return {"init": self._init, "next_seed": self._next_seed, "started": self._started,
+                "np_random": self._np_random, "episode": self._core.get_state() if self._started else None}
+
+    def __setstate__(self, state):
+        self.__init__(**state["init"])
+        if state["episode"] is not None:
+            self.set_state(state["episode"])
+        self._next_seed = state["next_seed"]
+        self._started = state["started"]
+        self._np_random = state["np_random"]
 
     def render(self, hud=True):
         """The pool as an RGB array (height × width × 3, uint8), drawn off-screen, with the HUD
@@ -278,24 +361,31 @@ class VecEnv:
     API, next-step autoreset): arrays in, arrays out. Environment i's k-th episode has seed
     seed + k·num_envs + i, whatever `threads` is (None: one per core)."""
 
-    metadata = {"autoreset_mode": "NextStep"}
+    metadata = {"autoreset_mode": "NextStep", "render_modes": ["rgb_array"]}
 
     def __init__(self, scene, num_envs, threads=None, action="heading", seed=None, overrides=None,
-                 decision_hz=None, reward="maze", plan=None):
+                 decision_hz=None, reward="maze", plan=None, observation="vector", render_size=(960, 720),
+                 camera="top"):
         if callable(reward):
             raise InputError("VecEnv reward: 'maze' or 'progress' (a callable would need Python per step)")
+        if isinstance(num_envs, (bool, np.bool_)) or not isinstance(num_envs, numbers.Integral) \
+                or not 1 <= int(num_envs) <= MAX_ENVS:
+            raise InputError(f"num_envs {num_envs!r}: expected an integer in [1, {MAX_ENVS}]")
         self.scene = _scene(scene, overrides)
         self.num_envs = int(num_envs)
         self.action_mode = action
         self.single_action_space = _action_space(self.scene, action)
-        self.single_observation_space = _observation_space()
+        self.observation_mode = observation
+        self.single_observation_space = _observation_space(self.scene, observation)
+        self.render_size = tuple(render_size)
+        self.camera = camera
         if action == "maze":
             self.action_space = MultiDiscrete([3] * self.num_envs)
         else:
             a = self.single_action_space
             self.action_space = Box(np.broadcast_to(a.low, (self.num_envs,) + a.shape),
                                     np.broadcast_to(a.high, (self.num_envs,) + a.shape), dtype=np.float64)
-        self.observation_space = Box(-np.inf, np.inf, shape=(self.num_envs, len(OBS_NAMES)), dtype=np.float32)
+        self.observation_space = _observation_space(self.scene, observation, self.num_envs)
         self._core = _core.VecEnvCore(self.scene, action, _hz(decision_hz), _reward_name(reward), self.num_envs,
                                       0 if threads is None else int(threads), plan)
         self.decision_hz = self._core.decision_hz
@@ -312,19 +402,33 @@ class VecEnv:
 
     def reset(self, *, seed=None, options=None):
         """Resets all: (observations num_envs × 14, {"seed": each environment's episode seed}).
-        With a seed s, environment i starts at s + i; without one, each environment goes on to
-        the next episode of its sequence (the seed its autoreset would have taken); the first
-        time without one, the constructor's seed or one from entropy."""
-        _refuse_options(options)
+        With a seed s, environment i starts at s + i; with a list of num_envs seeds, at the i-th;
+        without one, each environment goes on to the next episode of its sequence (the seed its
+        autoreset would have taken); the first time without one, the constructor's seed or one
+        from entropy. Environment i's later episodes (autoresets) have seeds s_i + k·num_envs.
+        options={"overrides": {...}} sails every environment on that version of the scene from
+        now on; a list of num_envs dicts (or None, the scene's own) gives each its own."""
+        overrides = _vec_reset_overrides(options, self.num_envs)
         if seed is None and self._started:
-            obs, seeds = self._core.reset_next()
-            return obs, {"seed": seeds}
-        if seed is None:
-            seed = self._seed if self._seed is not None else _entropy_seed()
-        seed = _exact_seed(seed)
+            seeds = self._core.next_seeds()
+        else:
+            if seed is None:
+                seed = self._seed if self._seed is not None else _entropy_seed()
+            if isinstance(seed, (list, tuple, np.ndarray)):
+                seeds = [_exact_seed(x) for x in seed]
+                if len(seeds) != self.num_envs:
+                    raise InputError(f"seed: {len(seeds)} seeds for {self.num_envs} environments")
+            else:
+                first = _exact_seed(seed)
+                seeds = [_exact_seed(first + i, "seed + i") for i in range(self.num_envs)]
+        obs = self._core.reset(list(seeds), overrides)
         self._started = True
-        obs = self._core.reset(seed)
-        return obs, {"seed": seed + np.arange(self.num_envs, dtype=np.uint64)}
+        return self._observe(obs), {"seed": np.asarray(seeds, dtype=np.uint64)}
+
+    def _observe(self, obs):
+        if self.observation_mode != "dict":
+            return obs
+        return {"boat": obs, "goal": self._core.goals(), "obstacles": self._core.obstacles()}
 
     def step(self, actions):
         """actions: num_envs moves (maze) or num_envs × action_size numbers. Returns observations,
@@ -332,10 +436,26 @@ class VecEnv:
         into tacksim.OUTCOMES), clearance."""
         if not self._started:
             raise RuntimeError("step() before reset()")
-        return self._core.step(_real_actions(actions))
+        obs, reward, terminated, truncated, info = self._core.step(_real_actions(actions))
+        return self._observe(obs), reward, terminated, truncated, info
+
+    def render(self, indices=None, hud=True):
+        """The pools of environments `indices` (None: all) as RGB arrays stacked len × height ×
+        width × 3 (uint8), drawn off-screen one after the other as Env.render draws one."""
+        if not self._started:
+            raise RuntimeError("render() before reset()")
+        if indices is None:
+            indices = range(self.num_envs)
+        elif isinstance(indices, numbers.Integral):
+            indices = [indices]
+        w, h = self.render_size
+        frames = [self._core.render(int(i), int(w), int(h), self.camera, bool(hud)) for i in indices]
+        if not frames:
+            return np.zeros((0, int(h), int(w), 3), dtype=np.uint8)
+        return np.stack(frames)
 
     def close(self):
-        pass
+        self._core.close()
 
     def __enter__(self):
         return self

@@ -1,4 +1,4 @@
-"""Spaces shaped like Gymnasium's Box, Discrete and MultiDiscrete, for when Gymnasium is absent.
+"""Spaces shaped like Gymnasium's Box, Discrete, MultiDiscrete and Dict, for when Gymnasium is absent.
 
 With Gymnasium importable, tacksim uses gymnasium.spaces itself; these have the same attributes
 (shape, dtype, low, high, n, nvec) and methods (sample, contains, seed) for the uses of an agent.
@@ -97,3 +97,38 @@ class MultiDiscrete(Space):
 
     def __eq__(self, other):
         return isinstance(other, MultiDiscrete) and np.array_equal(self.nvec, other.nvec)
+
+
+class Dict(Space):
+    """A mapping of named spaces (the dict observation: boat, goal, obstacles)."""
+
+    def __init__(self, spaces, seed=None):
+        self.spaces = dict(spaces)
+        super().__init__((), object, seed)
+        self.shape = None
+        self.dtype = None
+
+    def seed(self, seed=None):
+        self._rng = np.random.default_rng(seed)
+        for space in self.spaces.values():
+            space.seed(None if seed is None else int(self._rng.integers(2**31)))
+        return [seed]
+
+    def sample(self):
+        return {k: space.sample() for k, space in self.spaces.items()}
+
+    def contains(self, x):
+        return (isinstance(x, dict) and set(x) == set(self.spaces)
+                and all(space.contains(x[k]) for k, space in self.spaces.items()))
+
+    def __getitem__(self, key):
+        return self.spaces[key]
+
+    def keys(self):
+        return self.spaces.keys()
+
+    def __repr__(self):
+        return "Dict(" + ", ".join(f"{k!r}: {v!r}" for k, v in self.spaces.items()) + ")"
+
+    def __eq__(self, other):
+        return isinstance(other, Dict) and self.spaces == other.spaces

@@ -230,7 +230,7 @@ def test_misuse_raises():
         h.step(0.0)
     with pytest.raises(tacksim.InputError, match="expected maze, heading or rudder_sheet"):
         tacksim.Env(TESTBED, action="tiller")
-    with pytest.raises(tacksim.InputError, match="none are accepted"):
+    with pytest.raises(tacksim.InputError, match="the one option is .overrides."):
         h.reset(options={"start": 1})
 
 

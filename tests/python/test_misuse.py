@@ -113,6 +113,17 @@ def test_random_arguments_raise_python_errors_never_crash():
         lambda: tacksim.load_scene(TESTBED, {"wind.blowers[0].speed_mps": pick()}),
         lambda: tacksim.wilson(pick(), pick()),
         lambda: tacksim.run_batch(TESTBED, pick(), jobs=1),
+        lambda: env.reset(seed=0, options={"overrides": {"wind.blowers[*].speed_mps": pick()}}),
+        lambda: env.reset(options={pick(): pick()} if isinstance(pick(), str) else pick()),
+        lambda: env.reset(seed=0, options={"overrides": pick()}),
+        lambda: vec.reset(seed=[pick(), pick(), pick()]),
+        lambda: vec.reset(seed=0, options={"overrides": [pick(), pick(), pick()]}),
+        lambda: env.set_state(pick()),
+        lambda: env.set_state(dict(env.get_state(), actions=pick())),
+        lambda: env.set_state(dict(env.get_state(), seed=pick())),
+        lambda: env.set_state(dict(env.get_state(), overrides=pick())),
+        lambda: tacksim.Env(TESTBED, observation=pick()),
+        lambda: vec.render(pick()),
     ]
     env.reset(seed=0)
     vec.reset(seed=0)
@@ -121,3 +132,10 @@ def test_random_arguments_raise_python_errors_never_crash():
             calls[rng.integers(len(calls))]()
         except (TypeError, ValueError, RuntimeError, OverflowError):
             pass
+
+
+@pytest.mark.parametrize("n", [0, -1, 2**31, tacksim.MAX_ENVS + 1, 1.5, True])
+def test_a_vector_of_more_environments_than_a_machine_holds_is_refused_before_anything_is_made(n):
+    # 2^31 environments made Python ask for 16 GiB of action bounds before C++ refused the count.
+    with pytest.raises(tacksim.InputError, match=r"num_envs .*\[1, 16384\]"):
+        tacksim.VecEnv(TESTBED, n)
