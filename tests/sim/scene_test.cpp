@@ -2,6 +2,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <filesystem>
@@ -259,6 +260,95 @@ TEST(SceneLoaderTest, BadSetKeyOrValueNamesTheFlag) {
   EXPECT_EQ(err("start.position_m[2]=1"), "--set start.position_m[2]=1: start.position_m[2]: no such element (the vector has 2)");
   EXPECT_EQ(err("start.position_m=1"), "--set start.position_m=1: start.position_m: must be a list of 2 numbers");
   EXPECT_THROW(ParseOverride("no_equals_sign"), InputError);
+}
+
+// the scene or the error message of `f()`.
+template <class F>
+std::string JsonOrError(F f) {
+  try {
+    return SceneToJson(f());
+  } catch (const InputError& e) {
+    return std::string("error: ") + e.what();
+  }
+}
+
+TEST(SceneSourceTest, OverridesAppliedAgainAndAgainGiveWhatLoadingWithThemGives) {
+  const std::string path = kScenes + "/testbed.yaml";
+  const SceneSource source(path);
+  const std::vector<std::vector<std::string>> sets = {
+      {},
+      {"wind.blowers[*].speed_mps=3.0"},
+      {"goal.radius_m=0.3", "physics.preset=fast"},
+      {"obstacles[0].center_m[0]=3.5", "wind.blowers[2].diameter_m=0.2"},
+      {"goal.radius_m=abc"},
+      {"physics.preset=fast", "physics.rate_hz=240"},
+      {"wind.blowers[9].speed_mps=3"},
+      {"pool.width_m[*]=1"},
+      {"wind.blowers[*].speed_mps=3.0"},  // again: nothing carried over from the sets before
+  };
+  for (const auto& texts : sets) {
+    const auto o = ParseOverrides(texts);
+    EXPECT_EQ(JsonOrError([&] { return source.With(o); }), JsonOrError([&] { return LoadScene(path, o); }))
+        << (texts.empty() ? "(none)" : texts[0]);
+  }
+  EXPECT_EQ(source.With(ParseOverrides({"wind.blowers[*].speed_mps=3.0"})).wind.blowers[7].speed_mps, 3.0);
+  EXPECT_EQ(source.With({}).wind.blowers[7].speed_mps, LoadScene(path).wind.blowers[7].speed_mps);
+}
+
+TEST(SceneSourceTest, AValueIsReadAsYamlReadsItWhetherOrNotItsParserIsSkipped) {
+  // plain words and numbers skip YAML's parser: each must come out as the parser makes it.
+  const SceneSource source(kScenes + "/testbed.yaml");
+  for (const std::string v : {"3.0", "-1e-3", ".5", "+2", "7", "true", "box", "a_b-c.d", "null", "Null", "~", "-",
+                              "---", "...", "-.inf", ".inf", "1:2", "'3'", "\"x\"", "[1]", "3 # c", "0x10", "", "e5",
+                              "1e5e5", "-x"}) {
+    YAML::Node parsed;
+    bool scalar = false;
+    try {
+      parsed = YAML::Load(v);
+      scalar = parsed.IsScalar();
+    } catch (const YAML::Exception&) {
+      parsed = YAML::Node(v);
+      scalar = true;
+    }
+    std::string name;
+    try {
+      name = source.With({SceneOverride{"name", v}}).name;
+    } catch (const InputError& e) {
+      name = std::string("error: ") + e.what();
+    }
+    if (!scalar)
+      EXPECT_THAT(name, HasSubstr("takes a scalar value")) << "'" << v << "'";
+    else if (parsed.Tag() == "!")
+      EXPECT_TRUE(name == parsed.Scalar() || name.rfind("error: ", 0) == 0) << "'" << v << "'";
+    else
+      EXPECT_EQ(name, parsed.Scalar()) << "'" << v << "'";
+  }
+}
+
+TEST(SceneSourceTest, StarsCountTheListTheyNameAndRefuseWhatIsNoList) {
+  const SceneSource source(kScenes + "/testbed.yaml");
+  const Scene s = source.With(ParseOverrides({"wind.blowers[*].diameter_m=0.2", "obstacles[*].yaw_deg=10"}));
+  for (const BlowerParams& b : s.wind.blowers) EXPECT_EQ(b.diameter_m, 0.2);
+  EXPECT_NEAR(s.obstacles[0].yaw_rad, 10.0 * kDegToRad, 1e-15);
+  const auto error = [&](const std::string& text) {
+    try {
+      source.With(ParseOverrides({text}));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_THAT(error("pool.width_m[*]=1"), HasSubstr("pool.width_m is not a list of the scene"));
+  EXPECT_THAT(error("wind[*].x=1"), HasSubstr("wind is not a list"));
+  EXPECT_THAT(error("nothing[*].x=1"), HasSubstr("nothing is not a list"));
+  EXPECT_THAT(error("wind.blowers[x][*].speed_mps=1"), HasSubstr("malformed index"));
+  const SceneSource open(kScenes + "/scenario1_open.yaml");
+  try {
+    open.With(ParseOverrides({"obstacles[*].radius_m=1"}));
+    ADD_FAILURE() << "an empty list took [*]";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("obstacles is empty"));
+  }
 }
 
 TEST(SceneLoaderTest, MissingFileIsAnInputError) {
