@@ -12,7 +12,7 @@ endif()
 find_package(Python3 COMPONENTS Interpreter Development.Module REQUIRED)
 find_package(pybind11 CONFIG REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)  # VecEnv's threads (GCC's libgomp keeps them between steps)
-pybind11_add_module(tacksim_python MODULE env.cpp module.cpp)
+pybind11_add_module(tacksim_python MODULE env.cpp objects.cpp module.cpp)
 set_target_properties(tacksim_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/tacksim)
 target_include_directories(tacksim_python PRIVATE ${PROJECT_SOURCE_DIR})

@@ -282,6 +282,8 @@ TEST(SceneSourceTest, OverridesAppliedAgainAndAgainGiveWhatLoadingWithThemGives)
       {"obstacles[0].center_m[0]=3.5", "wind.blowers[2].diameter_m=0.2"},
       {"goal.radius_m=abc"},
       {"physics.preset=fast", "physics.rate_hz=240"},
+      {"physics.rate_hz=480"},
+      {"physics.preset=fast"},  // taken: the rate of the set before is not this set's
       {"wind.blowers[9].speed_mps=3"},
       {"pool.width_m[*]=1"},
       {"wind.blowers[*].speed_mps=3.0"},  // again: nothing carried over from the sets before
