@@ -36,7 +36,7 @@ RunRecord RunPolicyEpisode(const std::shared_ptr<const SceneModel>& model, const
   r.fine_entries = ex->stats().fine_entries;
   r.fine_time_s = ex->stats().fine_time_s;
   if (r.outcome == Outcome::kDiverged) r.diverged_reason = e.diverged_reason();
-  if (keep_trajectory) r.trajectory_csv = TrajectoryCsv(e.trajectory());
+  if (keep_trajectory) r.trajectory_csv = TrajectoryCsv(e);
   return r;
 }
 

@@ -40,7 +40,7 @@ int RunHold(const HoldArgs& a) {
   nlohmann::ordered_json summary = EpisodeSummary(e, a.seed, TACKSIM_VERSION);
   summary["heading_set_deg"] = a.heading_deg;
   OutputSet out;
-  out.Add(a.out + "/trajectory.csv", TrajectoryCsv(e.trajectory()));
+  out.Add(a.out + "/trajectory.csv", TrajectoryCsv(e));
   out.Add(a.out + "/summary.json", summary.dump(2) + "\n");
   out.Commit();
   std::fprintf(stderr, "hold %.1f deg: %s after %.2f s, heading RMS %.2f deg after 5 s, path %.2f m\n",

@@ -64,7 +64,7 @@ int RunRun(const RunArgs& a) {
   summary["policy"] = a.policy.empty() ? "trained on the fly" : a.policy;
   summary["maze_hash"] = maze.spec.Hash();
   OutputSet out;
-  out.Add(a.out + "/trajectory.csv", TrajectoryCsv(e.trajectory()));
+  out.Add(a.out + "/trajectory.csv", TrajectoryCsv(e));
   out.Add(a.out + "/summary.json", summary.dump(2) + "\n");
   out.Commit();
   if (recorder) std::fprintf(stderr, "%s", recorder->Finish().c_str());

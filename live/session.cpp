@@ -265,9 +265,10 @@ Json Session::Frame() const {
   bodies.push_back(
       Body(1, "boat", s.p_world.x(), s.p_world.y(), s.z_m, s.roll_rad, s.pitch_rad, s.yaw_rad));
   int id = 2;
-  for (const ObstacleParams& o : e.scene().obstacles)
-    bodies.push_back(
-        Body(id++, "obstacle", o.center_m.x(), o.center_m.y(), 0.0, 0.0, 0.0, o.yaw_rad));
+  for (const ObstacleParams& o : e.scene().obstacles) {
+    const Eigen::Vector2d c = ObstacleAt(o, s.stamp_s).center;  // where it was when the sample was taken
+    bodies.push_back(Body(id++, "obstacle", c.x(), c.y(), 0.0, 0.0, 0.0, o.yaw_rad));
+  }
   j["bodies"] = std::move(bodies);
   return j;
 }
@@ -339,7 +340,7 @@ void Session::Finish() {
   std::snprintf(name, sizeof name, "/episode-%03d", episode_index_);
   const std::string dir = options_.out_dir + name;
   OutputSet out;
-  out.Add(dir + "/trajectory.csv", TrajectoryCsv(e.trajectory()));
+  out.Add(dir + "/trajectory.csv", TrajectoryCsv(e));
   out.Add(dir + "/summary.json", summary.dump(2) + "\n");
   out.Add(dir + "/commands.csv", csv);
   out.Commit();

@@ -24,6 +24,53 @@ std::vector<Eigen::Vector2d> HullOutline(const HullParams& h, const Eigen::Vecto
 
 const char* ObstacleShapeName(ObstacleShape s) { return s == ObstacleShape::kCylinder ? "cylinder" : "box"; }
 
+std::vector<Eigen::Vector2d> PathPoints(const ObstacleParams& o) {
+  std::vector<Eigen::Vector2d> pts{o.center_m};
+  const std::vector<double>& w = o.motion.waypoints_m;
+  for (size_t i = 0; i + 1 < w.size(); i += 2) pts.emplace_back(w[i], w[i + 1]);
+  return pts;
+}
+
+ObstaclePose ObstacleAt(const ObstacleParams& o, double t_s) {
+  const ObstacleMotion& m = o.motion;
+  const double v = m.speed_mps;
+  if (m.kind == MotionKind::kCircle) {
+    const double sign = m.clockwise ? -1.0 : 1.0;
+    const double a = m.phase_rad + sign * v / m.radius_m * t_s;
+    const Eigen::Vector2d radial(std::cos(a), std::sin(a));
+    return {o.center_m + m.radius_m * radial, sign * v * Eigen::Vector2d(-radial.y(), radial.x())};
+  }
+  std::vector<Eigen::Vector2d> pts = m.kind == MotionKind::kPath ? PathPoints(o) : std::vector<Eigen::Vector2d>{};
+  if (pts.size() < 2 || !(v > 0.0)) return {o.center_m, Eigen::Vector2d::Zero()};
+  // the legs in the order sailed: back to the start for a loop, the path reversed after it for
+  // back and forth.
+  if (m.repeat == PathRepeat::kLoop) pts.push_back(pts.front());
+  if (m.repeat == PathRepeat::kBackAndForth)
+    for (size_t i = pts.size() - 1; i-- > 0;) pts.push_back(pts[i]);
+  double total = 0.0;
+  for (size_t i = 1; i < pts.size(); ++i) total += (pts[i] - pts[i - 1]).norm();
+  if (!(total > 0.0)) return {o.center_m, Eigen::Vector2d::Zero()};
+  double s = v * std::max(0.0, t_s);
+  if (m.repeat == PathRepeat::kOnce) {
+    if (s >= total) return {pts.back(), Eigen::Vector2d::Zero()};
+  } else {
+    s = std::fmod(s, total);
+  }
+  for (size_t i = 1; i < pts.size(); ++i) {
+    const Eigen::Vector2d leg = pts[i] - pts[i - 1];
+    const double len = leg.norm();
+    if (s <= len && len > 0.0) return {pts[i - 1] + leg * (s / len), leg * (v / len)};
+    s -= len;
+  }
+  return {pts.back(), Eigen::Vector2d::Zero()};  // rounding past the last leg's end
+}
+
+ObstacleParams PlacedAt(const ObstacleParams& o, double t_s) {
+  ObstacleParams p = o;
+  p.center_m = ObstacleAt(o, t_s).center;
+  return p;
+}
+
 Footprint::Footprint(const ObstacleParams& o)
     : cylinder(o.cylinder()),
       center(o.center_m),

@@ -331,15 +331,17 @@ void EnvCore::ObstacleObs(float* out) const {
     const ObstacleParams& o = scene.obstacles[i];
     const bool cyl = o.cylinder();
     float* row = out + i * kObstacleFields;
-    row[0] = static_cast<float>(o.center_m.x());
-    row[1] = static_cast<float>(o.center_m.y());
-    row[2] = 0.0f;  // obstacles stand still
-    row[3] = 0.0f;
+    // as motion capture saw it, in the sample the boat's sensed position comes from.
+    const ObstaclePose now = ObstacleAt(o, f.stamp_s);
+    row[0] = static_cast<float>(now.center.x());
+    row[1] = static_cast<float>(now.center.y());
+    row[2] = static_cast<float>(now.velocity.x());
+    row[3] = static_cast<float>(now.velocity.y());
     row[4] = static_cast<float>(cyl ? 0.0 : o.yaw_rad);
     row[5] = static_cast<float>(cyl ? 2.0 * o.radius_m : o.size_m.x());
     row[6] = static_cast<float>(cyl ? 2.0 * o.radius_m : o.size_m.y());
     row[7] = cyl ? 1.0f : 0.0f;
-    row[8] = static_cast<float>(model_->footprints[i].Distance({f.x, f.y}));
+    row[8] = static_cast<float>(Footprint(PlacedAt(o, f.stamp_s)).Distance({f.x, f.y}));
   }
 }
 

@@ -11,24 +11,10 @@
 #include "models/foil.h"
 #include "models/hull.h"
 #include "models/wind.h"
-#include "sim/bullet_world.h"
+#include "sim/episode_bullet.h"
 
 namespace tacksim {
 namespace {
-
-// what a collision object is, kept in its user index.
-enum Tag : int { kTagBoat = 1, kTagWall = 2, kTagObstacle = 3 };
-// Bullet's default 4 cm margin is a tenth of our hull: keep shapes exact.
-constexpr double kCollisionMargin = 0.002;
-// a manifold point closer than this is a touch.
-constexpr double kContactDistance = 1e-4;
-// obstacles and walls reach this far below the water.
-constexpr double kUnderwaterDepth = 0.5;
-// a free step (no collision pass) needs the boat's reach clear of every static's box by this.
-constexpr double kFreeStepSlack = 0.1;
-
-btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
-Eigen::Vector3d FromBt(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 
 std::string Fmt(const char* fmt, double a) {
   char buf[128];
@@ -43,57 +29,6 @@ Wrench ForceBreakdown::Total() const {
   for (const Wrench& s : by_source) w += s;  // fixed order: sail, windage, keel, rudder, hull, hydro
   return w;
 }
-
-// one boat touching a few objects needs small pools; the defaults (4096 manifolds and
-// algorithms) cost a 7-million-instruction memset at every episode start.
-btDefaultCollisionConstructionInfo SmallPools() {
-  btDefaultCollisionConstructionInfo info;
-  info.m_defaultMaxPersistentManifoldPoolSize = 32;
-  info.m_defaultMaxCollisionAlgorithmPoolSize = 32;
-  return info;
-}
-
-struct Episode::Bullet {
-  btDefaultCollisionConfiguration config{SmallPools()};
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  BulletWorld world{&dispatcher, &broadphase, &solver, &config};
-  std::vector<std::unique_ptr<btCollisionShape>> shapes;
-  std::vector<std::unique_ptr<btCollisionObject>> statics;
-  std::unique_ptr<btCompoundShape> boat_shape;
-  std::unique_ptr<btRigidBody> boat;
-  // for free steps: each static's box as the broadphase holds it, and the farthest any point of
-  // the boat's parts' world boxes (in any orientation, margins included) can lie from its CoG.
-  std::vector<std::pair<btVector3, btVector3>> static_boxes;
-  double boat_reach_m = 0.0;
-
-  ~Bullet() {
-    // the world touches its objects when it goes: take them out first.
-    if (boat) world.removeRigidBody(boat.get());
-    for (auto& o : statics) world.removeCollisionObject(o.get());
-  }
-
-  btCollisionShape* Keep(btCollisionShape* s) {
-    s->setMargin(kCollisionMargin);
-    shapes.emplace_back(s);
-    return s;
-  }
-
-  void AddStatic(btCollisionShape* shape, const btTransform& pose, Tag tag) {
-    auto o = std::make_unique<btCollisionObject>();
-    o->setCollisionShape(shape);
-    o->setWorldTransform(pose);
-    o->setUserIndex(tag);
-    // static: its bounding box never changes, so the world need not recompute it every step
-    // (with setForceUpdateAllAabbs(false) below); contacts with the active boat still count.
-    o->setActivationState(ISLAND_SLEEPING);
-    world.addCollisionObject(o.get(), btBroadphaseProxy::StaticFilter,
-                             btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
-    static_boxes.emplace_back(o->getBroadphaseHandle()->m_aabbMin, o->getBroadphaseHandle()->m_aabbMax);
-    statics.push_back(std::move(o));
-  }
-};
 
 SceneModel::SceneModel(Scene s)
     : scene(std::move(s)),
@@ -131,7 +66,7 @@ SceneModel::SceneModel(Scene s)
 
   outline_body = HullOutline(b.hull, cog);
   for (const Eigen::Vector2d& q : outline_body) outline_reach_m = std::max(outline_reach_m, q.norm());
-  for (const ObstacleParams& o : scene.obstacles) footprints.emplace_back(o);
+  for (const ObstacleParams& o : scene.obstacles) footprints.emplace_back(PlacedAt(o, 0.0));
 }
 
 std::shared_ptr<const SceneModel> MakeSceneModel(const Scene& scene) {
@@ -161,6 +96,9 @@ Episode::Episode(std::shared_ptr<const SceneModel> model, uint64_t seed, std::un
       command_line_(scene_.control.latency_s),
       rudder_(scene_.control.rudder),
       sheet_(scene_.control.sail) {
+  footprints_ = model_->footprints;
+  for (size_t i = 0; i < scene_.obstacles.size(); ++i)
+    if (scene_.obstacles[i].moving()) moving_.push_back(i);
   BuildWorld();
 
   // start trimmed for the wind where the boat stands, rudder amidships, holding the start heading.
@@ -173,90 +111,8 @@ Episode::Episode(std::shared_ptr<const SceneModel> model, uint64_t seed, std::un
   sheet_.SetTarget(sheet0);
   ComputeForces();
   stats_.min_clearance_m =
-      Clearance(model_->footprints, model_->outline_body, state_.p_world.head<2>(), state_.yaw_rad);
+      Clearance(footprints_, model_->outline_body, state_.p_world.head<2>(), state_.yaw_rad);
   Log();
-}
-
-void Episode::BuildWorld() {
-  const BoatParams& b = scene_.boat;
-  const double g = scene_.physics.gravity_mps2;
-  const Eigen::Vector3d cog = model_->mass.cog_hull;
-  const MassProperties& mass = model_->mass;
-  btDiscreteDynamicsWorld& world = bullet_->world;
-  world.setGravity(btVector3(0, 0, -g));
-  world.setForceUpdateAllAabbs(false);
-
-  // the pool's walls, from below the keel to above the deck.
-  const PoolParams& pool = scene_.pool;
-  if (pool.walls) {
-    const double t = pool.wall_thickness_m, h = pool.wall_height_m;
-    const double zc = 0.5 * (h - kUnderwaterDepth), hz = 0.5 * (h + kUnderwaterDepth);
-    const double W = pool.width_m, L = pool.length_m;
-    struct WallBox {
-      double cx, cy, hx, hy;
-    } walls[] = {{-0.5 * t, 0.5 * L, 0.5 * t, 0.5 * L + t},
-                 {W + 0.5 * t, 0.5 * L, 0.5 * t, 0.5 * L + t},
-                 {0.5 * W, -0.5 * t, 0.5 * W + t, 0.5 * t},
-                 {0.5 * W, L + 0.5 * t, 0.5 * W + t, 0.5 * t}};
-    for (const WallBox& w : walls) {
-      btTransform pose(btQuaternion::getIdentity(), btVector3(w.cx, w.cy, zc));
-      bullet_->AddStatic(bullet_->Keep(new btBoxShape(btVector3(w.hx, w.hy, hz))), pose, kTagWall);
-    }
-  }
-  // obstacles: boxes and upright cylinders standing in the water.
-  for (const ObstacleParams& o : scene_.obstacles) {
-    const double hz = kUnderwaterDepth;
-    btCollisionShape* shape =
-        o.cylinder()
-            ? static_cast<btCollisionShape*>(new btCylinderShapeZ(btVector3(o.radius_m, o.radius_m, hz)))
-            : static_cast<btCollisionShape*>(new btBoxShape(btVector3(0.5 * o.size_m.x(), 0.5 * o.size_m.y(), hz)));
-    btTransform pose(btQuaternion(btVector3(0, 0, 1), o.yaw_rad), btVector3(o.center_m.x(), o.center_m.y(), 0.0));
-    bullet_->AddStatic(bullet_->Keep(shape), pose, kTagObstacle);
-  }
-
-  // the boat: hull box, keel fin and bulb in one compound body about the CoG.
-  auto compound = std::make_unique<btCompoundShape>();
-  const auto add_child = [&](btCollisionShape* s, const Eigen::Vector3d& centre_hull) {
-    compound->addChildShape(btTransform(btQuaternion::getIdentity(), ToBt(centre_hull - cog)), bullet_->Keep(s));
-  };
-  const HullParams& hp = b.hull;
-  add_child(new btBoxShape(btVector3(0.5 * hp.length_m, 0.5 * hp.beam_m, 0.5 * hp.depth_m)),
-            Eigen::Vector3d(0, 0, 0.5 * hp.depth_m));
-  const double fin_chord = b.keel.area_m2 / b.fin_depth_m;
-  add_child(new btBoxShape(btVector3(0.5 * fin_chord, 0.003, 0.5 * b.fin_depth_m)),
-            Eigen::Vector3d(b.keel_x_m, 0, -0.5 * b.fin_depth_m));
-  add_child(new btCylinderShapeX(btVector3(0.5 * b.bulb_length_m, b.bulb_radius_m, b.bulb_radius_m)),
-            b.BulbCentre());
-  // Bullet takes a diagonal inertia; the parts all sit on the centreline, so only I_xz is
-  // dropped (zero when the fin and hull share a station).
-  const btVector3 inertia(mass.inertia_cog(0, 0), mass.inertia_cog(1, 1), mass.inertia_cog(2, 2));
-  btRigidBody::btRigidBodyConstructionInfo info(mass.mass_kg, nullptr, compound.get(), inertia);
-  info.m_linearDamping = 0.0;
-  info.m_angularDamping = 0.0;
-  bullet_->boat = std::make_unique<btRigidBody>(info);
-  for (int i = 0; i < compound->getNumChildShapes(); ++i) {
-    // Bullet tests a part against a static by the part's world box: each of its half-sides is at
-    // most the part's half-diagonal h (a row of a rotation is a unit vector), so the box lies
-    // within √3·h of the part's centre in any orientation.
-    const btCollisionShape* child = compound->getChildShape(i);
-    btVector3 lo, hi;
-    child->getAabb(btTransform::getIdentity(), lo, hi);  // about the part's own centre, margin included
-    const double reach = compound->getChildTransform(i).getOrigin().length() + std::sqrt(3.0) * 0.5 * (hi - lo).length();
-    bullet_->boat_reach_m = std::max(bullet_->boat_reach_m, reach);
-  }
-  bullet_->boat_shape = std::move(compound);
-  btRigidBody* body = bullet_->boat.get();
-  const StartParams& st = scene_.start;
-  const btQuaternion q_start = btQuaternion(btVector3(0, 0, 1), st.heading_rad) * btQuaternion(btVector3(1, 0, 0), st.heel_rad);
-  body->setCenterOfMassTransform(
-      btTransform(q_start, btVector3(st.position_m.x(), st.position_m.y(), model_->z_equilibrium_m + st.heave_m)));
-  const double c = std::cos(st.heading_rad), sn = std::sin(st.heading_rad);
-  body->setLinearVelocity(btVector3(c * st.speed_mps - sn * st.sway_mps, sn * st.speed_mps + c * st.sway_mps, 0));
-  body->setAngularVelocity(btVector3(0, 0, st.yaw_rate_rps));
-  body->setActivationState(DISABLE_DEACTIVATION);
-  body->setSleepingThresholds(0, 0);
-  body->setUserIndex(kTagBoat);
-  world.addRigidBody(body);
 }
 
 Episode::~Episode() = default;
@@ -439,6 +295,17 @@ void Episode::Step() {
   btRigidBody* body = bullet_->boat.get();
   body->applyCentralForce(ToBt(state_.R_world_body * total.force));
   body->applyTorque(ToBt(state_.R_world_body * total.torque));
+  // the moving obstacles where they are at the end of the step (a kinematic body with another
+  // body in the world: no free steps, BulletWorld::CanStepFree).
+  const double t_next = static_cast<double>(step_ + 1) * model_->dt_s;
+  for (size_t k = 0; k < moving_.size(); ++k) {
+    const size_t i = moving_[k];
+    const Eigen::Vector2d c = ObstacleAt(scene_.obstacles[i], t_next).center;
+    btTransform pose = bullet_->kinematics[k]->getWorldTransform();
+    pose.setOrigin(btVector3(c.x(), c.y(), 0.0));
+    bullet_->kinematics[k]->setWorldTransform(pose);
+    footprints_[i].center = c;
+  }
   bullet_->world.free_step = free_steps_ && FarFromEverything();
   bullet_->world.stepSimulation(model_->dt_s, 0, model_->dt_s);
   ++step_;
@@ -456,9 +323,9 @@ void Episode::Step() {
     // the outline lies within its reach of the CoG: test it only when that could set a new minimum.
     const Eigen::Vector2d p_xy = state_.p_world.head<2>();
     double lower = kInf;
-    for (const Footprint& f : model_->footprints) lower = std::min(lower, f.Distance(p_xy) - model_->outline_reach_m);
+    for (const Footprint& f : footprints_) lower = std::min(lower, f.Distance(p_xy) - model_->outline_reach_m);
     if (lower < stats_.min_clearance_m)
-      stats_.min_clearance_m = std::min(stats_.min_clearance_m, Clearance(model_->footprints, model_->outline_body, p_xy, state_.yaw_rad));
+      stats_.min_clearance_m = std::min(stats_.min_clearance_m, Clearance(footprints_, model_->outline_body, p_xy, state_.yaw_rad));
     stats_.max_abs_roll_rad = std::max(stats_.max_abs_roll_rad, std::abs(state_.roll_rad));
     // tracking error of the set heading, outside the helm's tack manoeuvres (whose overshoot and
     // backing down depart from it on purpose).
@@ -486,72 +353,9 @@ void Episode::SetBlowerSpeeds(const std::vector<double>& speed_mps) {
 
 long Episode::free_steps_taken() const { return bullet_->world.free_steps_taken; }
 
-bool Episode::FarFromEverything() {
-  // the collision pass of this step sees the boat where it is now. Each step moves it at most
-  // physics.max_speed_mps·dt (a faster one ends the episode as diverged before the next pass),
-  // so a clearance of d beyond the boat's reach stays positive for d / (max speed·dt) steps.
-  if (far_steps_left_ > 0) {
-    --far_steps_left_;
-    return true;
-  }
-  const btVector3 p = ToBt(state_.p_world);
-  double d = kInf;
-  for (const auto& [lo, hi] : bullet_->static_boxes) {
-    const btVector3 gap(std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()}), std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()}),
-                        std::max({lo.z() - p.z(), 0.0, p.z() - hi.z()}));
-    d = std::min(d, static_cast<double>(gap.length()));
-  }
-  d -= bullet_->boat_reach_m + kFreeStepSlack;
-  if (!(d > 0.0)) return false;
-  const double per_step = scene_.physics.max_speed_mps * model_->dt_s;
-  far_steps_left_ = static_cast<long>(std::min(1e6, std::floor(d / per_step)));
-  return true;
-}
-
 Outcome Episode::Run() {
   while (!done()) Step();
   return outcome_;
-}
-
-void Episode::CheckOutcome() {
-  // contacts from this step's collision pass: obstacle first, then walls.
-  bool wall = false, obstacle = false;
-  btCollisionDispatcher& d = bullet_->dispatcher;
-  for (int i = 0; i < d.getNumManifolds(); ++i) {
-    const btPersistentManifold* m = d.getManifoldByIndexInternal(i);
-    const int a = m->getBody0()->getUserIndex(), c = m->getBody1()->getUserIndex();
-    if (a != kTagBoat && c != kTagBoat) continue;
-    const int other = a == kTagBoat ? c : a;
-    for (int j = 0; j < m->getNumContacts(); ++j) {
-      if (m->getContactPoint(j).getDistance() > kContactDistance) continue;
-      obstacle |= other == kTagObstacle;
-      wall |= other == kTagWall;
-    }
-  }
-  if (run_to_timeout_) {
-    // a contact is recorded where it begins (touches within half a second of the last are the
-    // same contact, rubbing along); the run goes on.
-    for (const auto& [now, last, kind] : {std::tuple<bool, double*, Outcome>{obstacle, &obstacle_last_s_, Outcome::kCollision},
-                                          {wall, &wall_last_s_, Outcome::kWall}}) {
-      if (!now) continue;
-      if (time_s() - *last > 0.5) contacts_.push_back({time_s(), kind});
-      *last = time_s();
-    }
-    if (time_s() >= scene_.episode.timeout_s - 1e-9) outcome_ = Outcome::kTimeout;
-    return;
-  }
-  const double to_goal = (state_.p_world.head<2>() - scene_.goal.position_m).norm();
-  if (obstacle) {
-    outcome_ = Outcome::kCollision;
-  } else if (wall) {
-    outcome_ = Outcome::kWall;
-  } else if (to_goal <= scene_.goal.radius_m) {
-    outcome_ = Outcome::kGoal;
-  } else if (command_.end != Outcome::kRunning) {
-    outcome_ = command_.end;
-  } else if (time_s() >= scene_.episode.timeout_s - 1e-9) {
-    outcome_ = Outcome::kTimeout;
-  }
 }
 
 void Episode::Log() {
@@ -581,7 +385,7 @@ void Episode::Log() {
   r.action = command_.action;
   r.cell_col = command_.cell_col;
   r.cell_row = command_.cell_row;
-  r.clearance = Clearance(model_->footprints, model_->outline_body, s.p_world.head<2>(), s.yaw_rad);
+  r.clearance = Clearance(footprints_, model_->outline_body, s.p_world.head<2>(), s.yaw_rad);
   r.wind_x = wind_at_sail_.x();
   r.wind_y = wind_at_sail_.y();
   r.awa = awa_rad_;
@@ -589,6 +393,10 @@ void Episode::Log() {
   r.mocap_y = sensed_.valid ? sensed_.p_world.y() : kInf;
   r.mocap_yaw = sensed_.valid ? sensed_.yaw_rad : kInf;
   rows_.push_back(std::move(r));
+  for (const size_t i : moving_) {
+    const ObstaclePose o = obstacle(i);
+    obstacle_log_.insert(obstacle_log_.end(), {o.center.x(), o.center.y(), o.velocity.x(), o.velocity.y()});
+  }
 }
 
 }  // namespace tacksim

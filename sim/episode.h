@@ -213,6 +213,14 @@ class Episode {
   Outcome outcome() const { return outcome_; }
   const std::string& diverged_reason() const { return diverged_reason_; }
   double time_s() const { return static_cast<double>(step_) * model_->dt_s; }
+  /// Obstacle i's centre and velocity now (a moving one's on its path).
+  ObstaclePose obstacle(size_t i) const { return ObstacleAt(model_->scene.obstacles[i], time_s()); }
+  /// The obstacles' footprints now (the moving ones where they are).
+  const std::vector<Footprint>& footprints() const { return footprints_; }
+  /// The indices of the scene's moving obstacles, in order.
+  const std::vector<size_t>& moving_obstacles() const { return moving_; }
+  /// For each logged trajectory row, each moving obstacle's x, y, vx, vy (m, m/s).
+  const std::vector<double>& obstacle_log() const { return obstacle_log_; }
   long steps() const { return step_; }
   const BoatState& state() const { return state_; }
   const ForceBreakdown& forces() const { return forces_; }
@@ -292,6 +300,9 @@ class Episode {
   ActuatorSource actuator_source_;
   bool run_to_timeout_ = false;
   double wall_last_s_ = -kInf, obstacle_last_s_ = -kInf;  // the last step in contact
+  std::vector<Footprint> footprints_;  // the model's, the moving ones moved with the episode
+  std::vector<size_t> moving_;
+  std::vector<double> obstacle_log_;
   std::vector<Contact> contacts_;
   Helm::Order order_;  // the helm's last order (its manoeuvres)
   GuidanceCommand command_;

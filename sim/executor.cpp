@@ -36,7 +36,8 @@ PolicyExecutor::PolicyExecutor(std::shared_ptr<const Policy> policy, const Scene
       tack_clearance_m_(scene.control.tack_clearance_m),
       goal_m_{scene.goal.position_m.x(), scene.goal.position_m.y()},
       tracker_(policy_->maze) {
-  for (const ObstacleParams& o : scene.obstacles) footprints_.emplace_back(o);
+  // a moving obstacle where it begins: the maze's policies plan for a standing one.
+  for (const ObstacleParams& o : scene.obstacles) footprints_.emplace_back(PlacedAt(o, 0.0));
 }
 
 namespace {

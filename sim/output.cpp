@@ -96,6 +96,34 @@ std::string TrajectoryCsv(const std::vector<TrajectoryRow>& rows) {
   return out;
 }
 
+std::string TrajectoryCsv(const Episode& e) {
+  const std::string base = TrajectoryCsv(e.trajectory());
+  const std::vector<size_t>& moving = e.moving_obstacles();
+  if (moving.empty()) return base;
+  const std::vector<double>& log = e.obstacle_log();
+  const size_t per_row = 4 * moving.size();
+  std::string out;
+  out.reserve(base.size() + log.size() * (kMaxDoubleChars + 1) + 64 * moving.size());
+  size_t line = 0, row = 0;
+  for (size_t end = base.find('\n'); end != std::string::npos; end = base.find('\n', line)) {
+    out.append(base, line, end - line);
+    if (line == 0) {
+      for (const size_t i : moving)
+        for (const char* c : {"_x", "_y", "_vx", "_vy"}) out += ",obstacle" + std::to_string(i) + c;
+    } else {
+      char buf[kMaxDoubleChars];
+      for (size_t k = 0; k < per_row; ++k) {
+        out += ',';
+        out.append(buf, WriteDouble(buf, log[row * per_row + k]));
+      }
+      ++row;
+    }
+    out += '\n';
+    line = end + 1;
+  }
+  return out;
+}
+
 namespace {
 // JSON has no infinity: an absent quantity (no obstacle, no clearance) is null.
 nlohmann::ordered_json Finite(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr; }

@@ -13,7 +13,8 @@ MazeSpec MazeSpecFromScene(const Scene& s) {
   for (const ObstacleParams& o : s.obstacles) {
     Footprint2 f;
     f.circle = o.cylinder();
-    f.center = {o.center_m.x(), o.center_m.y()};
+    const Eigen::Vector2d c = ObstacleAt(o, 0.0).center;  // a moving one where it begins
+    f.center = {c.x(), c.y()};
     f.half_x_m = 0.5 * o.size_m.x();
     f.half_y_m = 0.5 * o.size_m.y();
     f.radius_m = o.radius_m;

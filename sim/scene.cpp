@@ -95,7 +95,25 @@ std::pair<std::string, std::string> Scene::ValidatePlaces() const {
     if (pool.walls && (o.center_m.x() - half.x() < 0.0 || o.center_m.x() + half.x() > pool.width_m ||
                        o.center_m.y() - half.y() < 0.0 || o.center_m.y() + half.y() > pool.length_m))
       return {key + (o.cylinder() ? ".radius_m" : ".size_m"), "must fit within the pool's walls"};
-    const Footprint f(o);
+    // a moving obstacle fits the pool wherever it goes: at each of a path's points (the pool is
+    // convex), or its circle's extent.
+    const ObstacleMotion& m = o.motion;
+    std::vector<Eigen::Vector2d> reach;
+    if (m.kind == MotionKind::kPath) {
+      if (m.waypoints_m.size() < 2 || m.waypoints_m.size() % 2 != 0)
+        return {key + ".motion.waypoints_m", "a path needs waypoints as x, y pairs, at least one"};
+      reach = PathPoints(o);
+    } else if (m.kind == MotionKind::kCircle) {
+      for (const Eigen::Vector2d& d : {Eigen::Vector2d(1, 0), Eigen::Vector2d(-1, 0), Eigen::Vector2d(0, 1), Eigen::Vector2d(0, -1)})
+        reach.push_back(o.center_m + m.radius_m * d);
+    }
+    for (const Eigen::Vector2d& p : reach) {
+      if (pool.walls && (p.x() - half.x() < 0.0 || p.x() + half.x() > pool.width_m || p.y() - half.y() < 0.0 ||
+                         p.y() + half.y() > pool.length_m))
+        return {key + (m.kind == MotionKind::kPath ? ".motion.waypoints_m" : ".motion.radius_m"),
+                "the moving obstacle must stay within the pool's walls"};
+    }
+    const Footprint f(PlacedAt(o, 0.0));  // where the episode begins
     if (f.Distance(start.position_m) < 0.5 * hull)
       return {"start.position_m", "must lie at least half a hull (" + metres(0.5 * hull) + ") clear of " + key};
     if (f.Distance(goal.position_m) < goal.radius_m)

@@ -463,6 +463,8 @@ std::string SceneSha256(const Scene& s) {
   // identity (summary.json's scene_sha256 of every existing run and batch stays as it was).
   nlohmann::ordered_json j = SceneJson(s);
   if (j["physics"]["preset"] == "default") j["physics"].erase("preset");
+  for (auto& o : j["obstacles"])
+    if (o["motion"]["kind"] == "none") o.erase("motion");
   const std::string text = j.dump(2);
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int len = 0;

@@ -21,7 +21,7 @@ tacksim_test_program(policy_tests tacksim_policy policy/maze_test.cpp policy/qle
 tacksim_test_program(sim_tests tacksim_sim
   sim/control_test.cpp sim/scene_test.cpp sim/episode_test.cpp sim/polar_test.cpp sim/precision_test.cpp
   sim/scenario_test.cpp sim/executor_test.cpp sim/determinism_test.cpp sim/free_steps_test.cpp
-  sim/output_test.cpp)
+  sim/output_test.cpp sim/moving_obstacle_test.cpp)
 # the precision check reaches into Bullet itself.
 target_link_libraries(sim_tests PRIVATE PkgConfig::BULLET)
 tacksim_test_program(batch_tests tacksim_batch batch/batch_test.cpp)

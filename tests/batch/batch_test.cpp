@@ -102,8 +102,10 @@ TEST(BatchStatsTest, CountsRatesAndSpreadsFromTheRecords) {
   EXPECT_NEAR(s.time_to_goal_s.mean, 61.25 + 4.0, 1e-12);
 }
 
-TEST(RunSeedsTest, DeliversInSeedOrderAndTheSameRecordsOnAnyNumberOfThreads) {
-  Scene s = LoadScene(std::string(TACKSIM_SOURCE_DIR) + "/scenes/scenario3_c2f.yaml");
+class RunSeedsTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RunSeedsTest, DeliversInSeedOrderAndTheSameRecordsOnAnyNumberOfThreads) {
+  Scene s = LoadScene(std::string(TACKSIM_SOURCE_DIR) + "/scenes/" + GetParam());
   s.episode.timeout_s = 8.0;  // short runs: this is about order and determinism
   const auto policy = std::make_shared<const Policy>(Train(BuildMaze(MazeSpecFromScene(s)), s.policy));
   const std::vector<int> idx{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11};
@@ -116,6 +118,9 @@ TEST(RunSeedsTest, DeliversInSeedOrderAndTheSameRecordsOnAnyNumberOfThreads) {
   // different seeds, different runs.
   EXPECT_NE(one[0].substr(4), one[1].substr(4));
 }
+
+// the paper's scenario 3, and the same with its obstacle moving (a kinematic body in each world).
+INSTANTIATE_TEST_SUITE_P(Scenes, RunSeedsTest, ::testing::Values("scenario3_c2f.yaml", "moving_obstacle.yaml"));
 
 }  // namespace
 }  // namespace tacksim

@@ -91,6 +91,23 @@ TEST(SessionTest, HeadingSetPointsStepByStepSailTacksimHoldsRunToTheBit) {
   EXPECT_EQ(s.episode().trajectory().size(), hold.trajectory().size());
 }
 
+TEST(SessionTest, AFrameShowsAMovingObstacleWhereItWasWhenTheSampleWasTaken) {
+  Session s(Options("moving_obstacle.yaml"));
+  s.Reset(ResetTo(0));
+  const Scene scene = LoadScene(kScenes + "moving_obstacle.yaml");
+  for (int k = 0; k < 5; ++k) {
+    s.Command(Heading(0.8), 0.0);
+    s.Step(s.StepsOf(1.0));
+    const nlohmann::ordered_json f = s.Frame();
+    const nlohmann::ordered_json& obstacle = f["bodies"][1];
+    ASSERT_EQ(obstacle["name"], "obstacle");
+    const Eigen::Vector2d at = ObstacleAt(scene.obstacles[0], f["t"].get<double>()).center;
+    EXPECT_EQ(obstacle["x"].get<double>(), at.x()) << "t=" << f["t"];
+    EXPECT_EQ(obstacle["y"].get<double>(), at.y());
+    EXPECT_GT(at.x(), 4.0 + 0.2 * k);  // moving toward +x at 0.25 m/s
+  }
+}
+
 TEST(SessionTest, MazeMovesChosenOutsideSailTacksimRunsRunToTheBit) {
   const Scene scene = LoadScene(kScenes + "scenario3_c2f.yaml");
   const std::shared_ptr<const Policy> policy = LoadOrTrainPolicy(scene, "");

@@ -77,5 +77,72 @@ TEST(EulerZyxTest, AnglesComeBackFromTheirRotation) {
   EXPECT_NEAR(rpy.z(), yaw, kAngleTol);
 }
 
+// a path from (1, 1) through (3, 1) and (3, 2) at 1 m/s: legs of 2, 1 and (closing) √5 m.
+ObstacleParams PathObstacle(PathRepeat repeat) {
+  ObstacleParams o;
+  o.shape = ObstacleShape::kCylinder;
+  o.center_m = {1.0, 1.0};
+  o.motion.kind = MotionKind::kPath;
+  o.motion.speed_mps = 1.0;
+  o.motion.waypoints_m = {3.0, 1.0, 3.0, 2.0};
+  o.motion.repeat = repeat;
+  return o;
+}
+
+void ExpectPose(const ObstaclePose& p, Eigen::Vector2d c, Eigen::Vector2d v, const char* what) {
+  EXPECT_NEAR(p.center.x(), c.x(), 1e-12) << what;
+  EXPECT_NEAR(p.center.y(), c.y(), 1e-12) << what;
+  EXPECT_NEAR(p.velocity.x(), v.x(), 1e-12) << what;
+  EXPECT_NEAR(p.velocity.y(), v.y(), 1e-12) << what;
+}
+
+TEST(ObstacleMotionTest, APathIsSailedLegByLegAtItsSpeed) {
+  const ObstacleParams loop = PathObstacle(PathRepeat::kLoop);
+  ExpectPose(ObstacleAt(loop, 0.0), {1, 1}, {1, 0}, "start");
+  ExpectPose(ObstacleAt(loop, 1.0), {2, 1}, {1, 0}, "first leg");
+  ExpectPose(ObstacleAt(loop, 2.5), {3, 1.5}, {0, 1}, "second leg");
+  const double closing = std::sqrt(5.0);
+  ExpectPose(ObstacleAt(loop, 3.0 + 0.5 * closing), {2, 1.5}, Eigen::Vector2d(-2, -1) / closing, "closing leg");
+  ExpectPose(ObstacleAt(loop, 3.0 + closing + 1.0), {2, 1}, {1, 0}, "round again");
+  const ObstacleParams once = PathObstacle(PathRepeat::kOnce);
+  ExpectPose(ObstacleAt(once, 2.5), {3, 1.5}, {0, 1}, "once, under way");
+  ExpectPose(ObstacleAt(once, 10.0), {3, 2}, {0, 0}, "once, stopped at the last point");
+  const ObstacleParams shuttle = PathObstacle(PathRepeat::kBackAndForth);
+  ExpectPose(ObstacleAt(shuttle, 3.5), {3, 1.5}, {0, -1}, "back along the second leg");
+  ExpectPose(ObstacleAt(shuttle, 5.0), {2, 1}, {-1, 0}, "back along the first leg");
+  ExpectPose(ObstacleAt(shuttle, 7.0), {2, 1}, {1, 0}, "out again");
+  ObstacleParams still = loop;
+  still.motion.kind = MotionKind::kNone;
+  ExpectPose(ObstacleAt(still, 3.0), {1, 1}, {0, 0}, "no motion");
+}
+
+TEST(ObstacleMotionTest, ACircleIsSailedAboutTheCentreAtItsSpeedEitherWay) {
+  ObstacleParams o;
+  o.center_m = {4.0, 5.0};
+  o.motion.kind = MotionKind::kCircle;
+  o.motion.radius_m = 2.0;
+  o.motion.speed_mps = 1.0;
+  o.motion.phase_rad = 0.5 * kPi;
+  ExpectPose(ObstacleAt(o, 0.0), {4, 7}, {-1, 0}, "counterclockwise, start");
+  ExpectPose(ObstacleAt(o, kPi), {2, 5}, {0, -1}, "a quarter turn on");
+  EXPECT_NEAR(PlacedAt(o, kPi).center_m.x(), 2.0, 1e-12);
+  o.motion.clockwise = true;
+  ExpectPose(ObstacleAt(o, kPi), {6, 5}, {0, -1}, "clockwise, a quarter turn on");
+}
+
+TEST(ObstacleMotionTest, EveryMotionMovesAtItsSpeedAndWithoutJumps) {
+  ObstacleParams circle;
+  circle.motion.kind = MotionKind::kCircle;
+  circle.motion.speed_mps = 0.7;
+  for (const ObstacleParams& o : {PathObstacle(PathRepeat::kLoop), PathObstacle(PathRepeat::kBackAndForth), circle}) {
+    const double v = o.motion.speed_mps, dt = 1.0 / 240.0;
+    for (int k = 0; k < 240 * 30; ++k) {
+      const ObstaclePose a = ObstacleAt(o, k * dt), b = ObstacleAt(o, (k + 1) * dt);
+      EXPECT_NEAR(a.velocity.norm(), v, 1e-9) << "t=" << k * dt;
+      ASSERT_LE((b.center - a.center).norm(), v * dt + 1e-9) << "t=" << k * dt;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tacksim

@@ -273,3 +273,23 @@ def test_vec_env_renders_the_environments_it_is_asked_for():
     assert vec.render().shape[0] == 3 and vec.render(1, hud=False).shape == (1, 240, 320, 3)
     with pytest.raises(tacksim.InputError, match="no environment 3 of 3"):
         vec.render([3])
+
+
+def test_the_dict_observation_shows_a_moving_obstacle_where_motion_capture_saw_it():
+    path = os.path.join(os.path.dirname(TESTBED), "moving_obstacle.yaml")
+    env = tacksim.Env(path, observation="dict", overrides={"sensors.mocap.noise_m": 0.0})
+    obs, _ = env.reset(seed=0)
+    rows = [obs["obstacles"][0]]
+    for _ in range(30):
+        obs, *_ = env.step(0.8)
+        rows.append(obs["obstacles"][0])
+    field = {n: i for i, n in enumerate(tacksim.OBSTACLE_FIELDS)}
+    # it leaves (4, 5) toward (6.5, 5) at 0.25 m/s: the capture's sample lags the step by its latency.
+    for k, row in enumerate(rows[1:], start=1):
+        t = 0.1 * k
+        stamp = math.floor((t - 0.02) * 120 + 1e-9) / 120  # the last 120 Hz sample delivered by t
+        assert row[field["x"]] == pytest.approx(4.0 + 0.25 * stamp, abs=1e-5)
+        assert row[field["y"]] == pytest.approx(5.0) and row[field["vy"]] == 0.0
+        assert row[field["vx"]] == pytest.approx(0.25)
+        x, y = obs["boat"][0], obs["boat"][1]
+    assert rows[-1][field["distance"]] == pytest.approx(math.hypot(x - rows[-1][0], y - rows[-1][1]) - 0.2, abs=1e-5)

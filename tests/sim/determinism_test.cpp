@@ -71,6 +71,18 @@ TEST(DeterminismTest, ASharedModelGivesTheBitsOfAnEpisodesOwn) {
   }
 }
 
+// the same for a scene whose obstacle moves (a kinematic Bullet body, moved every step).
+constexpr uint64_t kMovingObstacleSeed0Hash = 0x02382ff34206f4ddULL;
+
+TEST(DeterminismTest, AMovingObstacleScenesSeed0EndsInThePinnedState) {
+  const Scene s = LoadScene(std::string(TACKSIM_SOURCE_DIR) + "/scenes/moving_obstacle.yaml");
+  ASSERT_TRUE(s.obstacles[0].moving());
+  const auto policy = LoadOrTrainPolicy(s, "");
+  const uint64_t h = RunScenario3(MakeSceneModel(s), policy, 0);
+  EXPECT_EQ(h, kMovingObstacleSeed0Hash) << "final state hash " << Hex(h) << ", pinned " << Hex(kMovingObstacleSeed0Hash);
+  EXPECT_EQ(RunScenario3(MakeSceneModel(s), policy, 0), h);
+}
+
 // Python's maze mode senses ahead of a control tick to see the executor's next state, and feeds
 // the executor its moves through a chooser: neither may move a bit of the run.
 TEST(DeterminismTest, SensingAheadAndAChooserLeaveTheRunAsItWas) {

@@ -1,0 +1,128 @@
+// obstacles that move: kinematic Bullet bodies on their paths, struck as the standing ones are,
+// measured against where they are, logged, and refused where they could not go.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "sim/episode.h"
+#include "sim/output.h"
+#include "sim/scene_io.h"
+
+namespace tacksim {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kScenes = std::string(TACKSIM_SOURCE_DIR) + "/scenes";
+
+// the testbed with a buoy crossing the boat's place from the right at 0.6 m/s, 0.35 m ahead of
+// the start: the boat, head to wind and drifting, is struck about 2 s in. Standing where it
+// starts, 1.5 m off, the buoy is never touched.
+Scene Crossing(const std::string& kind) {
+  return LoadSceneFromString(
+      "extends: testbed.yaml\n"
+      "obstacles:\n"
+      "  - shape: cylinder\n"
+      "    center_m: [3.3, 1.15]\n"
+      "    radius_m: 0.15\n"
+      "    motion: {kind: " + kind + ", speed_mps: 0.6, waypoints_m: [0.5, 1.15], repeat: once}\n",
+      "crossing.yaml", kScenes);
+}
+
+Episode Hold(const Scene& s) { return Episode(s, 0, std::make_unique<HoldHeading>(0.5 * kPi)); }
+
+TEST(MovingObstacleTest, AnObstacleThatMovesStrikesABoatAStandingOneMisses) {
+  Episode moving = Hold(Crossing("path"));
+  EXPECT_EQ(moving.Run(), Outcome::kCollision);
+  EXPECT_GT(moving.time_s(), 1.0);
+  EXPECT_LT(moving.time_s(), 3.5);
+  // struck where the buoy is then, not where it started
+  const ObstaclePose at = moving.obstacle(0);
+  EXPECT_LT(at.center.x(), 2.3);
+  EXPECT_NEAR(at.velocity.x(), -0.6, 1e-12);
+  Episode standing = Hold(Crossing("none"));
+  EXPECT_NE(standing.Run(), Outcome::kCollision);
+  EXPECT_GT(standing.stats().min_clearance_m, 0.5);
+}
+
+TEST(MovingObstacleTest, ClearanceIsMeasuredAgainstTheMovingShapeAndTheTrajectoryLogsWhereItIs) {
+  const Scene s = Crossing("path");
+  Episode e = Hold(s);
+  e.Run();
+  const std::vector<TrajectoryRow>& rows = e.trajectory();
+  const std::vector<double>& log = e.obstacle_log();
+  ASSERT_EQ(log.size(), 4 * rows.size());
+  const auto outline = HullOutline(s.boat.hull, MakeSceneModel(s)->mass.cog_hull);
+  double lowest = kInf;
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const TrajectoryRow& r = rows[k];
+    const ObstaclePose p = ObstacleAt(s.obstacles[0], r.t);
+    EXPECT_EQ(log[4 * k], p.center.x()) << "t=" << r.t;
+    EXPECT_EQ(log[4 * k + 2], p.velocity.x()) << "t=" << r.t;
+    const double c = Clearance({Footprint(PlacedAt(s.obstacles[0], r.t))}, outline, {r.x, r.y}, r.yaw);
+    EXPECT_NEAR(r.clearance, c, 1e-12) << "t=" << r.t;
+    lowest = std::min(lowest, c);
+  }
+  EXPECT_LT(lowest, 0.05);  // it came up to the hull
+  // trajectory.csv: the obstacle's four columns after the others, one value each a row.
+  std::istringstream csv(TrajectoryCsv(e));
+  std::string header, first;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  EXPECT_THAT(header, HasSubstr(",cell_row,obstacle0_x,obstacle0_y,obstacle0_vx,obstacle0_vy"));
+  EXPECT_THAT(first, ::testing::EndsWith(",3.3,1.15,-0.6,0"));
+  // a scene whose obstacles stand still writes the columns it always wrote.
+  Episode still = Hold(Crossing("none"));
+  still.Run();
+  EXPECT_EQ(TrajectoryCsv(still), TrajectoryCsv(still.trajectory()));
+}
+
+TEST(MovingObstacleTest, AStandingObstaclesSceneKeepsItsHashAndAMovingOneHasAnother) {
+  const Scene plain = LoadScene(kScenes + "/testbed.yaml");
+  EXPECT_EQ(SceneToJson(plain).find("\"motion\"") != std::string::npos, true);  // the key is shown
+  EXPECT_NE(SceneSha256(Crossing("path")), SceneSha256(Crossing("none")));
+}
+
+std::string ErrorOf(const std::string& motion, const std::string& shape = "cylinder") {
+  try {
+    LoadSceneFromString("extends: testbed.yaml\nobstacles:\n  - {shape: " + shape +
+                            ", center_m: [4.0, 5.0], radius_m: 0.2, motion: " + motion + "}\n",
+                        "t.yaml", kScenes);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(MovingObstacleTest, HostileMotionsAreRefusedNamingTheKey) {
+  EXPECT_THAT(ErrorOf("{kind: path, speed_mps: -1, waypoints_m: [5, 5]}"), HasSubstr("obstacles[0].motion.speed_mps"));
+  EXPECT_THAT(ErrorOf("{kind: path, speed_mps: .nan, waypoints_m: [5, 5]}"), HasSubstr("motion.speed_mps"));
+  EXPECT_THAT(ErrorOf("{kind: path, speed_mps: 50, waypoints_m: [5, 5]}"), HasSubstr("motion.speed_mps"));
+  EXPECT_THAT(ErrorOf("{kind: path, waypoints_m: [5]}"), HasSubstr("x, y pairs"));
+  EXPECT_THAT(ErrorOf("{kind: path}"), HasSubstr("x, y pairs"));
+  EXPECT_THAT(ErrorOf("{kind: path, waypoints_m: [5, 50]}"), HasSubstr("stay within the pool's walls"));
+  EXPECT_THAT(ErrorOf("{kind: path, waypoints_m: [7.9, 5]}"), HasSubstr("motion.waypoints_m"));
+  EXPECT_THAT(ErrorOf("{kind: path, waypoints_m: [5, .inf]}"), HasSubstr("motion.waypoints_m"));
+  EXPECT_THAT(ErrorOf("{kind: circle, radius_m: 4.5}"), HasSubstr("motion.radius_m"));
+  EXPECT_THAT(ErrorOf("{kind: circle, radius_m: 0}"), HasSubstr("motion.radius_m"));
+  EXPECT_THAT(ErrorOf("{kind: orbit}"), HasSubstr("motion.kind"));
+  EXPECT_THAT(ErrorOf("{kind: path, waypoints_m: [5, 5], repeat: forever}"), HasSubstr("motion.repeat"));
+  EXPECT_THAT(ErrorOf("{kind: path, waypoints_m: [5, 5], speed: 1}"), HasSubstr("motion.speed"));
+  // a circle that would begin on the boat's start: where it is at t = 0 is checked, not its centre
+  try {
+    LoadSceneFromString(
+        "extends: testbed.yaml\nobstacles:\n  - {shape: cylinder, center_m: [1.8, 1.8], radius_m: 0.2, "
+        "motion: {kind: circle, radius_m: 1.0, phase_deg: -90}}\n",
+        "t.yaml", kScenes);
+    ADD_FAILURE() << "a circle through the start was taken";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("start.position_m"));
+  }
+}
+
+}  // namespace
+}  // namespace tacksim
