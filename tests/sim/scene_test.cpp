@@ -343,6 +343,8 @@ TEST(SceneSourceTest, StarsCountTheListTheyNameAndRefuseWhatIsNoList) {
   EXPECT_THAT(error("pool.width_m[*]=1"), HasSubstr("pool.width_m is not a list of the scene"));
   EXPECT_THAT(error("wind[*].x=1"), HasSubstr("wind is not a list"));
   EXPECT_THAT(error("nothing[*].x=1"), HasSubstr("nothing is not a list"));
+  // a section without the list, and a list of that name elsewhere: not found there.
+  EXPECT_THAT(error("wind.obstacles[*].yaw_deg=1"), HasSubstr("wind.obstacles is not a list of the scene"));
   EXPECT_THAT(error("wind.blowers[x][*].speed_mps=1"), HasSubstr("malformed index"));
   const SceneSource open(kScenes + "/scenario1_open.yaml");
   try {
