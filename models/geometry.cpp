@@ -40,29 +40,34 @@ ObstaclePose ObstacleAt(const ObstacleParams& o, double t_s) {
     const Eigen::Vector2d radial(std::cos(a), std::sin(a));
     return {o.center_m + m.radius_m * radial, sign * v * Eigen::Vector2d(-radial.y(), radial.x())};
   }
-  std::vector<Eigen::Vector2d> pts = m.kind == MotionKind::kPath ? PathPoints(o) : std::vector<Eigen::Vector2d>{};
-  if (pts.size() < 2 || !(v > 0.0)) return {o.center_m, Eigen::Vector2d::Zero()};
-  // the legs in the order sailed: back to the start for a loop, the path reversed after it for
-  // back and forth.
-  if (m.repeat == PathRepeat::kLoop) pts.push_back(pts.front());
-  if (m.repeat == PathRepeat::kBackAndForth)
-    for (size_t i = pts.size() - 1; i-- > 0;) pts.push_back(pts[i]);
+  const std::vector<double>& w = m.waypoints_m;
+  const size_t n = m.kind == MotionKind::kPath ? 1 + w.size() / 2 : 0;  // PathPoints' count
+  if (n < 2 || !(v > 0.0)) return {o.center_m, Eigen::Vector2d::Zero()};
+  // the points in the order sailed, without a copy (this runs every physics step): back to the
+  // start for a loop, the path reversed after it for back and forth.
+  size_t count = n;
+  if (m.repeat == PathRepeat::kLoop) count = n + 1;
+  if (m.repeat == PathRepeat::kBackAndForth) count = 2 * n - 1;
+  const auto point = [&](size_t k) {
+    if (k >= n) k = m.repeat == PathRepeat::kLoop ? 0 : 2 * n - 2 - k;
+    return k == 0 ? o.center_m : Eigen::Vector2d(w[2 * k - 2], w[2 * k - 1]);
+  };
   double total = 0.0;
-  for (size_t i = 1; i < pts.size(); ++i) total += (pts[i] - pts[i - 1]).norm();
+  for (size_t i = 1; i < count; ++i) total += (point(i) - point(i - 1)).norm();
   if (!(total > 0.0)) return {o.center_m, Eigen::Vector2d::Zero()};
   double s = v * std::max(0.0, t_s);
   if (m.repeat == PathRepeat::kOnce) {
-    if (s >= total) return {pts.back(), Eigen::Vector2d::Zero()};
+    if (s >= total) return {point(count - 1), Eigen::Vector2d::Zero()};
   } else {
     s = std::fmod(s, total);
   }
-  for (size_t i = 1; i < pts.size(); ++i) {
-    const Eigen::Vector2d leg = pts[i] - pts[i - 1];
+  for (size_t i = 1; i < count; ++i) {
+    const Eigen::Vector2d leg = point(i) - point(i - 1);
     const double len = leg.norm();
-    if (s <= len && len > 0.0) return {pts[i - 1] + leg * (s / len), leg * (v / len)};
+    if (s <= len && len > 0.0) return {point(i - 1) + leg * (s / len), leg * (v / len)};
     s -= len;
   }
-  return {pts.back(), Eigen::Vector2d::Zero()};  // rounding past the last leg's end
+  return {point(count - 1), Eigen::Vector2d::Zero()};  // rounding past the last leg's end
 }
 
 ObstacleParams PlacedAt(const ObstacleParams& o, double t_s) {

@@ -333,6 +333,8 @@ void EnvCore::ObstacleObs(float* out) const {
     float* row = out + i * kObstacleFields;
     // as motion capture saw it, in the sample the boat's sensed position comes from.
     const ObstaclePose now = ObstacleAt(o, f.stamp_s);
+    ObstacleParams placed = o;
+    placed.center_m = now.center;
     row[0] = static_cast<float>(now.center.x());
     row[1] = static_cast<float>(now.center.y());
     row[2] = static_cast<float>(now.velocity.x());
@@ -341,8 +343,15 @@ void EnvCore::ObstacleObs(float* out) const {
     row[5] = static_cast<float>(cyl ? 2.0 * o.radius_m : o.size_m.x());
     row[6] = static_cast<float>(cyl ? 2.0 * o.radius_m : o.size_m.y());
     row[7] = cyl ? 1.0f : 0.0f;
-    row[8] = static_cast<float>(Footprint(PlacedAt(o, f.stamp_s)).Distance({f.x, f.y}));
+    row[8] = static_cast<float>(Footprint(placed).Distance({f.x, f.y}));
   }
+}
+
+void EnvCore::GoalObs(float* out) const {
+  const GoalParams& g = model_->scene.goal;
+  out[0] = static_cast<float>(g.position_m.x());
+  out[1] = static_cast<float>(g.position_m.y());
+  out[2] = static_cast<float>(g.radius_m);
 }
 
 VecEnvCore::VecEnvCore(std::shared_ptr<const SceneModel> model,

@@ -134,11 +134,12 @@ class EnvCore {
   const Episode& episode() const { return *episode_; }
   const Maze& maze() const { return maze_policy_->maze; }
   const SceneModel& model() const { return *model_; }
-  const std::shared_ptr<const SceneModel>& model_ptr() const { return model_; }
   int obstacle_count() const { return static_cast<int>(model_->scene.obstacles.size()); }
   /// kObstacleFields numbers for each obstacle at `out`: where it is, how it moves, its shape,
   /// and its distance from the boat's sensed position (the dict observation).
   void ObstacleObs(float* out) const;
+  /// The goal's x, y and radius at `out` (the episode's version's: the dict observation).
+  void GoalObs(float* out) const;
   /// The true x, y after every decision of this episode (for pictures).
   const std::vector<Eigen::Vector2d>& trail() const { return trail_; }
   /// Taken by Exclusive around every call from Python.

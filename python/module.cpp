@@ -254,11 +254,8 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("version", [](const PyEnv& e) { return e.version; })
       .def_property_readonly("goal",
                              [](const PyEnv& e) {
-                               const GoalParams& g = e.core->model().scene.goal;
                                py::array_t<float> a(3);
-                               a.mutable_data()[0] = static_cast<float>(g.position_m.x());
-                               a.mutable_data()[1] = static_cast<float>(g.position_m.y());
-                               a.mutable_data()[2] = static_cast<float>(g.radius_m);
+                               e.core->GoalObs(a.mutable_data());
                                return a;
                              })
       .def("step", &PyEnv::Step, arg("action"))
@@ -323,10 +320,7 @@ PYBIND11_MODULE(_core, m) {
             float* p = obs.mutable_data();
             {
               py::gil_scoped_release release;
-              if (texts) {
-                if (texts->size() != n)
-                  throw InputError("overrides: expected one set for each of the " + std::to_string(n) +
-                                   " environments, got " + std::to_string(texts->size()));
+              if (texts) {  // VecEnvCore::Reset refuses a count other than num_envs
                 std::vector<SceneVersion> versions;
                 for (const auto& l : *texts) versions.push_back(v.scene->Version(l));
                 v.core->Reset(seeds.data(), &versions, p);
@@ -396,13 +390,7 @@ PYBIND11_MODULE(_core, m) {
            [](const PyVecEnv& v) {
              const int n = v.core->num_envs();
              py::array_t<float> a({static_cast<ssize_t>(n), ssize_t{3}});
-             for (int i = 0; i < n; ++i) {
-               const GoalParams& g = v.core->env(i).model().scene.goal;
-               float* r = a.mutable_data() + 3 * i;
-               r[0] = static_cast<float>(g.position_m.x());
-               r[1] = static_cast<float>(g.position_m.y());
-               r[2] = static_cast<float>(g.radius_m);
-             }
+             for (int i = 0; i < n; ++i) v.core->env(i).GoalObs(a.mutable_data() + 3 * i);
              return a;
            })
       .def(

@@ -76,7 +76,6 @@ struct PyScene {
   mutable std::deque<std::pair<std::string, SceneVersion>> recent_;
 };
 
-
 /// `path` unless it holds a NUL byte (C's strings would end there: another file than named).
 const std::string& NoNul(const std::string& path, const char* what);
 
@@ -95,7 +94,6 @@ struct PyPolicy {
   std::shared_ptr<Policy> policy;
   std::shared_ptr<PyScene> scene;
 };
-
 
 /// The table as a writable numpy view indexed [col, row, counter, action] (as observations name
 /// cells) over the table's own memory; `owner` keeps it alive.
@@ -157,7 +155,6 @@ struct PoolDrawing {
     return rgb;
   }
 };
-
 
 /// Override texts from Python: None (keep the present version) or a list of "key=value".
 std::optional<std::vector<std::string>> OverrideTexts(const py::object& o);
@@ -265,14 +262,12 @@ struct PyEnv {
   }
 };
 
-
-/// A VecEnv, its scene, each environment's version of it, and a drawing for render(indices).
+/// A VecEnv, its scene (whose versions its environments sail), and a drawing for render(indices).
 struct PyVecEnv {
   std::shared_ptr<PyScene> scene;
   std::unique_ptr<VecEnvCore> core;
   PoolDrawing drawing;
 };
-
 
 /// The rows of a batch as numpy arrays, one per runs.csv column.
 py::dict RecordsToArrays(const std::vector<RunRecord>& rows);
