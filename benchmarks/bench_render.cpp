@@ -38,11 +38,11 @@ void BM_Render(benchmark::State& state, bool encode) {
   const std::string path = (std::filesystem::temp_directory_path() / ("bench_render" + std::to_string(::getpid()) + ".mp4")).string();
   std::unique_ptr<render::VideoSink> video;
   if (encode) video = std::make_unique<render::VideoSink>(path, 30.0, o.width, o.height);
-  std::vector<Eigen::Vector2d> trail;
+  render::Trails trail;
   int i = 0;
   for (auto _ : state) {
     const render::BoatFrame f = Frame(i++);
-    trail.emplace_back(f.p_world.x(), f.p_world.y());
+    trail.Add(f);
     const cv::Mat img = r.Draw(f, trail);
     if (video) video->Write(img);
     benchmark::DoNotOptimize(img.data);

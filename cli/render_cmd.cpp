@@ -55,12 +55,11 @@ bool EndsWith(const std::string& s, const char* suffix) {
 void DrawStill(const RenderArgs& a, const render::PoolView& pool, const RecordedTrack& track, double t_end) {
   const render::RenderOptions o = render::RenderOptionsOf(a.pictures, pool);
   const std::unique_ptr<render::Drawing> r = render::LoadModule().drawing(pool, o);
-  std::vector<Eigen::Vector2d> trail;
-  for (size_t i = 0; i < track.rows.size(); ++i) trail.emplace_back(track.Num(i, "x"), track.Num(i, "y"));
+  const render::Trails trails = TrailsOf(track);
   render::BoatFrame f = FrameAt(track, t_end, 0.0);
   f.fine = false;
   f.outcome = OutcomeBeside(a.trajectory);
-  WriteFileAtomically(a.out, render::LoadModule().encode_png(r->Draw(f, trail)));
+  WriteFileAtomically(a.out, render::LoadModule().encode_png(r->Draw(f, trails)));
 }
 
 // a video or PNG frames at --fps over the track's time.
@@ -72,13 +71,13 @@ std::string DrawFrames(const RenderArgs& a, const render::PoolView& pool, const 
   const render::RenderOptions o = render::RenderOptionsOf(p, pool);
   const std::unique_ptr<render::Drawing> r = render::LoadModule().drawing(pool, o);
   render::FrameSink sink(p, o);
-  std::vector<Eigen::Vector2d> trail;
+  render::Trails trails;
   const long n = static_cast<long>(std::ceil((t_end - t_begin) * p.fps - 1e-9));
   Progress progress(std::max(1L, n), "frames", "frames");
   for (long i = 0; i < std::max(1L, n); ++i) {
     const render::BoatFrame f = FrameAt(track, t_begin + i / p.fps, 0.0);
-    trail.emplace_back(f.p_world.x(), f.p_world.y());
-    sink.Write(r->Draw(f, trail));
+    trails.Add(f);
+    sink.Write(r->Draw(f, trails));
     progress.Tick(i + 1);
   }
   return sink.Finish();

@@ -14,6 +14,7 @@
 #include "base/angles.h"
 #include "base/error.h"
 #include "base/format.h"
+#include "sim/pool_view.h"
 
 namespace tacksim::gym {
 namespace {
@@ -193,7 +194,8 @@ void EnvCore::Reset(uint64_t seed) {
   tracker_ = MazeTracker(maze());
   const Eigen::Vector2d start = scene.start.position_m;
   maze_state_ = StateAt(maze(), {start.x(), start.y()}, 0);
-  trail_.assign(1, episode_->state().p_world.head<2>());
+  trail_ = {};
+  AddToTrails(*episode_, &trail_);
   actions_.clear();
   last_fix_ = SensedFix();
   for (int i = 3; i < 6; ++i) obs_[i] = 0.0f;
@@ -312,7 +314,7 @@ double EnvCore::Step(const double* action) {
     StepToNextDecision(e, *executor_, &maze_state_);
   }
   if (!maze && tracker_.started()) maze_state_ = tracker_.state();
-  trail_.push_back(e.state().p_world.head<2>());
+  AddToTrails(e, &trail_);
   Observe();
   return Reward(d0);
 }

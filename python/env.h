@@ -16,6 +16,7 @@
 #include "policy/qlearning.h"
 #include "sim/episode.h"
 #include "sim/executor.h"
+#include "sim/snapshot.h"
 #include "sim/scene.h"
 
 namespace tacksim::gym {
@@ -141,7 +142,7 @@ class EnvCore {
   /// The goal's x, y and radius at `out` (the episode's version's: the dict observation).
   void GoalObs(float* out) const;
   /// The true x, y after every decision of this episode (for pictures).
-  const std::vector<Eigen::Vector2d>& trail() const { return trail_; }
+  const render::Trails& trail() const { return trail_; }
   /// Taken by Exclusive around every call from Python.
   std::atomic<bool>& busy() const { return busy_; }
 
@@ -169,7 +170,7 @@ class EnvCore {
   State maze_state_;
   Fix last_fix_{};
   float obs_[kObsSize] = {};
-  std::vector<Eigen::Vector2d> trail_;
+  render::Trails trail_;
   std::vector<double> actions_;
 };
 

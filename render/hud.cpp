@@ -163,14 +163,15 @@ int Renderer::FitBand(int band_px) {
   worst.mode = "coarse";
   worst.action = "approach";
   worst.outcome = "goal_adjacent";
-  const bool trail = trail_drawn_;
-  trail_drawn_ = true;
+  const bool trail = trail_drawn_, obstacle_trail = obstacle_trail_drawn_;
+  trail_drawn_ = obstacle_trail_drawn_ = true;
   for (;;) {
     hud_rect_ = cv::Rect(0, 0, options_.width, band_px);
     if (DrawHud(nullptr, worst) || band_px + line_h > options_.height / 2) break;
     band_px += line_h;
   }
   trail_drawn_ = trail;
+  obstacle_trail_drawn_ = obstacle_trail;
   hud_boxes_.clear();
   return band_px;
 }
@@ -247,7 +248,12 @@ bool Renderer::DrawKeys(cv::Mat* img, int* key_x, int* key_y, int rows, int text
     if (g.border_cols > 0) entries.push_back({Swatch::kShade, Bgr(0.3, 0.4, 0.55, 0.18), "border: episode ends"});
     if (g.has_block) entries.push_back({Swatch::kThickLine, Bgr(0.15, 0.3, 0.55, 0.7), "fine-stage block"});
   }
-  if (!pool_.obstacles.empty()) entries.push_back({Swatch::kBlock, Bgr(0.25, 0.2, 0.2), "obstacle"});
+  const bool standing = std::any_of(pool_.obstacles.begin(), pool_.obstacles.end(), [](const ObstacleView& o) { return !o.moves; });
+  const bool moving = std::any_of(pool_.obstacles.begin(), pool_.obstacles.end(), [](const ObstacleView& o) { return o.moves; });
+  if (standing) entries.push_back({Swatch::kBlock, Bgr(0.25, 0.2, 0.2), "obstacle"});
+  if (moving) entries.push_back({Swatch::kBlock, Bgr(0.55, 0.3, 0.1), "moving obstacle"});
+  if (moving) entries.push_back({Swatch::kLine, Bgr(0.55, 0.45, 0.4), "its route"});
+  if (obstacle_trail_drawn_) entries.push_back({Swatch::kThickLine, Bgr(0.85, 0.5, 0.05), "obstacle's track"});
   if (!pool_.blowers.empty()) entries.push_back({Swatch::kArrow, Bgr(0.1, 0.15, 0.5), "blower"});
   const int sw = static_cast<int>(22 * k), gap = pad / 2;
   const auto width_of = [&](const KeyEntry& e) { return sw + gap + st.Width(e.words, kKeyText); };

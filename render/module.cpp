@@ -21,8 +21,8 @@ cv::Mat MatOf(const Image& i) {
 class ModuleDrawing final : public Drawing {
  public:
   ModuleDrawing(const PoolView& pool, const RenderOptions& o) : r_(pool, o) {}
-  Image Draw(const BoatFrame& f, const std::vector<Eigen::Vector2d>& trail) override {
-    last_ = r_.Draw(f, trail);
+  Image Draw(const BoatFrame& f, const Trails& trails) override {
+    last_ = r_.Draw(f, trails);
     return ImageOf(last_);
   }
 

@@ -26,7 +26,7 @@ struct Image {
 class Drawing {
  public:
   virtual ~Drawing() = default;
-  virtual Image Draw(const BoatFrame& f, const std::vector<Eigen::Vector2d>& trail) = 0;
+  virtual Image Draw(const BoatFrame& f, const Trails& trails) = 0;
 };
 
 /// The video sink (render/renderer.h) seen through the module.
@@ -38,7 +38,7 @@ class Video {
   virtual std::string codec() const = 0;
 };
 
-inline constexpr int kModuleAbi = 3;  // 3: PoolView gained gusts and marks
+inline constexpr int kModuleAbi = 4;  // 3: PoolView gained gusts and marks; 4: moving obstacles, Trails
 
 /// What libtacksim_render.so offers. Errors are thrown as std::runtime_error (or
 /// std::invalid_argument), as by the classes behind them.

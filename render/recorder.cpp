@@ -239,8 +239,8 @@ Recorder::Recorder(const PoolView& pool, const PictureOptions& a, double physics
 Recorder::~Recorder() = default;
 
 void Recorder::Add(const BoatFrame& f) {
-  trail_.emplace_back(f.p_world.x(), f.p_world.y());
-  sink_->Write(drawing_->Draw(f, trail_));
+  trails_.Add(f);
+  sink_->Write(drawing_->Draw(f, trails_));
   progress_->Tick(++frames_);
 }
 

@@ -51,7 +51,7 @@ class FrameSink {
 };
 
 /// Frames of a live run at a fixed rate in sim time: every `every`-th physics step from the first
-/// (frames fall on physics steps), with the trail of the frames before.
+/// (frames fall on physics steps), with the trails of the frames before.
 class Recorder {
  public:
   /// `physics_rate_hz` must be a whole multiple of the frame rate: InputError naming --fps otherwise.
@@ -70,7 +70,7 @@ class Recorder {
   std::unique_ptr<Progress> progress_;
   std::unique_ptr<Drawing> drawing_;
   std::unique_ptr<FrameSink> sink_;
-  std::vector<Eigen::Vector2d> trail_;
+  Trails trails_;
 };
 
 }  // namespace tacksim::render

@@ -374,9 +374,23 @@ void Renderer::DrawPool(const BoatFrame& f) {
     Box({-t / 2, L / 2}, {t, L}, 0, -0.1, h, side, top);
     Box({W + t / 2, L / 2}, {t, L}, 0, -0.1, h, side, top);
   }
-  for (const ObstacleView& o : pool_.obstacles) {
-    if (o.box) Box(o.center_m, o.size_m, o.yaw_rad, -0.05, o.height_m, {0.25, 0.2, 0.2}, {0.12, 0.1, 0.1});
-    else Cylinder(o.center_m, 0.5 * o.size_m.x(), -0.05, o.height_m, {0.25, 0.2, 0.2}, {0.12, 0.1, 0.1});
+  for (size_t i = 0; i < pool_.obstacles.size(); ++i) {
+    const ObstacleView& o = pool_.obstacles[i];
+    // a moving obstacle where the frame has it; its route faint on the water
+    Eigen::Vector2d c = o.center_m;
+    if (i < f.obstacles_m.size() && std::isfinite(f.obstacles_m[i].x()) && std::isfinite(f.obstacles_m[i].y()))
+      c = f.obstacles_m[i];
+    if (o.route_m.size() >= 2) {
+      glLineWidth(1.0f * options_.supersample);
+      glBegin(o.route_closed ? GL_LINE_LOOP : GL_LINE_STRIP);
+      Colour(0.55, 0.45, 0.4);
+      for (const Eigen::Vector2d& q : o.route_m) Vertex({q.x(), q.y(), 0.005});
+      glEnd();
+    }
+    const Eigen::Vector3d side = o.moves ? Eigen::Vector3d(0.55, 0.3, 0.1) : Eigen::Vector3d(0.25, 0.2, 0.2);
+    const Eigen::Vector3d top = o.moves ? Eigen::Vector3d(0.8, 0.45, 0.1) : Eigen::Vector3d(0.12, 0.1, 0.1);
+    if (o.box) Box(c, o.size_m, o.yaw_rad, -0.05, o.height_m, side, top);
+    else Cylinder(c, 0.5 * o.size_m.x(), -0.05, o.height_m, side, top);
   }
   for (const BlowerView& b : pool_.blowers) {
     const Eigen::Vector2d c = b.position_m.head<2>();
@@ -452,7 +466,7 @@ void Renderer::DrawBoat(const BoatFrame& f) {
   glEnable(GL_DEPTH_TEST);
 }
 
-cv::Mat Renderer::Draw(const BoatFrame& f, const std::vector<Eigen::Vector2d>& trail) {
+cv::Mat Renderer::Draw(const BoatFrame& f, const Trails& trails) {
   if (!OSMesaMakeCurrent(gl_->ctx, gl_->buffer.data(), GL_UNSIGNED_BYTE, gl_->width, gl_->height))
     throw std::runtime_error("OSMesa: cannot make the context current");
   OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as images are stored
@@ -467,12 +481,22 @@ cv::Mat Renderer::Draw(const BoatFrame& f, const std::vector<Eigen::Vector2d>& t
   glMatrixMode(GL_MODELVIEW);
   glLoadMatrixd(view_.data());
   DrawPool(f);
-  trail_drawn_ = trail.size() >= 2;
+  trail_drawn_ = trails.boat.size() >= 2;
   if (trail_drawn_) {
     glLineWidth(2.0f * options_.supersample);
     glBegin(GL_LINE_STRIP);
     Colour(0.75, 0.1, 0.45);
-    for (const Eigen::Vector2d& q : trail) Vertex({q.x(), q.y(), 0.006});
+    for (const Eigen::Vector2d& q : trails.boat) Vertex({q.x(), q.y(), 0.006});
+    glEnd();
+  }
+  obstacle_trail_drawn_ = false;
+  for (size_t i = 0; i < trails.obstacles.size() && i < pool_.obstacles.size(); ++i) {
+    if (trails.obstacles[i].size() < 2) continue;
+    obstacle_trail_drawn_ = true;
+    glLineWidth(2.0f * options_.supersample);
+    glBegin(GL_LINE_STRIP);
+    Colour(0.85, 0.5, 0.05);
+    for (const Eigen::Vector2d& q : trails.obstacles[i]) Vertex({q.x(), q.y(), 0.0055});
     glEnd();
   }
   DrawBoat(f);

@@ -20,8 +20,9 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  /// One frame (BGR, width × height): the pool, the boat at `f`, and `trail` (pool x–y, m).
-  cv::Mat Draw(const BoatFrame& f, const std::vector<Eigen::Vector2d>& trail);
+  /// One frame (BGR, width × height): the pool with its obstacles where `f` has them, the boat at
+  /// `f`, and the trails (the boat's, the moving obstacles').
+  cv::Mat Draw(const BoatFrame& f, const Trails& trails);
   /// The pixel (x right, y down, in the output image) a world point is drawn at, by the camera of
   /// the last Draw (the oblique camera follows the boat).
   Eigen::Vector2d Project(const Eigen::Vector3d& p_world) const;
@@ -62,7 +63,8 @@ class Renderer {
   double wind_min_ = 0.0, wind_max_ = 1.0;  // the arrows' colour scale
   cv::Rect hud_rect_;
   std::vector<cv::Rect> hud_boxes_;
-  bool trail_drawn_ = false;  // the last frame drew a trail (its key entry)
+  bool trail_drawn_ = false;           // the last frame drew a trail (its key entry)
+  bool obstacle_trail_drawn_ = false;  // and a moving obstacle's
   double pixels_per_m_ = 0.0;
   std::unique_ptr<Gl> gl_;
 };

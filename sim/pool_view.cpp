@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include "base/csv.h"
@@ -9,6 +10,7 @@
 #include "base/format.h"
 #include "base/files.h"
 #include "models/wind.h"
+#include "sim/yaml_reader.h"
 
 namespace tacksim {
 
@@ -27,6 +29,20 @@ render::PoolView MakePoolView(const Scene& s, const Maze* maze) {
     ov.center_m = o.center_m;
     ov.size_m = ov.box ? o.size_m : Eigen::Vector2d(2 * o.radius_m, 2 * o.radius_m);
     ov.yaw_rad = o.yaw_rad;
+    if (o.moving()) {
+      ov.moves = true;
+      ov.center_m = ObstacleAt(o, 0.0).center;  // where it starts
+      if (o.motion.kind == MotionKind::kCircle) {
+        for (int k = 0; k < 72; ++k) {
+          const double a = 2.0 * kPi * k / 72;
+          ov.route_m.push_back(o.center_m + o.motion.radius_m * Eigen::Vector2d(std::cos(a), std::sin(a)));
+        }
+        ov.route_closed = true;
+      } else {
+        ov.route_m = PathPoints(o);
+        ov.route_closed = o.motion.repeat == PathRepeat::kLoop;
+      }
+    }
     v.obstacles.push_back(ov);
   }
   v.goal_m = s.goal.position_m;
@@ -88,7 +104,18 @@ render::BoatFrame FrameOf(const Episode& e) {
   f.action = GuidanceActionName(e.command().action);
   f.fine = e.command().mode == GuidanceMode::kFine;
   if (e.done()) f.outcome = OutcomeName(e.outcome());
+  if (!e.moving_obstacles().empty()) {
+    f.obstacles_m.assign(e.scene().obstacles.size(), Eigen::Vector2d(render::kUnknown, render::kUnknown));
+    for (size_t i : e.moving_obstacles()) f.obstacles_m[i] = e.obstacle(i).center;
+  }
   return f;
+}
+
+void AddToTrails(const Episode& e, render::Trails* trails) {
+  trails->boat.push_back(e.state().p_world.head<2>());
+  if (e.moving_obstacles().empty()) return;
+  trails->obstacles.resize(e.scene().obstacles.size());
+  for (size_t i : e.moving_obstacles()) trails->obstacles[i].push_back(e.obstacle(i).center);
 }
 
 RecordedTrack ReadRecordedTrack(const std::string& path) { return RecordedTrackFromCsv(ReadTextFile(path), path); }
@@ -131,6 +158,29 @@ std::string RecordedTrack::Str(size_t row, const char* name) const {
   return it == col.end() ? std::string() : rows[row][static_cast<size_t>(it->second)];
 }
 
+namespace {
+
+// a moving obstacle's columns in a trajectory: obstacle<i>_x and _y, as tacksim writes them.
+struct ObstacleColumns {
+  size_t index;
+  std::string x, y;
+};
+
+std::vector<ObstacleColumns> MovingObstacleColumns(const RecordedTrack& t) {
+  std::vector<ObstacleColumns> out;
+  for (const std::string& name : t.names) {
+    int i = -1, used = 0;
+    if (std::sscanf(name.c_str(), "obstacle%d_x%n", &i, &used) != 1 || used != static_cast<int>(name.size()) ||
+        i < 0 || static_cast<size_t>(i) >= yaml::kMaxListLength)  // no scene lists more
+      continue;
+    const std::string y = "obstacle" + std::to_string(i) + "_y";
+    if (t.Has(y.c_str())) out.push_back({static_cast<size_t>(i), name, y});
+  }
+  return out;
+}
+
+}  // namespace
+
 render::BoatFrame FrameAt(const RecordedTrack& t, double time, double z_default) {
   size_t i = 0;
   while (i + 1 < t.rows.size() && t.Num(i + 1, "t") <= time) ++i;
@@ -161,7 +211,28 @@ render::BoatFrame FrameAt(const RecordedTrack& t, double time, double z_default)
   f.mode = t.Str(i, "mode");
   f.action = t.Str(i, "action");
   f.fine = f.mode == "fine";
+  for (const ObstacleColumns& c : MovingObstacleColumns(t)) {
+    if (f.obstacles_m.size() <= c.index)
+      f.obstacles_m.resize(c.index + 1, Eigen::Vector2d(render::kUnknown, render::kUnknown));
+    f.obstacles_m[c.index] = {lerp(c.x.c_str()), lerp(c.y.c_str())};
+  }
   return f;
+}
+
+render::Trails TrailsOf(const RecordedTrack& t) {
+  render::Trails trails;
+  const std::vector<ObstacleColumns> cols = MovingObstacleColumns(t);
+  for (size_t r = 0; r < t.rows.size(); ++r) {
+    render::BoatFrame f;
+    f.p_world = {t.Num(r, "x"), t.Num(r, "y"), 0.0};
+    for (const ObstacleColumns& c : cols) {
+      if (f.obstacles_m.size() <= c.index)
+        f.obstacles_m.resize(c.index + 1, Eigen::Vector2d(render::kUnknown, render::kUnknown));
+      f.obstacles_m[c.index] = {t.Num(r, c.x.c_str()), t.Num(r, c.y.c_str())};
+    }
+    trails.Add(f);
+  }
+  return trails;
 }
 
 }  // namespace tacksim

@@ -17,8 +17,11 @@ namespace tacksim {
 /// sampled from the scene's own wind field (calm gusts) on a 1 m grid, and the boat's shape.
 render::PoolView MakePoolView(const Scene& scene, const Maze* maze);
 
-/// The boat as the episode has it now.
+/// The boat as the episode has it now, and its moving obstacles where they are.
 render::BoatFrame FrameOf(const Episode& e);
+/// Appends where the episode has the boat and its moving obstacles now (FrameOf's places, without
+/// the rest of a frame).
+void AddToTrails(const Episode& e, render::Trails* trails);
 
 /// A trajectory CSV with t,x,y,yaw at least; other columns as tacksim writes them.
 struct RecordedTrack {
@@ -39,7 +42,9 @@ RecordedTrack ReadRecordedTrack(const std::string& path);
 RecordedTrack RecordedTrackFromCsv(const std::string& text, const std::string& path);
 
 /// The boat at `time_s`, interpolated between rows (angles the short way round); `z_default`
-/// when the file has no z.
+/// when the file has no z. Moving obstacles where its obstacle<i>_x and _y columns have them.
 render::BoatFrame FrameAt(const RecordedTrack& t, double time_s, double z_default);
+/// The whole track's trails: the boat's x, y and each moving obstacle's obstacle<i>_x, _y, row by row.
+render::Trails TrailsOf(const RecordedTrack& t);
 
 }  // namespace tacksim

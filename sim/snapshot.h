@@ -39,6 +39,11 @@ struct ObstacleView {
   Eigen::Vector2d size_m = Eigen::Vector2d::Zero();  ///< box: x, y; cylinder: diameter twice
   double yaw_rad = 0.0;
   double height_m = 0.3;
+  /// A moving obstacle (drawn where each frame has it): the points its motion passes through in
+  /// order (a circle's as a polygon), closed when it comes round again; drawn as a faint route.
+  bool moves = false;
+  std::vector<Eigen::Vector2d> route_m;
+  bool route_closed = false;
 };
 
 struct WindSample {
@@ -84,6 +89,24 @@ struct BoatFrame {
   double speed_mps = kUnknown, heading_set_rad = kUnknown;
   std::string mode, action, outcome;
   bool fine = false;  ///< in the fine block: its cells are drawn
+  /// Where the pool's obstacles are at t_s, by index: a moving one's centre (pool x–y, m). An
+  /// obstacle past the end, or NaN, is drawn where the pool has it.
+  std::vector<Eigen::Vector2d> obstacles_m;
+};
+
+/// What a picture draws behind the boat: its track, and each moving obstacle's (by obstacle index;
+/// empty for the standing ones), pool x–y, m.
+struct Trails {
+  std::vector<Eigen::Vector2d> boat;
+  std::vector<std::vector<Eigen::Vector2d>> obstacles;
+  /// Appends where `f` has the boat and each obstacle it places.
+  void Add(const BoatFrame& f) {
+    boat.emplace_back(f.p_world.x(), f.p_world.y());
+    if (obstacles.size() < f.obstacles_m.size()) obstacles.resize(f.obstacles_m.size());
+    for (size_t i = 0; i < f.obstacles_m.size(); ++i)
+      if (std::isfinite(f.obstacles_m[i].x()) && std::isfinite(f.obstacles_m[i].y()))
+        obstacles[i].push_back(f.obstacles_m[i]);
+  }
 };
 
 /// kTop: orthographic from above, the whole pool (like the motion capture). kOblique: perspective

@@ -201,17 +201,40 @@ def trajectories(args):
     w, l = scene["pool"]["width_m"], scene["pool"]["length_m"]
     fig, ax = plt.subplots(figsize=(5.5, 6.5))
     ax.add_patch(Rectangle((0, 0), w, l, fill=False, lw=1.5, color="0.3"))
-    for o in scene.get("obstacles", []):
-        cx, cy = o["center_m"]
+    def shape(o, cx, cy, **style):
         if o["shape"] == "box":
             sx, sy = o["size_m"]
             yaw = math.radians(o.get("yaw_deg", 0.0))
             c, s = math.cos(yaw), math.sin(yaw)
             pts = [(cx + c * dx - s * dy, cy + s * dx + c * dy)
                    for dx, dy in ((-sx / 2, -sy / 2), (sx / 2, -sy / 2), (sx / 2, sy / 2), (-sx / 2, sy / 2))]
-            ax.add_patch(Polygon(pts, color="black"))
+            ax.add_patch(Polygon(pts, **style))
         else:
-            ax.add_patch(Circle((cx, cy), o["size_m"][0] / 2, color="black"))
+            ax.add_patch(Circle((cx, cy), o["radius_m"], **style))
+
+    moving = {}  # obstacle index: its motion, for the tracks' obstacle<i>_x, _y columns
+    for i, o in enumerate(scene.get("obstacles", [])):
+        cx, cy = o["center_m"]
+        m = o.get("motion", {})
+        if m.get("kind", "none") == "none":
+            shape(o, cx, cy, color="black")
+            continue
+        moving[i] = o
+        # a moving obstacle: its route dotted, its shape outlined where it starts
+        if m["kind"] == "circle":
+            r, ph = m["radius_m"], math.radians(m.get("phase_deg", 0.0))
+            ax.add_patch(Circle((cx, cy), r, fill=False, ls=":", lw=1, color="tab:brown"))
+            cx, cy = cx + r * math.cos(ph), cy + r * math.sin(ph)
+        else:
+            wp = m.get("waypoints_m", [])
+            xs = [cx] + wp[0::2]
+            ys = [cy] + wp[1::2]
+            if m.get("repeat") == "loop":
+                xs, ys = xs + xs[:1], ys + ys[:1]
+            ax.plot(xs, ys, ":", lw=1, color="tab:brown")
+        shape(o, cx, cy, fill=False, lw=1.2, ls="--", color="tab:brown")
+    if moving:
+        ax.plot([], [], ":", color="tab:brown", label="moving obstacle's route")
     gx, gy = scene["goal"]["position_m"]
     ax.add_patch(Circle((gx, gy), scene["goal"]["radius_m"], fill=False, color="green", lw=2))
     for b in scene["wind"].get("blowers", []):
@@ -239,6 +262,13 @@ def trajectories(args):
             line, = ax.plot(x, y, lw=2.2 - 0.5 * min(k, 3), ls=styles[k % len(styles)], label=label, zorder=3 + k)
         ax.plot(x[:1], y[:1], "o", color=line.get_color(), ms=6, mfc="white", zorder=5 + k)  # start
         ax.plot(x[-1:], y[-1:], "x", color=line.get_color(), ms=7, mew=2, zorder=5 + k)  # end
+        for i, o in moving.items():  # where the moving obstacles went in this run, and where they ended
+            cols = (f"obstacle{i}_x", f"obstacle{i}_y")
+            path = [(float(r[cols[0]]), float(r[cols[1]])) for r in rows if r.get(cols[0], "") != ""]
+            if path:
+                ax.plot([p[0] for p in path], [p[1] for p in path], lw=1.2, color=line.get_color(), alpha=0.6,
+                        zorder=2 + k)
+                shape(o, path[-1][0], path[-1][1], color="tab:brown", alpha=0.8, zorder=2 + k)
     removed = []  # a real log's samples its cleaning removed (tacksim plot trajectories writes them)
     for path in args.removed:
         removed += [(float(r["x"]), float(r["y"])) for r in read_csv(path)]

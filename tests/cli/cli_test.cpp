@@ -346,6 +346,27 @@ TEST_F(CliTest, PlotDrawsPngsAndRefusesMissingInput) {
                            "/scenario3_c2f.yaml --out " + (dir_ / "t.png").string());
   ASSERT_EQ(t.status, 0) << t.out;
   EXPECT_EQ(Slurp(dir_ / "t.png").substr(1, 3), "PNG");
+  // a moving obstacle's run: the plot and the still draw where it went from the trajectory's
+  // obstacle columns (the same file without them draws otherwise)
+  ASSERT_EQ(Tacksim("run " + kScenes + "/moving_obstacle.yaml --out " + (dir_ / "m").string()).status, 0);
+  std::istringstream rows(Slurp(dir_ / "m/trajectory.csv"));
+  std::string row, stripped;
+  for (long keep = -1; std::getline(rows, row);) {  // the cells before obstacle0_x
+    if (keep < 0) keep = std::count(row.begin(), row.begin() + static_cast<long>(row.find(",obstacle0_x")), ',') + 1;
+    size_t end = 0;
+    for (long k = 0; k < keep; ++k) end = row.find(',', end + 1);
+    stripped += row.substr(0, end) + "\n";
+  }
+  ASSERT_EQ(stripped.find("obstacle"), std::string::npos);
+  std::ofstream(dir_ / "m/stripped.csv") << stripped;
+  for (const char* kind : {"plot trajectories", "render"})
+    for (const char* csv : {"trajectory", "stripped"}) {
+      const Result m = Tacksim(std::string(kind) + " " + (dir_ / "m" / csv).string() + ".csv --scene " + kScenes +
+                               "/moving_obstacle.yaml --out " + (dir_ / "m" / csv).string() + kind[0] + ".png");
+      ASSERT_EQ(m.status, 0) << m.out;
+    }
+  EXPECT_NE(Slurp(dir_ / "m/trajectoryp.png"), Slurp(dir_ / "m/strippedp.png"));
+  EXPECT_NE(Slurp(dir_ / "m/trajectoryr.png"), Slurp(dir_ / "m/strippedr.png"));
   for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().string().find(".json"), std::string::npos);
   ExpectBadInput(Tacksim("plot polar " + (dir_ / "missing.csv").string() + " --out " + (dir_ / "x.png").string()),
                  "missing.csv", dir_ / "x.png");

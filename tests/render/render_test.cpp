@@ -68,7 +68,7 @@ cv::Mat DeckMask(const cv::Mat& bgr) {
 TEST(RendererTest, AFrameHasItsSizeAndIsNotBlank) {
   for (const Camera c : {Camera::kTop, Camera::kOblique, Camera::kFollow}) {
     Renderer r(Pool(), Plain(c));
-    const cv::Mat img = r.Draw(At(2, 3, 0.8), {{1, 1}, {1.5, 2}, {2, 3}});
+    const cv::Mat img = r.Draw(At(2, 3, 0.8), Trails{{{1, 1}, {1.5, 2}, {2, 3}}, {}});
     EXPECT_EQ(img.cols, 640);
     EXPECT_EQ(img.rows, 480);
     EXPECT_EQ(img.type(), CV_8UC3);
@@ -141,6 +141,42 @@ TEST(RendererTest, TheTopCameraMapsThePoolUprightAndToScale) {
   EXPECT_NEAR((b.x() - a.x()) / 8.0, (a.y() - b.y()) / 10.0, 1e-9);  // square pixels
 }
 
+// pixels of exactly one flat colour (r, g, b in [0, 1]), give or take one level.
+cv::Mat ColourMask(const cv::Mat& bgr, double r, double g, double b) {
+  const auto level = [](double c) { return std::lround(255 * c); };
+  cv::Mat mask;
+  cv::inRange(bgr, cv::Scalar(level(b) - 1, level(g) - 1, level(r) - 1), cv::Scalar(level(b) + 1, level(g) + 1, level(r) + 1), mask);
+  return mask;
+}
+
+// the mask's pixels within `radius_px` of `at`.
+int PixelsNear(const cv::Mat& mask, const Eigen::Vector2d& at, int radius_px) {
+  const cv::Rect box(static_cast<int>(at.x()) - radius_px, static_cast<int>(at.y()) - radius_px, 2 * radius_px, 2 * radius_px);
+  return cv::countNonZero(mask(box & cv::Rect(0, 0, mask.cols, mask.rows)));
+}
+
+TEST(RendererTest, AMovingObstacleIsDrawnWhereTheFrameHasItWithItsTrack) {
+  PoolView pool = Pool();
+  ObstacleView& o = pool.obstacles[0];  // starts at (4, 5): the pool has it there
+  o.moves = true;
+  o.route_m = {{4.0, 5.0}, {1.5, 7.0}};
+  Renderer r(pool, Plain(Camera::kTop));
+  BoatFrame f = At(6.0, 2.0, 0.8);
+  f.obstacles_m = {{2.0, 7.0}};
+  Trails trails;
+  trails.obstacles = {{{4.0, 5.0}, {3.0, 6.0}, {2.0, 7.0}}};
+  const cv::Mat img = r.Draw(f, trails);
+  const cv::Mat top = ColourMask(img, 0.8, 0.45, 0.1), track = ColourMask(img, 0.85, 0.5, 0.05);
+  const double px = r.Project({1, 0, 0}).x() - r.Project({0, 0, 0}).x();
+  EXPECT_GT(PixelsNear(top, r.Project({2.0, 7.0, o.height_m}), static_cast<int>(0.25 * px)), 0.5 * 0.16 * px * px);
+  EXPECT_EQ(PixelsNear(top, r.Project({4.0, 5.0, o.height_m}), static_cast<int>(0.25 * px)), 0);
+  EXPECT_GT(PixelsNear(track, r.Project({3.0, 6.0, 0.0}), 4), 0);  // its track, half way
+  // without the frame's place it stands where it starts; without the trail none is drawn
+  const cv::Mat still = r.Draw(At(6.0, 2.0, 0.8), {});
+  EXPECT_GT(PixelsNear(ColourMask(still, 0.8, 0.45, 0.1), r.Project({4.0, 5.0, o.height_m}), static_cast<int>(0.25 * px)), 0);
+  EXPECT_EQ(cv::countNonZero(ColourMask(still, 0.85, 0.5, 0.05)), 0);
+}
+
 // the pixel rectangle the pool and its blowers' margin are drawn in, by the top camera.
 cv::Rect2d DrawnPool(const Renderer& r, const PoolView& pool) {
   const Eigen::Vector2d a = r.Project({-0.45, -0.45, 0}), b = r.Project({pool.width_m + 0.45, pool.length_m + 0.75, 0});
@@ -192,6 +228,10 @@ TEST(RendererTest, TheHudsLinesAndKeysNeverMeetAndEveryDrawnElementIsKeyed) {
   pool.start_m = {1.8, 0.8};
   pool.marks_m = {{3.0, 3.0}, {3.2, 3.1}};
   pool.marks_label = "removed by cleaning (2)";
+  ObstacleView mover = pool.obstacles[0];
+  mover.moves = true;
+  mover.route_m = {{5.0, 5.0}, {6.0, 5.0}};
+  pool.obstacles.push_back(mover);
   BoatFrame f = At(2.0, 1.0, 135.0 * M_PI / 180);
   f.t_s = 1234.56;
   f.speed_mps = 0.73;
@@ -199,7 +239,7 @@ TEST(RendererTest, TheHudsLinesAndKeysNeverMeetAndEveryDrawnElementIsKeyed) {
   f.mode = "coarse";
   f.action = "approach";
   f.outcome = "goal_adjacent";
-  const std::vector<Eigen::Vector2d> trail = {{1.8, 0.8}, {2.0, 1.0}};
+  const Trails trail{{{1.8, 0.8}, {2.0, 1.0}}, {{}, {{5.0, 5.0}, {5.5, 5.0}}}};
   for (const Camera camera : {Camera::kTop, Camera::kOblique})
     for (const std::string size : {"auto", "1280x720", "640x360", "800x1000"}) {
       PictureOptions a;
@@ -210,9 +250,10 @@ TEST(RendererTest, TheHudsLinesAndKeysNeverMeetAndEveryDrawnElementIsKeyed) {
       r.Draw(f, trail);
       const std::vector<cv::Rect>& boxes = r.hud_boxes();
       const std::string where = size + (camera == Camera::kTop ? " top" : " oblique");
-      // six lines; the wind's label, bar and numbers; the metre (top camera); nine entries: goal,
-      // start, track, removed samples, maze cell, border, fine block, obstacle, blower.
-      EXPECT_EQ(boxes.size(), 6u + 3u + (camera == Camera::kTop ? 1u : 0u) + 9u) << where << " hud " << r.hud_rect() << " last " << boxes.back();
+      // six lines; the wind's label, bar and numbers; the metre (top camera); twelve entries: goal,
+      // start, track, removed samples, maze cell, border, fine block, obstacle, moving obstacle,
+      // its route, its track, blower.
+      EXPECT_EQ(boxes.size(), 6u + 3u + (camera == Camera::kTop ? 1u : 0u) + 12u) << where << " hud " << r.hud_rect() << " last " << boxes.back();
       for (size_t i = 0; i < boxes.size(); ++i) {
         EXPECT_EQ(boxes[i] & r.hud_rect(), boxes[i]) << where << ": box " << i << " " << boxes[i] << " leaves the HUD";
         for (size_t j = 0; j < i; ++j)

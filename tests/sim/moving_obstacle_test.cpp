@@ -10,6 +10,7 @@
 
 #include "sim/episode.h"
 #include "sim/output.h"
+#include "sim/pool_view.h"
 #include "sim/scene_io.h"
 
 namespace tacksim {
@@ -79,6 +80,60 @@ TEST(MovingObstacleTest, ClearanceIsMeasuredAgainstTheMovingShapeAndTheTrajector
   Episode still = Hold(Crossing("none"));
   still.Run();
   EXPECT_EQ(TrajectoryCsv(still), TrajectoryCsv(still.trajectory()));
+}
+
+TEST(MovingObstacleTest, PicturesPlaceItWhereTheEpisodeAndItsTrajectoryHaveIt) {
+  const Scene s = Crossing("path");
+  const render::PoolView pool = MakePoolView(s, nullptr);
+  ASSERT_EQ(pool.obstacles.size(), 1u);
+  EXPECT_TRUE(pool.obstacles[0].moves);
+  EXPECT_EQ(pool.obstacles[0].route_m, (std::vector<Eigen::Vector2d>{{3.3, 1.15}, {0.5, 1.15}}));
+  EXPECT_FALSE(pool.obstacles[0].route_closed);  // once: it stops at the end
+  Episode e = Hold(s);
+  render::Trails live;
+  AddToTrails(e, &live);
+  for (int k = 0; k < 240 && !e.done(); ++k) {  // 1 s
+    e.Step();
+    AddToTrails(e, &live);
+  }
+  const render::BoatFrame now = FrameOf(e);
+  ASSERT_EQ(now.obstacles_m.size(), 1u);
+  EXPECT_EQ(now.obstacles_m[0], e.obstacle(0).center);
+  EXPECT_EQ(live.obstacles[0].back(), e.obstacle(0).center);
+  EXPECT_EQ(live.obstacles[0].size(), live.boat.size());
+  EXPECT_NEAR(live.obstacles[0].back().x(), 3.3 - 0.6, 1e-9);  // 1 s at 0.6 m/s
+  // read back from trajectory.csv: at a row, where the row has it; between rows, on its line.
+  e.Run();
+  const RecordedTrack track = RecordedTrackFromCsv(TrajectoryCsv(e), "trajectory.csv");
+  const std::vector<TrajectoryRow>& rows = e.trajectory();
+  ASSERT_GT(rows.size(), 10u);
+  const double t_mid = 0.5 * (rows[4].t + rows[5].t);
+  const render::BoatFrame at_row = FrameAt(track, rows[4].t, 0.0), between = FrameAt(track, t_mid, 0.0);
+  ASSERT_EQ(at_row.obstacles_m.size(), 1u);
+  EXPECT_NEAR(at_row.obstacles_m[0].x(), ObstacleAt(s.obstacles[0], rows[4].t).center.x(), 1e-9);
+  EXPECT_NEAR(between.obstacles_m[0].x(), ObstacleAt(s.obstacles[0], t_mid).center.x(), 1e-9);
+  EXPECT_NEAR(between.obstacles_m[0].y(), 1.15, 1e-12);
+  const render::Trails whole = TrailsOf(track);
+  ASSERT_EQ(whole.obstacles.size(), 1u);
+  EXPECT_EQ(whole.obstacles[0].size(), rows.size());
+  EXPECT_NEAR(whole.obstacles[0].back().x(), ObstacleAt(s.obstacles[0], rows.back().t).center.x(), 1e-9);
+  // a standing scene's pictures carry no obstacle places or tracks
+  Episode still = Hold(Crossing("none"));
+  still.Step();
+  EXPECT_TRUE(FrameOf(still).obstacles_m.empty());
+  EXPECT_TRUE(TrailsOf(RecordedTrackFromCsv(TrajectoryCsv(still), "t.csv")).obstacles.empty());
+  // a circle's route: a closed ring about its centre, the obstacle drawn where it starts on it
+  const Scene ring = LoadSceneFromString(
+      "extends: testbed.yaml\nobstacles:\n  - {shape: cylinder, center_m: [4.0, 5.0], radius_m: 0.2, "
+      "motion: {kind: circle, radius_m: 1.5, phase_deg: 90}}\n",
+      "ring.yaml", kScenes);
+  const render::PoolView ring_pool = MakePoolView(ring, nullptr);
+  const render::ObstacleView& o = ring_pool.obstacles[0];
+  EXPECT_TRUE(o.route_closed);
+  ASSERT_GE(o.route_m.size(), 36u);
+  for (const Eigen::Vector2d& q : o.route_m) EXPECT_NEAR((q - Eigen::Vector2d(4.0, 5.0)).norm(), 1.5, 1e-12);
+  EXPECT_NEAR(o.center_m.x(), 4.0, 1e-12);
+  EXPECT_NEAR(o.center_m.y(), 6.5, 1e-12);
 }
 
 TEST(MovingObstacleTest, AStandingObstaclesSceneKeepsItsHashAndAMovingOneHasAnother) {
