@@ -29,6 +29,7 @@ Command AddRenderCommand(CLI::App& app);
 Command AddPolarCommand(CLI::App& app);
 Command AddBatchCommand(CLI::App& app);
 Command AddSweepCommand(CLI::App& app);
+Command AddSuiteCommand(CLI::App& app);
 Command AddMergeCommand(CLI::App& app);
 Command AddPlotCommand(CLI::App& app);
 Command AddCompareCommand(CLI::App& app);

@@ -92,9 +92,9 @@ Command AddPlotCommand(CLI::App& app) {
   CLI::App* pl = app.add_subcommand("plot", "draw a picture from tacksim's outputs (matplotlib)");
   pl->add_option("kind", a->kind,
                  "heatmap (sweep.csv), learning (train --log), polar (polar.csv), trajectories (trajectory.csv or "
-                 "a log), rates (batch --out folders, side by side)")
+                 "a log), rates (batch --out folders, side by side), suite (suite.csv)")
       ->required()
-      ->check(CLI::IsMember({"heatmap", "learning", "polar", "trajectories", "rates"}));
+      ->check(CLI::IsMember({"heatmap", "learning", "polar", "trajectories", "rates", "suite"}));
   pl->add_option("inputs", a->inputs, "input files (rates: batch folders or their summary.json)")->required();
   pl->add_option("--scene", a->scene, "scene YAML file (trajectories: the pool, obstacles and goal)");
   pl->add_option("--metric", a->metric, "heatmap: the sweep.csv column to colour (default goal_or_adjacent_rate)");

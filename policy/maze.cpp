@@ -127,8 +127,16 @@ Maze BuildMaze(const MazeSpec& spec) {
       }
     }
   }
+  // an obstacle's cells: its centre's, and every other cell its footprint overlaps (a long boom
+  // spans several)
   for (const Footprint2& o : spec.obstacles) {
     m.coarse_cells[m.coarse.Index(m.coarse.CellOf(o.center))] = {CellKind::kObstacle, -1.0, true};
+    for (int r = 0; r < p.rows; ++r)
+      for (int c = 0; c < p.cols; ++c) {
+        const double x0 = c * m.coarse.cell_w_m, y0 = r * m.coarse.cell_h_m;
+        if (o.DistanceToRect(x0, x0 + m.coarse.cell_w_m, y0, y0 + m.coarse.cell_h_m) <= 0.0)
+          m.coarse_cells[m.coarse.Index({c, r})] = {CellKind::kObstacle, -1.0, true};
+      }
   }
   m.start = m.coarse.CellOf(spec.start_m);
   m.goal = m.coarse.CellOf(spec.goal_m);

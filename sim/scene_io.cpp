@@ -212,11 +212,13 @@ SceneOverride ParseOverride(const std::string& text) {
 
 void SetSceneSearchPath(const std::vector<std::string>& dirs) {
   SearchPath().clear();
-  for (const std::string& d : dirs) {
-    std::error_code ec;
-    if (!fs::is_directory(d, ec)) throw InputError("--search-path " + d + ": not a directory");
-    SearchPath().push_back(Canonical(d));
-  }
+  for (const std::string& d : dirs) AddSceneSearchPath(d);
+}
+
+void AddSceneSearchPath(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError("--search-path " + dir + ": not a directory");
+  SearchPath().push_back(Canonical(dir));
 }
 
 // the files' scene before overrides, and where each key was set (for the errors of Finish).

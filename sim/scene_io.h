@@ -25,6 +25,8 @@ std::vector<SceneOverride> ParseOverrides(const std::vector<std::string>& texts)
 /// (`--search-path`); for the whole process, as the command line is. A scene's references must
 /// otherwise stay in the folder tree of the file loaded (symlinks resolved).
 void SetSceneSearchPath(const std::vector<std::string>& dirs);
+/// Adds one folder to it (tacksim suite: the suite folder's parent, whose scenes its own extend).
+void AddSceneSearchPath(const std::string& dir);
 
 /// Loads `path` (following `extends:` and `boat.file:`), applies `overrides` in order, validates.
 /// Throws InputError on any problem.

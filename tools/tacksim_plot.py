@@ -8,6 +8,7 @@
     tacksim_plot.py error     error.csv                       --out F.png   (tacksim compare)
     tacksim_plot.py campaign  validation.csv                  --out F.png   (tacksim validate)
     tacksim_plot.py fit       fit.json                        --out F.png   (tacksim fit)
+    tacksim_plot.py suite     suite.csv                       --out F.png   (tacksim suite)
 
 `tacksim plot KIND INPUT... --out F.png` calls this script (and writes the scene JSON for
 trajectory overlays); commands that make such data take --plot. Files are written to a
@@ -456,9 +457,51 @@ def fit(args):
     save(fig, args.out)
 
 
+def suite(args):
+    # tacksim suite's suite.csv: per scene, one bar per policy for the goal rate (top) and the
+    # collision rate (bottom), each with its Wilson 95% interval; policies told apart by hatching.
+    rows = read_csv(args.inputs[0])
+    if not rows or "policy" not in rows[0] or "goal_rate" not in rows[0]:
+        bad_input(f"{args.inputs[0]}: not a tacksim suite.csv (no policy, goal_rate columns)")
+    scenes = list(dict.fromkeys(r["scene"] for r in rows))
+    policies = list(dict.fromkeys(r["policy"] for r in rows))
+    names = {"executor": "executor alone (untrained)", "coarse": "coarse (trained)", "c2f": "coarse-to-fine (trained)"}
+    fig, axes = plt.subplots(2, 1, figsize=(max(7.0, 1.3 * len(scenes) * len(policies) / 2 + 2), 6.5), sharex=True)
+    hatches = ["", "//", "..", "xx", "\\\\"]
+    w = 0.8 / len(policies)
+    for ax, (key, title) in zip(axes, [("goal", "goal rate"), ("collision", "collision rate")]):
+        for b, pol in enumerate(policies):
+            xs, ps, lo, hi = [], [], [], []
+            for i, sc in enumerate(scenes):
+                r = next((r for r in rows if r["scene"] == sc and r["policy"] == pol), None)
+                if r is None:
+                    continue
+                p, a, c = float(r[f"{key}_rate"]), float(r[f"{key}_ci_lo"]), float(r[f"{key}_ci_hi"])
+                xs.append(i - 0.4 + w * (b + 0.5))
+                ps.append(p)
+                lo.append(p - a)
+                hi.append(c - p)
+            ax.bar(xs, ps, w * 0.92, yerr=[lo, hi], capsize=3, label=names.get(pol, pol),
+                   hatch=hatches[b % len(hatches)], edgecolor="0.2", lw=0.6, error_kw=dict(lw=1))
+        ax.set_ylabel(title)
+        ax.set_ylim(0, 1.05)
+        ax.yaxis.set_major_formatter(matplotlib.ticker.PercentFormatter(1.0))
+        ax.grid(axis="y", alpha=0.3)
+    axes[1].set_xticks(range(len(scenes)))
+    axes[1].set_xticklabels([s.removeprefix("suite_").replace("_", " ") for s in scenes], rotation=15)
+    handles, labels = axes[0].get_legend_handles_labels()  # above the bars, clear of them
+    fig.legend(handles, labels, loc="upper center", ncol=len(policies), fontsize=8, frameon=False,
+               bbox_to_anchor=(0.5, 0.95))
+    n = rows[0]["episodes"]
+    fig.suptitle(args.title or f"tacksim suite: {n} seeds per scene and policy (Wilson 95% intervals)", fontsize=11)
+    fig.tight_layout(rect=(0, 0, 1, 0.92))
+    save(fig, args.out)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("kind", choices=["heatmap", "learning", "polar", "trajectories", "error", "campaign", "fit", "rates"])
+    p.add_argument("kind", choices=["heatmap", "learning", "polar", "trajectories", "error", "campaign", "fit", "rates",
+                                      "suite"])
     p.add_argument("inputs", nargs="+")
     p.add_argument("--out", required=True)
     p.add_argument("--metric")
@@ -476,7 +519,8 @@ def main():
     for path in args.inputs:
         if not os.path.exists(path):
             bad_input(f"{path}: no such file")
-    {"heatmap": heatmap, "learning": learning, "polar": polar, "trajectories": trajectories, "error": error, "campaign": campaign, "fit": fit, "rates": rates}[args.kind](args)
+    {"heatmap": heatmap, "learning": learning, "polar": polar, "trajectories": trajectories, "error": error, "campaign": campaign, "fit": fit, "rates": rates,
+     "suite": suite}[args.kind](args)
 
 
 if __name__ == "__main__":

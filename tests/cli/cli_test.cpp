@@ -299,6 +299,27 @@ TEST_F(CliTest, MpiRanksWriteTheSameFilesAsOneProcess) {
 #endif
 }
 
+TEST_F(CliTest, SuiteSailsEverySceneOfItsFolderWithEachPolicy) {
+  const Result r = Tacksim("suite " + kScenes + "/suite --seeds 2 --policies executor,c2f --no-plot --out " +
+                           (dir_ / "su").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string csv = Slurp(dir_ / "su/suite.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 5 * 2) << csv;  // the suite's five scenes
+  EXPECT_THAT(csv, HasSubstr("\nsuite_scenario3,"));
+  EXPECT_THAT(csv, HasSubstr("/suite/5_crossing.yaml,c2f,2,"));
+  EXPECT_THAT(Slurp(dir_ / "su/suite.md"), HasSubstr("| suite_channel | c2f | "));
+  EXPECT_FALSE(fs::exists(dir_ / "su/suite.png"));
+  ExpectBadInput(Tacksim("suite " + kScenes + "/suite --seeds 2 --policies executor,deep --out " + (dir_ / "bad").string()),
+                 "--policies executor,deep: 'deep'", dir_ / "bad");
+  // a scene of the folder that does not load is named before anything runs or is written
+  fs::create_directories(dir_ / "mine");
+  std::ofstream(dir_ / "mine/1.yaml") << "extends: scenario3_c2f.yaml\n";  // the folder above has none
+  ExpectBadInput(Tacksim("suite " + (dir_ / "mine").string() + " --seeds 2 --out " + (dir_ / "bad").string()),
+                 "1.yaml", dir_ / "bad");
+  ExpectBadInput(Tacksim("suite " + (dir_ / "none").string() + " --seeds 2 --out " + (dir_ / "bad").string()),
+                 "not a directory", dir_ / "bad");
+}
+
 TEST_F(CliTest, SweepRunsEveryCombinationAndNamesABadKey) {
   // every --set is an axis; a single value (the short timeout here) is a column that never varies.
   const std::string sweep = "sweep " + kScenes + "/scenario3_c2f.yaml --seeds 3";

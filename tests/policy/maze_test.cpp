@@ -72,6 +72,28 @@ TEST(MazeTest, CoarseMazeHasBordersGoalRewardsObstacleStartAndGoal) {
   EXPECT_NEAR(m.fine.cell_w_m, 0.5 * 8.0 / 11.0, 1e-15);
 }
 
+TEST(MazeTest, ALongObstacleMakesEveryCoarseCellItOverlapsAnObstacleCell) {
+  // a boom 3 m long across row 5 (x 0.2-3.2 m) and a box that only touches no other cell.
+  MazeSpec s = Testbed();
+  Footprint2 boom;
+  boom.center = {1.7, 5.0};
+  boom.half_x_m = 1.5;
+  boom.half_y_m = 0.15;
+  s.obstacles.push_back(boom);
+  const Maze m = BuildMaze(s);
+  const double w = 8.0 / 11.0;
+  for (int c = 0; c < 11; ++c) {
+    const bool overlaps = c * w < 3.2 && (c + 1) * w > 0.2;  // columns 0-4
+    EXPECT_EQ(m.CoarseInfo({c, 5}).kind == CellKind::kObstacle, overlaps || c == 5) << "column " << c;
+    EXPECT_NE(m.CoarseInfo({c, 4}).kind, CellKind::kObstacle) << "column " << c;
+    EXPECT_NE(m.CoarseInfo({c, 6}).kind, CellKind::kObstacle) << "column " << c;
+  }
+  // the paper's 0.4 m box lies inside its one cell: the scenario's maze is as it was
+  int obstacle_cells = 0;
+  for (const CellInfo& i : BuildMaze(Testbed()).coarse_cells) obstacle_cells += i.kind == CellKind::kObstacle;
+  EXPECT_EQ(obstacle_cells, 1);
+}
+
 TEST(MazeTest, FineObstacleCellsAreWhereTheGrownFootprintOverlaps) {
   // the testbed's 0.4 m box, grown to 0.51 m, at the coarse cell's centre (a fine corner):
   // the 2 × 2 fine cells of that coarse cell.

@@ -1,0 +1,67 @@
+#pragma once
+// tacksim suite as a library: every scene of a folder sailed by each of several policies over the
+// same seeds, summarised as one row per scene and policy (rates with Wilson intervals) and, for
+// each trained policy, a paired comparison with the executor alone on the same seeds.
+
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "batch/stats.h"
+#include "sim/scene.h"
+
+namespace tacksim {
+
+/// The policies a suite sails: the executor with an untrained table (every Q zero: its geometry
+/// alone), the coarse maze's table trained, the coarse-to-fine table trained.
+enum class SuitePolicy { kExecutorAlone, kCoarse, kCoarseToFine };
+const char* SuitePolicyName(SuitePolicy p);  ///< executor, coarse, c2f
+/// Parses a comma-separated list of names; InputError naming `flag` otherwise.
+std::vector<SuitePolicy> ParseSuitePolicies(const std::string& text, const std::string& flag = "--policies");
+
+struct SuiteOptions {
+  int seeds = 1000;  ///< per scene and policy, >= 1
+  uint64_t first_seed = 0;
+  int jobs = 1;  ///< threads (resolved)
+  std::vector<SuitePolicy> policies{SuitePolicy::kExecutorAlone, SuitePolicy::kCoarse, SuitePolicy::kCoarseToFine};
+};
+
+/// One scene of the suite: its file and the scene as each policy sails it (the file with
+/// `policy.mode` set to the policy's maze).
+struct SuiteScene {
+  std::string file;
+  Scene coarse, c2f;
+};
+/// Loads `file` twice (policy.mode coarse and c2f); InputError as LoadScene.
+SuiteScene LoadSuiteScene(const std::string& file);
+
+/// McNemar's exact two-sided test: of the seeds where two policies differ, `b` went one way and
+/// `c` the other; the probability of a split at least as uneven under no difference.
+double McNemarExact(int b, int c);
+
+struct SuiteCell {
+  std::string scene, file;
+  SuitePolicy policy = SuitePolicy::kExecutorAlone;
+  BatchStats stats;
+  /// Against the executor alone on the same seeds (when it is in the suite; NaN otherwise): seeds
+  /// this policy reached the goal and the executor did not, and the other way, and McNemar's p.
+  int goal_gained = 0, goal_lost = 0;
+  double goal_p = std::numeric_limits<double>::quiet_NaN();
+  int collision_added = 0, collision_removed = 0;
+  double collision_p = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// Sails every scene with every policy of `o`, the same seeds each. `progress(done, total)`
+/// counts episodes.
+std::vector<SuiteCell> RunSuite(const std::vector<SuiteScene>& scenes, const SuiteOptions& o,
+                                const std::function<void(long done, long total)>& progress = {});
+
+/// suite.csv: one row per scene and policy.
+std::string SuiteCsv(const std::vector<SuiteCell>& cells);
+/// The suite as Markdown: a table of goal rates and one of collision rates (scene by policy, with
+/// intervals), and for each scene whether a trained policy beats the executor alone.
+std::string SuiteMarkdown(const std::vector<SuiteCell>& cells, const SuiteOptions& o);
+
+}  // namespace tacksim
