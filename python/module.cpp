@@ -13,6 +13,7 @@
 #include "base/error.h"
 #include "base/files.h"
 #include "batch/stats.h"
+#include "batch/suite.h"
 #include "policy/table_file.h"
 #include "python/objects.h"
 #include "sim/policy_bridge.h"
@@ -210,6 +211,14 @@ PYBIND11_MODULE(_core, m) {
         return py::make_tuple(p.p, p.lo, p.hi);
       },
       arg("k"), arg("n"), "k/n and its Wilson score 95% interval (p, lo, hi)");
+  m.def(
+      "mcnemar",
+      [](int b, int c) {
+        if (b < 0 || c < 0) throw InputError("mcnemar: need b, c >= 0");
+        return McNemarExact(b, c);
+      },
+      arg("b"), arg("c"),
+      "McNemar's exact two-sided p: of the paired runs that differ, b went one way and c the other");
 
   py::class_<PyEnv>(m, "EnvCore")
       .def(py::init([](std::shared_ptr<PyScene> s, const std::string& action, double decision_hz,

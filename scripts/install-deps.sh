@@ -20,6 +20,7 @@ packages=(
   python3-openpyxl                       # tools/import_lab_logs.py: the lab's Excel logs to CSV
   python3-dev pybind11-dev python3-numpy # python/: import tacksim (the module, its arrays)
   python3-pytest                         # tests/python/: the module's tests
+  python3-torch                          # examples/deep_baseline.py: the deep baseline's network (a smoke run in the tests)
   clang-14 libclang-rt-14-dev            # scripts/fuzz.sh: libFuzzer harnesses under ASan and UBSan
   libosmesa6-dev                         # render/: off-screen OpenGL in software (no display, no GPU)
   libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev  # PNG frames and H.264 video

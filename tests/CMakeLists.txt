@@ -76,7 +76,9 @@ if(TACKSIM_BUILD_PYTHON AND NOT TACKSIM_FUZZ)
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so OUTPUT_VARIABLE stdcxx_so OUTPUT_STRIP_TRAILING_WHITESPACE)
     set(tacksim_python_env "LD_PRELOAD=${asan_so}:${ubsan_so}:${stdcxx_so};ASAN_OPTIONS=detect_leaks=0:intercept_tls_get_addr=0;TACKSIM_SANITIZED=1;")
   else()
-    list(APPEND tacksim_python_parts install)
+    # the deep baseline's torch is not built for ASan's preloaded runtime: its smoke run is in the
+    # plain build's suite only
+    list(APPEND tacksim_python_parts install deep_baseline)
   endif()
   foreach(part ${tacksim_python_parts})
     add_test(NAME python.${part}

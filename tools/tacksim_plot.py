@@ -8,7 +8,7 @@
     tacksim_plot.py error     error.csv                       --out F.png   (tacksim compare)
     tacksim_plot.py campaign  validation.csv                  --out F.png   (tacksim validate)
     tacksim_plot.py fit       fit.json                        --out F.png   (tacksim fit)
-    tacksim_plot.py suite     suite.csv                       --out F.png   (tacksim suite)
+    tacksim_plot.py suite     suite.csv [suite2.csv ...]      --out F.png   (tacksim suite, deep_baseline.py)
 
 `tacksim plot KIND INPUT... --out F.png` calls this script (and writes the scene JSON for
 trajectory overlays); commands that make such data take --plot. Files are written to a
@@ -460,12 +460,16 @@ def fit(args):
 def suite(args):
     # tacksim suite's suite.csv: per scene, one bar per policy for the goal rate (top) and the
     # collision rate (bottom), each with its Wilson 95% interval; policies told apart by hatching.
-    rows = read_csv(args.inputs[0])
-    if not rows or "policy" not in rows[0] or "goal_rate" not in rows[0]:
-        bad_input(f"{args.inputs[0]}: not a tacksim suite.csv (no policy, goal_rate columns)")
+    rows = []  # suite.csv files side by side (tacksim suite's, examples/deep_baseline.py's)
+    for path in args.inputs:
+        more = read_csv(path)
+        if not more or "policy" not in more[0] or "goal_rate" not in more[0]:
+            bad_input(f"{path}: not a tacksim suite.csv (no policy, goal_rate columns)")
+        rows += more
     scenes = list(dict.fromkeys(r["scene"] for r in rows))
     policies = list(dict.fromkeys(r["policy"] for r in rows))
-    names = {"executor": "executor alone (untrained)", "coarse": "coarse (trained)", "c2f": "coarse-to-fine (trained)"}
+    names = {"executor": "executor alone (untrained)", "coarse": "coarse (trained)", "c2f": "coarse-to-fine (trained)",
+             "dqn": "DQN (examples/deep_baseline.py)"}
     fig, axes = plt.subplots(2, 1, figsize=(max(7.0, 1.3 * len(scenes) * len(policies) / 2 + 2), 6.5), sharex=True)
     hatches = ["", "//", "..", "xx", "\\\\"]
     w = 0.8 / len(policies)

@@ -27,7 +27,7 @@ os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 from . import _core
 from ._core import (MAX_ENVS, OBS_NAMES, OBSTACLE_FIELDS, OUTCOMES, InputError, Policy, Scene, empty_policy, load_policy, set_search_path,
-                    train, wilson)
+                    mcnemar, train, wilson)
 
 try:  # Gymnasium is optional: its spaces and base class when present, look-alikes otherwise.
     import gymnasium as _gym
@@ -39,7 +39,7 @@ except ImportError:
 __version__ = _core.__version__
 
 __all__ = ["__version__", "scenes_dir", "Env", "VecEnv", "Scene", "Policy", "InputError", "load_scene", "run_batch", "train", "empty_policy",
-           "load_policy", "wilson", "set_search_path", "OBS_NAMES", "OBS_INDEX", "OBSTACLE_FIELDS", "OUTCOMES",
+           "load_policy", "wilson", "mcnemar", "set_search_path", "OBS_NAMES", "OBS_INDEX", "OBSTACLE_FIELDS", "OUTCOMES",
            "MOVES", "Box", "Dict", "Discrete", "MultiDiscrete"]
 
 OBS_INDEX = {name: i for i, name in enumerate(OBS_NAMES)}

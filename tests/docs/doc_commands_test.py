@@ -21,6 +21,8 @@ What the test changes, so that the suite stays within minutes (printed for every
   mpirun                                as root and oversubscribed (Open MPI's environment)
   q_learning_in_physics.py              --episodes 64 --eval-seeds 10 (its defaults: 4000, 200)
   bench_python.py                       one short round (--rounds 1 --steps 200 --vec-steps 10 --batch-seeds 8)
+  deep_baseline.py                      the suite's first scene, --steps 1500 --eval-seeds 8 (its defaults: every
+                                        scene, 200000, 1000)
 Python commands run with PYTHONPATH=build/python, as docs/python.md says; those that use the module
 are not run when the build has none (the sanitizer build).
 Not run: `bash scripts/demo.sh` (run first, with --no-build), `bash scripts/test.sh` (the suite
@@ -55,7 +57,7 @@ NOT_RUN = {
     "bash scripts/mutate.sh 'fit|window'": "the mutation check of some mutants: a build of its own",
 }
 USES_MODULE = ("import tacksim", "q_learning_in_physics.py", "bench_python.py", "live_lockstep.py",
-               "live_controller.py")
+               "live_controller.py", "deep_baseline.py")
 PLACEHOLDER = re.compile(r"(^|[\s=(\[])[A-Z][A-Z0-9_]*([./=:\]\s]|$)|…|\.\.\.(?!\w)|\[[A-Z-]")
 TREE = ("scenes", "examples", "tools", "benchmarks", "scripts", "docs")
 
@@ -112,6 +114,9 @@ def shortened(cmd):
         c = c.split(" #")[0].rstrip() + " --duration-s 10"
     if "q_learning_in_physics.py" in c and "--episodes" not in c:
         c = c.split(" #")[0].rstrip() + " --episodes 64 --eval-seeds 10"
+    if "deep_baseline.py" in c:
+        c = re.sub(r"\s--(steps|eval-seeds)\s+\d+", "", c.split(" #")[0].rstrip()) + \
+            " scenes/suite/1_scenario3.yaml --steps 1500 --eval-seeds 8"
     if "bench_python.py" in c:
         c = re.sub(r"\s--rounds\s+\d+", "", c.split(" #")[0].rstrip()) + \
             " --rounds 1 --steps 200 --vec-steps 10 --batch-seeds 8"

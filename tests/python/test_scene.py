@@ -92,6 +92,14 @@ def test_wilson_interval():
         tacksim.wilson(3, 2)
 
 
+def test_mcnemar_is_the_suites_exact_test():
+    assert tacksim.mcnemar(0, 5) == pytest.approx(2 / 32, rel=1e-14)
+    assert tacksim.mcnemar(4, 1) == pytest.approx(12 / 32, rel=1e-14)
+    assert tacksim.mcnemar(0, 0) == 1.0
+    with pytest.raises(tacksim.InputError):
+        tacksim.mcnemar(-1, 2)
+
+
 def test_policy_save_never_replaces_a_fifo_or_a_symlink(tmp_path):
     # issue 26: Policy.save went through the writer that replaced whatever stood at the path.
     policy = tacksim.train(tacksim.load_scene(TESTBED))
