@@ -52,6 +52,7 @@ const char* SuitePolicyName(SuitePolicy p) {
 }
 
 std::vector<SuitePolicy> ParseSuitePolicies(const std::string& text, const std::string& flag) {
+  if (text.empty()) throw InputError(flag + ": empty; expected executor, coarse or c2f, comma-separated");
   std::vector<SuitePolicy> out;
   size_t b = 0;
   for (;;) {

@@ -33,8 +33,12 @@ std::vector<std::string> SuiteFiles(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(dir + ": not a directory (a folder of suite scenes)");
   std::vector<std::string> files;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec))
-    if (e.path().extension() == ".yaml" && e.is_regular_file(ec)) files.push_back(e.path().string());
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().extension() != ".yaml") continue;
+    // a FIFO or a device named .yaml is refused, not skipped: the suite would be another one
+    if (!e.is_regular_file(ec)) throw InputError(e.path().string() + ": not a regular file (a suite scene)");
+    files.push_back(e.path().string());
+  }
   if (ec) throw InputError(dir + ": " + ec.message());
   std::sort(files.begin(), files.end());
   if (files.empty()) throw InputError(dir + ": no .yaml scenes");

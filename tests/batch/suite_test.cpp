@@ -33,7 +33,7 @@ TEST(SuiteTest, McNemarsExactTestIsTwiceTheBinomialTail) {
 
 TEST(SuiteTest, PoliciesAreParsedStrictly) {
   EXPECT_EQ(ParseSuitePolicies("executor,c2f"), (std::vector<SuitePolicy>{SuitePolicy::kExecutorAlone, SuitePolicy::kCoarseToFine}));
-  for (const char* bad : {"", "executor,", "c2f,c2f", "Coarse", "executor,fine"})
+  for (const char* bad : {"", ",", "executor,", "c2f,c2f", "Coarse", "executor,fine"})
     EXPECT_THROW(ParseSuitePolicies(bad), InputError) << bad;
   try {
     ParseSuitePolicies("coarse,deep");

@@ -1,5 +1,7 @@
 // the tacksim command end to end: outputs, exit codes, one-line errors, no partial output.
 
+#include <sys/stat.h>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -318,6 +320,10 @@ TEST_F(CliTest, SuiteSailsEverySceneOfItsFolderWithEachPolicy) {
                  "1.yaml", dir_ / "bad");
   ExpectBadInput(Tacksim("suite " + (dir_ / "none").string() + " --seeds 2 --out " + (dir_ / "bad").string()),
                  "not a directory", dir_ / "bad");
+  fs::create_directories(dir_ / "fifo");
+  ASSERT_EQ(mkfifo((dir_ / "fifo/1.yaml").c_str(), 0644), 0);
+  ExpectBadInput(Tacksim("suite " + (dir_ / "fifo").string() + " --seeds 2 --out " + (dir_ / "bad").string()),
+                 "1.yaml: not a regular file", dir_ / "bad");
 }
 
 TEST_F(CliTest, SweepRunsEveryCombinationAndNamesABadKey) {
