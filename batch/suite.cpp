@@ -106,9 +106,11 @@ std::vector<SuiteCell> RunSuite(const std::vector<SuiteScene>& scenes, const Sui
       cell.policy = p;
       std::vector<Outcome> outcomes;
       BatchAccumulator acc;
+      cell.runs_csv = RunsCsvHeader();
       RunSeeds(SceneFor(s, p), PolicyFor(s, p), o.first_seed, indices, o.jobs, [&](const RunRecord& r) {
         acc.Add(r);
         outcomes.push_back(r.outcome);
+        cell.runs_csv += RunsCsvRow(r);
         if (progress) progress(++done, total);
       });
       cell.stats = acc.Stats();

@@ -51,6 +51,7 @@ struct SuiteCell {
   double goal_p = std::numeric_limits<double>::quiet_NaN();
   int collision_added = 0, collision_removed = 0;
   double collision_p = std::numeric_limits<double>::quiet_NaN();
+  std::string runs_csv;  ///< its runs, as tacksim batch's runs.csv has them
 };
 
 /// Sails every scene with every policy of `o`, the same seeds each. `progress(done, total)`

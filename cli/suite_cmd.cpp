@@ -1,5 +1,5 @@
 // tacksim suite: every scene of a folder sailed by the executor alone and by each trained table,
-// the same seeds each: suite.csv, suite.md (the tables) and suite.png.
+// the same seeds each: suite.csv, suite.md (the tables), suite.png and each one's runs.
 
 #include <algorithm>
 #include <chrono>
@@ -65,6 +65,11 @@ int RunSuiteCmd(const SuiteArgs& a) {
   WriteFileAtomically(csv, SuiteCsv(cells));
   const std::string table = SuiteMarkdown(cells, o);
   WriteFileAtomically(md, table);
+  // each scene and policy's runs, as tacksim batch writes them, for analyses of one's own
+  fs::create_directories(a.out + "/runs");
+  for (const SuiteCell& c : cells)
+    WriteFileAtomically(a.out + "/runs/" + fs::path(c.file).stem().string() + "." + SuitePolicyName(c.policy) + ".csv",
+                        c.runs_csv);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::fprintf(stderr, "suite: %zu scenes x %zu policies x %d seeds in %.1f s\n", scenes.size(), o.policies.size(),
                o.seeds, wall_s);
@@ -96,7 +101,7 @@ Command AddSuiteCommand(CLI::App& app) {
                 "(the coarse maze's table, trained), c2f (the coarse-to-fine table, trained)")
       ->capture_default_str();
   s->add_flag("--no-plot", a->no_plot, "leave out suite.png (it needs matplotlib)");
-  s->add_option("--out", a->out, "output directory (suite.csv, suite.md, suite.png)")->required();
+  s->add_option("--out", a->out, "output directory (suite.csv, suite.md, suite.png, runs/SCENE.POLICY.csv)")->required();
   return {s, [a](const MpiContext&) { return RunSuiteCmd(*a); }};
 }
 

@@ -311,6 +311,12 @@ TEST_F(CliTest, SuiteSailsEverySceneOfItsFolderWithEachPolicy) {
   EXPECT_THAT(csv, HasSubstr("/suite/5_crossing.yaml,c2f,2,"));
   EXPECT_THAT(Slurp(dir_ / "su/suite.md"), HasSubstr("| suite_channel | c2f | "));
   EXPECT_FALSE(fs::exists(dir_ / "su/suite.png"));
+  // each cell's runs are tacksim batch's: the scene's own (coarse-to-fine) table trained, the same bytes
+  const Result b = Tacksim("batch " + kScenes + "/suite/1_scenario3.yaml --search-path " + kScenes + " --seeds 2 --out " +
+                           (dir_ / "b").string());
+  ASSERT_EQ(b.status, 0) << b.out;
+  EXPECT_EQ(Slurp(dir_ / "su/runs/1_scenario3.c2f.csv"), Slurp(dir_ / "b/runs.csv"));
+  EXPECT_NE(Slurp(dir_ / "su/runs/1_scenario3.executor.csv"), Slurp(dir_ / "b/runs.csv"));
   ExpectBadInput(Tacksim("suite " + kScenes + "/suite --seeds 2 --policies executor,deep --out " + (dir_ / "bad").string()),
                  "--policies executor,deep: 'deep'", dir_ / "bad");
   // a scene of the folder that does not load is named before anything runs or is written
