@@ -57,19 +57,22 @@ int RunSuiteCmd(const SuiteArgs& a) {
   std::vector<SuiteScene> scenes;
   for (const std::string& f : SuiteFiles(a.dir)) scenes.push_back(LoadSuiteScene(f));
   const OutputDir out_dir(a.out);
+  std::error_code ec;  // refused before the runs, not after them
+  if (fs::exists(fs::symlink_status(a.out + "/runs", ec)) && !fs::is_directory(fs::symlink_status(a.out + "/runs", ec)))
+    throw InputError(a.out + "/runs: exists and is not a directory (the suite's runs go there)");
   Progress progress(static_cast<long>(scenes.size() * o.policies.size()) * o.seeds, "suite");
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<SuiteCell> cells = RunSuite(scenes, o, [&](long done, long) { progress.Tick(done); });
   progress.Finish();
-  const std::string csv = a.out + "/suite.csv", md = a.out + "/suite.md";
-  WriteFileAtomically(csv, SuiteCsv(cells));
-  const std::string table = SuiteMarkdown(cells, o);
-  WriteFileAtomically(md, table);
-  // each scene and policy's runs, as tacksim batch writes them, for analyses of one's own
-  fs::create_directories(a.out + "/runs");
+  // the tables, and each scene and policy's runs as tacksim batch writes them (for analyses of
+  // one's own), all or nothing
+  const std::string csv = a.out + "/suite.csv", md = a.out + "/suite.md", table = SuiteMarkdown(cells, o);
+  OutputSet files;
+  files.Add(csv, SuiteCsv(cells));
+  files.Add(md, table);
   for (const SuiteCell& c : cells)
-    WriteFileAtomically(a.out + "/runs/" + fs::path(c.file).stem().string() + "." + SuitePolicyName(c.policy) + ".csv",
-                        c.runs_csv);
+    files.Add(a.out + "/runs/" + fs::path(c.file).stem().string() + "." + SuitePolicyName(c.policy) + ".csv", c.runs_csv);
+  files.Commit();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::fprintf(stderr, "suite: %zu scenes x %zu policies x %d seeds in %.1f s\n", scenes.size(), o.policies.size(),
                o.seeds, wall_s);

@@ -330,6 +330,13 @@ TEST_F(CliTest, SuiteSailsEverySceneOfItsFolderWithEachPolicy) {
   ASSERT_EQ(mkfifo((dir_ / "fifo/1.yaml").c_str(), 0644), 0);
   ExpectBadInput(Tacksim("suite " + (dir_ / "fifo").string() + " --seeds 2 --out " + (dir_ / "bad").string()),
                  "1.yaml: not a regular file", dir_ / "bad");
+  // an output that cannot take the runs is refused before they run, and nothing is written
+  fs::create_directories(dir_ / "o");
+  ASSERT_EQ(mkfifo((dir_ / "o/runs").c_str(), 0644), 0);
+  const Result f = Tacksim("suite " + kScenes + "/suite --seeds 2 --no-plot --out " + (dir_ / "o").string());
+  EXPECT_EQ(f.status, 2) << f.out;
+  EXPECT_THAT(f.out, HasSubstr("/o/runs: exists and is not a directory"));
+  EXPECT_FALSE(fs::exists(dir_ / "o/suite.csv"));
 }
 
 TEST_F(CliTest, SweepRunsEveryCombinationAndNamesABadKey) {
