@@ -306,7 +306,7 @@ TEST_F(CliTest, SuiteSailsEverySceneOfItsFolderWithEachPolicy) {
                            (dir_ / "su").string());
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string csv = Slurp(dir_ / "su/suite.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 5 * 2) << csv;  // the suite's five scenes
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 6 * 2) << csv;  // the suite's six scenes
   EXPECT_THAT(csv, HasSubstr("\nsuite_scenario3,"));
   EXPECT_THAT(csv, HasSubstr("/suite/5_crossing.yaml,c2f,2,"));
   EXPECT_THAT(Slurp(dir_ / "su/suite.md"), HasSubstr("| suite_channel | c2f | "));
