@@ -56,8 +56,9 @@ NOT_RUN = {
         "needs the lab's workbooks from GitHub; its test converts workbooks made in their layout",
     "bash scripts/mutate.sh 'fit|window'": "the mutation check of some mutants: a build of its own",
 }
+# (out/deep/ is what deep_baseline.py writes: a command that reads it needs the module too)
 USES_MODULE = ("import tacksim", "q_learning_in_physics.py", "bench_python.py", "live_lockstep.py",
-               "live_controller.py", "deep_baseline.py")
+               "live_controller.py", "deep_baseline.py", "out/deep/")
 PLACEHOLDER = re.compile(r"(^|[\s=(\[])[A-Z][A-Z0-9_]*([./=:\]\s]|$)|…|\.\.\.(?!\w)|\[[A-Z-]")
 TREE = ("scenes", "examples", "tools", "benchmarks", "scripts", "docs")
 
