@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "base/format.h"
 #include "base/quantile.h"
 
 namespace tacksim {
@@ -33,6 +34,10 @@ Proportion Wilson(int k, int n, double z) {
   p.lo = k == 0 ? 0.0 : std::max(0.0, centre - half);
   p.hi = k == n ? 1.0 : std::min(1.0, centre + half);
   return p;
+}
+
+std::string ProportionCsv(const Proportion& p) {
+  return FormatFixed(p.p, 4) + "," + FormatFixed(p.lo, 4) + "," + FormatFixed(p.hi, 4) + ",";
 }
 
 Spread SpreadOf(std::vector<double> v) {

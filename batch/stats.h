@@ -17,6 +17,8 @@ struct Proportion {
   double p = 0.0, lo = 0.0, hi = 0.0;
 };
 Proportion Wilson(int k, int n, double z = 1.959963984540054);
+/// "p,lo,hi," to 4 decimals: a rate's three cells in sweep.csv and suite.csv.
+std::string ProportionCsv(const Proportion& p);
 
 /// Mean and percentiles (linear interpolation between order statistics) of a sample.
 struct Spread {

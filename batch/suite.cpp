@@ -138,15 +138,13 @@ std::string SuiteCsv(const std::vector<SuiteCell>& cells) {
       "goal_or_adjacent_ci_hi,collision_rate,collision_ci_lo,collision_ci_hi,wall_rate,wall_ci_lo,wall_ci_hi,"
       "timeout_rate,timeout_ci_lo,timeout_ci_hi,mean_min_clearance_m,mean_time_to_goal_s,goal_gained,goal_lost,"
       "goal_p,collision_added,collision_removed,collision_p\n";
-  const auto rate = [](const Proportion& p) {
-    return FormatFixed(p.p, 4) + "," + FormatFixed(p.lo, 4) + "," + FormatFixed(p.hi, 4) + ",";
-  };
   const auto prob = [](double p) { return std::isfinite(p) ? FormatDouble(p) : std::string(); };
   for (const SuiteCell& c : cells) {
     const BatchStats& s = c.stats;
     const bool paired = std::isfinite(c.goal_p);
     csv += CsvField(c.scene) + "," + CsvField(c.file) + "," + SuitePolicyName(c.policy) + "," + std::to_string(s.n) +
-           "," + rate(s.goal) + rate(s.goal_or_adjacent) + rate(s.collision) + rate(s.wall) + rate(s.timeout) +
+           "," + ProportionCsv(s.goal) + ProportionCsv(s.goal_or_adjacent) + ProportionCsv(s.collision) +
+           ProportionCsv(s.wall) + ProportionCsv(s.timeout) +
            (s.min_clearance_m.n ? FormatFixed(s.min_clearance_m.mean, 4) : "") + "," +
            (s.time_to_goal_s.n ? FormatFixed(s.time_to_goal_s.mean, 3) : "") + "," +
            (paired ? std::to_string(c.goal_gained) + "," + std::to_string(c.goal_lost) : ",") + "," + prob(c.goal_p) +

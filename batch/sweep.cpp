@@ -11,10 +11,8 @@ namespace {
 
 // one sweep.csv row's figures after the swept values.
 std::string SweepRow(const BatchStats& s) {
-  const auto rate = [&](const Proportion& p) {
-    return FormatFixed(p.p, 4) + "," + FormatFixed(p.lo, 4) + "," + FormatFixed(p.hi, 4) + ",";
-  };
-  return std::to_string(s.n) + "," + rate(s.goal) + rate(s.goal_or_adjacent) + rate(s.collision) +
+  return std::to_string(s.n) + "," + ProportionCsv(s.goal) + ProportionCsv(s.goal_or_adjacent) +
+         ProportionCsv(s.collision) +
          (s.min_clearance_m.n ? FormatFixed(s.min_clearance_m.mean, 4) : "") + "," +
          (s.time_to_goal_s.n ? FormatFixed(s.time_to_goal_s.mean, 3) : "") + "," +
          FormatFixed(s.heading_rms_deg.mean, 3) + "," + FormatFixed(s.mean_tacks, 3) + "\n";
