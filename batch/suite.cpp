@@ -25,11 +25,17 @@ std::shared_ptr<const Policy> PolicyFor(const SuiteScene& s, SuitePolicy p) {
       return std::make_shared<const Policy>(MakePolicy(BuildMaze(MazeSpecFromScene(s.c2f)), s.c2f.policy));
     case SuitePolicy::kCoarse: return LoadOrTrainPolicy(s.coarse, "");
     case SuitePolicy::kCoarseToFine: return LoadOrTrainPolicy(s.c2f, "");
+    case SuitePolicy::kMoving: return LoadOrTrainPolicy(s.moving, "");
   }
   return nullptr;
 }
 
-const Scene& SceneFor(const SuiteScene& s, SuitePolicy p) { return p == SuitePolicy::kCoarse ? s.coarse : s.c2f; }
+const Scene& SceneFor(const SuiteScene& s, SuitePolicy p) {
+  return p == SuitePolicy::kCoarse ? s.coarse : p == SuitePolicy::kMoving ? s.moving : s.c2f;
+}
+
+constexpr SuitePolicy kAllPolicies[] = {SuitePolicy::kExecutorAlone, SuitePolicy::kCoarse, SuitePolicy::kCoarseToFine,
+                                        SuitePolicy::kMoving};
 
 std::string Rate(const Proportion& p) {
   return FormatFixed(p.p, 3) + " [" + FormatFixed(p.lo, 3) + ", " + FormatFixed(p.hi, 3) + "]";
@@ -47,26 +53,27 @@ const char* SuitePolicyName(SuitePolicy p) {
     case SuitePolicy::kExecutorAlone: return "executor";
     case SuitePolicy::kCoarse: return "coarse";
     case SuitePolicy::kCoarseToFine: return "c2f";
+    case SuitePolicy::kMoving: return "moving";
   }
   return "?";
 }
 
 std::vector<SuitePolicy> ParseSuitePolicies(const std::string& text, const std::string& flag) {
-  if (text.empty()) throw InputError(flag + ": empty; expected executor, coarse or c2f, comma-separated");
+  if (text.empty()) throw InputError(flag + ": empty; expected executor, coarse, c2f or moving, comma-separated");
   std::vector<SuitePolicy> out;
   size_t b = 0;
   for (;;) {
     const size_t e = text.find(',', b);
     const std::string name = text.substr(b, e == std::string::npos ? std::string::npos : e - b);
     bool found = false;
-    for (SuitePolicy p : {SuitePolicy::kExecutorAlone, SuitePolicy::kCoarse, SuitePolicy::kCoarseToFine})
+    for (SuitePolicy p : kAllPolicies)
       if (name == SuitePolicyName(p)) {
         if (std::find(out.begin(), out.end(), p) != out.end())
           throw InputError(flag + " " + text + ": " + Quoted(name) + " twice");
         out.push_back(p);
         found = true;
       }
-    if (!found) throw InputError(flag + " " + text + ": " + Quoted(name) + ": expected executor, coarse or c2f");
+    if (!found) throw InputError(flag + " " + text + ": " + Quoted(name) + ": expected executor, coarse, c2f or moving");
     if (e == std::string::npos) break;
     b = e + 1;
   }
@@ -75,7 +82,8 @@ std::vector<SuitePolicy> ParseSuitePolicies(const std::string& text, const std::
 
 SuiteScene LoadSuiteScene(const std::string& file) {
   const SceneSource source(file);
-  return {file, source.With({ParseOverride("policy.mode=coarse")}), source.With({ParseOverride("policy.mode=c2f")})};
+  return {file, source.With({ParseOverride("policy.mode=coarse")}), source.With({ParseOverride("policy.mode=c2f")}),
+          source.With({ParseOverride("policy.mode=moving"), ParseOverride("policy.episodes=" + std::to_string(kMovingEpisodes))})};
 }
 
 double McNemarExact(int b, int c) {

@@ -15,9 +15,15 @@
 namespace tacksim {
 
 /// The policies a suite sails: the executor with an untrained table (every Q zero: its geometry
-/// alone), the coarse maze's table trained, the coarse-to-fine table trained.
-enum class SuitePolicy { kExecutorAlone, kCoarse, kCoarseToFine };
-const char* SuitePolicyName(SuitePolicy p);  ///< executor, coarse, c2f
+/// alone), the coarse maze's table trained, the coarse-to-fine table trained, and the table of
+/// policy mode `moving` trained for kMovingEpisodes (on a scene without obstacle agents that is
+/// the coarse-to-fine table trained that long).
+enum class SuitePolicy { kExecutorAlone, kCoarse, kCoarseToFine, kMoving };
+const char* SuitePolicyName(SuitePolicy p);  ///< executor, coarse, c2f, moving
+/// Training episodes of the suite's moving table: its 78,650 coarse states need far more than the
+/// paper's 500; in the crossing scene's game the greedy table's collision rate falls from 10.4%
+/// (2,000 episodes) to 6.7% (20,000) and 4.5% (100,000). About 0.5 s of training.
+inline constexpr int kMovingEpisodes = 100000;
 /// Parses a comma-separated list of names; InputError naming `flag` otherwise.
 std::vector<SuitePolicy> ParseSuitePolicies(const std::string& text, const std::string& flag = "--policies");
 
@@ -25,16 +31,17 @@ struct SuiteOptions {
   int seeds = 1000;  ///< per scene and policy, >= 1
   uint64_t first_seed = 0;
   int jobs = 1;  ///< threads (resolved)
-  std::vector<SuitePolicy> policies{SuitePolicy::kExecutorAlone, SuitePolicy::kCoarse, SuitePolicy::kCoarseToFine};
+  std::vector<SuitePolicy> policies{SuitePolicy::kExecutorAlone, SuitePolicy::kCoarse, SuitePolicy::kCoarseToFine,
+                                    SuitePolicy::kMoving};
 };
 
 /// One scene of the suite: its file and the scene as each policy sails it (the file with
-/// `policy.mode` set to the policy's maze).
+/// `policy.mode` set to the policy's maze; moving also with kMovingEpisodes).
 struct SuiteScene {
   std::string file;
-  Scene coarse, c2f;
+  Scene coarse, c2f, moving;
 };
-/// Loads `file` twice (policy.mode coarse and c2f); InputError as LoadScene.
+/// Loads `file` three times (policy.mode coarse, c2f and moving); InputError as LoadScene.
 SuiteScene LoadSuiteScene(const std::string& file);
 
 /// McNemar's exact two-sided test: of the seeds where two policies differ, `b` went one way and

@@ -21,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct SuiteArgs {
-  std::string dir, out, policies = "executor,coarse,c2f";
+  std::string dir, out, policies = "executor,coarse,c2f,moving";
   int seeds = 1000;
   uint64_t first_seed = 0;
   int jobs = 0;
@@ -101,7 +101,8 @@ Command AddSuiteCommand(CLI::App& app) {
       ->capture_default_str();
   s->add_option("--policies", a->policies,
                 "which, comma-separated: executor (an untrained table: the executor's geometry alone), coarse "
-                "(the coarse maze's table, trained), c2f (the coarse-to-fine table, trained)")
+                "(the coarse maze's table, trained), c2f (the coarse-to-fine table, trained), moving (the table that "
+                "sees obstacle agents move, trained 100,000 episodes)")
       ->capture_default_str();
   s->add_flag("--no-plot", a->no_plot, "leave out suite.png (it needs matplotlib)");
   s->add_option("--out", a->out, "output directory (suite.csv, suite.md, suite.png, runs/SCENE.POLICY.csv)")->required();

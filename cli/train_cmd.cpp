@@ -41,9 +41,10 @@ std::string TrainLogCsv(const std::vector<EpisodeRecord>& log) {
 
 // one line on stderr: the scenario, the training's time and the greedy path's end.
 void SayTrained(const Maze& maze, const PolicyParams& p, const GreedyPath& path, double ms) {
-  const char* scenario = maze.spec.obstacles.empty() ? "scenario 1 (no obstacle)"
-                         : maze.has_block            ? "scenario 3 (coarse-to-fine)"
-                                                     : "scenario 2 (coarse only)";
+  const char* scenario = !maze.spec.movers.empty()    ? "moving obstacle agents (coarse-to-fine, the nearest agent in the state)"
+                         : maze.spec.obstacles.empty() ? "scenario 1 (no obstacle)"
+                         : maze.has_block              ? "scenario 3 (coarse-to-fine)"
+                                                       : "scenario 2 (coarse only)";
   const double clearance = PathClearance(maze, path);
   std::fprintf(stderr, "%s: %d episodes in %.2f ms (seed %d); greedy path: %zu moves, ends %s", scenario, p.episodes,
                ms, p.seed, path.actions.size(), MazeOutcomeName(path.outcome));

@@ -70,6 +70,18 @@ ObstaclePose ObstacleAt(const ObstacleParams& o, double t_s) {
   return {point(count - 1), Eigen::Vector2d::Zero()};  // rounding past the last leg's end
 }
 
+double MotionSpan(const ObstacleParams& o) {
+  const ObstacleMotion& m = o.motion;
+  if (m.kind == MotionKind::kNone || !(m.speed_mps > 0.0)) return 0.0;
+  if (m.kind == MotionKind::kCircle) return 2.0 * kPi * m.radius_m / m.speed_mps;
+  const std::vector<Eigen::Vector2d> p = PathPoints(o);
+  double length = 0.0;
+  for (size_t i = 1; i < p.size(); ++i) length += (p[i] - p[i - 1]).norm();
+  if (m.repeat == PathRepeat::kLoop && p.size() > 1) length += (p.front() - p.back()).norm();
+  if (m.repeat == PathRepeat::kBackAndForth) length *= 2.0;
+  return length / m.speed_mps;
+}
+
 ObstacleParams PlacedAt(const ObstacleParams& o, double t_s) {
   ObstacleParams p = o;
   p.center_m = ObstacleAt(o, t_s).center;

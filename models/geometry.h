@@ -78,6 +78,9 @@ struct ObstaclePose {
 
 /// Obstacle `o`'s centre and velocity at time `t_s` of its motion (its centre and 0 standing).
 ObstaclePose ObstacleAt(const ObstacleParams& o, double t_s);
+/// How long `o`'s motion takes before it repeats (a loop, back and forth, a circle) or ends (once);
+/// 0 for one that stands still.
+double MotionSpan(const ObstacleParams& o);
 /// `o` placed where it is at `t_s` (for footprints and the maze built at the start).
 ObstacleParams PlacedAt(const ObstacleParams& o, double t_s);
 /// The points a path's obstacle passes through in order: its centre, then the waypoints.

@@ -95,9 +95,19 @@ std::string MazeSpec::Canonical() const {
   for (double r : maze.goal_rewards) s += " " + FormatDouble(r);
   s += "\nhalf_beam " + FormatDouble(half_beam_m) + "\nstart " + FormatDouble(start_m.x) + " " + FormatDouble(start_m.y) + "\ngoal " +
        FormatDouble(goal_m.x) + " " + FormatDouble(goal_m.y) + "\nc2f " + (coarse_to_fine ? "1" : "0") + "\n";
-  for (const Footprint2& o : obstacles) {
-    s += std::string("obstacle ") + (o.circle ? "circle " : "box ") + FormatDouble(o.center.x) + " " + FormatDouble(o.center.y) +
-         " " + FormatDouble(o.half_x_m) + " " + FormatDouble(o.half_y_m) + " " + FormatDouble(o.radius_m) + " " + FormatDouble(o.yaw_rad) + "\n";
+  const auto shape = [](const Footprint2& o) {
+    return std::string(o.circle ? "circle " : "box ") + FormatDouble(o.center.x) + " " + FormatDouble(o.center.y) + " " +
+           FormatDouble(o.half_x_m) + " " + FormatDouble(o.half_y_m) + " " + FormatDouble(o.radius_m) + " " + FormatDouble(o.yaw_rad);
+  };
+  for (const Footprint2& o : obstacles) s += "obstacle " + shape(o) + "\n";
+  // only a maze with agents has these lines, so that every other maze keeps its hash.
+  if (!movers.empty()) s += "cell_time " + FormatDouble(cell_time_s) + " spread " + FormatDouble(cell_time_spread) + "\n";
+  for (const MovingTrack& t : movers) {
+    s += "agent " + shape(t.shape) + " dt " + FormatDouble(t.dt_s) + (t.periodic ? " periodic" : " stops") + "\n";
+    for (size_t k = 0; k < t.centre.size(); ++k) {
+      s += " " + FormatDouble(t.centre[k].x) + " " + FormatDouble(t.centre[k].y) + " " + FormatDouble(t.velocity[k].x) + " " +
+           FormatDouble(t.velocity[k].y) + "\n";
+    }
   }
   return s;
 }
@@ -140,10 +150,11 @@ Maze BuildMaze(const MazeSpec& spec) {
   }
   m.start = m.coarse.CellOf(spec.start_m);
   m.goal = m.coarse.CellOf(spec.goal_m);
-  if (!spec.coarse_to_fine || spec.obstacles.empty()) return m;
+  if (!spec.coarse_to_fine || (spec.obstacles.empty() && spec.movers.empty())) return m;
 
-  // the fine maze: the 3 × 3 coarse cells around the first obstacle at twice the resolution.
-  const Cell oc = m.coarse.CellOf(spec.obstacles[0].center);
+  // the fine maze: the 3 × 3 coarse cells around the first obstacle at twice the resolution (the
+  // first agent where it starts when none stands still).
+  const Cell oc = m.coarse.CellOf(spec.obstacles.empty() ? spec.movers[0].shape.center : spec.obstacles[0].center);
   const int c0 = std::max(0, oc.col - 1), c1 = std::min(p.cols - 1, oc.col + 1);
   const int r0 = std::max(0, oc.row - 1), r1 = std::min(p.rows - 1, oc.row + 1);
   m.has_block = true;

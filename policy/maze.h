@@ -50,6 +50,24 @@ struct Footprint2 {
   double DistanceToRect(double x0, double x1, double y0, double y1) const;
 };
 
+/// An obstacle agent's footprint and where it is over time, sampled every `dt_s` from t = 0.
+struct MovingTrack {
+  Footprint2 shape;              ///< its shape; `center` is where it starts
+  double dt_s = 0.1;
+  std::vector<Vec2> centre;      ///< at t = k·dt_s
+  std::vector<Vec2> velocity;    ///< likewise, m/s
+  bool periodic = true;          ///< after the last sample it begins again; else it stays at the last
+
+  /// One period (periodic), or the time to its last sample.
+  double span_s() const { return periodic ? dt_s * centre.size() : dt_s * (centre.size() - 1); }
+  /// Its centre at `t_s`, linear between samples.
+  Vec2 CentreAt(double t_s) const;
+  /// Its velocity at `t_s`: the sample's at or before it (zero after the end of a track that stops).
+  Vec2 VelocityAt(double t_s) const;
+  /// Its footprint at `t_s`.
+  Footprint2 At(double t_s) const;
+};
+
 /// Everything of the scene that the mazes depend on. Its hash is stored with a trained table.
 struct MazeSpec {
   double pool_width_m = 8.0, pool_length_m = 10.0;
@@ -58,6 +76,12 @@ struct MazeSpec {
   double half_beam_m = 0.055;  ///< fine obstacle cells grow the footprint by this much
   Vec2 start_m, goal_m;
   bool coarse_to_fine = true;  ///< false: the coarse maze only (scenario 2)
+  /// Obstacle agents the game moves (policy mode `moving`); they are not among `obstacles`, whose
+  /// cells stand still. The fine block lies around the first standing obstacle or, without one,
+  /// around the first agent where it starts.
+  std::vector<MovingTrack> movers;
+  double cell_time_s = 2.1;       ///< a move of one coarse cell's length takes this long in the game, on average
+  double cell_time_spread = 0.8;  ///< training: each move's time is drawn from cell_time_s × (1 ± spread)
 
   /// Canonical text of every field, and its FNV-1a 64-bit hash in hex.
   std::string Canonical() const;

@@ -17,9 +17,11 @@ struct MazeParams {
   int max_tacks_fine = 2;  ///< the same in the fine maze
 };
 
-/// Which maze guides the boat past an obstacle: the coarse one alone (scenario 2) or the coarse
-/// one with the fine block around the obstacle (scenario 3). Without an obstacle: scenario 1.
-enum class PolicyMode { kCoarse, kCoarseToFine };
+/// Which maze guides the boat past an obstacle: the coarse one alone (scenario 2), the coarse
+/// one with the fine block around the obstacle (scenario 3), or coarse-to-fine with the obstacle
+/// agents moving in the game and the nearest one's relative cell and motion in the state (see
+/// docs/policy.md). Without an obstacle: scenario 1.
+enum class PolicyMode { kCoarse, kCoarseToFine, kMoving };
 
 struct PolicyParams {
   PolicyMode mode = PolicyMode::kCoarseToFine;
@@ -29,6 +31,8 @@ struct PolicyParams {
   int episodes = 500;
   int seed = 0;              ///< training seed
   int max_steps = 1000;      ///< per training episode
+  double cell_time_s = 2.1;       ///< mode moving: how long a move of one coarse cell lasts in the game, on average
+  double cell_time_spread = 0.8;  ///< mode moving: training draws each move's time from cell_time_s × (1 ± spread)
   MazeParams maze;
 
   /// Checks across fields; returns (key under `policy.`, what is wrong) or an empty key.

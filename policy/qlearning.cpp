@@ -6,6 +6,7 @@
 #include <string>
 
 #include "base/error.h"
+#include "policy/moving.h"
 
 namespace tacksim {
 namespace {
@@ -92,7 +93,13 @@ State StateAt(const Maze& m, Vec2 p, int counter) {
   return {false, c, counter};
 }
 
-State StartState(const Maze& m) { return StateAt(m, m.spec.start_m, 0); }
+State StartState(const Maze& m) { return StartStateAt(m, 0.0); }
+
+State StartStateAt(const Maze& m, double t_s) {
+  State s = StateAt(m, m.spec.start_m, 0);
+  if (!m.spec.movers.empty()) s.obstacle = ObstacleFeature(m, m.start, t_s);
+  return s;
+}
 
 std::string MazeProblem(const Maze& m) {
   const State s = StartState(m);
@@ -144,6 +151,21 @@ Transition Step(const Maze& m, const State& s, Action a) {
   return Arrive(m, s, {false, c, counter}, dr != 0);
 }
 
+Transition StepAt(const Maze& m, const State& s, Action a, double t_s, double pace) {
+  Transition t = Step(m, s, a);
+  t.duration_s = t.length * m.spec.cell_time_s * pace;
+  if (m.spec.movers.empty()) return t;
+  const double end = t_s + t.duration_s;
+  if (InfoOf(m, t.next).kind != CellKind::kBoundary &&
+      (AgentOccupies(m, t.next.fine, t.next.cell, t_s + 0.5 * t.duration_s) || AgentOccupies(m, t.next.fine, t.next.cell, end))) {
+    t.reward = -1.0;
+    t.terminal = true;
+    t.outcome = MazeOutcome::kCollision;
+  }
+  t.next.obstacle = ObstacleFeature(m, t.next.fine ? m.CoarseOfFine(t.next.cell) : t.next.cell, end);
+  return t;
+}
+
 double Policy::Value(const State& s) const {
   const std::array<bool, kActionCount> ok = Allowed(s.counter, MaxTacks(maze, s));
   double best = -1e300;
@@ -171,8 +193,9 @@ Policy MakePolicy(const Maze& m, const PolicyParams& p) {
   Policy pol;
   pol.maze = m;
   pol.params = p;
-  pol.coarse = QTable(m.coarse.cols, m.coarse.rows, p.maze.max_tacks);
-  if (m.has_block) pol.fine = QTable(m.fine.cols, m.fine.rows, p.maze.max_tacks_fine);
+  const int obstacles = m.spec.movers.empty() ? 1 : kObstacleStates;
+  pol.coarse = QTable(m.coarse.cols, m.coarse.rows, p.maze.max_tacks, obstacles);
+  if (m.has_block) pol.fine = QTable(m.fine.cols, m.fine.rows, p.maze.max_tacks_fine, obstacles);
   return pol;
 }
 
@@ -181,8 +204,14 @@ Policy Train(const Maze& m, const PolicyParams& p, std::vector<EpisodeRecord>* l
   Policy pol = MakePolicy(m, p);
   TrainRng rng(static_cast<uint64_t>(p.seed));
   std::vector<MazeOutcome> outcomes;
+  // with obstacle agents an episode begins at a random time of their tracks, so that the table
+  // meets them wherever they may be when the boat comes (no draw without agents: the static
+  // game's sequence of draws is the paper's).
+  double span = 0.0;
+  for (const MovingTrack& t : m.spec.movers) span = std::max(span, t.span_s());
   for (int ep = 0; ep < p.episodes; ++ep) {
-    State s = StartState(m);
+    double t_s = m.spec.movers.empty() ? 0.0 : rng.Uniform() * span;
+    State s = StartStateAt(m, t_s);
     EpisodeRecord rec;
     double discount = 1.0;
     while (rec.outcome == MazeOutcome::kNone) {
@@ -206,7 +235,10 @@ Policy Train(const Maze& m, const PolicyParams& p, std::vector<EpisodeRecord>* l
         }
       }
       const Action a = choices[rng.Below(n)];
-      const Transition t = Step(m, s, a);
+      // a move's pace, uniform in 1 ± spread, with agents only
+      const double pace = m.spec.movers.empty() ? 1.0 : 1.0 + m.spec.cell_time_spread * (2.0 * rng.Uniform() - 1.0);
+      const Transition t = StepAt(m, s, a, t_s, pace);
+      t_s += t.duration_s;
       // the target bootstraps from whichever table holds the next state: coarse and fine values
       // feed each other across the block's edge.
       const double step_discount = t.length == 1.0 ? p.gamma : std::pow(p.gamma, t.length);
@@ -242,6 +274,9 @@ double PathClearance(const Maze& m, const GreedyPath& path) {
   for (const State& s : path.states) {
     for (const Footprint2& o : m.spec.obstacles) best = std::min(best, o.Distance(StateCentre(m, s)));
   }
+  for (size_t i = 0; i < path.states.size() && i < path.times_s.size(); ++i) {
+    for (const MovingTrack& t : m.spec.movers) best = std::min(best, t.At(path.times_s[i]).Distance(StateCentre(m, path.states[i])));
+  }
   return best;
 }
 
@@ -249,11 +284,15 @@ GreedyPath FollowGreedy(const Policy& p, int max_steps) {
   GreedyPath path;
   State s = StartState(p.maze);
   path.states.push_back(s);
+  path.times_s.push_back(0.0);
+  double t_s = 0.0;
   for (int i = 0; i < max_steps; ++i) {
     const Action a = p.Greedy(s);
-    const Transition t = Step(p.maze, s, a);
+    const Transition t = StepAt(p.maze, s, a, t_s);
+    t_s += t.duration_s;
     path.actions.push_back(a);
     path.states.push_back(t.next);
+    path.times_s.push_back(t_s);
     s = t.next;
     if (t.terminal) {
       path.outcome = t.outcome;

@@ -22,12 +22,16 @@ const char* ActionName(Action a);
 /// after an up, or first), only up at `max_tacks`, all three otherwise.
 std::array<bool, kActionCount> Allowed(int counter, int max_tacks);
 
-/// A state of the game: the stage, the cell in that stage's grid, the tack counter.
+/// A state of the game: the stage, the cell in that stage's grid, the tack counter, and — in a
+/// maze with obstacle agents — the nearest agent's feature (policy/moving.h; 0 in any other maze).
 struct State {
   bool fine = false;
   Cell cell;
   int counter = 0;
-  bool operator==(const State& o) const { return fine == o.fine && cell == o.cell && counter == o.counter; }
+  int obstacle = 0;
+  bool operator==(const State& o) const {
+    return fine == o.fine && cell == o.cell && counter == o.counter && obstacle == o.obstacle;
+  }
 };
 
 /// How a training episode (or a greedy path) ended.
@@ -40,6 +44,7 @@ struct Transition {
   double reward = 0.0;
   bool terminal = false;
   MazeOutcome outcome = MazeOutcome::kNone;
+  double duration_s = 0.0;  ///< StepAt: length × the maze's cell time
 };
 
 /// The start state: the start point's cell (fine if it lies in the block), counter 0.
@@ -62,28 +67,41 @@ int MaxTacks(const Maze& m, const State& s);
 /// in the coarse cell of the exit position.
 Transition Step(const Maze& m, const State& s, Action a);
 
-/// Q(s, a) of one stage, indexed by (col, row, counter, action).
+/// A move of the game begun at time `t_s` of the obstacle agents' tracks: Step's move, lasting
+/// its length × the maze's cell time. It ends in `collision` (reward −1) when an agent occupies
+/// the cell it arrives in half way through the move or at its end; otherwise the next state holds
+/// the nearest agent's feature at its end. `pace` scales the move's duration (training draws it,
+/// as the boat's time per cell varies). Without agents it is Step.
+Transition StepAt(const Maze& m, const State& s, Action a, double t_s, double pace = 1.0);
+/// The start state with the agents as they are at `t_s`.
+State StartStateAt(const Maze& m, double t_s);
+/// Q(s, a) of one stage, indexed by (col, row, counter, obstacle feature, action); the feature's
+/// dimension is 1 but in a maze with obstacle agents.
 class QTable {
  public:
   QTable() = default;
-  QTable(int cols, int rows, int max_counter)
-      : cols_(cols), rows_(rows), counters_(max_counter + 1),
-        q_(static_cast<size_t>(cols * rows * (max_counter + 1) * kActionCount), 0.0) {}
-  double& at(Cell c, int counter, Action a) { return q_[Index(c, counter, a)]; }
-  double at(Cell c, int counter, Action a) const { return q_[Index(c, counter, a)]; }
+  QTable(int cols, int rows, int max_counter, int obstacles = 1)
+      : cols_(cols), rows_(rows), counters_(max_counter + 1), obstacles_(obstacles),
+        q_(static_cast<size_t>(cols * rows * (max_counter + 1)) * obstacles * kActionCount, 0.0) {}
+  double& at(Cell c, int counter, Action a) { return q_[Index(c, counter, 0, a)]; }
+  double at(Cell c, int counter, Action a) const { return q_[Index(c, counter, 0, a)]; }
+  double& at(Cell c, int counter, int obstacle, Action a) { return q_[Index(c, counter, obstacle, a)]; }
+  double at(Cell c, int counter, int obstacle, Action a) const { return q_[Index(c, counter, obstacle, a)]; }
   int cols() const { return cols_; }
   int rows() const { return rows_; }
   int counters() const { return counters_; }
+  int obstacles() const { return obstacles_; }
   bool empty() const { return q_.empty(); }
-  /// The values in index order: ((row · cols + col) · counters + counter) · 3 + action.
+  /// The values in index order: (((row · cols + col) · counters + counter) · obstacles + obstacle) · 3 + action.
   double* data() { return q_.data(); }
   const double* data() const { return q_.data(); }
 
  private:
-  size_t Index(Cell c, int counter, Action a) const {
-    return ((static_cast<size_t>(c.row) * cols_ + c.col) * counters_ + counter) * kActionCount + static_cast<int>(a);
+  size_t Index(Cell c, int counter, int obstacle, Action a) const {
+    return (((static_cast<size_t>(c.row) * cols_ + c.col) * counters_ + counter) * obstacles_ + obstacle) * kActionCount +
+           static_cast<int>(a);
   }
-  int cols_ = 0, rows_ = 0, counters_ = 0;
+  int cols_ = 0, rows_ = 0, counters_ = 0, obstacles_ = 1;
   std::vector<double> q_;
 };
 
@@ -93,8 +111,8 @@ struct Policy {
   PolicyParams params;
   QTable coarse, fine;  ///< fine is empty without a block
 
-  double Q(const State& s, Action a) const { return (s.fine ? fine : coarse).at(s.cell, s.counter, a); }
-  double& Q(const State& s, Action a) { return (s.fine ? fine : coarse).at(s.cell, s.counter, a); }
+  double Q(const State& s, Action a) const { return (s.fine ? fine : coarse).at(s.cell, s.counter, s.obstacle, a); }
+  double& Q(const State& s, Action a) { return (s.fine ? fine : coarse).at(s.cell, s.counter, s.obstacle, a); }
   /// max over the allowed actions of Q(s, ·).
   double Value(const State& s) const;
   /// The greedy action. Ties (equal Q) go to up, then to the tack toward the goal's column, then
@@ -124,9 +142,10 @@ struct EpisodeRecord {
 /// randomness from `seed`. Terminal moves bootstrap nothing.
 Policy Train(const Maze& m, const PolicyParams& p, std::vector<EpisodeRecord>* log = nullptr);
 
-/// The greedy path from the start state: every state visited, and how it ended.
+/// The greedy path from the start state (the agents as they start): every state visited, and how it ended.
 struct GreedyPath {
   std::vector<State> states;   ///< including the start and the terminal state
+  std::vector<double> times_s;  ///< when each state is reached in the game (0 for the start)
   std::vector<Action> actions;
   MazeOutcome outcome = MazeOutcome::kNone;
 };
@@ -135,7 +154,8 @@ GreedyPath FollowGreedy(const Policy& p, int max_steps = 500);
 /// Centre (m) of the cell of a state, in the pool frame.
 Vec2 StateCentre(const Maze& m, const State& s);
 
-/// Closest approach (m) of a path's cell centres to any obstacle's footprint; +inf without one.
+/// Closest approach (m) of a path's cell centres to any obstacle's footprint (an agent's where it
+/// is when the path reaches the cell); +inf without one.
 double PathClearance(const Maze& m, const GreedyPath& path);
 
 }  // namespace tacksim

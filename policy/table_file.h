@@ -10,7 +10,8 @@
 
 namespace tacksim {
 
-constexpr int kPolicyFormatVersion = 1;
+/// The newest format: 2, a table with obstacle agents (a table without them is still written as 1).
+constexpr int kPolicyFormatVersion = 2;
 
 /// The file's text; the same policy always gives the same bytes.
 std::string PolicyToYaml(const Policy& p);

@@ -129,18 +129,19 @@ PYBIND11_MODULE(_core, m) {
            })
       .def(
           "greedy",
-          [](const PyPolicy& p, bool fine, int col, int row, int counter) {
+          [](const PyPolicy& p, bool fine, int col, int row, int counter, int obstacle) {
             const QTable& t = fine ? p.policy->fine : p.policy->coarse;
             if (t.empty() || col < 0 || row < 0 || col >= t.cols() || row >= t.rows() ||
-                counter < 0 || counter >= t.counters())
+                counter < 0 || counter >= t.counters() || obstacle < 0 || obstacle >= t.obstacles())
               throw InputError("greedy: no such state");
             State s;
             s.fine = fine;
             s.cell = {col, row};
             s.counter = counter;
+            s.obstacle = obstacle;
             return static_cast<int>(p.policy->Greedy(s));
           },
-          arg("fine"), arg("col"), arg("row"), arg("counter"),
+          arg("fine"), arg("col"), arg("row"), arg("counter"), arg("obstacle") = 0,
           "the table's greedy move (0 left, 1 right, 2 up), ties broken as tacksim run breaks them")
       .def(
           "save",

@@ -40,9 +40,16 @@ std::shared_ptr<PyScene> UnpickleScene(const py::tuple& t) {
   return s;
 }
 
+// (cols, rows, counters, 3), or (cols, rows, counters, obstacle features, 3) for a table with
+// obstacle agents.
 py::array_t<double> TableView(QTable& t, py::handle owner) {
   const ssize_t d = sizeof(double), actions = kActionCount;
-  const ssize_t counter = actions * d, col = t.counters() * counter, row = t.cols() * col;
+  const ssize_t feature = actions * d, counter = t.obstacles() * feature, col = t.counters() * counter,
+                row = t.cols() * col;
+  if (t.obstacles() > 1)
+    return py::array_t<double>({static_cast<ssize_t>(t.cols()), static_cast<ssize_t>(t.rows()),
+                                static_cast<ssize_t>(t.counters()), static_cast<ssize_t>(t.obstacles()), actions},
+                               {col, row, counter, feature, d}, t.data(), owner);
   return py::array_t<double>({static_cast<ssize_t>(t.cols()), static_cast<ssize_t>(t.rows()),
                               static_cast<ssize_t>(t.counters()), actions},
                              {col, row, counter, d}, t.data(), owner);
@@ -50,26 +57,28 @@ py::array_t<double> TableView(QTable& t, py::handle owner) {
 
 void SetTable(QTable& t, const py::array_t<double, py::array::forcecast>& a, const char* name) {
   if (t.empty()) throw InputError(std::string(name) + ": this maze has no such table");
-  if (a.ndim() != 4 || a.shape(0) != t.cols() || a.shape(1) != t.rows() ||
-      a.shape(2) != t.counters() || a.shape(3) != kActionCount) {
-    throw InputError(std::string(name) + ": expected shape (" + std::to_string(t.cols()) + ", " +
-                     std::to_string(t.rows()) + ", " + std::to_string(t.counters()) + ", 3)");
+  const bool agents = t.obstacles() > 1;
+  const std::string shape = "(" + std::to_string(t.cols()) + ", " + std::to_string(t.rows()) + ", " +
+                            std::to_string(t.counters()) + (agents ? ", " + std::to_string(t.obstacles()) : "") + ", 3)";
+  if (a.ndim() != (agents ? 5 : 4) || a.shape(0) != t.cols() || a.shape(1) != t.rows() || a.shape(2) != t.counters() ||
+      (agents && a.shape(3) != t.obstacles()) || a.shape(a.ndim() - 1) != kActionCount) {
+    throw InputError(std::string(name) + ": expected shape " + shape);
   }
-  auto r = a.unchecked<4>();
+  const auto value = [&](int c, int row, int k, int o, int x) {
+    return agents ? a.at(c, row, k, o, x) : a.at(c, row, k, x);
+  };
   const auto each = [&](auto&& f) {
     for (int c = 0; c < t.cols(); ++c)
       for (int row = 0; row < t.rows(); ++row)
         for (int k = 0; k < t.counters(); ++k)
-          for (int x = 0; x < kActionCount; ++x) f(c, row, k, x);
+          for (int o = 0; o < t.obstacles(); ++o)
+            for (int x = 0; x < kActionCount; ++x) f(c, row, k, o, x);
   };
   // checked whole before anything is written: a refused array leaves the table as it was.
-  each([&](int c, int row, int k, int x) {
-    if (!std::isfinite(r(c, row, k, x)))
-      throw InputError(std::string(name) + ": Q values must be finite");
+  each([&](int c, int row, int k, int o, int x) {
+    if (!std::isfinite(value(c, row, k, o, x))) throw InputError(std::string(name) + ": Q values must be finite");
   });
-  each([&](int c, int row, int k, int x) {
-    t.at({c, row}, k, static_cast<Action>(x)) = r(c, row, k, x);
-  });
+  each([&](int c, int row, int k, int o, int x) { t.at({c, row}, k, o, static_cast<Action>(x)) = value(c, row, k, o, x); });
 }
 
 void CheckFinite(const Policy& p, const std::string& use) {

@@ -1,5 +1,7 @@
 #include "sim/executor.h"
 
+#include "policy/moving.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -36,8 +38,16 @@ PolicyExecutor::PolicyExecutor(std::shared_ptr<const Policy> policy, const Scene
       tack_clearance_m_(scene.control.tack_clearance_m),
       goal_m_{scene.goal.position_m.x(), scene.goal.position_m.y()},
       tracker_(policy_->maze) {
-  // a moving obstacle where it begins: the maze's policies plan for a standing one.
+  // a moving obstacle where it begins, for a table that plans for a standing one; a table with
+  // obstacle agents sees them where they are at each update.
   for (const ObstacleParams& o : scene.obstacles) footprints_.emplace_back(PlacedAt(o, 0.0));
+  if (!policy_->maze.spec.movers.empty()) agents_ = scene.obstacles;
+}
+
+State PolicyExecutor::Observed() const {
+  State s = state_;
+  s.obstacle = feature_;
+  return s;
 }
 
 namespace {
@@ -57,17 +67,30 @@ bool ClearSight(const Maze& m, Vec2 a, Vec2 b) {
 
 }  // namespace
 
-Vec2 PolicyExecutor::LookAhead(Vec2 p, Action first) const {
+Vec2 PolicyExecutor::LookAhead(Vec2 p, const State& now, Action first, double t_s) const {
   const Maze& m = policy_->maze;
-  Transition t = Step(m, state_, first);
+  Transition t = StepAt(m, now, first, t_s);
+  t_s += t.duration_s;
   Vec2 target = StateCentre(m, t.next);
+  // a line clear of the agents where they are now (sampled as ClearSight samples).
+  const auto clear_of_agents = [&](Vec2 c) {
+    if (agents_.empty()) return true;
+    const int n = std::max(1, static_cast<int>(std::ceil(std::hypot(c.x - p.x, c.y - p.y) / 0.1)));
+    for (int i = 1; i <= n; ++i) {
+      const double f = static_cast<double>(i) / n;
+      if (ObstacleDistance({p.x + f * (c.x - p.x), p.y + f * (c.y - p.y)}) < clearance_m_) return false;
+    }
+    return true;
+  };
   for (int k = 1; k < lookahead_; ++k) {
     if (t.terminal || InfoOf(m, t.next).kind != CellKind::kFree) break;
     if (!plan_) break;
-    t = Step(m, t.next, policy_->Greedy(t.next));
+    t = StepAt(m, t.next, policy_->Greedy(t.next), t_s);
+    t_s += t.duration_s;
     if (InfoOf(m, t.next).kind == CellKind::kObstacle || InfoOf(m, t.next).kind == CellKind::kBoundary) break;
+    if (t.outcome == MazeOutcome::kCollision) break;
     const Vec2 c = StateCentre(m, t.next);
-    if (!ClearSight(m, p, c)) break;
+    if (!ClearSight(m, p, c) || !clear_of_agents(c)) break;
     target = c;
   }
   return target;
@@ -186,7 +209,12 @@ GuidanceCommand PolicyExecutor::Update(const SensedPose& sensed, double t_s) {
   const Vec2 p{sensed.p_world.x(), sensed.p_world.y()};
   if (tracker_.started() && state_.fine) stats_.fine_time_s += t_s - last_t_;
   last_t_ = t_s;
+  const bool moved = !tracker_.started() || !(tracker_.Next(p) == state_);
   Track(p);
+  if (!agents_.empty() && moved) feature_ = ObstacleFeature(m, state_.fine ? m.CoarseOfFine(state_.cell) : state_.cell, t_s);
+  for (size_t i = 0; i < agents_.size(); ++i) {
+    if (agents_[i].moving()) footprints_[i] = Footprint(PlacedAt(agents_[i], t_s));
+  }
 
   GuidanceCommand cmd;
   cmd.mode = state_.fine ? GuidanceMode::kFine : GuidanceMode::kCoarse;
@@ -215,9 +243,10 @@ GuidanceCommand PolicyExecutor::Update(const SensedPose& sensed, double t_s) {
     cmd.heading_rad = sensed.yaw_rad;
     return cmd;
   } else {
-    const Action a = Move(state_);
+    const State now = Observed();
+    const Action a = Move(now);
     cmd.action = GuidanceActionOf(a);
-    target = LookAhead(p, a);
+    target = LookAhead(p, now, a, t_s);
   }
   if (last_side_ == 0) last_side_ = SideOf(sensed.yaw_rad);
   const double bearing = std::atan2(target.y - p.y, target.x - p.x);

@@ -62,6 +62,8 @@ class PolicyExecutor : public Guidance {
   GuidanceCommand Update(const SensedPose& sensed, double t_s) override;
 
   const State& state() const { return tracker_.state(); }
+  /// state() with the obstacle agents' feature the table reads (0 without agents).
+  State observed() const { return Observed(); }
   /// Whether an Update has seen the boat yet (state() is its state from then on).
   bool started() const { return tracker_.started(); }
   /// The state the next Update at `sensed` will be in.
@@ -73,14 +75,20 @@ class PolicyExecutor : public Guidance {
  private:
   void Track(Vec2 p);
   Action Move(const State& s) const { return chooser_ ? chooser_(s) : policy_->Greedy(s); }
+  /// The tracker's state with the nearest obstacle agent's feature as it was when the boat entered
+  /// its cell (as the game's state holds it from the move's end), when the table has agents.
+  State Observed() const;
 
   std::shared_ptr<const Policy> policy_;
   Chooser chooser_;
   bool plan_;
-  /// The target the boat steers for from `p`: the centre of the next cell of the greedy path, or
-  /// of the farthest of the next `lookahead_` whose straight line from `p` crosses no obstacle
-  /// cell, so that a staircase of tack and up moves is sailed as one close-hauled leg.
-  Vec2 LookAhead(Vec2 p, Action first) const;
+  /// The target the boat steers for from `p` in state `now` at `t_s`: the centre of the next cell
+  /// of the greedy path, or of the farthest of the next `lookahead_` whose straight line from `p`
+  /// crosses no obstacle cell, so that a staircase of tack and up moves is sailed as one
+  /// close-hauled leg. With obstacle agents the path's moves are the game's (StepAt: the agents
+  /// where their motion takes them), it ends before a move the game calls a collision, and its
+  /// line keeps the clearance from every obstacle where it is now.
+  Vec2 LookAhead(Vec2 p, const State& now, Action first, double t_s) const;
 
   /// +1 when a heading points port of the wind's axis (upwind + [0, π)), −1 starboard.
   int SideOf(double heading_rad) const;
@@ -101,6 +109,9 @@ class PolicyExecutor : public Guidance {
   int lookahead_;
   double tack_margin_rad_, lookout_m_, bear_away_rad_, clearance_m_, tack_clearance_m_;
   std::vector<Footprint> footprints_;
+  /// with obstacle agents in the table: the scene's obstacles, whose footprints follow them.
+  std::vector<ObstacleParams> agents_;
+  int feature_ = 0;  ///< the agents' feature, taken at each change of the tracker's state
   Vec2 goal_m_;
   MazeTracker tracker_;
   const State& state_ = tracker_.state();

@@ -324,13 +324,17 @@ struct PolicySection {
   PolicyParams& p;
   template <class A>
   void Serialize(A& a) {
-    a.Enum("mode", p.mode, {{PolicyMode::kCoarse, "coarse"}, {PolicyMode::kCoarseToFine, "c2f"}});
+    a.Enum("mode", p.mode, {{PolicyMode::kCoarse, "coarse"}, {PolicyMode::kCoarseToFine, "c2f"}, {PolicyMode::kMoving, "moving"}});
     a.Scalar("alpha", p.alpha, AboveUpTo(0.0, 1.0, "a learning rate"));
     a.Scalar("gamma", p.gamma, Between(0.0, 1.0, "a discount"));
     a.Scalar("greedy", p.greedy, Between(0.0, 1.0, "a probability"));
     a.Integer("episodes", p.episodes, Between(1, 100000000, "training takes about 5 µs an episode"));
     a.Integer("seed", p.seed, Between(0, 2147483647, "a seed"));
     a.Integer("max_steps", p.max_steps, Between(1, 1000000, "moves per training episode"));
+    a.Scalar("cell_time_s", p.cell_time_s,
+             Between(0.1, 60.0, "the boat's time per coarse cell in the pool (2.1 s on average, docs/policy.md) within a wide margin"));
+    a.Scalar("cell_time_spread", p.cell_time_spread,
+             Between(0.0, 0.95, "the pool's times per cell spread from 0.4 to 3.9 s (deciles) about 2.1 s; a move's time stays positive"));
     MazeSection maze{p.maze};
     a.Struct("maze", maze);
   }

@@ -467,6 +467,8 @@ std::string SceneSha256(const Scene& s) {
   if (j["physics"]["preset"] == "default") j["physics"].erase("preset");
   for (auto& o : j["obstacles"])
     if (o["motion"]["kind"] == "none") o.erase("motion");
+  // the game's times are read only by policy mode moving
+  if (j["policy"]["mode"] != "moving") j["policy"].erase("cell_time_s"), j["policy"].erase("cell_time_spread");
   const std::string text = j.dump(2);
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int len = 0;

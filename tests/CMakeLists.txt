@@ -17,7 +17,7 @@ tacksim_test_program(base_tests tacksim_base base/base_test.cpp base/outputs_tes
 tacksim_test_program(models_tests tacksim_models
   models/foil_test.cpp models/hull_test.cpp models/hydrostatics_test.cpp models/wind_test.cpp
   models/boat_test.cpp models/geometry_test.cpp)
-tacksim_test_program(policy_tests tacksim_policy policy/maze_test.cpp policy/qlearning_test.cpp)
+tacksim_test_program(policy_tests tacksim_policy policy/maze_test.cpp policy/qlearning_test.cpp policy/moving_test.cpp)
 tacksim_test_program(sim_tests tacksim_sim
   sim/control_test.cpp sim/scene_test.cpp sim/episode_test.cpp sim/polar_test.cpp sim/precision_test.cpp
   sim/scenario_test.cpp sim/executor_test.cpp sim/determinism_test.cpp sim/free_steps_test.cpp

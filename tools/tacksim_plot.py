@@ -469,9 +469,10 @@ def suite(args):
     scenes = list(dict.fromkeys(r["scene"] for r in rows))
     policies = list(dict.fromkeys(r["policy"] for r in rows))
     names = {"executor": "executor alone (untrained)", "coarse": "coarse (trained)", "c2f": "coarse-to-fine (trained)",
+             "moving": "moving-obstacle table (trained)",
              "dqn": "DQN (examples/deep_baseline.py)"}
     fig, axes = plt.subplots(2, 1, figsize=(max(7.0, 1.3 * len(scenes) * len(policies) / 2 + 2), 6.5), sharex=True)
-    hatches = ["", "//", "..", "xx", "\\\\"]
+    hatches = ["", "//", "..", "xx", "\\\\", "++"]
     w = 0.8 / len(policies)
     for ax, (key, title) in zip(axes, [("goal", "goal rate"), ("collision", "collision rate")]):
         for b, pol in enumerate(policies):

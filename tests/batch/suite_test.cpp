@@ -38,7 +38,7 @@ TEST(SuiteTest, PoliciesAreParsedStrictly) {
   try {
     ParseSuitePolicies("coarse,deep");
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("--policies coarse,deep: 'deep': expected executor, coarse or c2f"));
+    EXPECT_THAT(e.what(), HasSubstr("--policies coarse,deep: 'deep': expected executor, coarse, c2f or moving"));
   }
 }
 
@@ -51,6 +51,8 @@ TEST(SuiteTest, EachPolicySailsTheSameSeedsAndIsComparedWithTheExecutorSeedBySee
   const std::vector<SuiteScene> scenes = TwoScenes();
   EXPECT_EQ(scenes[0].coarse.policy.mode, PolicyMode::kCoarse);
   EXPECT_EQ(scenes[0].c2f.policy.mode, PolicyMode::kCoarseToFine);
+  EXPECT_EQ(scenes[1].moving.policy.mode, PolicyMode::kMoving);
+  EXPECT_EQ(scenes[1].moving.policy.episodes, kMovingEpisodes);
   SuiteOptions o;
   o.seeds = 12;
   o.first_seed = 40;
@@ -58,11 +60,11 @@ TEST(SuiteTest, EachPolicySailsTheSameSeedsAndIsComparedWithTheExecutorSeedBySee
   long last = 0;
   const std::vector<SuiteCell> cells = RunSuite(scenes, o, [&](long done, long total) {
     EXPECT_EQ(done, last + 1);
-    EXPECT_EQ(total, 2 * 3 * 12);
+    EXPECT_EQ(total, 2 * 4 * 12);
     last = done;
   });
-  EXPECT_EQ(last, 72);
-  ASSERT_EQ(cells.size(), 6u);
+  EXPECT_EQ(last, 96);
+  ASSERT_EQ(cells.size(), 8u);
   // the executor alone is an untrained table: the same runs as RunSeeds with every Q zero
   const Scene& s = scenes[0].c2f;
   const auto zero = std::make_shared<const Policy>(MakePolicy(BuildMaze(MazeSpecFromScene(s)), s.policy));
@@ -98,19 +100,27 @@ TEST(SuiteTest, EachPolicySailsTheSameSeedsAndIsComparedWithTheExecutorSeedBySee
   EXPECT_GT(cells[1].goal_lost, 0);
   for (const SuiteCell& c : cells) {
     if (c.policy == SuitePolicy::kExecutorAlone) continue;
-    const SuiteCell& e = cells[c.scene == cells[0].scene ? 0 : 3];
+    const SuiteCell& e = cells[c.scene == cells[0].scene ? 0 : 4];
     EXPECT_EQ(c.goal_gained - c.goal_lost, c.stats.goal.k - e.stats.goal.k);
     EXPECT_EQ(c.collision_added - c.collision_removed, c.stats.collision.k - e.stats.collision.k);
   }
+  // the moving table of the moving scene: the scene's agent in the game, trained that long
+  const Scene& mv = scenes[1].moving;
+  const auto moving = std::make_shared<const Policy>(Train(BuildMaze(MazeSpecFromScene(mv)), mv.policy));
+  ASSERT_EQ(moving->maze.spec.movers.size(), 1u);
+  int goals_moving = 0;
+  RunSeeds(mv, moving, 40, idx, 1, [&](const RunRecord& r) { goals_moving += r.outcome == Outcome::kGoal; });
+  EXPECT_EQ(cells[7].policy, SuitePolicy::kMoving);
+  EXPECT_EQ(cells[7].stats.goal.k, goals_moving);
   // the same figures on two threads
   o.jobs = 2;
   EXPECT_EQ(SuiteCsv(RunSuite(scenes, o)), SuiteCsv(cells));
   // the files: a row a cell; the tables name each scene and policy
   const std::string csv = SuiteCsv(cells);
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 9);
   EXPECT_THAT(csv, HasSubstr("\nscenario3_c2f," + kScenes + "/scenario3_c2f.yaml,executor,12,"));
   const std::string md = SuiteMarkdown(cells, o);
-  EXPECT_THAT(md, HasSubstr("| scene | executor | coarse | c2f |"));
+  EXPECT_THAT(md, HasSubstr("| scene | executor | coarse | c2f | moving |"));
   EXPECT_THAT(md, HasSubstr("| moving_obstacle | c2f | "));
 }
 

@@ -69,6 +69,31 @@ def test_train_is_tacksim_train_and_tables_round_trip(tmp_path):
         empty.set_coarse(np.full(policy.coarse.shape, np.nan))
 
 
+def test_a_moving_obstacle_table_has_the_feature_axis_and_round_trips(tmp_path):
+    path = os.path.join(SOURCE, "scenes", "moving_obstacle.yaml")
+    scene = tacksim.load_scene(path, ["policy.mode=moving", "policy.episodes=3000"])
+    policy = tacksim.train(scene)
+    cols, rows, fine_cols, fine_rows = scene.maze_shape
+    assert policy.coarse.shape == (cols, rows, scene.max_tacks + 1, 130, 3)
+    assert policy.fine.shape == (fine_cols, fine_rows, scene.max_tacks_fine + 1, 130, 3)
+    assert policy.coarse[:, :, :, 1:, :].any(), "values learnt with the agent near"
+    policy.save(str(tmp_path / "py.yaml"))
+    tacksim_cli("train", path, "--set", "policy.mode=moving", "--set", "policy.episodes=3000",
+                "--out", str(tmp_path / "cli.yaml"))
+    assert (tmp_path / "py.yaml").read_bytes() == (tmp_path / "cli.yaml").read_bytes()
+    empty = tacksim.empty_policy(scene)
+    empty.set_coarse(policy.coarse)
+    empty.set_fine(policy.fine)
+    assert np.array_equal(empty.coarse, policy.coarse)
+    with pytest.raises(tacksim.InputError, match="expected shape"):
+        empty.set_coarse(np.zeros((cols, rows, scene.max_tacks + 1, 3)))
+    # the greedy move reads the feature: some state's move changes with where the agent is
+    assert any(policy.greedy(False, c, r, k, 0) != policy.greedy(False, c, r, k, o)
+               for c in range(cols) for r in range(rows) for k in range(1, 4) for o in range(1, 130))
+    with pytest.raises(tacksim.InputError, match="no such state"):
+        policy.greedy(False, 3, 3, 1, 130)
+
+
 def test_a_batch_from_python_has_the_rows_of_tacksim_batch(tmp_path):
     rows = tacksim.run_batch(TESTBED, seeds=4, first_seed=10, jobs=2)
     tacksim_cli("batch", TESTBED, "--seeds", "4", "--first-seed", "10", "--jobs", "1", "--out", str(tmp_path))

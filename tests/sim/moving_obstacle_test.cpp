@@ -8,10 +8,14 @@
 #include <sstream>
 #include <string>
 
+#include "policy/moving.h"
 #include "sim/episode.h"
+#include "sim/executor.h"
 #include "sim/output.h"
+#include "sim/policy_bridge.h"
 #include "sim/pool_view.h"
 #include "sim/scene_io.h"
+#include "base/angles.h"
 
 namespace tacksim {
 namespace {
@@ -142,6 +146,78 @@ TEST(MovingObstacleTest, AStandingObstaclesSceneKeepsItsHashAndAMovingOneHasAnot
   EXPECT_NE(SceneSha256(Crossing("path")), SceneSha256(Crossing("none")));
 }
 
+TEST(MovingObstacleTest, PolicyModeMovingGivesTheGameTheAgentsTrackAsItsMotionHasIt) {
+  // the crossing buoy, back and forth 4 → 6.5 → 1.5 m and back at 0.25 m/s: 15 m, a 60 s period
+  const Scene s = LoadScene(kScenes + "/moving_obstacle.yaml", {ParseOverride("policy.mode=moving")});
+  EXPECT_DOUBLE_EQ(MotionSpan(s.obstacles[0]), 60.0);
+  const MazeSpec spec = MazeSpecFromScene(s);
+  ASSERT_EQ(spec.movers.size(), 1u);
+  EXPECT_TRUE(spec.obstacles.empty()) << "an agent is not a standing obstacle of the game";
+  const MovingTrack& t = spec.movers[0];
+  EXPECT_TRUE(t.periodic);
+  EXPECT_NEAR(t.span_s(), 60.0, 1e-9);
+  for (double at : {0.0, 7.3, 10.0, 29.95, 45.0, 59.9, 75.0}) {
+    const ObstaclePose p = ObstacleAt(s.obstacles[0], at);
+    EXPECT_NEAR(t.CentreAt(at).x, p.center.x(), 1e-9) << at;
+    EXPECT_NEAR(t.CentreAt(at).y, p.center.y(), 1e-9) << at;
+  }
+  EXPECT_EQ(t.VelocityAt(12.0).x, ObstacleAt(s.obstacles[0], 12.0).velocity.x());
+  // the same scene in mode c2f plans for the buoy standing where it starts, as before
+  const MazeSpec c2f = MazeSpecFromScene(LoadScene(kScenes + "/moving_obstacle.yaml"));
+  EXPECT_TRUE(c2f.movers.empty());
+  ASSERT_EQ(c2f.obstacles.size(), 1u);
+  EXPECT_EQ(c2f.Canonical().find("agent"), std::string::npos);
+  // a path sailed once stops at its end; a circle repeats after its circumference
+  Scene once = s;
+  once.obstacles[0].motion.repeat = PathRepeat::kOnce;
+  const MovingTrack o = MazeSpecFromScene(once).movers[0];
+  EXPECT_FALSE(o.periodic);
+  EXPECT_NEAR(o.span_s(), 30.0, 1e-9);
+  EXPECT_NEAR(o.CentreAt(100.0).x, 1.5, 1e-12);
+  Scene circle = s;
+  circle.obstacles[0].motion.kind = MotionKind::kCircle;
+  circle.obstacles[0].motion.radius_m = 1.0;
+  EXPECT_NEAR(MazeSpecFromScene(circle).movers[0].span_s(), 2.0 * kPi / 0.25, 1e-9);
+}
+
+TEST(MovingObstacleTest, TheMovingTablesExecutorSeesTheAgentWhereItIsAndSailsOtherwiseThanTheStandingTable) {
+  const Scene mv = LoadScene(kScenes + "/moving_obstacle.yaml",
+                             {ParseOverride("policy.mode=moving"), ParseOverride("policy.episodes=20000")});
+  const Scene c2f = LoadScene(kScenes + "/moving_obstacle.yaml");
+  const auto moving = LoadOrTrainPolicy(mv, "");
+  const auto standing = LoadOrTrainPolicy(c2f, "");
+  ASSERT_EQ(moving->coarse.obstacles(), kObstacleStates);
+  const auto sail = [](const Scene& s, const std::shared_ptr<const Policy>& p, uint64_t seed) {
+    Episode e(s, seed, std::make_unique<PolicyExecutor>(p, s));
+    e.Run();
+    return TrajectoryCsv(e);
+  };
+  const std::string a = sail(mv, moving, 3);
+  EXPECT_EQ(a, sail(mv, moving, 3)) << "deterministic";
+  EXPECT_NE(a, sail(c2f, standing, 3));
+  // with a table of mode moving the executor's state holds the agent's feature: near the agent
+  // (within two cells) at some tick of the run, never without agents.
+  int near = 0;
+  {
+    auto ex = std::make_unique<PolicyExecutor>(moving, mv);
+    PolicyExecutor* x = ex.get();
+    Episode e(mv, 3, std::move(ex));
+    while (!e.done()) {
+      e.Step();
+      int dx, dy;
+      if (x->started() && FeatureOffset(x->observed().obstacle, &dx, &dy)) ++near;
+    }
+  }
+  EXPECT_GT(near, 0);
+  auto ex = std::make_unique<PolicyExecutor>(standing, c2f);
+  PolicyExecutor* x = ex.get();
+  Episode e(c2f, 3, std::move(ex));
+  while (!e.done()) {
+    e.Step();
+    EXPECT_EQ(x->observed().obstacle, 0);
+  }
+}
+
 std::string ErrorOf(const std::string& motion, const std::string& shape = "cylinder") {
   try {
     LoadSceneFromString("extends: testbed.yaml\nobstacles:\n  - {shape: " + shape +
@@ -151,6 +227,27 @@ std::string ErrorOf(const std::string& motion, const std::string& shape = "cylin
     return e.what();
   }
   return "(no error)";
+}
+
+TEST(MovingObstacleTest, HostileGameTimesAndModesAreRefusedNamingTheKeyAndFileLine) {
+  const auto error = [](const std::string& policy) {
+    try {
+      LoadSceneFromString("extends: moving_obstacle.yaml\npolicy:\n  " + policy + "\n", "t.yaml", kScenes);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  for (const char* bad : {"cell_time_s: 0", "cell_time_s: -2", "cell_time_s: .nan", "cell_time_s: 61",
+                          "cell_time_s: fast"}) {
+    EXPECT_THAT(error(bad), HasSubstr("t.yaml:3:")) << bad;
+    EXPECT_THAT(error(bad), HasSubstr("policy.cell_time_s")) << bad;
+  }
+  for (const char* bad : {"cell_time_spread: 1", "cell_time_spread: -0.1", "cell_time_spread: .inf"})
+    EXPECT_THAT(error(bad), HasSubstr("policy.cell_time_spread")) << bad;
+  EXPECT_THAT(error("mode: agents"), HasSubstr("one of coarse, c2f, moving"));
+  EXPECT_EQ(error("cell_time_s: 0.1"), "(no error)");
+  EXPECT_EQ(error("cell_time_spread: 0.95"), "(no error)");
 }
 
 TEST(MovingObstacleTest, HostileMotionsAreRefusedNamingTheKey) {
