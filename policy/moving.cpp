@@ -61,7 +61,7 @@ int ObstacleFeature(const Maze& m, Cell boat, double t_s) {
   const Cell oc = m.coarse.CellOf(where);
   const int dx = oc.col - boat.col, dy = oc.row - boat.row;
   constexpr int w = kObstacleWindow;
-  const int cell = std::abs(dx) <= w && std::abs(dy) <= w ? (dx + w) + (dy + w) * (2 * w + 1) : kObstacleCells - 1;
+  const int cell = std::abs(dx) <= w && std::abs(dy) <= w ? 1 + (dx + w) + (dy + w) * (2 * w + 1) : 0;
   const Vec2 v = nearest->VelocityAt(t_s);
   int dir = 0;
   if (std::hypot(v.x, v.y) >= kStillSpeed) dir = std::abs(v.x) >= std::abs(v.y) ? (v.x > 0.0 ? 1 : 2) : (v.y > 0.0 ? 3 : 4);
@@ -69,8 +69,8 @@ int ObstacleFeature(const Maze& m, Cell boat, double t_s) {
 }
 
 bool FeatureOffset(int feature, int* dx, int* dy) {
-  const int cell = feature / kObstacleDirections;
-  if (cell >= kObstacleCells - 1) return false;
+  const int cell = feature / kObstacleDirections - 1;
+  if (cell < 0) return false;
   constexpr int w = kObstacleWindow;
   *dx = cell % (2 * w + 1) - w;
   *dy = cell / (2 * w + 1) - w;

@@ -10,9 +10,9 @@
 
 namespace tacksim {
 
-/// The obstacle part of a state: kObstacleCells relative cells (a (2·kObstacleWindow + 1)² window,
-/// then "far") × kObstacleDirections (still, +x, −x, +y, −y). 0 is "far, still": the only value of
-/// a maze without moving obstacles.
+/// The obstacle part of a state: kObstacleCells relative cells ("far", then a
+/// (2·kObstacleWindow + 1)² window) × kObstacleDirections (still, +x, −x, +y, −y). 0 is "far,
+/// still": the only value of a maze without moving obstacles.
 inline constexpr int kObstacleWindow = 2;
 inline constexpr int kObstacleCells = (2 * kObstacleWindow + 1) * (2 * kObstacleWindow + 1) + 1;
 inline constexpr int kObstacleDirections = 5;
@@ -22,7 +22,7 @@ inline constexpr double kStillSpeed = 0.02;
 
 /// The feature of the agent nearest the boat's coarse cell `boat` (by distance from that cell's
 /// centre) at `t_s`; "far, still" without agents. Encoded as cell · kObstacleDirections + direction,
-/// the cell (dx + w) + (dy + w)·(2w + 1) for offsets dx, dy of at most w = kObstacleWindow, else the last.
+/// the cell 1 + (dx + w) + (dy + w)·(2w + 1) for offsets dx, dy of at most w = kObstacleWindow, else 0.
 int ObstacleFeature(const Maze& m, Cell boat, double t_s);
 /// The parts of a feature: its offsets (far: false) and its direction (0 still, 1 +x, 2 −x, 3 +y, 4 −y).
 bool FeatureOffset(int feature, int* dx, int* dy);

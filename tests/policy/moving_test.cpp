@@ -109,9 +109,9 @@ TEST(ObstacleFeatureTest, ItIsTheNearestAgentsCellOffsetInAWindowOrFarAndItsAxis
     if (FeatureOffset(f, &dx, &dy)) {
       EXPECT_LE(std::abs(dx), kObstacleWindow);
       EXPECT_LE(std::abs(dy), kObstacleWindow);
-      EXPECT_EQ(((dx + 2) + (dy + 2) * 5) * kObstacleDirections + FeatureDirection(f), f);
+      EXPECT_EQ((1 + (dx + 2) + (dy + 2) * 5) * kObstacleDirections + FeatureDirection(f), f);
     } else {
-      EXPECT_EQ(f / kObstacleDirections, kObstacleCells - 1);
+      EXPECT_EQ(f / kObstacleDirections, 0) << "far";
     }
   }
   const Maze m = BuildMaze(CrossingSpec());
@@ -181,6 +181,14 @@ TEST(MovingGameTest, TrainingWithTheAgentMovingLowersTheGreedyTablesCollisionsIn
   EXPECT_LT(r1, r0);
   EXPECT_LT(r2, 0.5 * r0);
   EXPECT_EQ(PolicyToYaml(more), PolicyToYaml(Train(m, Params(50000)))) << "the same seed trains the same table";
+  // episodes begin at random times of the track: the start state (never met again: it has
+  // counter 0 in row 0) has values with the agent far going +x and far going −x
+  const State start = StartState(m);
+  for (const int dir : {1, 2}) {
+    State s = start;
+    s.obstacle = dir;  // far, that direction
+    EXPECT_NE(more.Q(s, Action::kLeft) + more.Q(s, Action::kRight), 0.0) << DirectionName(dir);
+  }
 }
 
 TEST(MovingTableFileTest, AVersionTwoTableReadsBackAndOnlyIntoAMazeWithTheSameAgents) {
