@@ -220,6 +220,7 @@ int ResolveJobs(int jobs) {
 }
 
 BatchResult RunBatch(const Scene& scene, const BatchOptions& o, const MpiContext& mpi, const BatchHooks& hooks) {
+  scene.RequireOneBoat();
   if (o.seeds < 1) throw InputError("--seeds: must be >= 1");
   RequireOutputPath(o.out);
   if (o.shard.set && mpi.size > 1) throw InputError("--shard: not under mpirun (ranks already split the seeds)");

@@ -82,6 +82,7 @@ std::vector<SuitePolicy> ParseSuitePolicies(const std::string& text, const std::
 
 SuiteScene LoadSuiteScene(const std::string& file) {
   const SceneSource source(file);
+  source.With({}).RequireOneBoat();
   return {file, source.With({ParseOverride("policy.mode=coarse")}), source.With({ParseOverride("policy.mode=c2f")}),
           source.With({ParseOverride("policy.mode=moving"), ParseOverride("policy.episodes=" + std::to_string(kMovingEpisodes))})};
 }

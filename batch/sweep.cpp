@@ -57,6 +57,7 @@ std::string RunSweep(const std::vector<SweepAxis>& axes, const std::vector<std::
                      const std::vector<Scene>& scenes, const SweepOptions& o,
                      const std::function<void(long, long)>& progress) {
   if (o.seeds < 1) throw InputError("--seeds: must be >= 1");
+  for (const Scene& s : scenes) s.RequireOneBoat();
   std::string csv;
   for (const SweepAxis& ax : axes) csv += ax.key + ",";
   csv +=

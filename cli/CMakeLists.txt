@@ -2,7 +2,7 @@
 # function with values and prints (DESIGN.md §1). The subcommands and the parser are a library
 # (the command-line fuzzer parses with them); the executable is main.cpp on top.
 add_library(tacksim_cli STATIC app.cpp flags.cpp plot.cpp drawn_track.cpp hold_cmd.cpp train_cmd.cpp run_cmd.cpp render_cmd.cpp
-            polar_cmd.cpp batch_cmd.cpp suite_cmd.cpp plot_cmd.cpp compare_cmd.cpp replay_cmd.cpp validate_cmd.cpp
+            polar_cmd.cpp batch_cmd.cpp suite_cmd.cpp fleet_cmd.cpp plot_cmd.cpp compare_cmd.cpp replay_cmd.cpp validate_cmd.cpp
             fit_cmd.cpp keys_cmd.cpp serve_cmd.cpp)
 target_include_directories(tacksim_cli PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(tacksim_cli PRIVATE TACKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -48,7 +48,7 @@ std::unique_ptr<CommandLine> MakeCommandLine() {
   app.require_subcommand(1);
   app.failure_message(CLI::FailureMessage::simple);
   cl->commands = {AddHoldCommand(app),  AddTrainCommand(app), AddRunCommand(app),   AddRenderCommand(app),
-                  AddPolarCommand(app), AddBatchCommand(app), AddSweepCommand(app), AddSuiteCommand(app), AddMergeCommand(app),
+                  AddPolarCommand(app), AddBatchCommand(app), AddSweepCommand(app), AddSuiteCommand(app), AddFleetCommand(app), AddMergeCommand(app),
                   AddPlotCommand(app),  AddCompareCommand(app), AddReplayCommand(app), AddValidateCommand(app),
                   AddFitCommand(app), AddKeysCommand(app), AddServeCommand(app)};
   for (const Command& c : cl->commands) {

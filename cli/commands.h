@@ -30,6 +30,7 @@ Command AddPolarCommand(CLI::App& app);
 Command AddBatchCommand(CLI::App& app);
 Command AddSweepCommand(CLI::App& app);
 Command AddSuiteCommand(CLI::App& app);
+Command AddFleetCommand(CLI::App& app);
 Command AddMergeCommand(CLI::App& app);
 Command AddPlotCommand(CLI::App& app);
 Command AddCompareCommand(CLI::App& app);

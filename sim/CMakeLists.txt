@@ -2,7 +2,7 @@
 # executor, polar, and the bridge to render/'s snapshots (DESIGN.md §1). The only folder that
 # includes Bullet.
 add_library(tacksim_sim STATIC scene.cpp scene_io.cpp scene_overrides.cpp control.cpp episode.cpp episode_world.cpp bullet_world.cpp output.cpp polar.cpp
-            policy_bridge.cpp executor.cpp pool_view.cpp)
+            policy_bridge.cpp executor.cpp pool_view.cpp fleet.cpp)
 target_include_directories(tacksim_sim PUBLIC ${PROJECT_SOURCE_DIR})
 # Eigen and JSON appear in sim/'s own headers; the rest stays inside.
 target_link_libraries(tacksim_sim

@@ -1,5 +1,7 @@
 #include "sim/episode.h"
 
+#include "base/error.h"
+
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
@@ -70,6 +72,9 @@ SceneModel::SceneModel(Scene s)
 }
 
 std::shared_ptr<const SceneModel> MakeSceneModel(const Scene& scene) {
+  // an episode sails one boat: a pool of several is sailed by sim/fleet.h, which gives each boat
+  // its own scene (Scene::AsBoat) and the others as bodies in its world.
+  scene.RequireOneBoat();
   return std::make_shared<const SceneModel>(scene);
 }
 

@@ -215,7 +215,23 @@ class Episode {
   double time_s() const { return static_cast<double>(step_) * model_->dt_s; }
   /// Obstacle i's centre and velocity now (a moving one's on its path).
   ObstaclePose obstacle(size_t i) const { return ObstacleAt(model_->scene.obstacles[i], time_s()); }
-  /// The obstacles' footprints now (the moving ones where they are).
+  /// Several boats in one pool (sim/fleet.h): `n` other boats of this episode's hull, as
+  /// kinematic boxes its boat strikes (outcome `collision`, struck_boat() says which) and measures
+  /// its clearance against; out of the water until placed. Call before the first Step.
+  void AddOtherBoats(size_t n);
+  /// Where the other boats will be at the end of the next Step: x, y (m), yaw (rad) each, in the
+  /// order added; a boat not in the water (its run over) is put far outside the pool.
+  struct BoatPlace {
+    Eigen::Vector2d p_world{0.0, 0.0}, v_world{0.0, 0.0};
+    double yaw_rad = 0.0;
+    bool in_water = true;
+  };
+  void PlaceOtherBoats(const std::vector<BoatPlace>& places);
+  /// The other boat this one struck (its index as added), or -1.
+  int struck_boat() const { return struck_boat_; }
+  /// Ends the run now with `o` (another boat struck this one in that boat's world).
+  void EndAs(Outcome o);
+  /// The obstacles' footprints now (the moving ones where they are; then the other boats').
   const std::vector<Footprint>& footprints() const { return footprints_; }
   /// The indices of the scene's moving obstacles, in order.
   const std::vector<size_t>& moving_obstacles() const { return moving_; }
@@ -288,6 +304,8 @@ class Episode {
   double awa_rad_ = 0.0;
   double boom_rad_ = 0.0;
   Outcome outcome_ = Outcome::kRunning;
+  size_t others_ = 0;  ///< other boats: the last `others_` kinematic bodies and footprints
+  int struck_boat_ = -1;
   std::string diverged_reason_;
 
   // sensing, control, actuation

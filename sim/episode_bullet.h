@@ -16,7 +16,7 @@
 namespace tacksim {
 
 // what a collision object is, kept in its user index.
-enum Tag : int { kTagBoat = 1, kTagWall = 2, kTagObstacle = 3 };
+enum Tag : int { kTagBoat = 1, kTagWall = 2, kTagObstacle = 3, kTagOtherBoat = 4 };
 // Bullet's default 4 cm margin is a tenth of our hull: keep shapes exact.
 constexpr double kCollisionMargin = 0.002;
 // a manifold point closer than this is a touch.

@@ -117,8 +117,41 @@ bool Episode::FarFromEverything() {
   return true;
 }
 
+void Episode::AddOtherBoats(size_t n) {
+  const HullParams& h = scene_.boat.hull;
+  ObstacleParams box;  // the hull's footprint, for the clearance
+  box.size_m = {h.length_m, h.beam_m};
+  box.center_m = {-1000.0, -1000.0};
+  for (size_t i = 0; i < n; ++i) {
+    btCollisionShape* shape = bullet_->Keep(new btBoxShape(btVector3(0.5 * h.length_m, 0.5 * h.beam_m, kUnderwaterDepth)));
+    btRigidBody* b = bullet_->AddKinematic(shape, btTransform(btQuaternion::getIdentity(), btVector3(-1000.0, -1000.0, 0.0)),
+                                           kTagOtherBoat);
+    b->setUserIndex2(static_cast<int>(others_));
+    footprints_.emplace_back(box);
+    ++others_;
+  }
+}
+
+void Episode::PlaceOtherBoats(const std::vector<BoatPlace>& places) {
+  const size_t k0 = bullet_->kinematics.size() - others_, f0 = footprints_.size() - others_;
+  for (size_t i = 0; i < others_ && i < places.size(); ++i) {
+    const BoatPlace& p = places[i];
+    const Eigen::Vector2d c = p.in_water ? p.p_world : Eigen::Vector2d(-1000.0 - 10.0 * i, -1000.0);
+    btRigidBody* b = bullet_->kinematics[k0 + i].get();
+    b->setWorldTransform(btTransform(btQuaternion(btVector3(0, 0, 1), p.yaw_rad), btVector3(c.x(), c.y(), 0.0)));
+    Footprint& f = footprints_[f0 + i];
+    f.center = c;
+    f.cos_yaw = std::cos(p.yaw_rad);
+    f.sin_yaw = std::sin(p.yaw_rad);
+  }
+}
+
+void Episode::EndAs(Outcome o) {
+  if (!done()) outcome_ = o;
+}
+
 void Episode::CheckOutcome() {
-  // contacts from this step's collision pass: obstacle first, then walls.
+  // contacts from this step's collision pass: obstacle (or another boat) first, then walls.
   bool wall = false, obstacle = false;
   btCollisionDispatcher& d = bullet_->dispatcher;
   for (int i = 0; i < d.getNumManifolds(); ++i) {
@@ -128,8 +161,10 @@ void Episode::CheckOutcome() {
     const int other = a == kTagBoat ? c : a;
     for (int j = 0; j < m->getNumContacts(); ++j) {
       if (m->getContactPoint(j).getDistance() > kContactDistance) continue;
-      obstacle |= other == kTagObstacle;
+      obstacle |= other == kTagObstacle || other == kTagOtherBoat;
       wall |= other == kTagWall;
+      if (other == kTagOtherBoat && struck_boat_ < 0)
+        struck_boat_ = (a == kTagBoat ? m->getBody1() : m->getBody0())->getUserIndex2();
     }
   }
   if (run_to_timeout_) {

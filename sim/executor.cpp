@@ -192,16 +192,17 @@ bool MazeTracker::Update(Vec2 p) {
   return changed;
 }
 
-void PolicyExecutor::Track(Vec2 p) {
+bool PolicyExecutor::Track(Vec2 p) {
   const bool first = !tracker_.started();
   const bool was_fine = state_.fine;
-  if (!tracker_.Update(p)) return;
+  if (!tracker_.Update(p)) return false;
   if (first) {
     stats_.fine_entries += state_.fine;
-    return;
+    return true;
   }
   stats_.fine_entries += state_.fine && !was_fine;
   ++stats_.cell_changes;
+  return true;
 }
 
 GuidanceCommand PolicyExecutor::Update(const SensedPose& sensed, double t_s) {
@@ -209,8 +210,7 @@ GuidanceCommand PolicyExecutor::Update(const SensedPose& sensed, double t_s) {
   const Vec2 p{sensed.p_world.x(), sensed.p_world.y()};
   if (tracker_.started() && state_.fine) stats_.fine_time_s += t_s - last_t_;
   last_t_ = t_s;
-  const bool moved = !tracker_.started() || !(tracker_.Next(p) == state_);
-  Track(p);
+  const bool moved = Track(p);
   if (!agents_.empty() && moved) feature_ = ObstacleFeature(m, state_.fine ? m.CoarseOfFine(state_.cell) : state_.cell, t_s);
   for (size_t i = 0; i < agents_.size(); ++i) {
     if (agents_[i].moving()) footprints_[i] = Footprint(PlacedAt(agents_[i], t_s));

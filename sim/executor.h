@@ -73,7 +73,8 @@ class PolicyExecutor : public Guidance {
   const ExecutorStats& stats() const { return stats_; }
 
  private:
-  void Track(Vec2 p);
+  /// Moves the tracker to `p`; true when its state changed (or this is the first sighting).
+  bool Track(Vec2 p);
   Action Move(const State& s) const { return chooser_ ? chooser_(s) : policy_->Greedy(s); }
   /// The tracker's state with the nearest obstacle agent's feature as it was when the boat entered
   /// its cell (as the game's state holds it from the move's end), when the table has agents.

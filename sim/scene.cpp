@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "base/error.h"
 #include "policy/maze.h"
 #include "policy/qlearning.h"
 #include "sim/policy_bridge.h"
@@ -39,6 +40,25 @@ std::pair<std::string, std::string> Scene::Validate() const {
     return {problem.substr(0, colon) + ".position_m", problem.substr(colon + 2)};
   }
   if (const auto [key, what] = capture.Validate(); !key.empty()) return {"capture." + key, what};
+  // each other boat as its own scene: its start and goal where the scene's would have to be, and
+  // its maze fit for training; then no two boats starting within two hull lengths of each other.
+  for (size_t i = 0; i < boats.size(); ++i) {
+    const std::string key = "boats[" + std::to_string(i) + "].";
+    const Scene b = AsBoat(i + 1);
+    std::pair<std::string, std::string> problem = b.ValidatePlaces();
+    if (problem.first.empty() && boats[i].controller == BoatController::kPolicy) {
+      if (const std::string maze = MazeProblem(BuildMaze(MazeSpecFromScene(b))); !maze.empty()) {
+        const size_t colon = maze.find(':');
+        problem = {maze.substr(0, colon) + ".position_m", maze.substr(colon + 2)};
+      }
+    }
+    if (!problem.first.empty()) return {key + problem.first, problem.second};
+    for (size_t j = 0; j <= i; ++j) {
+      const Eigen::Vector2d other = j == 0 ? start.position_m : boats[j - 1].start.position_m;
+      if ((boats[i].start.position_m - other).norm() < 2.0 * boat.hull.length_m)
+        return {key + "start.position_m", "must lie at least two hull lengths from boat " + std::to_string(j) + "'s start"};
+    }
+  }
   // a soft sail's camber blows to leeward on either tack; head to wind it has no side, so the
   // lift must fade out there (luff_deg) or it would jump from one tack's to the other's.
   for (const auto& [foil_name, foil] : {std::pair<const char*, const FoilParams*>{"keel", &boat.keel}, {"rudder", &boat.rudder}, {"sail", &boat.sail}})
@@ -53,6 +73,21 @@ std::pair<std::string, std::string> Scene::Validate() const {
                                      " kg, but the hull displaces at most " + std::to_string(can_float_kg) + " kg"};
   }
   return {};
+}
+
+void Scene::RequireOneBoat() const {
+  if (!boats.empty())
+    throw InputError("boats: the scene has " + std::to_string(boats.size() + 1) +
+                     " boats; this sails one (tacksim fleet sails a pool of several)");
+}
+
+Scene Scene::AsBoat(size_t i) const {
+  Scene s = *this;
+  s.boats.clear();
+  if (i == 0) return s;
+  s.start = boats[i - 1].start;
+  s.goal = boats[i - 1].goal;
+  return s;
 }
 
 // where things stand: the boat, the goal, the obstacles and the blowers against the pool and

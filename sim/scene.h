@@ -69,6 +69,24 @@ struct GoalParams {
   }
 };
 
+/// How another boat of the pool is sailed: the scene's policy (its mode, trained for this boat's
+/// start and goal) through the executor, or holding its start heading.
+enum class BoatController { kPolicy, kHoldHeading };
+
+/// Another boat in the pool (sim/fleet.h): the scene's boat, started and sent elsewhere.
+struct OtherBoatParams {
+  StartParams start;
+  GoalParams goal;
+  BoatController controller = BoatController::kPolicy;
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Struct("start", start);
+    a.Struct("goal", goal);
+    a.Enum("controller", controller, {{BoatController::kPolicy, "policy"}, {BoatController::kHoldHeading, "hold_heading"}});
+  }
+};
+
 /// Ceiling motion capture: samples the true pose at its rate, adds noise, delivers it late.
 struct MocapParams {
   double rate_hz = 120.0;              ///< must divide physics.rate_hz
@@ -348,6 +366,7 @@ struct Scene {
   std::vector<ObstacleParams> obstacles;
   StartParams start;
   GoalParams goal;
+  std::vector<OtherBoatParams> boats;  ///< other boats in the pool besides this one (boat 0)
   BoatParams boat;
   SensorParams sensors;
   ControlParams control;
@@ -365,6 +384,7 @@ struct Scene {
     a.List("obstacles", obstacles);
     a.Struct("start", start);
     a.Struct("goal", goal);
+    a.List("boats", boats);
     a.BoatFile("boat", boat);
     a.Struct("sensors", sensors);
     a.Struct("control", control);
@@ -378,6 +398,12 @@ struct Scene {
   /// Checks that involve more than one field. Returns (key path, what is wrong) of the first
   /// problem, or an empty key when the scene is consistent.
   std::pair<std::string, std::string> Validate() const;
+  /// Throws InputError (naming `boats` and tacksim fleet) when the scene has other boats: what
+  /// sails one boat (an Episode, a batch, a sweep, a suite) calls it before it starts.
+  void RequireOneBoat() const;
+  /// This scene as boat `i` of the pool sails it: boat 0 is the scene itself; boat i ≥ 1 has
+  /// boats[i − 1]'s start and goal (and no other boats of its own).
+  Scene AsBoat(size_t i) const;
   /// The part of Validate() about where things stand (pool, start, goal, obstacles, blowers).
   std::pair<std::string, std::string> ValidatePlaces() const;
 

@@ -467,6 +467,7 @@ std::string SceneSha256(const Scene& s) {
   if (j["physics"]["preset"] == "default") j["physics"].erase("preset");
   for (auto& o : j["obstacles"])
     if (o["motion"]["kind"] == "none") o.erase("motion");
+  if (j["boats"].empty()) j.erase("boats");
   // the game's times are read only by policy mode moving
   if (j["policy"]["mode"] != "moving") j["policy"].erase("cell_time_s"), j["policy"].erase("cell_time_spread");
   const std::string text = j.dump(2);

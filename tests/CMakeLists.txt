@@ -24,7 +24,7 @@ tacksim_test_program(sim_tests tacksim_sim
   sim/output_test.cpp sim/moving_obstacle_test.cpp)
 # the precision check reaches into Bullet itself.
 target_link_libraries(sim_tests PRIVATE PkgConfig::BULLET)
-tacksim_test_program(batch_tests tacksim_batch batch/batch_test.cpp batch/suite_test.cpp)
+tacksim_test_program(batch_tests tacksim_batch batch/batch_test.cpp batch/suite_test.cpp batch/fleet_test.cpp)
 tacksim_test_program(sim2real_tests tacksim_sim2real
   sim2real/metrics_test.cpp sim2real/mocap_log_test.cpp sim2real/replay_test.cpp sim2real/fit_test.cpp
   sim2real/motion_stats_test.cpp)

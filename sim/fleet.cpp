@@ -1,0 +1,80 @@
+#include "sim/fleet.h"
+
+#include "sim/executor.h"
+#include "sim/policy_bridge.h"
+
+namespace tacksim {
+
+std::vector<std::shared_ptr<const Policy>> FleetPolicies(const Scene& scene) {
+  std::vector<std::shared_ptr<const Policy>> out;
+  for (size_t i = 0; i <= scene.boats.size(); ++i) {
+    const bool hold = i > 0 && scene.boats[i - 1].controller == BoatController::kHoldHeading;
+    out.push_back(hold ? nullptr : LoadOrTrainPolicy(scene.AsBoat(i), ""));
+  }
+  return out;
+}
+
+std::vector<FleetBoatResult> RunFleet(const Scene& scene, uint64_t seed,
+                                      const std::vector<std::shared_ptr<const Policy>>& policies) {
+  const size_t n = scene.boats.size() + 1;
+  std::vector<std::unique_ptr<Episode>> boats;
+  for (size_t i = 0; i < n; ++i) {
+    const Scene s = scene.AsBoat(i);
+    std::unique_ptr<Guidance> g;
+    if (i < policies.size() && policies[i]) {
+      g = std::make_unique<PolicyExecutor>(policies[i], s);
+    } else {
+      g = std::make_unique<HoldHeading>(s.start.heading_rad);
+    }
+    boats.push_back(std::make_unique<Episode>(s, seed, std::move(g)));
+    boats.back()->set_logging(false);
+    boats.back()->AddOtherBoats(n - 1);
+  }
+  std::vector<FleetBoatResult> out(n);
+  std::vector<Episode::BoatPlace> places(n);
+  std::vector<Episode::BoatPlace> others(n - 1);
+  for (;;) {
+    bool sailing = false;
+    for (size_t i = 0; i < n; ++i) {
+      const BoatState& st = boats[i]->state();
+      places[i] = {st.p_world.head<2>(), st.v_world.head<2>(), st.yaw_rad, !boats[i]->done()};
+      sailing = sailing || !boats[i]->done();
+    }
+    if (!sailing) break;
+    // each world gets the others where they are now (a step's lag, 1/240 s by default), then all
+    // step: the order of the boats does not matter.
+    for (size_t i = 0; i < n; ++i) {
+      if (boats[i]->done()) continue;
+      for (size_t j = 0, k = 0; j < n; ++j)
+        if (j != i) others[k++] = places[j];
+      boats[i]->PlaceOtherBoats(others);
+    }
+    std::vector<bool> was_done(n);
+    for (size_t i = 0; i < n; ++i) {
+      was_done[i] = boats[i]->done();
+      if (!was_done[i]) boats[i]->Step();
+    }
+    // a contact between two boats, seen in either's world, ends both at this step.
+    for (size_t i = 0; i < n; ++i) {
+      const int s = boats[i]->struck_boat();
+      if (was_done[i] || s < 0 || boats[i]->outcome() != Outcome::kCollision) continue;
+      const size_t j = static_cast<size_t>(s) < i ? static_cast<size_t>(s) : static_cast<size_t>(s) + 1;
+      out[i].struck_boat = static_cast<int>(j);
+      if (!was_done[j]) {
+        boats[j]->EndAs(Outcome::kCollision);
+        if (boats[j]->outcome() == Outcome::kCollision && out[j].struck_boat < 0) out[j].struck_boat = static_cast<int>(i);
+      }
+    }
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const Episode& e = *boats[i];
+    out[i].outcome = e.outcome();
+    out[i].time_s = e.time_s();
+    out[i].steps = e.steps();
+    out[i].min_clearance_m = e.stats().min_clearance_m;
+    out[i].path_length_m = e.stats().path_length_m;
+  }
+  return out;
+}
+
+}  // namespace tacksim

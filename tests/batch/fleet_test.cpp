@@ -1,0 +1,142 @@
+// several boats in one pool: a contact between two boats ends both runs as `collision` at the
+// same step; a boat far from the others sails as it sails alone; the runs do not depend on the
+// threads; the scene's boats are checked like its own boat.
+
+#include "batch/fleet_runs.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "base/error.h"
+#include "batch/batch.h"
+#include "batch/runs.h"
+#include "batch/suite.h"
+#include "sim/policy_bridge.h"
+#include "sim/scene_io.h"
+
+namespace tacksim {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kScenes = std::string(TACKSIM_SOURCE_DIR) + "/scenes";
+
+// two boats on a beam reach toward each other across the pool at y = 3 m, 3 m apart.
+Scene HeadOn(const std::string& second = "[5.5, 3.0]") {
+  return LoadSceneFromString(
+      "extends: testbed.yaml\n"
+      "start: {position_m: [2.5, 3.0], heading_deg: 0}\n"
+      "boats:\n"
+      "  - start: {position_m: " + second + ", heading_deg: 180}\n"
+      "    goal: {position_m: [4.0, 9.5]}\n"
+      "    controller: hold_heading\n",
+      "head_on.yaml", kScenes);
+}
+
+TEST(FleetTest, TwoBoatsThatMeetBothEndInCollisionAtTheSameStep) {
+  const Scene s = HeadOn();
+  const std::vector<FleetBoatResult> r = RunFleet(s, 3, {nullptr, nullptr});  // both hold their headings
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r[0].outcome, Outcome::kCollision);
+  EXPECT_EQ(r[1].outcome, Outcome::kCollision);
+  EXPECT_EQ(r[0].steps, r[1].steps);
+  EXPECT_EQ(r[0].struck_boat, 1);
+  EXPECT_EQ(r[1].struck_boat, 0);
+  EXPECT_LT(r[0].time_s, 20.0);
+  EXPECT_LT(r[0].min_clearance_m, 0.01) << "the clearance counts the other boat's hull";
+  // they meet where the gap between the bows closes: the two paths add up to the 3 m between the
+  // starts less a hull's length (each bow is half a hull ahead of its centre), within the few
+  // centimetres the boats sag off the line
+  EXPECT_NEAR(r[0].path_length_m + r[1].path_length_m, 3.0 - s.boat.hull.length_m, 0.1);
+  // the rule that makes it so when only one world sees the contact: EndAs ends a run that goes
+  // on, and leaves one that has ended as it ended
+  Episode e(s.AsBoat(1), 3, std::make_unique<HoldHeading>(kPi));
+  e.Step();
+  e.EndAs(Outcome::kCollision);
+  EXPECT_EQ(e.outcome(), Outcome::kCollision);
+  e.EndAs(Outcome::kGoal);
+  EXPECT_EQ(e.outcome(), Outcome::kCollision);
+  // alone, neither is struck then: each sails on past that step
+  for (size_t i = 0; i < 2; ++i) {
+    const std::vector<FleetBoatResult> alone = RunFleet(s.AsBoat(i), 3, {nullptr});
+    ASSERT_EQ(alone.size(), 1u);
+    EXPECT_GT(alone[0].steps, r[i].steps) << i;
+    EXPECT_EQ(alone[0].struck_boat, -1);
+  }
+}
+
+TEST(FleetTest, ABoatFarFromTheOthersSailsAsItSailsAloneAndTheRunsDoNotDependOnTheThreads) {
+  // the second boat holds its heading in a corner, 5 m from the first boat's course
+  const Scene s = HeadOn("[7.2, 1.0]");
+  const auto policy = LoadOrTrainPolicy(s.AsBoat(0), "");
+  const std::vector<FleetBoatResult> r = RunFleet(s, 5, {policy, nullptr});
+  const RunRecord alone = RunPolicyEpisode(MakeSceneModel(s.AsBoat(0)), policy, 5, false);
+  EXPECT_EQ(r[0].outcome, alone.outcome);
+  EXPECT_EQ(r[0].time_s, alone.time_s);
+  EXPECT_EQ(r[0].path_length_m, alone.path_length_m);
+  EXPECT_EQ(r[1].struck_boat, -1);
+  // the pool of two_boats.yaml over six seeds, on one thread and on two
+  const Scene two = LoadScene(kScenes + "/two_boats.yaml");
+  long last = 0;
+  const auto one = RunFleetSeeds(two, 10, 6, 1, [&](long done) { EXPECT_EQ(done, ++last); });
+  EXPECT_EQ(last, 6);
+  // result k is seed 10 + k's pool
+  const std::vector<FleetBoatResult> eleven = RunFleet(two, 11, FleetPolicies(two));
+  for (size_t b = 0; b < 2; ++b) {
+    EXPECT_EQ(one[1][b].steps, eleven[b].steps) << b;
+    EXPECT_EQ(one[1][b].path_length_m, eleven[b].path_length_m) << b;
+  }
+  EXPECT_NE(one[0][0].path_length_m, one[1][0].path_length_m) << "seeds 10 and 11 sail differently";
+  const std::string csv = FleetRunsCsv(one, 10);
+  EXPECT_EQ(csv, FleetRunsCsv(RunFleetSeeds(two, 10, 6, 2), 10));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 6 * 2);
+  EXPECT_THAT(csv, HasSubstr("\n10,0,"));
+  EXPECT_THAT(csv, HasSubstr("\n15,1,"));
+  const std::string summary = FleetSummaryCsv(one);
+  EXPECT_THAT(summary, HasSubstr("\n0,6,"));
+  EXPECT_THAT(summary, HasSubstr("\n1,6,"));
+}
+
+std::string ErrorOf(const std::string& boats) {
+  try {
+    LoadSceneFromString("extends: scenario3_c2f.yaml\nboats:\n" + boats, "b.yaml", kScenes);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(FleetTest, TheOtherBoatsAreCheckedLikeTheScenesOwnAndOneEpisodeRefusesAPoolOfSeveral) {
+  EXPECT_THAT(ErrorOf("  - start: {position_m: [2.0, 1.0]}\n"), HasSubstr("boats[0].start.position_m: must lie at least two hull lengths"));
+  EXPECT_THAT(ErrorOf("  - start: {position_m: [9.0, 1.0]}\n"), HasSubstr("boats[0].start.position_m"));
+  EXPECT_THAT(ErrorOf("  - start: {position_m: [6.0, 1.0]}\n    goal: {position_m: [4.0, 12.0]}\n"),
+              HasSubstr("boats[0].goal.position_m"));
+  EXPECT_THAT(ErrorOf("  - start: {position_m: [6.0, .nan]}\n"), HasSubstr("boats[0].start.position_m"));
+  EXPECT_THAT(ErrorOf("  - controller: drone\n"), HasSubstr("boats[0].controller"));
+  EXPECT_THAT(ErrorOf("  - start: {position_m: [6.0, 1.0]}\n    helm: 3\n"), HasSubstr("boats[0].helm"));
+  EXPECT_THAT(ErrorOf("  - start: {position_m: [6.0, 1.0]}\n  - start: {position_m: [6.3, 1.2]}\n"),
+              HasSubstr("boats[1].start.position_m: must lie at least two hull lengths from boat 1"));
+  const Scene two = LoadScene(kScenes + "/two_boats.yaml");
+  EXPECT_EQ(two.boats.size(), 1u);
+  EXPECT_NE(SceneSha256(two), SceneSha256(two.AsBoat(0)));
+  // a batch, a sweep or a suite of one boat refuses the pool before it writes anything
+  const std::string out = ::testing::TempDir() + "/fleet_refused_batch";
+  BatchOptions o;
+  o.seeds = 2;
+  o.out = out;
+  EXPECT_THROW(RunBatch(two, o, MpiContext{}, BatchHooks{}), InputError);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_THROW(LoadSuiteScene(kScenes + "/two_boats.yaml"), InputError);
+  try {
+    RunPolicyEpisode(MakeSceneModel(two), nullptr, 0, false);
+    FAIL() << "one episode sailed a pool of two boats";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("tacksim fleet"));
+  }
+}
+
+}  // namespace
+}  // namespace tacksim
