@@ -49,7 +49,7 @@ Transition Arrive(const Maze& m, const State& from, const State& next, bool vert
   const CellInfo& info = InfoOf(m, next);
   t.reward = info.reward;
   t.terminal = info.terminal;
-  t.outcome = OutcomeOfCell(m, info, next.fine ? m.CoarseOfFine(next.cell) : next.cell);
+  t.outcome = OutcomeOfCell(m, info, CoarseCellOf(m, next));
   return t;
 }
 
@@ -162,7 +162,7 @@ Transition StepAt(const Maze& m, const State& s, Action a, double t_s, double pa
     t.terminal = true;
     t.outcome = MazeOutcome::kCollision;
   }
-  t.next.obstacle = ObstacleFeature(m, t.next.fine ? m.CoarseOfFine(t.next.cell) : t.next.cell, end);
+  t.next.obstacle = ObstacleFeature(m, CoarseCellOf(m, t.next), end);
   return t;
 }
 

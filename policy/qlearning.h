@@ -59,6 +59,8 @@ State StateAt(const Maze& m, Vec2 p_m, int counter);
 inline const CellInfo& InfoOf(const Maze& m, const State& s) {
   return s.fine ? m.FineInfo(s.cell) : m.CoarseInfo(s.cell);
 }
+/// The coarse cell of a state (a fine state's: the coarse cell it lies in).
+inline Cell CoarseCellOf(const Maze& m, const State& s) { return s.fine ? m.CoarseOfFine(s.cell) : s.cell; }
 /// Max tack steps in the stage of `s`.
 int MaxTacks(const Maze& m, const State& s);
 

@@ -52,17 +52,22 @@ State PolicyExecutor::Observed() const {
 
 namespace {
 
-/// True when no point of the segment a–b (sampled every 10 cm) lies in an obstacle cell, coarse
-/// or fine; the fine cells are already grown by the boat's half-beam.
-bool ClearSight(const Maze& m, Vec2 a, Vec2 b) {
+/// True when `clear(q)` holds at every point q of the segment a–b past a, sampled every 10 cm.
+template <class Clear>
+bool ClearAlong(Vec2 a, Vec2 b, const Clear& clear) {
   const double len = std::hypot(b.x - a.x, b.y - a.y);
   const int n = std::max(1, static_cast<int>(std::ceil(len / 0.1)));
   for (int i = 1; i <= n; ++i) {
     const double f = static_cast<double>(i) / n;
-    const State s = StateAt(m, {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)}, 0);
-    if (InfoOf(m, s).kind == CellKind::kObstacle) return false;
+    if (!clear(Vec2{a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)})) return false;
   }
   return true;
+}
+
+/// True when no point of the segment a–b lies in an obstacle cell, coarse or fine; the fine cells
+/// are already grown by the boat's half-beam.
+bool ClearSight(const Maze& m, Vec2 a, Vec2 b) {
+  return ClearAlong(a, b, [&](Vec2 q) { return InfoOf(m, StateAt(m, q, 0)).kind != CellKind::kObstacle; });
 }
 
 }  // namespace
@@ -72,15 +77,9 @@ Vec2 PolicyExecutor::LookAhead(Vec2 p, const State& now, Action first, double t_
   Transition t = StepAt(m, now, first, t_s);
   t_s += t.duration_s;
   Vec2 target = StateCentre(m, t.next);
-  // a line clear of the agents where they are now (sampled as ClearSight samples).
+  // a line clear of the agents where they are now
   const auto clear_of_agents = [&](Vec2 c) {
-    if (agents_.empty()) return true;
-    const int n = std::max(1, static_cast<int>(std::ceil(std::hypot(c.x - p.x, c.y - p.y) / 0.1)));
-    for (int i = 1; i <= n; ++i) {
-      const double f = static_cast<double>(i) / n;
-      if (ObstacleDistance({p.x + f * (c.x - p.x), p.y + f * (c.y - p.y)}) < clearance_m_) return false;
-    }
-    return true;
+    return agents_.empty() || ClearAlong(p, c, [&](Vec2 q) { return ObstacleDistance(q) >= clearance_m_; });
   };
   for (int k = 1; k < lookahead_; ++k) {
     if (t.terminal || InfoOf(m, t.next).kind != CellKind::kFree) break;
@@ -211,7 +210,8 @@ GuidanceCommand PolicyExecutor::Update(const SensedPose& sensed, double t_s) {
   if (tracker_.started() && state_.fine) stats_.fine_time_s += t_s - last_t_;
   last_t_ = t_s;
   const bool moved = Track(p);
-  if (!agents_.empty() && moved) feature_ = ObstacleFeature(m, state_.fine ? m.CoarseOfFine(state_.cell) : state_.cell, t_s);
+  const Cell coarse = CoarseCellOf(m, state_);
+  if (!agents_.empty() && moved) feature_ = ObstacleFeature(m, coarse, t_s);
   for (size_t i = 0; i < agents_.size(); ++i) {
     if (agents_[i].moving()) footprints_[i] = Footprint(PlacedAt(agents_[i], t_s));
   }
@@ -220,7 +220,6 @@ GuidanceCommand PolicyExecutor::Update(const SensedPose& sensed, double t_s) {
   cmd.mode = state_.fine ? GuidanceMode::kFine : GuidanceMode::kCoarse;
   cmd.cell_col = state_.cell.col;
   cmd.cell_row = state_.cell.row;
-  const Cell coarse = state_.fine ? m.CoarseOfFine(state_.cell) : state_.cell;
   const CellInfo& info = InfoOf(m, state_);
   Vec2 target;
   if (info.kind == CellKind::kGoalRow) {

@@ -33,6 +33,7 @@ std::vector<FleetBoatResult> RunFleet(const Scene& scene, uint64_t seed,
   std::vector<FleetBoatResult> out(n);
   std::vector<Episode::BoatPlace> places(n);
   std::vector<Episode::BoatPlace> others(n - 1);
+  std::vector<bool> was_done(n);
   for (;;) {
     bool sailing = false;
     for (size_t i = 0; i < n; ++i) {
@@ -49,7 +50,6 @@ std::vector<FleetBoatResult> RunFleet(const Scene& scene, uint64_t seed,
         if (j != i) others[k++] = places[j];
       boats[i]->PlaceOtherBoats(others);
     }
-    std::vector<bool> was_done(n);
     for (size_t i = 0; i < n; ++i) {
       was_done[i] = boats[i]->done();
       if (!was_done[i]) boats[i]->Step();
