@@ -11,13 +11,20 @@ namespace tacksim {
 
 std::vector<std::vector<FleetBoatResult>> RunFleetSeeds(const Scene& scene, uint64_t first_seed, int seeds, int jobs,
                                                         const std::function<void(long done)>& progress) {
-  const std::vector<std::shared_ptr<const Policy>> policies = FleetPolicies(scene);
+  return RunFleetSeeds(scene, FleetPolicies(scene), first_seed, seeds, jobs, progress);
+}
+
+std::vector<std::vector<FleetBoatResult>> RunFleetSeeds(const Scene& scene,
+                                                        const std::vector<std::shared_ptr<const Policy>>& policies,
+                                                        uint64_t first_seed, int seeds, int jobs,
+                                                        const std::function<void(long done)>& progress,
+                                                        const std::vector<Episode::ActuatorSource>& sources) {
   std::vector<std::vector<FleetBoatResult>> out(static_cast<size_t>(seeds));
   std::vector<bool> finished(out.size(), false);
   std::mutex m;
   size_t reported = 0;
   ParallelFor(out.size(), jobs, [&](size_t k) {
-    std::vector<FleetBoatResult> r = RunFleet(scene, first_seed + k, policies);
+    std::vector<FleetBoatResult> r = RunFleet(scene, first_seed + k, policies, sources);
     std::lock_guard<std::mutex> lock(m);
     out[k] = std::move(r);
     finished[k] = true;

@@ -7,6 +7,7 @@
 #include "base/csv.h"
 #include "base/error.h"
 #include "base/format.h"
+#include "batch/fleet_runs.h"
 #include "batch/runs.h"
 #include "policy/qlearning.h"
 #include "sim/policy_bridge.h"
@@ -32,6 +33,30 @@ std::shared_ptr<const Policy> PolicyFor(const SuiteScene& s, SuitePolicy p) {
 
 const Scene& SceneFor(const SuiteScene& s, SuitePolicy p) {
   return p == SuitePolicy::kCoarse ? s.coarse : p == SuitePolicy::kMoving ? s.moving : s.c2f;
+}
+
+// a scene with other boats: `p` sails boat 0, the others as the file has them; boat 0's runs.
+void SailPool(const SuiteScene& s, SuitePolicy p, const SuiteOptions& o, const std::function<void()>& tick,
+              const std::function<void(const RunRecord&)>& add) {
+  std::vector<std::shared_ptr<const Policy>> policies = FleetPolicies(s.pool);
+  policies[0] = PolicyFor(s, p);
+  const auto runs = RunFleetSeeds(SceneFor(s, p), policies, o.first_seed, o.seeds, o.jobs, [&](long) { tick(); });
+  for (size_t k = 0; k < runs.size(); ++k) {
+    const FleetBoatResult& b = runs[k][0];
+    RunRecord r;
+    r.seed = o.first_seed + k;
+    r.outcome = b.outcome;
+    r.time_s = b.time_s;
+    r.min_clearance_m = b.min_clearance_m;
+    r.path_length_m = b.path_length_m;
+    r.heading_rms_deg = b.heading_rms_deg;
+    r.max_heel_deg = b.max_heel_deg;
+    r.tacks = b.tacks;
+    r.fine_entries = b.fine_entries;
+    r.fine_time_s = b.fine_time_s;
+    r.diverged_reason = b.diverged_reason;
+    add(r);
+  }
 }
 
 constexpr SuitePolicy kAllPolicies[] = {SuitePolicy::kExecutorAlone, SuitePolicy::kCoarse, SuitePolicy::kCoarseToFine,
@@ -82,9 +107,14 @@ std::vector<SuitePolicy> ParseSuitePolicies(const std::string& text, const std::
 
 SuiteScene LoadSuiteScene(const std::string& file) {
   const SceneSource source(file);
-  source.With({}).RequireOneBoat();
+  const Scene pool = source.With({});
+  for (size_t i = 0; i < pool.boats.size(); ++i)
+    if (pool.boats[i].controller == BoatController::kRecorded)
+      throw InputError(file + ": boats[" + std::to_string(i) + "].controller: recorded: a suite does not replay commands "
+                       "(tacksim fleet does)");
   return {file, source.With({ParseOverride("policy.mode=coarse")}), source.With({ParseOverride("policy.mode=c2f")}),
-          source.With({ParseOverride("policy.mode=moving"), ParseOverride("policy.episodes=" + std::to_string(kMovingEpisodes))})};
+          source.With({ParseOverride("policy.mode=moving"), ParseOverride("policy.episodes=" + std::to_string(kMovingEpisodes))}),
+          source.With({})};
 }
 
 double McNemarExact(int b, int c) {
@@ -116,12 +146,22 @@ std::vector<SuiteCell> RunSuite(const std::vector<SuiteScene>& scenes, const Sui
       std::vector<Outcome> outcomes;
       BatchAccumulator acc;
       cell.runs_csv = RunsCsvHeader();
-      RunSeeds(SceneFor(s, p), PolicyFor(s, p), o.first_seed, indices, o.jobs, [&](const RunRecord& r) {
+      const auto tick = [&] {
+        if (progress) progress(++done, total);
+      };
+      const auto add = [&](const RunRecord& r) {
         acc.Add(r);
         outcomes.push_back(r.outcome);
         cell.runs_csv += RunsCsvRow(r);
-        if (progress) progress(++done, total);
-      });
+      };
+      if (s.pool.boats.empty()) {
+        RunSeeds(SceneFor(s, p), PolicyFor(s, p), o.first_seed, indices, o.jobs, [&](const RunRecord& r) {
+          add(r);
+          tick();
+        });
+      } else {
+        SailPool(s, p, o, tick, add);
+      }
       cell.stats = acc.Stats();
       if (p == SuitePolicy::kExecutorAlone) {
         executor = outcomes;

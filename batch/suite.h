@@ -36,12 +36,15 @@ struct SuiteOptions {
 };
 
 /// One scene of the suite: its file and the scene as each policy sails it (the file with
-/// `policy.mode` set to the policy's maze; moving also with kMovingEpisodes).
+/// `policy.mode` set to the policy's maze; moving also with kMovingEpisodes). A scene with other
+/// boats (`boats`) is sailed as a pool (RunFleet): the policy sails boat 0, the others sail as the
+/// file has them (`pool`), the same for every policy, and boat 0's runs fill the table.
 struct SuiteScene {
   std::string file;
   Scene coarse, c2f, moving;
+  Scene pool;  ///< the file as written (its other boats' tables are trained from it)
 };
-/// Loads `file` three times (policy.mode coarse, c2f and moving); InputError as LoadScene.
+/// Loads `file` (as written, and with policy.mode coarse, c2f and moving); InputError as LoadScene.
 SuiteScene LoadSuiteScene(const std::string& file);
 
 /// McNemar's exact two-sided test: of the seeds where two policies differ, `b` went one way and

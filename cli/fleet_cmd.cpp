@@ -11,6 +11,7 @@
 #include "batch/fleet_runs.h"
 #include "cli/commands.h"
 #include "cli/flags.h"
+#include "sim2real/replay.h"
 
 namespace tacksim {
 namespace {
@@ -27,10 +28,14 @@ int RunFleetCmd(const FleetArgs& a) {
   if (a.seeds < 1) throw InputError("--seeds: must be >= 1");
   const Scene scene = LoadSceneWithSets(a.scene, a.sets);
   if (scene.boats.empty()) throw InputError(a.scene + ": boats: the scene has one boat (tacksim batch sails it)");
+  std::vector<LogCommands> commands;  // the recorded boats' (read before anything is written)
+  const std::vector<Episode::ActuatorSource> sources = RecordedBoatSources(scene, &commands);
+  const std::vector<std::shared_ptr<const Policy>> policies = FleetPolicies(scene);
   const OutputDir out_dir(a.out);
   Progress progress(a.seeds, "fleet");
   const auto t0 = std::chrono::steady_clock::now();
-  const auto runs = RunFleetSeeds(scene, a.first_seed, a.seeds, ResolveJobs(a.jobs), [&](long done) { progress.Tick(done); });
+  const auto runs = RunFleetSeeds(scene, policies, a.first_seed, a.seeds, ResolveJobs(a.jobs),
+                                  [&](long done) { progress.Tick(done); }, sources);
   progress.Finish();
   const std::string summary = FleetSummaryCsv(runs);
   OutputSet files;

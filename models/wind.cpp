@@ -77,4 +77,25 @@ Eigen::Vector3d CurrentVelocity(const CurrentParams& c, const Eigen::Vector3d& v
   return v;
 }
 
+double WakeDeficit(const SailWake& w, double decay, const Eigen::Vector2d& p_world) {
+  const double speed = w.apparent_mps.norm();
+  if (!(speed > 0.0) || !(w.thrust_coefficient > 0.0)) return 0.0;
+  const Eigen::Vector2d axis = w.apparent_mps / speed, d = p_world - w.p_world;
+  const double x = d.dot(axis);
+  if (x <= 0.0) return 0.0;
+  const double spread = w.radius_m + decay * x;
+  if (std::abs(axis.x() * d.y() - axis.y() * d.x()) > spread) return 0.0;
+  const double r = w.radius_m / spread;
+  return (1.0 - std::sqrt(1.0 - std::min(w.thrust_coefficient, 1.0))) * r * r;
+}
+
+double WakeFactor(const std::vector<SailWake>& wakes, double decay, const Eigen::Vector2d& p_world) {
+  double sum = 0.0;
+  for (const SailWake& w : wakes) {
+    const double d = WakeDeficit(w, decay, p_world);
+    sum += d * d;
+  }
+  return std::max(0.0, 1.0 - std::sqrt(sum));
+}
+
 }  // namespace tacksim

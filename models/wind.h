@@ -141,4 +141,25 @@ struct CurrentParams {
 /// Horizontal water velocity (world, m/s) given the wind just above the surface there.
 Eigen::Vector3d CurrentVelocity(const CurrentParams& c, const Eigen::Vector3d& v_wind_world);
 
+/// One sail's wind shadow, as the boats downwind of it meet it (several boats in one pool,
+/// docs/physics.md "Wind shadow"): the sail's centre of effort, the apparent wind there (world,
+/// where the air goes past the sail: the shadow trails the sail along it, Dellenbaugh 2004), the
+/// sail's force coefficient along that wind C_T = F·â / (q·A), and its equivalent radius √(A/π).
+struct SailWake {
+  Eigen::Vector2d p_world{0.0, 0.0};
+  Eigen::Vector2d apparent_mps{0.0, 0.0};
+  double thrust_coefficient = 0.0;
+  double radius_m = 0.0;
+};
+
+/// The fraction of the wind speed that `w`'s shadow takes away at `p_world`, Jensen's (1983)
+/// top-hat wake: at x metres downstream along the apparent wind and within r0 + k·x of its axis,
+/// δ = (1 − √(1 − min(C_T, 1)))·(r0 / (r0 + k·x))²; 0 upstream, beside it, or without wind.
+/// `decay` is the wake's spread k.
+double WakeDeficit(const SailWake& w, double decay, const Eigen::Vector2d& p_world);
+
+/// The factor on the wind speed at `p_world` in the shadows of `wakes`: 1 − √(Σ δᵢ²) (the root
+/// sum of squares of Katić, Højstrup & Jensen 1986), never below 0.
+double WakeFactor(const std::vector<SailWake>& wakes, double decay, const Eigen::Vector2d& p_world);
+
 }  // namespace tacksim

@@ -223,7 +223,10 @@ bool Episode::ComputeForces() {
   // sail: the wind is sampled once, on the mast at the centre of effort's height (the jets vary
   // over metres, the boom swings the centre of effort by centimetres). The vane there sets the
   // boom; the flow past the centre of effort, which swings with the boom, makes the force.
-  wind_at_sail_ = (live_wind_ ? *live_wind_ : m.wind).Velocity(gusts_, p + R * m.r_masthead);
+  const Eigen::Vector3d masthead = p + R * m.r_masthead;
+  wind_at_sail_ = (live_wind_ ? *live_wind_ : m.wind).Velocity(gusts_, masthead);
+  // in the other boats' wind shadows (several boats in one pool, fleet.wake)
+  if (!wakes_.empty()) wind_at_sail_ *= WakeFactor(wakes_, scene_.fleet.wake.decay, masthead.head<2>());
   const Eigen::Vector3d wind_body = Rt * wind_at_sail_;
   awa_rad_ = ApparentWindAngle(wind_body - point_velocity(m.r_masthead));
   boom_rad_ = BoomAngle(sheet_.angle(), awa_rad_);
@@ -232,6 +235,18 @@ bool Episode::ComputeForces() {
       m.r_masthead + b.sail_ce_aft_m * Eigen::Vector3d(chord_sail.x(), chord_sail.y(), 0);
   const Eigen::Vector3d v_app_ce = wind_body - point_velocity(r_ce);
   w[kSail] = ForceAt(FoilForce(b.sail, ph.air_density_kgm3, chord_sail, v_app_ce), r_ce);
+  if (others_ > 0) {
+    // this sail's shadow on the other boats: where the apparent wind takes it, as strong as the
+    // sail's force along that wind.
+    const Eigen::Vector3d app = R * (wind_body - point_velocity(m.r_masthead));
+    const Eigen::Vector2d a2 = app.head<2>();
+    const double q_area = 0.5 * ph.air_density_kgm3 * a2.squaredNorm() * b.sail.area_m2;
+    const Eigen::Vector3d f_world = R * w[kSail].force;
+    sail_wake_.p_world = masthead.head<2>();
+    sail_wake_.apparent_mps = a2;
+    sail_wake_.thrust_coefficient = q_area > 0.0 ? std::max(0.0, f_world.head<2>().dot(a2.normalized()) / q_area) : 0.0;
+    sail_wake_.radius_m = std::sqrt(b.sail.area_m2 / kPi);
+  }
   // windage of mast, rigging and topsides, in the air's flow at its centre (same wind field).
   const Eigen::Vector3d v_app_windage = wind_body - point_velocity(m.r_windage);
   w[kWindage] =

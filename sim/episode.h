@@ -79,11 +79,23 @@ struct GuidanceCommand {
   double bear_away_max_rad = kInf;   ///< how far past `heading_rad` the helm may bear away
 };
 
+/// Another boat of the pool where it is (sim/fleet.h): its centre, velocity and yaw, whether it
+/// is still in the water (a boat whose run is over is not), and its sail's wind shadow.
+struct BoatPlace {
+  Eigen::Vector2d p_world{0.0, 0.0}, v_world{0.0, 0.0};
+  double yaw_rad = 0.0;
+  bool in_water = true;
+  SailWake wake;
+};
+
 /// The layer above the PID: a fixed heading here, the Q-table executor later.
 class Guidance {
  public:
   virtual ~Guidance() = default;
   virtual GuidanceCommand Update(const SensedPose& sensed, double t_s) = 0;
+  /// The other boats of the pool as they are now (called before each step of a fleet's boat
+  /// whose scene has `fleet.see_boats`); guidance that keeps clear of them reads it.
+  virtual void SeeOtherBoats(const std::vector<BoatPlace>& /*others*/) {}
 };
 
 /// Holds one heading.
@@ -219,14 +231,14 @@ class Episode {
   /// kinematic boxes its boat strikes (outcome `collision`, struck_boat() says which) and measures
   /// its clearance against; out of the water until placed. Call before the first Step.
   void AddOtherBoats(size_t n);
-  /// Where the other boats will be at the end of the next Step: x, y (m), yaw (rad) each, in the
-  /// order added; a boat not in the water (its run over) is put far outside the pool.
-  struct BoatPlace {
-    Eigen::Vector2d p_world{0.0, 0.0}, v_world{0.0, 0.0};
-    double yaw_rad = 0.0;
-    bool in_water = true;
-  };
+  /// Where the other boats will be at the end of the next Step, in the order added; a boat not
+  /// in the water (its run over) is put far outside the pool. With `fleet.wake.enabled` their
+  /// sails' shadows slow the wind at this boat's sail in the next Step; with `fleet.see_boats`
+  /// guidance is shown them (Guidance::SeeOtherBoats).
+  using BoatPlace = tacksim::BoatPlace;
   void PlaceOtherBoats(const std::vector<BoatPlace>& places);
+  /// This boat's sail's wind shadow as the last step left it (for the other boats of a pool).
+  const SailWake& sail_wake() const { return sail_wake_; }
   /// The other boat this one struck (its index as added), or -1.
   int struck_boat() const { return struck_boat_; }
   /// Ends the run now with `o` (another boat struck this one in that boat's world).
@@ -305,6 +317,8 @@ class Episode {
   double boom_rad_ = 0.0;
   Outcome outcome_ = Outcome::kRunning;
   size_t others_ = 0;  ///< other boats: the last `others_` kinematic bodies and footprints
+  std::vector<SailWake> wakes_;  ///< the other boats' sails' shadows on this one (fleet.wake)
+  SailWake sail_wake_;
   int struck_boat_ = -1;
   std::string diverged_reason_;
 

@@ -144,6 +144,11 @@ void Episode::PlaceOtherBoats(const std::vector<BoatPlace>& places) {
     f.cos_yaw = std::cos(p.yaw_rad);
     f.sin_yaw = std::sin(p.yaw_rad);
   }
+  wakes_.clear();
+  if (scene_.fleet.wake.enabled)
+    for (const BoatPlace& p : places)
+      if (p.in_water) wakes_.push_back(p.wake);
+  if (scene_.fleet.see_boats) guidance_->SeeOtherBoats(places);
 }
 
 void Episode::EndAs(Outcome o) {

@@ -36,12 +36,59 @@ PolicyExecutor::PolicyExecutor(std::shared_ptr<const Policy> policy, const Scene
       bear_away_rad_(scene.control.tack.enabled ? scene.control.tack.bear_away_rad : 0.0),
       clearance_m_(scene.control.clearance_m),
       tack_clearance_m_(scene.control.tack_clearance_m),
+      tack_s_(scene.control.tack.max_s),
+      fill_speed_mps_(scene.control.tack.fill_speed_mps),
       goal_m_{scene.goal.position_m.x(), scene.goal.position_m.y()},
       tracker_(policy_->maze) {
   // a moving obstacle where it begins, for a table that plans for a standing one; a table with
   // obstacle agents sees them where they are at each update.
   for (const ObstacleParams& o : scene.obstacles) footprints_.emplace_back(PlacedAt(o, 0.0));
   if (!policy_->maze.spec.movers.empty()) agents_ = scene.obstacles;
+  hull_box_.size_m = {scene.boat.hull.length_m, scene.boat.hull.beam_m};
+}
+
+bool KeepsClearOf(Vec2 me, double my_yaw_rad, Vec2 other, double other_yaw_rad, double upwind_rad, double no_go_rad,
+                  double hull_length_m) {
+  // in stays: past the middle of the no-go zone (a close-hauled boat pinches into its edge)
+  const auto tacking = [&](double yaw) { return std::abs(WrapAngle(yaw - upwind_rad)) < 0.5 * no_go_rad; };
+  if (tacking(my_yaw_rad)) return true;      // rule 13
+  if (tacking(other_yaw_rad)) return false;
+  // +1: heading port of the wind's axis, the wind over the starboard side (starboard tack)
+  const auto tack = [&](double yaw) { return WrapAngle(yaw - upwind_rad) >= 0.0 ? 1 : -1; };
+  const int mine = tack(my_yaw_rad), its = tack(other_yaw_rad);
+  if (mine != its) return mine < 0;  // rule 10: port tack keeps clear of starboard tack
+  const double rx = other.x - me.x, ry = other.y - me.y;
+  // rule 12: clear astern keeps clear of clear ahead
+  if (rx * std::cos(my_yaw_rad) + ry * std::sin(my_yaw_rad) > hull_length_m) return true;
+  if (-rx * std::cos(other_yaw_rad) - ry * std::sin(other_yaw_rad) > hull_length_m) return false;
+  // rule 11: overlapped, windward keeps clear
+  return -rx * std::cos(upwind_rad) - ry * std::sin(upwind_rad) > 0.0;
+}
+
+void PolicyExecutor::SeeOtherBoats(const std::vector<BoatPlace>& others) {
+  boats_.clear();
+  boat_velocities_.clear();
+  if (!tracker_.started()) return;  // not yet sensed: where it is is not known
+  for (const BoatPlace& b : others) {
+    if (!b.in_water) continue;
+    // rule 14: the right-of-way boat too avoids a boat that cannot keep clear (stalled) or is
+    // already close
+    const bool close = std::hypot(b.p_world.x() - last_p_.x, b.p_world.y() - last_p_.y) < 2.0 * tack_clearance_m_ ||
+                       b.v_world.norm() < fill_speed_mps_;
+    if (!close && !KeepsClearOf(last_p_, last_yaw_, {b.p_world.x(), b.p_world.y()}, b.yaw_rad, upwind_rad_, no_go_rad_,
+                                hull_box_.size_m.x()))
+      continue;
+    hull_box_.center_m = b.p_world;
+    hull_box_.yaw_rad = b.yaw_rad;
+    boats_.emplace_back(hull_box_);
+    boat_velocities_.push_back({b.v_world.x(), b.v_world.y()});
+  }
+}
+
+double PolicyExecutor::TimeToSail(double distance_m) const {
+  // below this speed (a boat in stays) the other boats' motion is looked at over a bounded time
+  constexpr double kSlowest = 0.2;
+  return distance_m / std::max(speed_mps_, kSlowest);
 }
 
 State PolicyExecutor::Observed() const {
@@ -77,9 +124,13 @@ Vec2 PolicyExecutor::LookAhead(Vec2 p, const State& now, Action first, double t_
   Transition t = StepAt(m, now, first, t_s);
   t_s += t.duration_s;
   Vec2 target = StateCentre(m, t.next);
-  // a line clear of the agents where they are now
+  // a line clear of the agents where they are now, and of the other boats where they will be
   const auto clear_of_agents = [&](Vec2 c) {
-    return agents_.empty() || ClearAlong(p, c, [&](Vec2 q) { return ObstacleDistance(q) >= clearance_m_; });
+    if (agents_.empty() && boats_.empty()) return true;
+    return ClearAlong(p, c, [&](Vec2 q) {
+      const double ahead = TimeToSail(std::hypot(q.x - p.x, q.y - p.y));
+      return (agents_.empty() ? BoatDistance(q, ahead) : ObstacleDistance(q, ahead)) >= clearance_m_;
+    });
   };
   for (int k = 1; k < lookahead_; ++k) {
     if (t.terminal || InfoOf(m, t.next).kind != CellKind::kFree) break;
@@ -104,7 +155,7 @@ bool PolicyExecutor::Blocked(Vec2 p, double heading_rad, double distance_m) cons
     const Vec2 q{p.x + 0.1 * i * c, p.y + 0.1 * i * s};
     if (q.x < 0.0 || q.y < 0.0 || q.x >= m.spec.pool_width_m || q.y >= m.spec.pool_length_m) return true;
     if (InfoOf(m, StateAt(m, q, 0)).kind == CellKind::kBoundary) return true;
-    if (ObstacleDistance(q) < clearance_m_) return true;
+    if (ObstacleDistance(q, TimeToSail(0.1 * i)) < clearance_m_) return true;
   }
   return false;
 }
@@ -131,9 +182,18 @@ bool PolicyExecutor::ClearHeading(Vec2 p, double* heading_rad) const {
   return false;
 }
 
-double PolicyExecutor::ObstacleDistance(Vec2 p) const {
-  double d = kInf;
+double PolicyExecutor::ObstacleDistance(Vec2 p, double ahead_s) const {
+  double d = BoatDistance(p, ahead_s);
   for (const Footprint& f : footprints_) d = std::min(d, f.Distance({p.x, p.y}));
+  return d;
+}
+
+double PolicyExecutor::BoatDistance(Vec2 p, double ahead_s) const {
+  double d = kInf;
+  for (size_t i = 0; i < boats_.size(); ++i) {
+    const Vec2 v = boat_velocities_[i];
+    d = std::min(d, boats_[i].Distance({p.x - v.x * ahead_s, p.y - v.y * ahead_s}));
+  }
   return d;
 }
 
@@ -144,7 +204,10 @@ double PolicyExecutor::AvoidingHeading(Vec2 p, double bearing_rad) const {
   double heading = NoGoProjection(bearing_rad, upwind_rad_, no_go_rad_, last_side_);
   // a tack costs seconds: in open water a target just past the far edge of the no-go zone does
   // not call for one; nearing an obstacle, a tack that will be needed is made while there is room.
-  const double near_m = ObstacleDistance(p);
+  // a boat it keeps clear of counts as near when it will pass near here while a tack lasts
+  double near_m = ObstacleDistance(p);
+  for (double ahead = kBoatLookStep; !boats_.empty() && ahead <= tack_s_ + 1e-9; ahead += kBoatLookStep)
+    near_m = std::min(near_m, BoatDistance(p, ahead));
   if (far_side && std::abs(off_target) < no_go_rad_ + tack_margin_rad_ && near_m >= 2.0 * tack_clearance_m_) {
     heading = stay;
   }
@@ -208,6 +271,9 @@ GuidanceCommand PolicyExecutor::Update(const SensedPose& sensed, double t_s) {
   const Maze& m = policy_->maze;
   const Vec2 p{sensed.p_world.x(), sensed.p_world.y()};
   if (tracker_.started() && state_.fine) stats_.fine_time_s += t_s - last_t_;
+  if (tracker_.started() && t_s > last_t_) speed_mps_ = std::hypot(p.x - last_p_.x, p.y - last_p_.y) / (t_s - last_t_);
+  last_p_ = p;
+  last_yaw_ = sensed.yaw_rad;
   last_t_ = t_s;
   const bool moved = Track(p);
   const Cell coarse = CoarseCellOf(m, state_);

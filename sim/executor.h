@@ -19,6 +19,16 @@ namespace tacksim {
 /// nearer the bearing.
 double NoGoProjection(double bearing_rad, double upwind_rad, double no_go_rad, int tack_side = 0);
 
+/// Whether a boat at `me` heading `my_yaw_rad` must keep clear of one at `other` heading
+/// `other_yaw_rad`, by the right-of-way rules of sailing (World Sailing, Racing Rules of Sailing
+/// 2021–2024, rules 10–13; COLREGs rule 12 alike): a boat tacking (its heading inside the no-go
+/// zone past its middle) keeps clear; on opposite tacks the port-tack boat keeps clear (the wind over its port
+/// side: heading starboard of the wind's axis); on the same tack a boat clear astern keeps clear
+/// of one clear ahead (more than a hull length ahead along its heading), and when overlapped the
+/// windward boat keeps clear. Both boats tacking each keep clear.
+bool KeepsClearOf(Vec2 me, double my_yaw_rad, Vec2 other, double other_yaw_rad, double upwind_rad, double no_go_rad,
+                  double hull_length_m);
+
 /// The guidance action of a maze move.
 GuidanceAction GuidanceActionOf(Action a);
 
@@ -71,6 +81,13 @@ class PolicyExecutor : public Guidance {
     return tracker_.Next({sensed.p_world.x(), sensed.p_world.y()});
   }
   const ExecutorStats& stats() const { return stats_; }
+  /// The other boats this boat must keep clear of (KeepsClearOf, from where it was last sensed),
+  /// kept clear of from the next Update as the obstacles are (lookout, clearance, look-ahead),
+  /// each where its velocity takes it by the time the boat would be there; a boat with right of
+  /// way over this one is left out (this boat stands on) unless it is within twice the tack
+  /// clearance or slower than the tack's fill speed (rule 14: avoid contact if reasonably
+  /// possible); a boat out of the water is left out.
+  void SeeOtherBoats(const std::vector<BoatPlace>& others) override;
 
  private:
   /// Moves the tracker to `p`; true when its state changed (or this is the first sighting).
@@ -93,8 +110,13 @@ class PolicyExecutor : public Guidance {
 
   /// +1 when a heading points port of the wind's axis (upwind + [0, π)), −1 starboard.
   int SideOf(double heading_rad) const;
-  /// Distance (m) from `p` to the nearest obstacle footprint; +inf without obstacles.
-  double ObstacleDistance(Vec2 p) const;
+  /// Distance (m) from `p` to the nearest obstacle footprint; +inf without obstacles. The other
+  /// boats of a pool are where their velocity takes them in `ahead_s` seconds.
+  double ObstacleDistance(Vec2 p, double ahead_s = 0.0) const;
+  /// The same for the other boats alone.
+  double BoatDistance(Vec2 p, double ahead_s) const;
+  /// Seconds the boat takes to sail `distance_m` at its present speed (at least kSlowest).
+  double TimeToSail(double distance_m) const;
   /// True when the leg from `p` on `heading_rad` comes within the clearance of an obstacle, meets
   /// a border cell or leaves the pool within `distance_m` (the lookout distance when negative).
   bool Blocked(Vec2 p, double heading_rad, double distance_m = -1.0) const;
@@ -109,9 +131,17 @@ class PolicyExecutor : public Guidance {
   double upwind_rad_, no_go_rad_, approach_s_;
   int lookahead_;
   double tack_margin_rad_, lookout_m_, bear_away_rad_, clearance_m_, tack_clearance_m_;
+  double tack_s_, fill_speed_mps_;  ///< how long a tack may last (the helm's limit): a boat kept clear of is watched that far ahead
+  static constexpr double kBoatLookStep = 0.25;  ///< s, the other boats' motion sampled this often
   std::vector<Footprint> footprints_;
   /// with obstacle agents in the table: the scene's obstacles, whose footprints follow them.
   std::vector<ObstacleParams> agents_;
+  ObstacleParams hull_box_;        ///< the hull's footprint, for the other boats of a pool
+  std::vector<Footprint> boats_;   ///< the other boats' hulls where SeeOtherBoats last put them
+  std::vector<Vec2> boat_velocities_;  ///< and their velocities, m/s
+  Vec2 last_p_{0.0, 0.0};
+  double last_yaw_ = 0.0;
+  double speed_mps_ = 0.0;  ///< the boat's speed over the last control tick, from sensed positions
   int feature_ = 0;  ///< the agents' feature, taken at each change of the tracker's state
   Vec2 goal_m_;
   MazeTracker tracker_;

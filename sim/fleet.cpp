@@ -1,5 +1,6 @@
 #include "sim/fleet.h"
 
+#include "base/error.h"
 #include "sim/executor.h"
 #include "sim/policy_bridge.h"
 
@@ -8,14 +9,15 @@ namespace tacksim {
 std::vector<std::shared_ptr<const Policy>> FleetPolicies(const Scene& scene) {
   std::vector<std::shared_ptr<const Policy>> out;
   for (size_t i = 0; i <= scene.boats.size(); ++i) {
-    const bool hold = i > 0 && scene.boats[i - 1].controller == BoatController::kHoldHeading;
+    const bool hold = i > 0 && scene.boats[i - 1].controller != BoatController::kPolicy;
     out.push_back(hold ? nullptr : LoadOrTrainPolicy(scene.AsBoat(i), ""));
   }
   return out;
 }
 
 std::vector<FleetBoatResult> RunFleet(const Scene& scene, uint64_t seed,
-                                      const std::vector<std::shared_ptr<const Policy>>& policies) {
+                                      const std::vector<std::shared_ptr<const Policy>>& policies,
+                                      const std::vector<Episode::ActuatorSource>& sources) {
   const size_t n = scene.boats.size() + 1;
   std::vector<std::unique_ptr<Episode>> boats;
   for (size_t i = 0; i < n; ++i) {
@@ -28,17 +30,23 @@ std::vector<FleetBoatResult> RunFleet(const Scene& scene, uint64_t seed,
     }
     boats.push_back(std::make_unique<Episode>(s, seed, std::move(g)));
     boats.back()->set_logging(false);
+    if (i > 0 && scene.boats[i - 1].controller == BoatController::kRecorded) {
+      if (i >= sources.size() || !sources[i])
+        throw InputError("boats[" + std::to_string(i - 1) + "].controller: recorded: its commands (" + scene.boats[i - 1].commands +
+                         ") are replayed by tacksim fleet only");
+      boats.back()->set_actuator_source(sources[i]);
+    }
     boats.back()->AddOtherBoats(n - 1);
   }
   std::vector<FleetBoatResult> out(n);
-  std::vector<Episode::BoatPlace> places(n);
-  std::vector<Episode::BoatPlace> others(n - 1);
+  std::vector<BoatPlace> places(n);
+  std::vector<BoatPlace> others(n - 1);
   std::vector<bool> was_done(n);
   for (;;) {
     bool sailing = false;
     for (size_t i = 0; i < n; ++i) {
       const BoatState& st = boats[i]->state();
-      places[i] = {st.p_world.head<2>(), st.v_world.head<2>(), st.yaw_rad, !boats[i]->done()};
+      places[i] = {st.p_world.head<2>(), st.v_world.head<2>(), st.yaw_rad, !boats[i]->done(), boats[i]->sail_wake()};
       sailing = sailing || !boats[i]->done();
     }
     if (!sailing) break;
@@ -73,6 +81,14 @@ std::vector<FleetBoatResult> RunFleet(const Scene& scene, uint64_t seed,
     out[i].steps = e.steps();
     out[i].min_clearance_m = e.stats().min_clearance_m;
     out[i].path_length_m = e.stats().path_length_m;
+    out[i].heading_rms_deg = e.stats().HeadingRms() * kRadToDeg;
+    out[i].max_heel_deg = e.stats().max_abs_roll_rad * kRadToDeg;
+    if (const auto* ex = dynamic_cast<const PolicyExecutor*>(&e.guidance())) {
+      out[i].tacks = ex->stats().tacks;
+      out[i].fine_entries = ex->stats().fine_entries;
+      out[i].fine_time_s = ex->stats().fine_time_s;
+    }
+    if (e.outcome() == Outcome::kDiverged) out[i].diverged_reason = e.diverged_reason();
   }
   return out;
 }

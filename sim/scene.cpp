@@ -53,6 +53,9 @@ std::pair<std::string, std::string> Scene::Validate() const {
       }
     }
     if (!problem.first.empty()) return {key + problem.first, problem.second};
+    if ((boats[i].controller == BoatController::kRecorded) != !boats[i].commands.empty())
+      return boats[i].commands.empty() ? std::pair<std::string, std::string>{key + "commands", "the recorded controller needs its commands file"}
+                                       : std::pair<std::string, std::string>{key + "commands", "only the recorded controller reads commands"};
     for (size_t j = 0; j <= i; ++j) {
       const Eigen::Vector2d other = j == 0 ? start.position_m : boats[j - 1].start.position_m;
       if ((boats[i].start.position_m - other).norm() < 2.0 * boat.hull.length_m)

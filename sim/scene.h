@@ -70,20 +70,52 @@ struct GoalParams {
 };
 
 /// How another boat of the pool is sailed: the scene's policy (its mode, trained for this boat's
-/// start and goal) through the executor, or holding its start heading.
-enum class BoatController { kPolicy, kHoldHeading };
+/// start and goal) through the executor, holding its start heading, or its rudder and sheet
+/// servos driven by recorded commands (`commands`: a log's t, rudder and sheet columns as the
+/// scene's `capture` names and maps them, replayed from its first row at the pool's t = 0).
+enum class BoatController { kPolicy, kHoldHeading, kRecorded };
 
 /// Another boat in the pool (sim/fleet.h): the scene's boat, started and sent elsewhere.
 struct OtherBoatParams {
   StartParams start;
   GoalParams goal;
   BoatController controller = BoatController::kPolicy;
+  std::string commands;  ///< the recorded controller's commands file (resolved), else empty
 
   template <class A>
   void Serialize(A& a) {
     a.Struct("start", start);
     a.Struct("goal", goal);
-    a.Enum("controller", controller, {{BoatController::kPolicy, "policy"}, {BoatController::kHoldHeading, "hold_heading"}});
+    a.Enum("controller", controller,
+           {{BoatController::kPolicy, "policy"}, {BoatController::kHoldHeading, "hold_heading"}, {BoatController::kRecorded, "recorded"}});
+    a.Path("commands", commands);
+  }
+};
+
+/// The wind shadow of each boat's sail on the others (docs/physics.md, "Wind shadow").
+struct WakeParams {
+  bool enabled = true;
+  double decay = 0.1;  ///< the wake's spread k: its half-width grows r0 + k·x downstream
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Bool("enabled", enabled, "each sail's wind shadow (Jensen's top-hat wake) slows the wind at the other boats' sails");
+    a.Scalar("decay", decay, Between(0.01, 0.5, "Jensen's wake spread: 0.04-0.075 outdoors, 0.1 in his note; more in a blower's turbulent air"));
+  }
+};
+
+/// How the boats of a pool (`boats`) meet: whether each boat's executor keeps clear of the other
+/// hulls (its lookout, clearance and look-ahead, as for obstacles, by the right-of-way rules; off
+/// by default: it measured worse than sailing blind, docs/physics.md "Several boats"), and the
+/// wind shadows. Read only by a scene with `boats`.
+struct FleetParams {
+  bool see_boats = false;
+  WakeParams wake;
+
+  template <class A>
+  void Serialize(A& a) {
+    a.Bool("see_boats", see_boats, "each executor keeps clear of the other hulls by the right-of-way rules; off: it measured worse than blind");
+    a.Struct("wake", wake);
   }
 };
 
@@ -367,6 +399,7 @@ struct Scene {
   StartParams start;
   GoalParams goal;
   std::vector<OtherBoatParams> boats;  ///< other boats in the pool besides this one (boat 0)
+  FleetParams fleet;
   BoatParams boat;
   SensorParams sensors;
   ControlParams control;
@@ -385,6 +418,7 @@ struct Scene {
     a.Struct("start", start);
     a.Struct("goal", goal);
     a.List("boats", boats);
+    a.Struct("fleet", fleet);
     a.BoatFile("boat", boat);
     a.Struct("sensors", sensors);
     a.Struct("control", control);

@@ -282,8 +282,9 @@ class JsonWriter {
   void Scalar(const char* name, double& v, const Range&) { (*out_)[name] = v; }
   void Angle(const char* name, double& v_rad, const Range&) { (*out_)[name] = v_rad * kRadToDeg; }
   void Integer(const char* name, int& v, const Range&) { (*out_)[name] = v; }
-  void Bool(const char* name, bool& v) { (*out_)[name] = v; }
+  void Bool(const char* name, bool& v, const char* = nullptr) { (*out_)[name] = v; }
   void String(const char* name, std::string& v) { (*out_)[name] = v; }
+  void Path(const char* name, std::string& v) { (*out_)[name] = v; }
   void Choice(const char* name, std::string& v, std::initializer_list<const char*>, const char* = nullptr) {
     (*out_)[name] = v;
   }
@@ -356,8 +357,13 @@ class KeyLister {
   void Integer(const char* name, int& v, const Range& r) {
     Add(name, "integer", UnitOf(name), std::to_string(v), RangeText(r), true, r.why);
   }
-  void Bool(const char* name, bool& v) { Add(name, "bool", "", v ? "true" : "false", "true or false"); }
+  void Bool(const char* name, bool& v, const char* why = nullptr) {
+    Add(name, "bool", "", v ? "true" : "false", "true or false", true, why);
+  }
   void String(const char* name, std::string& v) { Add(name, "string", "", v.empty() ? "\"\"" : v, ""); }
+  void Path(const char* name, std::string& v) {
+    Add(name, "path", "", v.empty() ? "\"\"" : v, "an existing file, relative to the scene's folder");
+  }
   void Choice(const char* name, std::string& v, std::initializer_list<const char*> options, const char* why = nullptr) {
     std::string list;
     for (const char* o : options) list += (list.empty() ? "" : ", ") + std::string(o);
@@ -467,7 +473,7 @@ std::string SceneSha256(const Scene& s) {
   if (j["physics"]["preset"] == "default") j["physics"].erase("preset");
   for (auto& o : j["obstacles"])
     if (o["motion"]["kind"] == "none") o.erase("motion");
-  if (j["boats"].empty()) j.erase("boats");
+  if (j["boats"].empty()) j.erase("boats"), j.erase("fleet");
   // the game's times are read only by policy mode moving
   if (j["policy"]["mode"] != "moving") j["policy"].erase("cell_time_s"), j["policy"].erase("cell_time_spread");
   const std::string text = j.dump(2);

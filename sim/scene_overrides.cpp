@@ -38,6 +38,8 @@ class ListFinder {
   void Bool(A&&...) {}
   template <class... A>
   void String(A&&...) {}
+  template <class... A>
+  void Path(A&&...) {}
   void Choice(const char*, std::string&, std::initializer_list<const char*>, const char* = nullptr) {}
   template <class E>
   void Enum(const char*, E&, std::initializer_list<std::pair<E, const char*>>) {}

@@ -144,7 +144,7 @@ class YamlReader {
       Fail(Where(file_, n.Mark()), Key(name), "must be a seed: an integer in [0, 2^53] (digits)");
     v = std::stoull(t);
   }
-  void Bool(const char* name, bool& v) {
+  void Bool(const char* name, bool& v, const char* /*why*/ = nullptr) {
     const YAML::Node n = Child(name);
     if (!n) return;
     if (!IsPlain(n) || (n.Scalar() != "true" && n.Scalar() != "false"))
@@ -157,6 +157,17 @@ class YamlReader {
     if (!n.IsScalar()) Fail(Where(file_, n.Mark()), Key(name), "must be a string");
     if (n.Scalar().size() > 4096) Fail(Where(file_, n.Mark()), Key(name), "is over 4096 characters");
     v = n.Scalar();
+  }
+  /// A file the scene names, relative to this file's folder (within the roots, as extends:),
+  /// which must exist; kept resolved.
+  void Path(const char* name, std::string& v) {
+    const YAML::Node n = Child(name);
+    if (!n) return;
+    if (!IsPlain(n) || n.Scalar().empty()) Fail(Where(file_, n.Mark()), Key(name), "must be a path");
+    const std::string path = ResolveReference(dir_, n.Scalar(), *ctx_, Where(file_, n.Mark()), Key(name));
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) Fail(Where(file_, n.Mark()), Key(name), "cannot read file '" + path + "'");
+    v = path;
   }
   void Choice(const char* name, std::string& v, std::initializer_list<const char*> options, const char* = nullptr) {
     std::string s = v;

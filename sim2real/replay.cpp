@@ -22,15 +22,6 @@
 namespace tacksim {
 namespace {
 
-// the recorded commands interpolated on the sim's clock (`t0_s` on the log's).
-Episode::ActuatorSource Playback(const LogCommands& cmd, double t0_s) {
-  size_t cursor = 0;
-  return [&cmd, t0_s, cursor](double t, double* rudder, double* sheet) mutable {
-    CommandsAt(cmd, t + t0_s, &cursor, rudder, sheet);
-    return true;
-  };
-}
-
 // the replay's scene: the boat started in the fitted state, for `duration_s`.
 Scene StartScene(const Scene& base, const FittedStart& f, double duration_s) {
   Scene s = base;
@@ -148,7 +139,7 @@ WindowResult RunWindow(const LoadedLog& log, const Scene& scene, const ReplayOpt
   w.end_s = t.back();
   Episode e(StartScene(scene, w.start, w.t1_s - w.start_s), o.seed, std::make_unique<HoldHeading>(w.start.heading_rad));
   e.set_run_to_timeout(true);
-  e.set_actuator_source(Playback(log.commands, w.start_s));
+  e.set_actuator_source(CommandPlayback(log.commands, w.start_s));
   e.Run();
   w.contacts = static_cast<int>(e.contacts().size());
   const Sampled sim = SampleAt(TrackOf(e.trajectory(), w.start_s), t);
@@ -314,6 +305,34 @@ std::string ReplayLine(const Episode& e, const LoadedLog& log, const ReplayOptio
 
 }  // namespace
 
+Episode::ActuatorSource CommandPlayback(const LogCommands& cmd, double t0_s) {
+  size_t cursor = 0;
+  return [&cmd, t0_s, cursor](double t, double* rudder, double* sheet) mutable {
+    CommandsAt(cmd, t + t0_s, &cursor, rudder, sheet);
+    return true;
+  };
+}
+
+std::vector<Episode::ActuatorSource> RecordedBoatSources(const Scene& scene, std::vector<LogCommands>* keep) {
+  keep->assign(scene.boats.size() + 1, LogCommands{});
+  std::vector<Episode::ActuatorSource> out(scene.boats.size() + 1);
+  for (size_t i = 0; i < scene.boats.size(); ++i) {
+    const OtherBoatParams& b = scene.boats[i];
+    if (b.controller != BoatController::kRecorded) continue;
+    const std::string key = "boats[" + std::to_string(i) + "].commands";
+    LogCommands& cmd = (*keep)[i + 1];
+    const CaptureParams& cap = scene.capture;
+    if (!ReadCommands(ReadTextFile(b.commands, key), b.commands, cap, 0.0, &cmd))
+      throw InputError(b.commands + ":1: " + key + ": expected the columns capture.columns.t, capture.rudder.column and "
+                       "capture.sheet.column name (" + cap.columns.t + ", " + cap.rudder.column + ", " + cap.sheet.column + ")");
+    if (cmd.t_s.size() < 2)
+      throw InputError(b.commands + ": " + key + ": fewer than two rows with rudder and sheet (" + std::to_string(cmd.skipped) +
+                       " left out)");
+    out[i + 1] = CommandPlayback(cmd, cmd.t_s.front());
+  }
+  return out;
+}
+
 void CommandsAt(const LogCommands& c, double t, size_t* cursor, double* rudder, double* sheet) {
   size_t& k = *cursor;
   if (k >= c.t_s.size() || c.t_s[k] > t) k = 0;  // an earlier time than the last call's: from the start
@@ -442,7 +461,7 @@ ReplayResult ReplayToDir(const std::string& real_path, const Scene& scene, const
   }
   Episode e(s, o.seed, std::move(guidance));
   e.set_run_to_timeout(!o.stop_at_contact);
-  if (open_loop) e.set_actuator_source(Playback(log.commands, t0));
+  if (open_loop) e.set_actuator_source(CommandPlayback(log.commands, t0));
   e.Run();
   const nlohmann::ordered_json summary = ReplaySummary(e, log, o, start, t0);
   nlohmann::ordered_json what = {

@@ -21,6 +21,16 @@ namespace tacksim {
 /// keeps where the last call found its time, so that calls in increasing time cost O(1).
 void CommandsAt(const LogCommands& c, double t, size_t* cursor, double* rudder, double* sheet);
 
+/// The recorded commands as an episode's actuator source: at the sim's time t, CommandsAt(t + t0_s).
+/// `cmd` must outlive the source and its copies.
+Episode::ActuatorSource CommandPlayback(const LogCommands& cmd, double t0_s);
+
+/// The command sources of a pool's recorded boats (RunFleet's `sources`): each boat's `commands`
+/// file read with the scene's capture mapping into `(*keep)[i]` (which the sources point into),
+/// replayed from its first row at the pool's t = 0. InputError naming the boat and file when a
+/// file lacks the columns or has fewer than two rows.
+std::vector<Episode::ActuatorSource> RecordedBoatSources(const Scene& scene, std::vector<LogCommands>* keep);
+
 /// A sim trajectory as a track, its times moved by `t0_s` (onto a log's clock).
 Track TrackOf(const std::vector<TrajectoryRow>& rows, double t0_s);
 

@@ -100,6 +100,104 @@ TEST(FleetTest, ABoatFarFromTheOthersSailsAsItSailsAloneAndTheRunsDoNotDependOnT
   EXPECT_THAT(summary, HasSubstr("\n1,6,"));
 }
 
+// the wind at a sail in another's shadow is the wind it would have had, times Jensen's factor at
+// its masthead; a sail casts a shadow of its force along its apparent wind.
+TEST(FleetTest, ASailInAnothersShadowMeetsTheWindTimesJensensFactorAndCastsOneOfItsOwn) {
+  Scene s = HeadOn();
+  s.wind.gusts.enabled = false;
+  const auto model = MakeSceneModel(s.AsBoat(0));
+  SailWake shadow;  // a sail 1.5 m upwind of the boat, the air going past it toward −y
+  shadow.p_world = {2.5, 4.5};
+  shadow.apparent_mps = {-0.3, -2.0};
+  shadow.thrust_coefficient = 0.9;
+  shadow.radius_m = 0.25;
+  BoatPlace other;
+  other.p_world = {7.0, 9.0};  // its hull out of the way; only its shadow matters here
+  other.wake = shadow;
+  const auto first_step = [&](bool wake, bool place) {
+    Scene one = s.AsBoat(0);
+    one.fleet.wake.enabled = wake;
+    auto e = std::make_unique<Episode>(one, 4, std::make_unique<HoldHeading>(0.0));
+    e->AddOtherBoats(1);
+    if (place) e->PlaceOtherBoats({other});
+    e->Step();
+    return e;
+  };
+  const auto in_shadow = first_step(true, true), without = first_step(false, true), unplaced = first_step(true, false);
+  Episode fresh(s.AsBoat(0), 4, std::make_unique<HoldHeading>(0.0));
+  const Eigen::Vector2d at = (fresh.state().p_world + fresh.state().R_world_body * model->r_masthead).head<2>();
+  const double factor = WakeFactor({shadow}, s.fleet.wake.decay, at);
+  ASSERT_LT(factor, 0.9) << "the boat is in the shadow";
+  ASSERT_GT(factor, 0.0);
+  EXPECT_NEAR((in_shadow->wind_at_sail() - factor * without->wind_at_sail()).norm(), 0.0, 1e-12);
+  EXPECT_EQ(without->wind_at_sail(), unplaced->wind_at_sail()) << "switched off, no shadow";
+  // a boat out of the water casts none
+  other.in_water = false;
+  EXPECT_EQ(first_step(true, true)->wind_at_sail(), unplaced->wind_at_sail());
+  // the boat's own shadow after some sailing: along its apparent wind at the masthead, as strong
+  // as its sail's force along that wind, as wide as the sail
+  Episode e(s.AsBoat(0), 4, std::make_unique<HoldHeading>(0.0));
+  e.AddOtherBoats(1);
+  for (int i = 0; i < 480; ++i) e.Step();
+  const SailWake& w = e.sail_wake();
+  const Eigen::Vector2d apparent = e.wind_at_sail().head<2>() - e.state().v_world.head<2>();
+  EXPECT_LT((w.apparent_mps - apparent).norm(), 0.05 * apparent.norm()) << "the masthead moves about as the hull";
+  const Eigen::Vector3d f = e.state().R_world_body * e.forces()[kSail].force;
+  const double q_area = 0.5 * s.physics.air_density_kgm3 * w.apparent_mps.squaredNorm() * s.boat.sail.area_m2;
+  // (the force of the last step, turned by the pose it ended in: within a step's rotation)
+  EXPECT_NEAR(w.thrust_coefficient, f.head<2>().dot(w.apparent_mps.normalized()) / q_area, 1e-3);
+  EXPECT_GT(w.thrust_coefficient, 0.1);
+  EXPECT_NEAR(w.radius_m, std::sqrt(s.boat.sail.area_m2 / kPi), 1e-15);
+}
+
+// two boats reaching across a uniform wind from +y, 1 m apart, the windward one 0.35 m ahead so
+// that its shadow (trailing down its apparent wind, aft) falls on the leeward one: that one is
+// slower with the wake on; the windward one is not in the leeward one's and sails the same bits
+// either way.
+TEST(FleetTest, TheLeewardBoatOfTwoReachingSideBySideIsSlowedByTheWindwardOnesShadowOnly) {
+  const auto pool = [](bool wake) {
+    Scene s = LoadSceneFromString(
+        "extends: testbed.yaml\n"
+        "wind: {blowers: [], ambient_mps: [0, -2, 0], gusts: {enabled: false}}\n"
+        "start: {position_m: [1.8, 2.5], heading_deg: 0}\n"
+        "boats:\n"
+        "  - start: {position_m: [2.15, 3.5], heading_deg: 0}\n"
+        "    controller: hold_heading\n",
+        "abreast.yaml", kScenes);
+    s.fleet.wake.enabled = wake;
+    return RunFleet(s, 2, {nullptr, nullptr});
+  };
+  const auto on = pool(true), off = pool(false);
+  ASSERT_EQ(on[0].outcome, Outcome::kWall);
+  ASSERT_EQ(off[0].outcome, Outcome::kWall);
+  ASSERT_EQ(on[1].outcome, Outcome::kWall);
+  EXPECT_GT(on[0].time_s, off[0].time_s + 0.05) << "leeward, in the shadow";
+  EXPECT_EQ(on[1].time_s, off[1].time_s) << "windward";
+  EXPECT_EQ(on[1].path_length_m, off[1].path_length_m);
+}
+
+// a pool's executors see the other boats only with fleet.see_boats (off by default)
+TEST(FleetTest, GuidanceIsShownTheOtherBoatsOnlyWithSeeBoats) {
+  struct Counting : HoldHeading {
+    explicit Counting(int* n) : HoldHeading(0.0), n_(n) {}
+    void SeeOtherBoats(const std::vector<BoatPlace>& others) override { *n_ += static_cast<int>(others.size()); }
+    int* n_;
+  };
+  for (const bool see : {false, true}) {
+    Scene s = HeadOn().AsBoat(0);
+    s.fleet.see_boats = see;
+    int seen = 0;
+    Episode e(s, 1, std::make_unique<Counting>(&seen));
+    e.AddOtherBoats(1);
+    for (int i = 0; i < 3; ++i) {
+      e.PlaceOtherBoats({BoatPlace{}});
+      e.Step();
+    }
+    EXPECT_EQ(seen, see ? 3 : 0) << see;
+  }
+  EXPECT_FALSE(FleetParams{}.see_boats) << "off by default";
+}
+
 std::string ErrorOf(const std::string& boats) {
   try {
     LoadSceneFromString("extends: scenario3_c2f.yaml\nboats:\n" + boats, "b.yaml", kScenes);
@@ -119,17 +217,26 @@ TEST(FleetTest, TheOtherBoatsAreCheckedLikeTheScenesOwnAndOneEpisodeRefusesAPool
   EXPECT_THAT(ErrorOf("  - start: {position_m: [6.0, 1.0]}\n    helm: 3\n"), HasSubstr("boats[0].helm"));
   EXPECT_THAT(ErrorOf("  - start: {position_m: [6.0, 1.0]}\n  - start: {position_m: [6.3, 1.2]}\n"),
               HasSubstr("boats[1].start.position_m: must lie at least two hull lengths from boat 1"));
+  // the pool's own keys
+  const std::string one = "  - start: {position_m: [6.0, 1.0]}\nfleet: ";
+  for (const char* decay : {"0", "0.6", ".nan", "-0.1", "fast"})
+    EXPECT_THAT(ErrorOf(one + "{wake: {decay: " + decay + "}}\n"), HasSubstr("b.yaml:4:" )) << decay;
+  EXPECT_THAT(ErrorOf(one + "{wake: {decay: 0}}\n"), HasSubstr("fleet.wake.decay"));
+  EXPECT_THAT(ErrorOf(one + "{see_boats: perhaps}\n"), HasSubstr("fleet.see_boats"));
+  EXPECT_THAT(ErrorOf(one + "{wake: {enabled: 2}}\n"), HasSubstr("fleet.wake.enabled"));
+  EXPECT_THAT(ErrorOf(one + "{shadow: true}\n"), HasSubstr("fleet.shadow"));
+  EXPECT_EQ(ErrorOf(one + "{see_boats: true, wake: {enabled: false, decay: 0.075}}\n"), "(no error)");
   const Scene two = LoadScene(kScenes + "/two_boats.yaml");
   EXPECT_EQ(two.boats.size(), 1u);
   EXPECT_NE(SceneSha256(two), SceneSha256(two.AsBoat(0)));
-  // a batch, a sweep or a suite of one boat refuses the pool before it writes anything
+  // a batch or a sweep of one boat refuses the pool before it writes anything (a suite sails it
+  // as a pool: SuiteTest)
   const std::string out = ::testing::TempDir() + "/fleet_refused_batch";
   BatchOptions o;
   o.seeds = 2;
   o.out = out;
   EXPECT_THROW(RunBatch(two, o, MpiContext{}, BatchHooks{}), InputError);
   EXPECT_FALSE(std::filesystem::exists(out));
-  EXPECT_THROW(LoadSuiteScene(kScenes + "/two_boats.yaml"), InputError);
   try {
     RunPolicyEpisode(MakeSceneModel(two), nullptr, 0, false);
     FAIL() << "one episode sailed a pool of two boats";

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "base/error.h"
+#include "batch/fleet_runs.h"
 #include "batch/runs.h"
 #include "policy/qlearning.h"
 #include "sim/policy_bridge.h"
@@ -122,6 +123,41 @@ TEST(SuiteTest, EachPolicySailsTheSameSeedsAndIsComparedWithTheExecutorSeedBySee
   const std::string md = SuiteMarkdown(cells, o);
   EXPECT_THAT(md, HasSubstr("| scene | executor | coarse | c2f | moving |"));
   EXPECT_THAT(md, HasSubstr("| moving_obstacle | c2f | "));
+}
+
+// a scene with a second boat is sailed as a pool: each policy sails boat 0, the other boat as the
+// file has it, and the cell's runs are boat 0's of RunFleet on the same seeds.
+TEST(SuiteTest, APoolsFirstBoatIsSailedByEachPolicyBesideTheOthersAsTheFileHasThem) {
+  SetSceneSearchPath({kScenes});  // the suite's scenes extend the scenes beside their folder
+  const SuiteScene s = LoadSuiteScene(kScenes + "/suite/7_second_boat.yaml");
+  SetSceneSearchPath({});
+  ASSERT_EQ(s.pool.boats.size(), 1u);
+  EXPECT_EQ(s.pool.policy.mode, PolicyMode::kCoarseToFine);
+  SuiteOptions o;
+  o.seeds = 4;
+  o.first_seed = 2;
+  o.jobs = 2;
+  o.policies = {SuitePolicy::kExecutorAlone, SuitePolicy::kCoarse};
+  long ticks = 0;
+  const std::vector<SuiteCell> cells = RunSuite({s}, o, [&](long done, long total) {
+    EXPECT_EQ(done, ++ticks);
+    EXPECT_EQ(total, 8);
+  });
+  EXPECT_EQ(ticks, 8);
+  ASSERT_EQ(cells.size(), 2u);
+  const auto coarse = LoadOrTrainPolicy(s.coarse, "");
+  for (const uint64_t seed : {2u, 5u}) {
+    const std::vector<FleetBoatResult> r = RunFleet(s.coarse, seed, {coarse, nullptr});
+    const RunRecord row = ParseRunsCsv(cells[1].runs_csv, "runs.csv")[seed - 2];
+    EXPECT_EQ(row.seed, seed);
+    EXPECT_EQ(row.outcome, r[0].outcome) << seed;
+    EXPECT_EQ(row.path_length_m, r[0].path_length_m) << seed;
+    EXPECT_EQ(row.tacks, r[0].tacks) << seed;
+    EXPECT_GT(row.tacks, 0) << "the executor's statistics are kept";
+  }
+  // the other boat holds its heading under every policy: the executor alone's runs differ from
+  // the coarse table's only by boat 0's table
+  EXPECT_NE(cells[0].runs_csv, cells[1].runs_csv);
 }
 
 TEST(SuiteTest, AVerdictNeedsTheGoalIntervalsApart) {

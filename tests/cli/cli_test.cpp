@@ -306,7 +306,8 @@ TEST_F(CliTest, SuiteSailsEverySceneOfItsFolderWithEachPolicy) {
                            (dir_ / "su").string());
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string csv = Slurp(dir_ / "su/suite.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 6 * 2) << csv;  // the suite's six scenes
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 7 * 2) << csv;  // the suite's seven scenes
+  EXPECT_THAT(csv, HasSubstr("/suite/7_second_boat.yaml,c2f,2,"));  // a pool: its first boat's runs
   EXPECT_THAT(csv, HasSubstr("\nsuite_scenario3,"));
   EXPECT_THAT(csv, HasSubstr("/suite/5_crossing.yaml,c2f,2,"));
   EXPECT_THAT(Slurp(dir_ / "su/suite.md"), HasSubstr("| suite_channel | c2f | "));

@@ -115,5 +115,49 @@ TEST(WindTest, CurrentIsUniformPlusWindDrift) {
   EXPECT_NEAR((v - Eigen::Vector3d(0.05, -0.06, 0.0)).norm(), 0.0, 1e-15);
 }
 
+// Jensen's top-hat wake: the deficit on the axis is (1 − √(1 − C_T))·(r0/(r0 + k·x))², the same
+// across the wake's width r0 + k·x and nothing past it, upstream, or from a sail without force;
+// two shadows add as the root of their squares (Katić et al.), never past a standstill.
+TEST(WakeTest, JensensTopHatDeficitOnTheAxisNoneUpstreamOrBesideAndShadowsAddInQuadrature) {
+  SailWake w;
+  w.p_world = {2.0, 6.0};
+  w.apparent_mps = {0.0, -2.0};  // the air goes past the sail toward −y: the shadow lies below it
+  w.thrust_coefficient = 0.75;   // 1 − √0.25 = 0.5
+  w.radius_m = 0.25;
+  const double k = 0.1;
+  for (const double x : {0.5, 1.0, 2.0, 4.0}) {
+    const double r = 0.25 / (0.25 + k * x);
+    EXPECT_NEAR(WakeDeficit(w, k, {2.0, 6.0 - x}), 0.5 * r * r, 1e-12) << x;
+    const double half = 0.25 + k * x;
+    EXPECT_NEAR(WakeDeficit(w, k, {2.0 + 0.99 * half, 6.0 - x}), 0.5 * r * r, 1e-12) << "top hat, " << x;
+    EXPECT_EQ(WakeDeficit(w, k, {2.0 - 1.01 * half, 6.0 - x}), 0.0) << "beside, " << x;
+    EXPECT_EQ(WakeDeficit(w, k, {2.0, 6.0 + x}), 0.0) << "upstream, " << x;
+  }
+  // weaker downstream, and a wider wake spreads it thinner
+  EXPECT_GT(WakeDeficit(w, 0.1, {2.0, 5.0}), WakeDeficit(w, 0.1, {2.0, 4.0}));
+  EXPECT_GT(WakeDeficit(w, 0.05, {2.0, 4.0}), WakeDeficit(w, 0.1, {2.0, 4.0}));
+  // the axis follows the apparent wind, not the pool's
+  SailWake turned = w;
+  turned.apparent_mps = {-2.0, -2.0};
+  EXPECT_EQ(WakeDeficit(turned, k, {2.0, 4.0}), 0.0);
+  EXPECT_NEAR(WakeDeficit(turned, k, {2.0 - std::sqrt(2.0), 6.0 - std::sqrt(2.0)}), WakeDeficit(w, k, {2.0, 4.0}), 1e-12);
+  // a sail that holds all the wind (C_T ≥ 1) stops it just behind; one with no force, or no wind, casts none
+  SailWake full = w;
+  full.thrust_coefficient = 1.3;
+  EXPECT_NEAR(WakeDeficit(full, k, {2.0, 6.0 - 1e-9}), 1.0, 1e-6);
+  SailWake none = w;
+  none.thrust_coefficient = 0.0;
+  EXPECT_EQ(WakeDeficit(none, k, {2.0, 5.0}), 0.0);
+  none = w;
+  none.apparent_mps = {0.0, 0.0};
+  EXPECT_EQ(WakeDeficit(none, k, {2.0, 5.0}), 0.0);
+  // two shadows
+  const double d = WakeDeficit(w, k, {2.0, 5.0});
+  EXPECT_EQ(WakeFactor({}, k, {2.0, 5.0}), 1.0);
+  EXPECT_NEAR(WakeFactor({w}, k, {2.0, 5.0}), 1.0 - d, 1e-12);
+  EXPECT_NEAR(WakeFactor({w, w}, k, {2.0, 5.0}), 1.0 - std::sqrt(2.0) * d, 1e-12);
+  EXPECT_EQ(WakeFactor({full, full}, k, {2.0, 6.0 - 1e-9}), 0.0) << "never a wind turned back";
+}
+
 }  // namespace
 }  // namespace tacksim

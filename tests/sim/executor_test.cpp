@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "sim/policy_bridge.h"
@@ -213,6 +214,87 @@ TEST(ExecutorTest, InTheGoalRowNearTheGoalItMakesForTheGoalThenEndsGoalAdjacent)
   EXPECT_EQ(g.end, Outcome::kRunning);
   g = ex.Update(At(c.x, c.y), 10.0 + s.episode.goal_approach_s);
   EXPECT_EQ(g.end, Outcome::kGoalAdjacent);
+}
+
+TEST(RightOfWayTest, PortKeepsClearOfStarboardTheTackingBoatOfBothAsternOfAheadWindwardOfLeeward) {
+  const double up = 0.5 * kPi, ng = 45.0 * kDegToRad, hull = 0.465, d = kDegToRad;
+  const auto clear = [&](Vec2 me, double my_deg, Vec2 other, double other_deg) {
+    return KeepsClearOf(me, my_deg * d, other, other_deg * d, up, ng, hull);
+  };
+  // rule 10: heading 45° the wind (from +y) is over the port side
+  EXPECT_TRUE(clear({2, 2}, 45, {3, 2}, 135));
+  EXPECT_FALSE(clear({3, 2}, 135, {2, 2}, 45));
+  // rule 13: in stays (past the middle of the no-go zone) a boat keeps clear of all; pinching
+  // into the zone's edge is still sailing
+  EXPECT_TRUE(clear({3, 2}, 135 - 30, {2, 2}, 45));
+  EXPECT_FALSE(clear({2, 2}, 45, {3, 2}, 100));
+  EXPECT_FALSE(clear({3, 2}, 130, {2, 2}, 45)) << "130°: 40° off the wind, inside the zone but not past its middle";
+  EXPECT_TRUE(clear({2, 2}, 80, {3, 2}, 100)) << "both in stays: both keep clear";
+  EXPECT_TRUE(clear({3, 2}, 100, {2, 2}, 80));
+  // rule 12: the same tack, one clear ahead (0.71 m along the heading, more than a hull)
+  EXPECT_TRUE(clear({2, 2}, 45, {2.5, 2.5}, 45));
+  EXPECT_FALSE(clear({2.5, 2.5}, 45, {2, 2}, 45));
+  // rule 11: overlapped (abeam), the windward (higher y) keeps clear
+  EXPECT_TRUE(clear({2, 2}, 45, {2.3, 1.7}, 45));
+  EXPECT_FALSE(clear({2.3, 1.7}, 45, {2, 2}, 45));
+  // of any two boats under way one keeps clear, and on opposite tacks only one
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> x(0.0, 8.0), yaw(-kPi, kPi);
+  int opposite = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec2 a{x(rng), x(rng)}, b{x(rng), x(rng)};
+    const double ya = yaw(rng), yb = yaw(rng);
+    if (std::abs(WrapAngle(ya - up)) < 0.5 * ng || std::abs(WrapAngle(yb - up)) < 0.5 * ng) continue;
+    const bool ab = KeepsClearOf(a, ya, b, yb, up, ng, hull), ba = KeepsClearOf(b, yb, a, ya, up, ng, hull);
+    ASSERT_TRUE(ab || ba) << i;
+    if ((WrapAngle(ya - up) >= 0.0) != (WrapAngle(yb - up) >= 0.0)) {
+      ++opposite;
+      ASSERT_NE(ab, ba) << i;
+    }
+  }
+  EXPECT_GT(opposite, 5000);
+}
+
+TEST(ExecutorTest, ABoatItMustKeepClearOfTurnsItAsideAndOneWithoutRightOfWayDoesNot) {
+  Scene s = Scenario3();
+  s.control.lookahead_moves = 1;
+  const Maze maze = BuildMaze(MazeSpecFromScene(s));
+  Policy p = MakePolicy(maze, s.policy);
+  Prefer(p.coarse, Action::kUp);
+  Prefer(p.fine, Action::kUp);
+  const auto policy = std::make_shared<Policy>(p);
+  // two control ticks 0.1 s apart sailing 0.42 m/s on a heading, with or without another boat
+  // seen between them
+  const auto command = [&](Vec2 at, double yaw_deg, const std::vector<BoatPlace>& others) {
+    PolicyExecutor ex(policy, s);
+    const double c = std::cos(yaw_deg * kDegToRad), sn = std::sin(yaw_deg * kDegToRad);
+    ex.Update(At(at.x, at.y, yaw_deg), 0.0);
+    if (!others.empty()) ex.SeeOtherBoats(others);
+    return ex.Update(At(at.x + 0.042 * c, at.y + 0.042 * sn, yaw_deg), 0.1).heading_rad;
+  };
+  const auto boat = [](double x, double y, double yaw_deg, double speed) {
+    BoatPlace b;
+    b.p_world = {x, y};
+    b.yaw_rad = yaw_deg * kDegToRad;
+    b.v_world = speed * Eigen::Vector2d(std::cos(b.yaw_rad), std::sin(b.yaw_rad));
+    return b;
+  };
+  // on port tack from (2, 2), a starboard-tack boat 1.4 m off at (3.4, 2) on a collision course
+  // (both at (2.7, 2.7) in 2.3 s): the executor turns away from where it will be
+  const double alone = command({2.0, 2.0}, 45.0, {});
+  const double giving_way = command({2.0, 2.0}, 45.0, {boat(3.4, 2.0, 135.0, 0.42)});
+  EXPECT_GT(std::abs(WrapAngle(giving_way - alone)), 4.0 * kDegToRad) << alone * kRadToDeg << " " << giving_way * kRadToDeg;
+  // where it is now, it is not in the way: only its motion puts it there
+  EXPECT_EQ(command({2.0, 2.0}, 45.0, {boat(3.4, 2.0, 135.0, 0.0)}), alone) << "stalled, 1.4 m off, not in the leg";
+  // the mirror image: on starboard tack it has right of way, and stands on
+  const double alone_stbd = command({6.0, 2.0}, 135.0, {});
+  EXPECT_EQ(command({6.0, 2.0}, 135.0, {boat(4.6, 2.0, 45.0, 0.42)}), alone_stbd);
+  // rule 14: one already close is avoided by the right-of-way boat too
+  EXPECT_NE(command({6.0, 2.0}, 135.0, {boat(5.55, 2.35, 45.0, 0.42)}), alone_stbd);
+  // a boat out of the water is not there
+  BoatPlace gone = boat(3.4, 2.0, 135.0, 0.42);
+  gone.in_water = false;
+  EXPECT_EQ(command({2.0, 2.0}, 45.0, {gone}), alone);
 }
 
 }  // namespace

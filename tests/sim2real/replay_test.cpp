@@ -2,6 +2,7 @@
 
 #include "sim2real/replay.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include "base/files.h"
 #include "base/format.h"
 #include "sim/episode.h"
+#include "sim/fleet.h"
 #include "sim/output.h"
 #include "sim/scene_io.h"
 
@@ -26,6 +28,7 @@ namespace tacksim {
 namespace {
 
 namespace fs = std::filesystem;
+using ::testing::HasSubstr;
 
 const std::string kScenes = std::string(TACKSIM_SOURCE_DIR) + "/scenes";
 
@@ -191,6 +194,88 @@ TEST(RunToTimeoutTest, AReplayedBoatThatHitsTheWallGoesOnAndTheContactIsRecorded
   ASSERT_FALSE(goes_on.contacts().empty());
   EXPECT_EQ(goes_on.contacts()[0].kind, Outcome::kWall);
   EXPECT_NEAR(goes_on.contacts()[0].t_s, hit, 1e-9);
+}
+
+// a boat of a pool driven by recorded commands sails as the same boat replaying them alone; a pool
+// names what is missing or wrong about them.
+TEST_F(ReplayTest, ARecordedBoatOfAPoolReplaysItsCommandsAsAnEpisodeDrivenByThemAlone) {
+  SetSceneSearchPath({dir_.string()});
+  const auto pool = [&](const std::string& boat) {
+    // the recorded boat where the log's started (it replays its own 20 s at 60°), the pool's own
+    // boat far above it
+    return LoadSceneFromString(
+        "extends: scenario3_c2f.yaml\nstart: {position_m: [6.0, 7.5], heading_deg: 135}\nfleet: {wake: {enabled: false}}\n"
+        "boats:\n  - start: {position_m: [1.8, 0.8], heading_deg: 60, speed_mps: 0.3}\n" + boat,
+        "pool.yaml", kScenes);
+  };
+  const Scene s = pool("    controller: recorded\n    commands: " + log_ + "\n");
+  ASSERT_EQ(s.boats[0].commands, log_);
+  std::vector<LogCommands> keep;
+  const std::vector<Episode::ActuatorSource> sources = RecordedBoatSources(s, &keep);
+  ASSERT_EQ(sources.size(), 2u);
+  EXPECT_FALSE(sources[0]);
+  ASSERT_TRUE(sources[1]);
+  ASSERT_GT(keep[1].t_s.size(), 100u);
+  const std::vector<std::shared_ptr<const Policy>> policies = FleetPolicies(s);
+  EXPECT_EQ(policies[1], nullptr) << "a recorded boat trains no table";
+  const std::vector<FleetBoatResult> r = RunFleet(s, 4, policies, sources);
+  ASSERT_EQ(r.size(), 2u);
+  Episode alone(s.AsBoat(1), 4, std::make_unique<HoldHeading>(60.0 * kDegToRad));
+  alone.set_logging(false);
+  alone.set_actuator_source(CommandPlayback(keep[1], keep[1].t_s.front()));
+  alone.Run();
+  EXPECT_EQ(r[1].outcome, alone.outcome());
+  EXPECT_EQ(r[1].time_s, alone.time_s());
+  EXPECT_EQ(r[1].path_length_m, alone.stats().path_length_m);
+  EXPECT_EQ(r[1].struck_boat, -1);
+  EXPECT_GT(r[1].path_length_m, 8.0) << OutcomeName(r[1].outcome) << " after " << r[1].time_s << " s";
+  // the same commands logged 7 s later on their clock: replayed from their first row all the same
+  std::istringstream in(ReadTextFile(log_));
+  std::string line, later;
+  std::getline(in, line);
+  later = line + "\n";
+  while (std::getline(in, line)) {
+    const size_t comma = line.find(',');
+    later += FormatDouble(std::stod(line.substr(0, comma)) + 7.0) + line.substr(comma) + "\n";
+  }
+  const std::string late = (dir_ / "late.csv").string();
+  WriteFileAtomically(late, later);
+  const Scene ls = pool("    controller: recorded\n    commands: " + late + "\n");
+  std::vector<LogCommands> keep_late;
+  const std::vector<Episode::ActuatorSource> late_sources = RecordedBoatSources(ls, &keep_late);
+  EXPECT_EQ(keep_late[1].t_s.front(), keep[1].t_s.front() + 7.0);
+  EXPECT_NEAR(RunFleet(ls, 4, policies, late_sources)[1].path_length_m, r[1].path_length_m, 1e-6)
+      << "the times written back rounded to 1e-15 relative";
+  // holding its heading instead, the same boat sails otherwise
+  const Scene held = pool("    controller: hold_heading\n");
+  EXPECT_NE(RunFleet(held, 4, FleetPolicies(held))[1].path_length_m, r[1].path_length_m);
+  // what is missing or wrong
+  const auto error = [&](const std::string& boat) {
+    try {
+      pool(boat);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_THAT(error("    controller: recorded\n"), HasSubstr("boats[0].commands: the recorded controller needs its commands file"));
+  EXPECT_THAT(error("    commands: " + log_ + "\n"), HasSubstr("boats[0].commands: only the recorded controller reads commands"));
+  EXPECT_THAT(error("    controller: recorded\n    commands: " + (dir_ / "none.csv").string() + "\n"),
+              HasSubstr("pool.yaml:7:15: boats[0].commands: cannot read file"));
+  const std::string outside = dir_.string() + "_outside.csv";  // beside the search path's folder, not in it
+  WriteFileAtomically(outside, ReadTextFile(log_));
+  EXPECT_THAT(error("    controller: recorded\n    commands: " + outside + "\n"), HasSubstr("outside the scene's folder"));
+  fs::remove(outside);
+  EXPECT_THROW(RunFleet(s, 4, policies), InputError) << "a recorded boat without its source";
+  const std::string bare = (dir_ / "bare.csv").string();
+  WriteFileAtomically(bare, "t,x,y\n0,1,1\n0.1,1,1\n");
+  try {
+    RecordedBoatSources(pool("    controller: recorded\n    commands: " + bare + "\n"), &keep);
+    FAIL() << "a commands file without rudder and sheet";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bare.csv:1: boats[0].commands: expected the columns"));
+  }
+  SetSceneSearchPath({});
 }
 
 }  // namespace
