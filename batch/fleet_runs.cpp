@@ -18,13 +18,15 @@ std::vector<std::vector<FleetBoatResult>> RunFleetSeeds(const Scene& scene,
                                                         const std::vector<std::shared_ptr<const Policy>>& policies,
                                                         uint64_t first_seed, int seeds, int jobs,
                                                         const std::function<void(long done)>& progress,
-                                                        const std::vector<Episode::ActuatorSource>& sources) {
+                                                        const std::vector<Episode::ActuatorSource>& sources,
+                                                        int keep_trajectories) {
   std::vector<std::vector<FleetBoatResult>> out(static_cast<size_t>(seeds));
   std::vector<bool> finished(out.size(), false);
   std::mutex m;
   size_t reported = 0;
   ParallelFor(out.size(), jobs, [&](size_t k) {
-    std::vector<FleetBoatResult> r = RunFleet(scene, first_seed + k, policies, sources);
+    std::vector<FleetBoatResult> r =
+        RunFleet(scene, first_seed + k, policies, sources, static_cast<long>(k) < keep_trajectories);
     std::lock_guard<std::mutex> lock(m);
     out[k] = std::move(r);
     finished[k] = true;

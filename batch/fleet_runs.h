@@ -17,13 +17,15 @@ namespace tacksim {
 /// trained once); result[k] is seed first_seed + k's. `progress(done)` counts seeds, in order.
 std::vector<std::vector<FleetBoatResult>> RunFleetSeeds(const Scene& scene, uint64_t first_seed, int seeds, int jobs,
                                                         const std::function<void(long done)>& progress = {});
-/// The same with the boats' tables given (FleetPolicies' order: boat 0, then `scene.boats`), and
-/// the recorded boats' command sources (RunFleet's `sources`; each run starts from a copy).
+/// The same with the boats' tables given (FleetPolicies' order: boat 0, then `scene.boats`), the
+/// recorded boats' command sources (RunFleet's `sources`; each run starts from a copy), and the
+/// trajectories kept of the first `keep_trajectories` seeds.
 std::vector<std::vector<FleetBoatResult>> RunFleetSeeds(const Scene& scene,
                                                         const std::vector<std::shared_ptr<const Policy>>& policies,
                                                         uint64_t first_seed, int seeds, int jobs,
                                                         const std::function<void(long done)>& progress = {},
-                                                        const std::vector<Episode::ActuatorSource>& sources = {});
+                                                        const std::vector<Episode::ActuatorSource>& sources = {},
+                                                        int keep_trajectories = 0);
 
 /// `seed,boat,outcome,time_s,steps,min_clearance_m,path_length_m,struck_boat` (struck_boat empty
 /// when none), seeds in order, boats in order within a seed.

@@ -2,6 +2,7 @@
 
 #include "base/error.h"
 #include "sim/executor.h"
+#include "sim/output.h"
 #include "sim/policy_bridge.h"
 
 namespace tacksim {
@@ -17,7 +18,7 @@ std::vector<std::shared_ptr<const Policy>> FleetPolicies(const Scene& scene) {
 
 std::vector<FleetBoatResult> RunFleet(const Scene& scene, uint64_t seed,
                                       const std::vector<std::shared_ptr<const Policy>>& policies,
-                                      const std::vector<Episode::ActuatorSource>& sources) {
+                                      const std::vector<Episode::ActuatorSource>& sources, bool keep_trajectories) {
   const size_t n = scene.boats.size() + 1;
   std::vector<std::unique_ptr<Episode>> boats;
   for (size_t i = 0; i < n; ++i) {
@@ -29,7 +30,7 @@ std::vector<FleetBoatResult> RunFleet(const Scene& scene, uint64_t seed,
       g = std::make_unique<HoldHeading>(s.start.heading_rad);
     }
     boats.push_back(std::make_unique<Episode>(s, seed, std::move(g)));
-    boats.back()->set_logging(false);
+    boats.back()->set_logging(keep_trajectories);
     if (i > 0 && scene.boats[i - 1].controller == BoatController::kRecorded) {
       if (i >= sources.size() || !sources[i])
         throw InputError("boats[" + std::to_string(i - 1) + "].controller: recorded: its commands (" + scene.boats[i - 1].commands +
@@ -89,6 +90,7 @@ std::vector<FleetBoatResult> RunFleet(const Scene& scene, uint64_t seed,
       out[i].fine_time_s = ex->stats().fine_time_s;
     }
     if (e.outcome() == Outcome::kDiverged) out[i].diverged_reason = e.diverged_reason();
+    if (keep_trajectories) out[i].trajectory_csv = TrajectoryCsv(e);
   }
   return out;
 }

@@ -28,6 +28,7 @@ struct FleetBoatResult {
   int tacks = 0, fine_entries = 0;  ///< its executor's (0 for a boat that holds its heading)
   double fine_time_s = 0.0;
   std::string diverged_reason;
+  std::string trajectory_csv;  ///< its trajectory.csv, when RunFleet was asked to keep it
 };
 
 /// Each boat's table: the scene's policy trained for that boat's start and goal (AsBoat), or none
@@ -38,9 +39,11 @@ std::vector<std::shared_ptr<const Policy>> FleetPolicies(const Scene& scene);
 /// `seed`: before each physics step every boat's world gets the other boats where they are, then
 /// every boat still sailing steps. A boat whose run has ended leaves the water. `sources[i]` drives
 /// boat i's servos when its controller is `recorded` (sim2real's CommandPlayback of its commands
-/// file: what reads logs lives above sim/); InputError naming the boat when one is missing.
+/// file: what reads logs lives above sim/); InputError naming the boat when one is missing. With
+/// `keep_trajectories` each boat's trajectory.csv is kept in its result.
 std::vector<FleetBoatResult> RunFleet(const Scene& scene, uint64_t seed,
                                       const std::vector<std::shared_ptr<const Policy>>& policies,
-                                      const std::vector<Episode::ActuatorSource>& sources = {});
+                                      const std::vector<Episode::ActuatorSource>& sources = {},
+                                      bool keep_trajectories = false);
 
 }  // namespace tacksim

@@ -90,6 +90,19 @@ TEST(FleetTest, ABoatFarFromTheOthersSailsAsItSailsAloneAndTheRunsDoNotDependOnT
     EXPECT_EQ(one[1][b].path_length_m, eleven[b].path_length_m) << b;
   }
   EXPECT_NE(one[0][0].path_length_m, one[1][0].path_length_m) << "seeds 10 and 11 sail differently";
+  // kept trajectories change nothing of the runs, and are kept only when asked
+  const std::vector<FleetBoatResult> kept = RunFleet(two, 11, FleetPolicies(two), {}, true);
+  for (size_t b = 0; b < 2; ++b) {
+    EXPECT_EQ(kept[b].steps, eleven[b].steps) << b;
+    EXPECT_EQ(kept[b].path_length_m, eleven[b].path_length_m) << b;
+    EXPECT_THAT(kept[b].trajectory_csv, HasSubstr("\n0,")) << b;
+    EXPECT_TRUE(eleven[b].trajectory_csv.empty()) << b;
+  }
+  // RunFleetSeeds keeps them for the first seeds only
+  const auto first_kept = RunFleetSeeds(two, FleetPolicies(two), 10, 2, 2, {}, {}, 1);
+  EXPECT_FALSE(first_kept[0][1].trajectory_csv.empty());
+  EXPECT_TRUE(first_kept[1][0].trajectory_csv.empty());
+  EXPECT_EQ(first_kept[1][0].path_length_m, one[1][0].path_length_m);
   const std::string csv = FleetRunsCsv(one, 10);
   EXPECT_EQ(csv, FleetRunsCsv(RunFleetSeeds(two, 10, 6, 2), 10));
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 6 * 2);

@@ -301,6 +301,62 @@ TEST_F(CliTest, MpiRanksWriteTheSameFilesAsOneProcess) {
 #endif
 }
 
+TEST_F(CliTest, FleetWritesEachBoatsRunsAndRatesAndReplaysARecordedBoatsLog) {
+  const Result r = Tacksim("fleet " + kScenes + "/two_boats.yaml --seeds 3 --first-seed 5 --keep-trajectories 2 --out " +
+                           (dir_ / "two").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  // each boat's trajectory of the first two seeds, ending when its run ended
+  for (const char* seed : {"5", "6"})
+    for (const char* boat : {"0", "1"})
+      EXPECT_TRUE(fs::exists(dir_ / "two/trajectories" / (std::string("seed_") + seed + "_boat_" + boat + ".csv"))) << seed << boat;
+  EXPECT_FALSE(fs::exists(dir_ / "two/trajectories/seed_7_boat_0.csv"));
+  const auto rows = DataRows(dir_ / "two/runs.csv");
+  ASSERT_EQ(rows.size(), 6u);  // a row per seed and boat
+  EXPECT_EQ(rows[0][0], "5");
+  EXPECT_EQ(rows[5][0] + "," + rows[5][1], "7,1");
+  EXPECT_THAT(r.out, HasSubstr("\n1,3,"));  // the summary: boat 1's 3 runs
+  EXPECT_THAT(Slurp(dir_ / "two/summary.csv"), HasSubstr("\n0,3,"));
+  for (size_t k = 0; k < 4; ++k) {  // runs.csv's first rows: seeds 5 and 6, boats 0 and 1
+    const auto traj = DataRows(dir_ / "two/trajectories" / ("seed_" + rows[k][0] + "_boat_" + rows[k][1] + ".csv"));
+    ASSERT_GT(traj.size(), 10u);
+    EXPECT_NEAR(std::stod(traj.back()[0]), std::stod(rows[k][3]), 0.1) << "the last row at the run's end, " << k;
+  }
+  const Result pic = Tacksim("plot trajectories " + (dir_ / "two/trajectories/seed_5_boat_0.csv").string() + " " +
+                             (dir_ / "two/trajectories/seed_5_boat_1.csv").string() + " --scene " + kScenes +
+                             "/two_boats.yaml --out " + (dir_ / "two.png").string());
+  EXPECT_EQ(pic.status, 0) << pic.out;
+  EXPECT_TRUE(fs::exists(dir_ / "two.png"));
+  ExpectBadInput(Tacksim("fleet " + kScenes + "/two_boats.yaml --seeds 3 --keep-trajectories 1001 --out " + (dir_ / "many").string()),
+                 "--keep-trajectories: must be in [0, 1000]", dir_ / "many");
+  ExpectBadInput(Tacksim("fleet " + kScenes + "/scenario3_c2f.yaml --seeds 2 --out " + (dir_ / "one").string()),
+                 "the scene has one boat", dir_ / "one");
+  // a boat replaying the rudder and sheet a hold run recorded (a trajectory.csv of tacksim's own)
+  const Result h = Tacksim("hold " + kScenes + "/scenario3_c2f.yaml --heading-deg 60 --duration-s 8 --out " + (dir_ / "pool/h").string());
+  ASSERT_EQ(h.status, 0) << h.out;
+  const auto pool = [&](const std::string& name, const std::string& boat) {
+    std::ofstream(dir_ / "pool" / name) << "extends: " << kScenes << "/scenario3_c2f.yaml\nboats:\n"
+                                        << "  - start: {position_m: [6.2, 0.8], heading_deg: 60, speed_mps: 0.3}\n" << boat;
+    return (dir_ / "pool" / name).string() + " --search-path " + kScenes;
+  };
+  const Result rec = Tacksim("fleet " + pool("rec.yaml", "    controller: recorded\n    commands: h/trajectory.csv\n") +
+                             " --seeds 2 --out " + (dir_ / "rec").string());
+  ASSERT_EQ(rec.status, 0) << rec.out;
+  const Result held = Tacksim("fleet " + pool("held.yaml", "    controller: hold_heading\n") + " --seeds 2 --out " + (dir_ / "held").string());
+  ASSERT_EQ(held.status, 0) << held.out;
+  const auto a = DataRows(dir_ / "rec/runs.csv"), b = DataRows(dir_ / "held/runs.csv");
+  ASSERT_EQ(a.size(), 4u);
+  EXPECT_EQ(a[0], b[0]) << "boat 0 sails as it sails beside the other either way";
+  EXPECT_NE(a[1][6], b[1][6]) << "boat 1's path: the log's servos, not its own PID";
+  // a commands file without rudder and sheet is named before anything is written
+  std::ofstream(dir_ / "pool/bare.csv") << "t,x,y\n0,1,1\n0.1,1,1\n";
+  ExpectBadInput(Tacksim("fleet " + pool("bare.yaml", "    controller: recorded\n    commands: bare.csv\n") + " --seeds 2 --out " +
+                         (dir_ / "bare").string()),
+                 "bare.csv:1: boats[0].commands: expected the columns", dir_ / "bare");
+  ExpectBadInput(Tacksim("fleet " + pool("none.yaml", "    controller: recorded\n    commands: none.csv\n") + " --seeds 2 --out " +
+                         (dir_ / "none").string()),
+                 "none.yaml:5:15: boats[0].commands: cannot read file", dir_ / "none");
+}
+
 TEST_F(CliTest, SuiteSailsEverySceneOfItsFolderWithEachPolicy) {
   const Result r = Tacksim("suite " + kScenes + "/suite --seeds 2 --policies executor,c2f --no-plot --out " +
                            (dir_ / "su").string());
