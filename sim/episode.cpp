@@ -228,7 +228,8 @@ bool Episode::ComputeForces() {
   // in the other boats' wind shadows (several boats in one pool, fleet.wake)
   if (!wakes_.empty()) wind_at_sail_ *= WakeFactor(wakes_, scene_.fleet.wake.decay, masthead.head<2>());
   const Eigen::Vector3d wind_body = Rt * wind_at_sail_;
-  awa_rad_ = ApparentWindAngle(wind_body - point_velocity(m.r_masthead));
+  const Eigen::Vector3d apparent_masthead = wind_body - point_velocity(m.r_masthead);
+  awa_rad_ = ApparentWindAngle(apparent_masthead);
   boom_rad_ = BoomAngle(sheet_.angle(), awa_rad_);
   const Eigen::Vector2d chord_sail = ChordAft(boom_rad_);
   const Eigen::Vector3d r_ce =
@@ -238,7 +239,7 @@ bool Episode::ComputeForces() {
   if (others_ > 0) {
     // this sail's shadow on the other boats: where the apparent wind takes it, as strong as the
     // sail's force along that wind.
-    const Eigen::Vector3d app = R * (wind_body - point_velocity(m.r_masthead));
+    const Eigen::Vector3d app = R * apparent_masthead;
     const Eigen::Vector2d a2 = app.head<2>();
     const double q_area = 0.5 * ph.air_density_kgm3 * a2.squaredNorm() * b.sail.area_m2;
     const Eigen::Vector3d f_world = R * w[kSail].force;

@@ -10,8 +10,8 @@ namespace tacksim {
 std::vector<std::shared_ptr<const Policy>> FleetPolicies(const Scene& scene) {
   std::vector<std::shared_ptr<const Policy>> out;
   for (size_t i = 0; i <= scene.boats.size(); ++i) {
-    const bool hold = i > 0 && scene.boats[i - 1].controller != BoatController::kPolicy;
-    out.push_back(hold ? nullptr : LoadOrTrainPolicy(scene.AsBoat(i), ""));
+    const bool untrained = i > 0 && scene.boats[i - 1].controller != BoatController::kPolicy;
+    out.push_back(untrained ? nullptr : LoadOrTrainPolicy(scene.AsBoat(i), ""));
   }
   return out;
 }
